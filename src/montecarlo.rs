@@ -2,13 +2,21 @@
 //! independently so the results do not depend on scheduling; and the statistics reported
 //! (median, 95th percentile, station NEES against its χ² interval).
 
-use crate::error::ParamError;
 use crate::evaluate::{MaxErrors, RunMaxima};
 use crate::scenario::Trajectory;
 use crate::sensor::ImuSample;
-use crate::simulation::{run_method_on, MethodRun, Perturbations};
+use crate::simulation::{run_method_smoothed_on, MethodRun, Perturbations, RunError};
 use crate::survey::{FilterTuning, Method};
 use rayon::prelude::*;
+
+/// What each run keeps besides its maxima and stations.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunOptions {
+    /// Record every N-th sample for plots.
+    pub history_every: Option<usize>,
+    /// Also smooth every aided method's run ([`MethodRun::smoothed`]).
+    pub smooth: bool,
+}
 
 /// Runs `methods × seeds`; `make_sensor(seed)` builds the sample corruptor of one realisation
 /// (the same seed gives every method the same sensor errors) and `perturb(seed)` its initial and
@@ -22,9 +30,9 @@ pub fn monte_carlo<S>(
     seeds: &[u64],
     make_sensor: impl Fn(u64) -> S + Sync,
     perturb: impl Fn(u64) -> Perturbations + Sync,
-    history_every: Option<usize>,
+    options: RunOptions,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<Vec<MethodRun>>, ParamError>
+) -> Result<Vec<Vec<MethodRun>>, RunError>
 where
     S: FnMut(&ImuSample) -> ImuSample,
 {
@@ -32,17 +40,18 @@ where
     let jobs: Vec<(usize, u64)> = (0..methods.len())
         .flat_map(|m| seeds.iter().map(move |&s| (m, s)))
         .collect();
-    let runs: Result<Vec<MethodRun>, ParamError> = jobs
+    let runs: Result<Vec<MethodRun>, RunError> = jobs
         .par_iter()
         .map(|&(m, seed)| {
-            let r = run_method_on(
+            let r = run_method_smoothed_on(
                 trajectory,
                 epochs.iter().copied(),
                 methods[m],
                 tuning,
                 make_sensor(seed),
                 &perturb(seed),
-                history_every,
+                options.history_every,
+                options.smooth && methods[m] != Method::Ins,
             );
             progress();
             r
@@ -82,6 +91,24 @@ fn percentile_of(maxima: &[MaxErrors], q: f64) -> MaxErrors {
         horizontal_m: p(|m| m.horizontal_m),
         velocity_m_s: p(|m| m.velocity_m_s),
     }
+}
+
+/// The smoothed side of runs made with [`RunOptions::smooth`], as runs of their own (maxima,
+/// final error, stations), so the same statistics apply; `None` if a run was not smoothed.
+pub fn smoothed_runs(runs: &[MethodRun]) -> Option<Vec<MethodRun>> {
+    runs.iter()
+        .map(|r| {
+            r.smoothed.as_ref().map(|s| MethodRun {
+                method: r.method,
+                maxima: s.maxima,
+                final_error: s.final_error,
+                stations: s.stations.clone(),
+                history: Vec::new(),
+                counts: r.counts,
+                smoothed: None,
+            })
+        })
+        .collect()
 }
 
 /// Per-field percentile of run maxima (whole run and after the first connection).

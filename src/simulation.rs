@@ -4,9 +4,11 @@
 use crate::error::ParamError;
 use crate::evaluate::{NavError, RunMaxima};
 use crate::filter::model::{ATT, POS};
+use crate::nav::angles::SurveyAngles;
 use crate::nav::{NavState, Strapdown};
 use crate::scenario::{Epoch, Trajectory, TruthSample};
 use crate::sensor::{FixedBias, ImuSample};
+use crate::smoother::SmootherError;
 use crate::survey::{DrillingInput, Engine, EventCounts, FilterTuning, Method};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -115,7 +117,14 @@ const STREAM_PERTURBATIONS: u64 = 0x80;
 pub struct StationCheck {
     pub time: f64,
     pub md: f64,
+    /// The estimate there (filter or smoother), its survey angles and the covariance of its
+    /// position error (latitude, longitude in rad, height in m: the filter's definitions).
+    pub nav: NavState,
+    pub angles: SurveyAngles,
+    pub position_covariance: Matrix3<f64>,
     pub error: NavError,
+    /// The truth there.
+    pub truth: TruthSample,
     /// Normalised estimation error squared of position (3 dof) and misalignment (3 dof).
     pub nees_position: f64,
     pub nees_attitude: f64,
@@ -140,6 +149,19 @@ pub struct MethodRun {
     pub stations: Vec<StationCheck>,
     pub history: Vec<HistoryPoint>,
     pub counts: EventCounts,
+    /// The definitive survey over the same run, when asked for ([`run_method_smoothed_on`]).
+    pub smoothed: Option<SmoothedRun>,
+}
+
+/// The smoother's result beside the filter's, both evaluated at the filter epochs (10 Hz: the
+/// smoother exists only there), so the two are compared on the same instants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothedRun {
+    pub maxima: RunMaxima,
+    pub final_error: NavError,
+    pub stations: Vec<StationCheck>,
+    /// The filter's maxima over the same filter epochs.
+    pub filter_maxima_at_epochs: RunMaxima,
 }
 
 /// `xᵀ P⁻¹ x`, or infinity when `P` is singular.
@@ -176,10 +198,108 @@ pub fn run_method_on(
     epochs: impl IntoIterator<Item = Epoch>,
     method: Method,
     tuning: &FilterTuning,
-    mut corrupt: impl FnMut(&ImuSample) -> ImuSample,
+    corrupt: impl FnMut(&ImuSample) -> ImuSample,
     perturbations: &Perturbations,
     history_every: Option<usize>,
 ) -> Result<MethodRun, ParamError> {
+    run_core(
+        trajectory,
+        epochs,
+        method,
+        tuning,
+        corrupt,
+        perturbations,
+        history_every,
+        false,
+    )
+    .map_err(|e| match e {
+        RunError::Param(p) => p,
+        RunError::Smoother(_) => unreachable!("no smoothing asked for"),
+    })
+}
+
+/// Why a run could not be done.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunError {
+    Param(ParamError),
+    Smoother(SmootherError),
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Param(e) => e.fmt(f),
+            RunError::Smoother(e) => write!(f, "smoother: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// [`run_method_on`] that, with `smooth`, also keeps the filter history and smooths it at the
+/// end ([`MethodRun::smoothed`]).
+#[allow(clippy::too_many_arguments)]
+pub fn run_method_smoothed_on(
+    trajectory: &Trajectory,
+    epochs: impl IntoIterator<Item = Epoch>,
+    method: Method,
+    tuning: &FilterTuning,
+    corrupt: impl FnMut(&ImuSample) -> ImuSample,
+    perturbations: &Perturbations,
+    history_every: Option<usize>,
+    smooth: bool,
+) -> Result<MethodRun, RunError> {
+    run_core(
+        trajectory,
+        epochs,
+        method,
+        tuning,
+        corrupt,
+        perturbations,
+        history_every,
+        smooth,
+    )
+}
+
+/// Position and attitude NEES of a state against the truth, with covariance `p`.
+fn station_check(
+    nav: &NavState,
+    angles: &SurveyAngles,
+    error: NavError,
+    t: &TruthSample,
+    p: &crate::filter::model::Mat15,
+) -> StationCheck {
+    let dp = Vector3::new(
+        nav.position.latitude - t.position.latitude,
+        nav.position.longitude - t.position.longitude,
+        nav.position.height - t.position.height,
+    );
+    let phi = -(nav.attitude * t.angles.q_bn().inverse()).scaled_axis();
+    let position_covariance = p.fixed_view::<3, 3>(POS, POS).into_owned();
+    StationCheck {
+        time: t.time,
+        md: t.md,
+        nav: *nav,
+        angles: *angles,
+        position_covariance,
+        error,
+        truth: *t,
+        nees_position: nees(&dp, &position_covariance),
+        nees_attitude: nees(&phi, &p.fixed_view::<3, 3>(ATT, ATT).into_owned()),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_core(
+    trajectory: &Trajectory,
+    epochs: impl IntoIterator<Item = Epoch>,
+    method: Method,
+    tuning: &FilterTuning,
+    mut corrupt: impl FnMut(&ImuSample) -> ImuSample,
+    perturbations: &Perturbations,
+    history_every: Option<usize>,
+    smooth: bool,
+) -> Result<MethodRun, RunError> {
     let init = trajectory.initial();
     let mut engine = Engine::new(
         perturbations.initial_state(&init),
@@ -187,7 +307,17 @@ pub fn run_method_on(
         method,
         *tuning,
         trajectory.params().sample_rate_hz,
-    )?;
+    )
+    .map_err(RunError::Param)?;
+    // The truth at each filter epoch, with the filter's reported angles there (for the smoother).
+    let mut epoch_truth = Vec::new();
+    if smooth {
+        engine.record_history();
+        epoch_truth.push((
+            init,
+            SurveyAngles::from_q_bn(&engine.solution().nav.attitude, 0.0),
+        ));
+    }
     let mut maxima = RunMaxima::default();
     let mut final_error = NavError::default();
     let mut stations = Vec::new();
@@ -199,25 +329,32 @@ pub fn run_method_on(
         let input = DrillingInput {
             drilling: t.moving,
             connection_md: t.connection.then(|| perturbations.tally(connections, t.md)),
+            // The rig's rate of penetration: the plan's, which the generator holds exactly
+            // between the speed ramps.
+            rop_m_s: Some(trajectory.params().speed_m_per_min / 60.0),
         };
         let sol = engine.step(&corrupt(&epoch.imu), &input);
         final_error = NavError::with_angles(&sol.nav, &sol.angles, t);
         maxima.include(&final_error, t);
+        if smooth {
+            if engine.history().len() > epoch_truth.len() {
+                epoch_truth.push((*t, sol.angles));
+            } else if t.connection {
+                // A station update on an epoch boundary lands in the previous epoch's record,
+                // which then holds this sample's state.
+                if let Some(last) = epoch_truth.last_mut() {
+                    *last = (*t, sol.angles);
+                }
+            }
+        }
         if t.connection {
-            let p = engine.covariance();
-            let dp = Vector3::new(
-                sol.nav.position.latitude - t.position.latitude,
-                sol.nav.position.longitude - t.position.longitude,
-                sol.nav.position.height - t.position.height,
-            );
-            let phi = -(sol.nav.attitude * t.angles.q_bn().inverse()).scaled_axis();
-            stations.push(StationCheck {
-                time: t.time,
-                md: t.md,
-                error: final_error,
-                nees_position: nees(&dp, &p.fixed_view::<3, 3>(POS, POS).into_owned()),
-                nees_attitude: nees(&phi, &p.fixed_view::<3, 3>(ATT, ATT).into_owned()),
-            });
+            stations.push(station_check(
+                &sol.nav,
+                &sol.angles,
+                final_error,
+                t,
+                engine.covariance(),
+            ));
         }
         if let Some(n) = history_every {
             if k % n == 0 {
@@ -230,6 +367,31 @@ pub fn run_method_on(
             }
         }
     }
+    let smoothed = if smooth {
+        let history = engine.take_history();
+        let smoothed = crate::smoother::smooth(&history).map_err(RunError::Smoother)?;
+        let mut run = SmoothedRun {
+            maxima: RunMaxima::default(),
+            final_error: NavError::default(),
+            stations: Vec::new(),
+            filter_maxima_at_epochs: RunMaxima::default(),
+        };
+        for ((s, f), (t, filter_angles)) in smoothed.iter().zip(&history).zip(&epoch_truth) {
+            let angles = SurveyAngles::from_q_bn(&s.nav.attitude, filter_angles.azimuth);
+            let error = NavError::with_angles(&s.nav, &angles, t);
+            run.maxima.include(&error, t);
+            run.final_error = error;
+            run.filter_maxima_at_epochs
+                .include(&NavError::with_angles(&f.nav, filter_angles, t), t);
+            if t.connection {
+                run.stations
+                    .push(station_check(&s.nav, &angles, error, t, &s.p));
+            }
+        }
+        Some(run)
+    } else {
+        None
+    };
     Ok(MethodRun {
         method,
         maxima,
@@ -237,5 +399,6 @@ pub fn run_method_on(
         stations,
         history,
         counts: engine.counts(),
+        smoothed,
     })
 }

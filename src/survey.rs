@@ -13,6 +13,7 @@
 //! | M1 | ZUPT at every filter epoch while stopped |
 //! | M2 | body velocity `[0, v̄, 0]` at every filter epoch after the first connection, `v̄` = last stand's length / time between its connections |
 //! | M3 | NHC at every filter epoch while drilling, and the MCM station position at each connection |
+//! | M4 | M3, plus ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
 //!
 //! After every accepted update the estimated errors are fed back into the INS and the bias
 //! estimates (closed loop).
@@ -39,10 +40,12 @@ pub enum Method {
     M1,
     M2,
     M3,
+    /// Ours (beyond the paper): M3 + ZUPT in the stops + the axial speed from the tally.
+    M4,
 }
 
 impl Method {
-    pub const ALL: [Method; 4] = [Method::Ins, Method::M1, Method::M2, Method::M3];
+    pub const ALL: [Method; 5] = [Method::Ins, Method::M1, Method::M2, Method::M3, Method::M4];
 
     /// The key used in tables and JSON (`INS`, `M1`, …).
     pub fn name(&self) -> &'static str {
@@ -51,6 +54,7 @@ impl Method {
             Method::M1 => "M1",
             Method::M2 => "M2",
             Method::M3 => "M3",
+            Method::M4 => "M4",
         }
     }
 }
@@ -67,7 +71,7 @@ impl FromStr for Method {
         Method::ALL
             .into_iter()
             .find(|m| m.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| ParamError::new("method", s, "one of INS, M1, M2, M3"))
+            .ok_or_else(|| ParamError::new("method", s, "one of INS, M1, M2, M3, M4"))
     }
 }
 
@@ -99,6 +103,9 @@ pub struct FilterTuning {
     /// M2: misfit of the stand's mean speed to the instantaneous speed along the axis (m/s, 1σ
     /// at the reference rate).
     pub pipe_speed_axial_sigma_m_s: f64,
+    /// M4: misfit of the stand's mean drilling speed to the speed along the axis (m/s, 1σ at the
+    /// reference rate).
+    pub axial_speed_sigma_m_s: f64,
     /// Measurement error of one pipe in the tally (m). The MCM station's uncertainty is this,
     /// accumulated over the stands, plus the survey angles' effect (see [`Engine`]'s station
     /// update).
@@ -171,6 +178,12 @@ impl FilterTuning {
             // The stand's mean speed differs from the speed by ~20 % while drilling and by all
             // of it while stopped; as white noise this is only an approximation (see survey docs).
             pipe_speed_axial_sigma_m_s: 1e-2,
+            // An automatic driller holds the rate of penetration to ~1 % of the stand's mean;
+            // that misfit persists over the stand (T ≈ 300 s), so as white noise at the
+            // reference rate r it is σ_b·√(T·r) = 1 % × 2 m/min × √3000 ≈ 0.018 m/s, which gives
+            // the along-hole position the same variance at the stand's end as the persistent
+            // misfit does.
+            axial_speed_sigma_m_s: 0.01 * (2.0 / 60.0) * (300.0 * AIDING_REFERENCE_RATE_HZ).sqrt(),
             // A steel tape on a 10 m pipe, and its stretch under load: 5 mm.
             pipe_tally_sigma_m: 0.005,
             gate_scale: 1.0,
@@ -203,6 +216,7 @@ impl FilterTuning {
                 "pipe_speed_axial_sigma_m_s",
                 self.pipe_speed_axial_sigma_m_s,
             ),
+            ("axial_speed_sigma_m_s", self.axial_speed_sigma_m_s),
             ("pipe_tally_sigma_m", self.pipe_tally_sigma_m),
             ("gate_scale", self.gate_scale),
         ] {
@@ -240,6 +254,9 @@ pub struct DrillingInput {
     /// A pipe connection happened in this sample's interval: the tally's measured depth of the
     /// new survey station (m).
     pub connection_md: Option<f64>,
+    /// The rig's rate of penetration while drilling (m/s; its depth tracking or the automatic
+    /// driller's set point). M4 uses it until the tally gives a stand's drilling speed.
+    pub rop_m_s: Option<f64>,
 }
 
 /// Something the engine refused or noticed; the solution continues.
@@ -316,6 +333,43 @@ pub struct StationRecord {
     pub mcm_position: Position,
 }
 
+/// One filter epoch as the fixed-interval smoother needs it ([`crate::smoother`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilterEpoch {
+    /// Transition of the error state from the previous epoch to this one (identity at the start).
+    pub phi: Mat15,
+    /// Covariance predicted to this epoch, before its updates.
+    pub p_predicted: Mat15,
+    /// Covariance after this epoch's updates.
+    pub p_updated: Mat15,
+    /// The sum of the error estimates fed back at this epoch (zero without updates): the
+    /// predicted error relative to the corrected state is `correction` plus what remains.
+    pub correction: Vec15,
+    /// The corrected state at this epoch (what the filter reports).
+    pub nav: NavState,
+    pub accel_bias: Vector3<f64>,
+    pub gyro_bias: Vector3<f64>,
+}
+
+/// Removes an estimated error `x` (the [`crate::filter::model`] definitions: estimate − truth)
+/// from a navigation state and adds it to the bias estimates. The filter's feedback and the
+/// smoother's correction both use it.
+pub fn correct(
+    nav: &mut NavState,
+    accel_bias: &mut Vector3<f64>,
+    gyro_bias: &mut Vector3<f64>,
+    x: &Vec15,
+) {
+    nav.position.latitude -= x[POS];
+    nav.position.longitude -= x[POS + 1];
+    nav.position.height -= x[POS + 2];
+    nav.velocity -= x.fixed_rows::<3>(VEL);
+    nav.attitude =
+        UnitQuaternion::from_scaled_axis(x.fixed_rows::<3>(ATT).into_owned()) * nav.attitude;
+    *accel_bias += x.fixed_rows::<3>(ACC);
+    *gyro_bias += x.fixed_rows::<3>(GYR);
+}
+
 /// The aiding σ of [`FilterTuning`] (ZUPT, NHC, pipe speed) are those of measurements taken at
 /// this rate (Hz). The filter applies them at its own rate with the variance scaled by
 /// `reference / rate`, so the information per second, and hence the estimate, does not depend on
@@ -351,12 +405,19 @@ pub struct Engine {
     stations: Vec<StationRecord>,
     /// M2: mean speed over the last completed stand.
     stand_speed: Option<f64>,
+    /// M4: time spent drilling since the last station (s), and the last completed stand's mean
+    /// drilling speed (m/s).
+    drilling_time: f64,
+    stand_drilling_speed: Option<f64>,
     /// The MCM chain's accumulated tally variance (m²) and coherent angle error (m).
     chain_tally_var: f64,
     chain_angle_sigma: f64,
     /// Not saved with the engine (FMU state): the log is drained after every step there.
     #[serde(skip)]
     events: Vec<EngineEvent>,
+    /// The filter epochs kept for the smoother, when asked for (not part of the FMU state).
+    #[serde(skip)]
+    history: Option<Vec<FilterEpoch>>,
     counts: EventCounts,
 }
 
@@ -396,9 +457,12 @@ impl Engine {
                 mcm_position: initial.position,
             }],
             stand_speed: None,
+            drilling_time: 0.0,
+            stand_drilling_speed: None,
             chain_tally_var: tuning.initial.position_m.powi(2),
             chain_angle_sigma: 0.0,
             events: Vec::new(),
+            history: None,
             counts: EventCounts::default(),
         })
     }
@@ -506,6 +570,9 @@ impl Engine {
             self.sum_f_n_dt += c_bn * corrected.delta_velocity();
             self.pending += 1;
             self.pending_dt += corrected.dt;
+            if input.drilling {
+                self.drilling_time += corrected.dt;
+            }
 
             if let Some(md) = input.connection_md {
                 self.connection(md);
@@ -531,6 +598,12 @@ impl Engine {
         let phi = model::Transition::from_system(&f, dt);
         let qd = model::discrete_noise(&phi, &self.tuning.process, dt);
         self.kf.predict_blocks(&phi, &qd);
+        if self.history.is_some() {
+            let record = self.epoch_record(phi.full());
+            if let Some(h) = self.history.as_mut() {
+                h.push(record);
+            }
+        }
         self.pending = 0;
         self.pending_dt = 0.0;
         self.sum_f_n_dt = Vector3::zeros();
@@ -566,6 +639,27 @@ impl Engine {
                         sigma_m_s: self.tuning.nhc_sigma_m_s * self.rate_scale,
                     }
                     .observe(&nav);
+                    self.apply(&obs, "NHC");
+                }
+            }
+            Method::M4 => {
+                let lateral = self.tuning.nhc_sigma_m_s * self.rate_scale;
+                if !input.drilling {
+                    let obs = Zupt {
+                        sigma_m_s: self.tuning.zupt_sigma_m_s * self.rate_scale,
+                    }
+                    .observe(&nav);
+                    self.apply(&obs, "ZUPT");
+                } else if let Some(speed) = self.stand_drilling_speed.or(input.rop_m_s) {
+                    let obs = PipeSpeed {
+                        speed_m_s: speed,
+                        lateral_sigma_m_s: lateral,
+                        axial_sigma_m_s: self.tuning.axial_speed_sigma_m_s * self.rate_scale,
+                    }
+                    .observe(&nav);
+                    self.apply(&obs, "axial speed");
+                } else {
+                    let obs = NonHolonomic { sigma_m_s: lateral }.observe(&nav);
                     self.apply(&obs, "NHC");
                 }
             }
@@ -609,6 +703,10 @@ impl Engine {
         if elapsed > 0.0 {
             self.stand_speed = Some(course / elapsed);
         }
+        if self.drilling_time > 0.0 {
+            self.stand_drilling_speed = Some(course / self.drilling_time);
+        }
+        self.drilling_time = 0.0;
         // The MCM chain's error: tally errors add up as independent variances; the survey
         // angles' effect over each course adds coherently, since the attitude error changes
         // slowly from one station to the next (the azimuth error above all, which also steers
@@ -621,7 +719,7 @@ impl Engine {
             .sqrt();
         self.chain_tally_var += self.tuning.pipe_tally_sigma_m.powi(2);
         self.chain_angle_sigma += course * angle_sigma;
-        if self.method == Method::M3 {
+        if matches!(self.method, Method::M3 | Method::M4) {
             let obs = StationPosition {
                 station: mcm_position,
                 sigma_m: (self.chain_tally_var + self.chain_angle_sigma.powi(2)).sqrt(),
@@ -645,6 +743,7 @@ impl Engine {
             Some(x) => {
                 self.counts.updates_accepted += 1;
                 self.feed_back(&x);
+                self.refresh_record();
             }
             None => {
                 self.counts.updates_rejected += 1;
@@ -660,15 +759,64 @@ impl Engine {
 
     /// Closed-loop correction with the error definitions of [`crate::filter::model`].
     fn feed_back(&mut self, x: &Vec15) {
-        let s = self.ins.state_mut();
-        s.position.latitude -= x[POS];
-        s.position.longitude -= x[POS + 1];
-        s.position.height -= x[POS + 2];
-        s.velocity -= x.fixed_rows::<3>(VEL);
-        s.attitude =
-            UnitQuaternion::from_scaled_axis(x.fixed_rows::<3>(ATT).into_owned()) * s.attitude;
-        self.accel_bias += x.fixed_rows::<3>(ACC);
-        self.gyro_bias += x.fixed_rows::<3>(GYR);
+        correct(
+            self.ins.state_mut(),
+            &mut self.accel_bias,
+            &mut self.gyro_bias,
+            x,
+        );
+        if let Some(h) = self.history.as_mut() {
+            if let Some(last) = h.last_mut() {
+                last.correction += x;
+            }
+        }
+    }
+
+    /// Starts keeping every filter epoch for the smoother ([`crate::smoother`]); from the
+    /// current state on. Costs ≈ 5.6 kB per epoch (≈ 290 MB for the standard run at 10 Hz).
+    pub fn record_history(&mut self) {
+        if self.history.is_none() {
+            self.history = Some(vec![self.epoch_record(Mat15::identity())]);
+        }
+    }
+
+    /// The recorded filter epochs (empty unless [`Engine::record_history`] was called).
+    pub fn history(&self) -> &[FilterEpoch] {
+        self.history.as_deref().unwrap_or(&[])
+    }
+
+    /// Takes the recorded epochs, leaving the recording on but empty.
+    pub fn take_history(&mut self) -> Vec<FilterEpoch> {
+        self.history
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
+    }
+
+    fn epoch_record(&self, phi: Mat15) -> FilterEpoch {
+        FilterEpoch {
+            phi,
+            p_predicted: self.kf.p,
+            p_updated: self.kf.p,
+            correction: Vec15::zeros(),
+            nav: *self.ins.state(),
+            accel_bias: self.accel_bias,
+            gyro_bias: self.gyro_bias,
+        }
+    }
+
+    /// After an update: the epoch's record holds the corrected state and its covariance.
+    fn refresh_record(&mut self) {
+        if self.history.is_some() {
+            let nav = *self.ins.state();
+            let (p, ab, gb) = (self.kf.p, self.accel_bias, self.gyro_bias);
+            if let Some(last) = self.history.as_mut().and_then(|h| h.last_mut()) {
+                last.p_updated = p;
+                last.nav = nav;
+                last.accel_bias = ab;
+                last.gyro_bias = gb;
+            }
+        }
     }
 
     /// The current solution (no state change).

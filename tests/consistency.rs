@@ -7,7 +7,7 @@
 //! one fixed bias vector for every seed the bias error is the same in every run and the average
 //! NEES measures that one vector, not the filter.
 
-use fogmwd::montecarlo::{monte_carlo, station_nees};
+use fogmwd::montecarlo::{monte_carlo, station_nees, RunOptions};
 use fogmwd::scenario::{Trajectory, TrajectoryParams};
 use fogmwd::sensor::{SensorErrorParams, SensorModel};
 use fogmwd::simulation::Perturbations;
@@ -29,7 +29,7 @@ fn m3_station_nees_over_100_seeds_is_never_above_the_95_percent_interval() {
             move |s: &fogmwd::sensor::ImuSample| m.apply(s)
         },
         |seed| Perturbations::draw(&tuning, &tr.initial().position, 14, seed),
-        None,
+        RunOptions::default(),
         &|| {},
     )
     .unwrap();

@@ -37,6 +37,7 @@ fn bad_drilling_input_is_rejected_with_a_reason_and_the_solution_continues() {
         let mut input = DrillingInput {
             drilling: epoch.truth.moving,
             connection_md: epoch.truth.connection.then_some(epoch.truth.md),
+            rop_m_s: None,
         };
         match k {
             // A NaN sample, an infinite one, one far out of range.
@@ -104,6 +105,7 @@ fn a_run_ten_times_longer_keeps_the_covariance_symmetric_positive_definite_and_m
         let input = DrillingInput {
             drilling: epoch.truth.moving,
             connection_md: epoch.truth.connection.then_some(epoch.truth.md),
+            rop_m_s: None,
         };
         let sol = eng.step(&sensor.apply(&epoch.imu), &input);
         maxima.include(&NavError::between(&sol.nav, &epoch.truth), &epoch.truth);

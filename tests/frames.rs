@@ -37,6 +37,7 @@ fn run(drop_every: Option<usize>) -> (RunMaxima, RunMaxima, fogmwd::frame::Timin
         let input = DrillingInput {
             drilling: t.moving,
             connection_md: t.connection.then_some(t.md),
+            rop_m_s: None,
         };
         let reading = sensor.apply(&epoch.imu);
         let sol = direct.step(&reading, &input);

@@ -54,3 +54,22 @@ fn a_turning_rotating_well_is_reproduced_too() {
         "{w:?}"
     );
 }
+
+#[test]
+fn toolface_indexing_at_connections_is_reproduced_too() {
+    // The indexing turn (here 90° in 20 s at every stop) is generated analytically; the
+    // mechanization integrating its samples must follow it as closely as the steady well.
+    let params = TrajectoryParams {
+        toolface_index_deg: 90.0,
+        duration_s: 1100.0,
+        ..Default::default()
+    };
+    let tr = Trajectory::new(params).unwrap();
+    let w = free_inertial(&tr, None).maxima.whole_run;
+    println!("indexed well, 1100 s (3 turns): {w:#?}");
+    assert!(w.horizontal_m < 0.02 && w.vertical_m < 0.02, "{w:?}");
+    assert!(
+        w.inclination_deg < 1e-6 && w.azimuth_deg < 1e-6 && w.toolface_deg < 1e-6,
+        "{w:?}"
+    );
+}

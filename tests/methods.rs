@@ -1,6 +1,6 @@
 //! The methods on the paper's setup: what the physics says must hold, and determinism.
 
-use fogmwd::montecarlo::monte_carlo;
+use fogmwd::montecarlo::{monte_carlo, RunOptions};
 use fogmwd::scenario::{Trajectory, TrajectoryParams};
 use fogmwd::sensor::{ImuSample, SensorErrorParams, SensorModel};
 use fogmwd::simulation::{run_method, Perturbations};
@@ -24,7 +24,7 @@ fn m3_beats_m1_and_m2_after_the_first_connection_and_keeps_the_tilt_bounded() {
         &seeds,
         sensor,
         |_| Perturbations::none(),
-        None,
+        RunOptions::default(),
         &|| {},
     )
     .unwrap();
@@ -62,7 +62,10 @@ fn the_same_seed_gives_bit_identical_runs_in_parallel_and_alone() {
         &[5, 6, 7],
         sensor,
         |_| Perturbations::none(),
-        Some(50),
+        RunOptions {
+            history_every: Some(50),
+            smooth: false,
+        },
         &|| {},
     )
     .unwrap();

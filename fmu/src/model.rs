@@ -413,6 +413,7 @@ impl Model {
                         let input = DrillingInput {
                             drilling: t.moving,
                             connection_md: t.connection.then_some(self.tie_in_md + t.md),
+                            rop_m_s: Some(trajectory.params().speed_m_per_min / 60.0),
                         };
                         let sol = self.engine.step(&reading, &input);
                         let error = NavError::with_angles(&sol.nav, &sol.angles, &t);
@@ -498,6 +499,7 @@ impl Model {
         let input = DrillingInput {
             drilling: v.b(vr::DRILLING),
             connection_md,
+            rop_m_s: None,
         };
         self.solution = self.engine.step(reading, &input);
         self.reading = *reading;

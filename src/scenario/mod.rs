@@ -43,6 +43,12 @@ pub struct TrajectoryParams {
     pub turn_rate_deg_per_30m: f64,
     /// Rotation of the tool about its axis (string rotation), constant.
     pub toolface_rate_deg_per_s: f64,
+    /// Toolface indexing: the driller turns the string by this angle during every connection
+    /// (0 = none). The horizontal gyro biases then change sign or direction in the navigation
+    /// frame from stand to stand, which separates them from the azimuth error.
+    pub toolface_index_deg: f64,
+    /// Duration of each indexing turn (a quintic smoothstep centred in the stop's zero-speed part).
+    pub toolface_index_duration_s: f64,
     /// Cruise speed along the hole while drilling.
     pub speed_m_per_min: f64,
     /// Length drilled between stops; one pipe connection at each stop.
@@ -66,6 +72,8 @@ impl Default for TrajectoryParams {
             build_rate_deg_per_30m: 30.0 / 142.0 * 30.0,
             turn_rate_deg_per_30m: 0.0,
             toolface_rate_deg_per_s: 0.0,
+            toolface_index_deg: 0.0,
+            toolface_index_duration_s: 20.0,
             speed_m_per_min: 2.0,
             pipe_length_m: 10.0,
             stop_duration_s: 60.0,
@@ -169,6 +177,23 @@ impl TrajectoryParams {
             86_400.0,
             "s",
         )?;
+        check_range(
+            "toolface_index_deg",
+            self.toolface_index_deg,
+            -360.0,
+            360.0,
+            "deg",
+        )?;
+        if self.toolface_index_deg != 0.0 {
+            // The turn must happen while the tool is at rest: inside the zero-speed part of the stop.
+            check_range(
+                "toolface_index_duration_s",
+                self.toolface_index_duration_s,
+                ramp_min,
+                self.stop_duration_s - self.ramp_duration_s,
+                "s (within the zero-speed part of a stop: stop_duration_s - ramp_duration_s)",
+            )?;
+        }
         check_positive("duration_s", self.duration_s, 1.0e7, "s")?;
         if self.duration_s < 2.0 * period {
             return Err(ParamError::new(
@@ -242,6 +267,10 @@ pub struct Trajectory {
     turn: f64,
     /// rad/s.
     tool_rate: f64,
+    /// rad per connection.
+    tool_index: f64,
+    /// s.
+    tool_index_duration: f64,
     dt: f64,
     samples: usize,
 }
@@ -250,6 +279,8 @@ pub struct Trajectory {
 struct Kinematics {
     depth: DepthState,
     angles: SurveyAngles,
+    /// rad/s.
+    toolface_rate: f64,
     velocity: Vector3<f64>,
     accel: Vector3<f64>,
     height: f64,
@@ -285,6 +316,8 @@ impl Trajectory {
             build: p.build_rate_deg_per_30m.to_radians() / 30.0,
             turn: p.turn_rate_deg_per_30m.to_radians() / 30.0,
             tool_rate: p.toolface_rate_deg_per_s.to_radians(),
+            tool_index: p.toolface_index_deg.to_radians(),
+            tool_index_duration: p.toolface_index_duration_s,
             dt,
             samples: (p.duration_s / dt + 1e-9).floor() as usize,
         }
@@ -359,8 +392,29 @@ impl Trajectory {
         }
     }
 
+    /// Toolface (rad, unwrapped) and its rate (rad/s) at `t`: the string rotation plus the
+    /// indexing turns completed so far and the one in progress.
+    fn toolface(&self, t: f64) -> (f64, f64) {
+        let mut angle = self.tool0 + self.tool_rate * t;
+        let mut rate = self.tool_rate;
+        if self.tool_index != 0.0 {
+            let p = &self.profile;
+            let period = p.cycle();
+            let cycle = (t / period).floor();
+            // The stop of this cycle is centred at move + stop/2 into it.
+            let start = p.move_duration() + 0.5 * p.stop - 0.5 * self.tool_index_duration;
+            let x = ((t - cycle * period - start) / self.tool_index_duration).clamp(0.0, 1.0);
+            angle += self.tool_index * (cycle + profile::smoothstep(x));
+            if x > 0.0 && x < 1.0 {
+                rate += self.tool_index * profile::smoothstep_rate(x) / self.tool_index_duration;
+            }
+        }
+        (angle, rate)
+    }
+
     fn kinematics(&self, t: f64) -> Kinematics {
         let depth = self.profile.at(t);
+        let (toolface, toolface_rate) = self.toolface(t);
         let inc = self.inc0 + self.build * depth.md;
         let azi = self.azi0 + self.turn * depth.md;
         let (si, ci) = inc.sin_cos();
@@ -370,7 +424,8 @@ impl Trajectory {
             + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
         Kinematics {
             depth,
-            angles: SurveyAngles::new(inc, azi, self.tool0 + self.tool_rate * t),
+            angles: SurveyAngles::new(inc, azi, toolface),
+            toolface_rate,
             velocity: depth.speed * u,
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
             height: self.start.height - self.tvd(depth.md),
@@ -409,7 +464,7 @@ impl Trajectory {
         let speed = k.depth.speed;
         let w_nb = k
             .angles
-            .body_rate(self.build * speed, self.turn * speed, self.tool_rate);
+            .body_rate(self.build * speed, self.turn * speed, k.toolface_rate);
         (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
     }
 
@@ -527,6 +582,7 @@ impl Iterator for Epochs<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::nav::angles::angle_difference;
 
     #[test]
     fn standard_trajectory_matches_the_papers_description() {
@@ -555,6 +611,47 @@ mod tests {
         assert!((last.md - 142.0).abs() < 1e-9);
         let [inc, azi, tool] = last.angles.to_degrees();
         assert!((inc - 50.0).abs() < 1e-9 && (azi - 180.0).abs() < 1e-12 && tool.abs() < 1e-12);
+    }
+
+    #[test]
+    fn toolface_indexing_turns_once_per_stop_and_only_at_rest() {
+        let tr = Trajectory::new(TrajectoryParams {
+            toolface_index_deg: 90.0,
+            toolface_index_duration_s: 20.0,
+            ..Default::default()
+        })
+        .unwrap();
+        let mut turned_while_moving = false;
+        let mut after_stop = Vec::new();
+        let mut last = tr.initial();
+        for e in tr.epochs() {
+            let dtool = angle_difference(e.truth.angles.toolface, last.angles.toolface);
+            if e.truth.moving && dtool != 0.0 {
+                turned_while_moving = true;
+            }
+            if e.truth.moving && !last.moving {
+                after_stop.push(e.truth.angles.toolface.to_degrees());
+            }
+            last = e.truth;
+        }
+        assert!(!turned_while_moving);
+        assert_eq!(after_stop.len(), 14);
+        for (k, t) in after_stop.iter().enumerate() {
+            let expected = wrap_pi((90.0 * (k + 1) as f64).to_radians()).to_degrees();
+            assert!(
+                (t - expected).abs() < 1e-9,
+                "stop {}: {t} vs {expected}",
+                k + 1
+            );
+        }
+        // A turn longer than the zero-speed part of a stop is refused by name.
+        let e = Trajectory::new(TrajectoryParams {
+            toolface_index_deg: 90.0,
+            toolface_index_duration_s: 59.0,
+            ..Default::default()
+        })
+        .unwrap_err();
+        assert_eq!(e.name, "toolface_index_duration_s", "{e}");
     }
 
     #[test]

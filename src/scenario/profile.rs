@@ -31,11 +31,11 @@ pub struct DepthState {
     pub accel: f64,
 }
 
-fn smoothstep(x: f64) -> f64 {
+pub(crate) fn smoothstep(x: f64) -> f64 {
     x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 }
 
-fn smoothstep_rate(x: f64) -> f64 {
+pub(crate) fn smoothstep_rate(x: f64) -> f64 {
     30.0 * x * x * (1.0 - x) * (1.0 - x)
 }
 

@@ -7,6 +7,7 @@ mod noise;
 mod plot;
 mod psins;
 mod simulate;
+mod survey;
 mod trajectory;
 mod turntable;
 mod well_args;
@@ -31,6 +32,9 @@ enum Command {
     /// Run the paper's semi-physical simulation on the standard trajectory and print the
     /// maximum-error table.
     Simulate(simulate::SimulateArgs),
+    /// The station listing of one run (MD, I, A, TVD, N, E, DLS, NEV and HLA covariances) from the
+    /// smoothed definitive survey or the real-time filter, as table, CSV, JSON and plots.
+    Survey(survey::SurveyArgs),
     /// Encode a generated well, through the sensor model, as FPGA frames (the bench's FPGA side).
     Frames(frames::FramesArgs),
     /// Turntable programs as FPGA frames, and the static analysis of a frame log (HIL bench).
@@ -53,6 +57,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
+        Command::Survey(args) => survey::run(&args),
         Command::Trajectory(args) => trajectory::run(&args),
         Command::Frames(args) => frames::run(&args),
         Command::Turntable(args) => turntable::run(&args),

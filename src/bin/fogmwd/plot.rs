@@ -100,8 +100,14 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
                 .label_style(("sans-serif", 14))
                 .draw()
                 .map_err(|e| err(&e))?;
+            // A series without a label continues the previous labelled one (same colour, no
+            // legend entry): several curves of one kind, such as uncertainty ellipses.
+            let mut colour_index = 0usize;
             for (i, s) in fig.series.iter().enumerate() {
-                let colour = COLOURS[i % COLOURS.len()];
+                if i > 0 && !s.label.is_empty() {
+                    colour_index += 1;
+                }
+                let colour = COLOURS[colour_index % COLOURS.len()];
                 let points = s.x.iter().zip(&s.y).filter_map(|(&x, &y)| {
                     let ok = x.is_finite()
                         && y.is_finite()
@@ -109,13 +115,14 @@ pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
                         && (!fig.log_y || y > 0.0);
                     ok.then_some((x, y))
                 });
-                chart
+                let drawn = chart
                     .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                    .map_err(|e| err(&e))?
-                    .label(s.label.as_str())
-                    .legend(move |(x, y)| {
+                    .map_err(|e| err(&e))?;
+                if !s.label.is_empty() {
+                    drawn.label(s.label.as_str()).legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                     });
+                }
             }
             chart
                 .configure_series_labels()

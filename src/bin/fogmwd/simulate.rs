@@ -4,10 +4,10 @@
 use crate::plot::{self, Figure, Series};
 use crate::well_args::{flag_error, WellArgs};
 use fogmwd::evaluate::{MaxErrors, NavError};
-use fogmwd::montecarlo::{maxima_percentile, monte_carlo, station_nees};
+use fogmwd::montecarlo::{maxima_percentile, monte_carlo, smoothed_runs, station_nees, RunOptions};
 use fogmwd::scenario::Trajectory;
 use fogmwd::sensor::{FixedBias, ImuSample, RecordedNoise, SensorErrorParams, SensorModel};
-use fogmwd::simulation::{MethodRun, Perturbations};
+use fogmwd::simulation::{MethodRun, Perturbations, RunError};
 use fogmwd::survey::{FilterTuning, Method};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Map, Value};
@@ -42,7 +42,7 @@ pub(crate) fn parse_noise(s: &str) -> Result<Noise, String> {
 
 #[derive(clap::Args)]
 pub struct SimulateArgs {
-    /// Methods to run: ins, m1, m2, m3 (comma-separated), or all
+    /// Methods to run: ins, m1, m2, m3, m4 (comma-separated), or all
     #[arg(long, default_value = "all")]
     pub method: String,
     /// Seed of the first noise realisation
@@ -60,6 +60,10 @@ pub struct SimulateArgs {
     /// With recorded noise: replay only the record up to this time (s, from its first row)
     #[arg(long)]
     pub record_to_s: Option<f64>,
+    /// Also smooth each aided method's run (the definitive survey: RTS over the filter history);
+    /// reported as rows `M4+smoother` etc., evaluated at the filter epochs
+    #[arg(long)]
+    pub smooth: bool,
     /// Print one JSON object instead of the tables
     #[arg(long)]
     pub json: bool,
@@ -86,7 +90,7 @@ fn paper_row(m: Method) -> Option<MaxErrors> {
         Method::M1 => Some(row(0.0097, 0.0802, 0.6653, 53.55, 22.05, 22.46, 57.32)),
         Method::M2 => Some(row(0.0117, 0.0470, 0.6354, 31.60, 2.19, 4.56, 31.67)),
         Method::M3 => Some(row(0.0077, 0.0230, 0.5832, 11.23, 1.12, 2.34, 11.29)),
-        Method::Ins => None,
+        Method::Ins | Method::M4 => None,
     }
 }
 
@@ -197,21 +201,57 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         &seeds,
         |seed| sensor_for(&noise, recording.as_ref(), rate, seed).expect("checked above"),
         |_| Perturbations::none(),
-        history_every,
+        RunOptions {
+            history_every,
+            smooth: args.smooth,
+        },
         &|| bar.inc(1),
     )
-    .map_err(flag_error)?;
+    .map_err(|e| match e {
+        RunError::Param(p) => flag_error(p),
+        e => e.to_string(),
+    })?;
     bar.finish_and_clear();
 
     if let Some(dir) = &args.plot {
         write_plots(dir, &results)?;
     }
+    // One row per method, and after it its smoothed twin when asked for.
+    let mut rows: Vec<Row> = Vec::new();
+    for (m, runs) in methods.iter().zip(results) {
+        let smoothed = smoothed_runs(&runs);
+        rows.push(Row {
+            name: m.name().to_string(),
+            method: *m,
+            paper: paper_row(*m),
+            smoothed: false,
+            runs,
+        });
+        if let Some(runs) = smoothed {
+            rows.push(Row {
+                name: format!("{}+smoother", m.name()),
+                method: *m,
+                paper: None,
+                smoothed: true,
+                runs,
+            });
+        }
+    }
     if args.json {
-        print_json(args, &trajectory, &tuning, &methods, &results);
+        print_json(args, &trajectory, &tuning, &rows);
     } else {
-        print_tables(args, &trajectory, &methods, &results);
+        print_tables(args, &trajectory, &rows);
     }
     Ok(())
+}
+
+/// One row of the tables (and one key of the JSON): a method, or a method's smoothed survey.
+struct Row {
+    name: String,
+    method: Method,
+    paper: Option<MaxErrors>,
+    smoothed: bool,
+    runs: Vec<MethodRun>,
 }
 
 fn args_seeds(args: &SimulateArgs) -> Vec<u64> {
@@ -234,15 +274,9 @@ fn noise_text(n: &Noise) -> String {
     }
 }
 
-fn print_json(
-    args: &SimulateArgs,
-    trajectory: &Trajectory,
-    tuning: &FilterTuning,
-    methods: &[Method],
-    results: &[Vec<MethodRun>],
-) {
+fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTuning, rows: &[Row]) {
     let mut per_method = Map::new();
-    for (m, runs) in methods.iter().zip(results) {
+    for Row { name, runs, .. } in rows {
         let median = maxima_percentile(runs, 0.5);
         let mut v = serde_json::to_value(median).expect("plain numbers");
         if let Value::Object(obj) = &mut v {
@@ -273,7 +307,7 @@ fn print_json(
                 serde_json::to_value(counts[0]).expect("plain numbers"),
             );
         }
-        per_method.insert(m.name().into(), v);
+        per_method.insert(name.clone(), v);
     }
     let out = json!({
         "methods": per_method,
@@ -321,12 +355,7 @@ fn row(name: &str, m: &MaxErrors) {
     println!();
 }
 
-fn print_tables(
-    args: &SimulateArgs,
-    trajectory: &Trajectory,
-    methods: &[Method],
-    results: &[Vec<MethodRun>],
-) {
+fn print_tables(args: &SimulateArgs, trajectory: &Trajectory, rows: &[Row]) {
     let p = trajectory.params();
     let md = trajectory.profile().at(p.duration_s).md;
     println!(
@@ -347,16 +376,16 @@ fn print_tables(
     println!("statistic: {stat}\n");
     println!("Maximum absolute errors over the whole run (paper Tables 5 and 6)");
     header();
-    for (m, runs) in methods.iter().zip(results) {
-        row(m.name(), &maxima_percentile(runs, 0.5).whole_run);
+    for r in rows {
+        row(&r.name, &maxima_percentile(&r.runs, 0.5).whole_run);
         if args.runs > 1 {
             row(
-                &format!("{} p95", m.name()),
-                &maxima_percentile(runs, 0.95).whole_run,
+                &format!("{} p95", r.name),
+                &maxima_percentile(&r.runs, 0.95).whole_run,
             );
         }
-        if let Some(paper) = paper_row(*m) {
-            row(&format!("{} paper", m.name()), &paper);
+        if let Some(paper) = &r.paper {
+            row(&format!("{} paper", r.name), paper);
         }
     }
     if let Some(first) = trajectory.connections().first() {
@@ -365,33 +394,33 @@ fn print_tables(
             first.time
         );
         header();
-        for (m, runs) in methods.iter().zip(results) {
+        for r in rows {
             row(
-                m.name(),
-                &maxima_percentile(runs, 0.5).after_first_connection,
+                &r.name,
+                &maxima_percentile(&r.runs, 0.5).after_first_connection,
             );
             if args.runs > 1 {
                 row(
-                    &format!("{} p95", m.name()),
-                    &maxima_percentile(runs, 0.95).after_first_connection,
+                    &format!("{} p95", r.name),
+                    &maxima_percentile(&r.runs, 0.95).after_first_connection,
                 );
             }
         }
     }
     if args.runs >= 10 {
         println!("\nAverage NEES at the pipe-connection stations (3 dof each; 95 % interval for the average)");
-        for (m, runs) in methods.iter().zip(results) {
-            if *m == Method::Ins {
+        for r in rows {
+            if r.method == Method::Ins {
                 continue;
             }
-            let nees = station_nees(runs);
+            let nees = station_nees(&r.runs);
             let Some(first) = nees.first() else { continue };
             let inside = |v: f64| v >= first.lower && v <= first.upper;
             let pos_in = nees.iter().filter(|s| inside(s.position)).count();
             let att_in = nees.iter().filter(|s| inside(s.attitude)).count();
             println!(
-                "{:<4} interval [{:.2}, {:.2}]: position inside at {pos_in}/{n} stations, attitude at {att_in}/{n}",
-                m.name(),
+                "{:<12} interval [{:.2}, {:.2}]: position inside at {pos_in}/{n} stations, attitude at {att_in}/{n}",
+                r.name,
                 first.lower,
                 first.upper,
                 n = nees.len()
@@ -406,14 +435,14 @@ fn print_tables(
             println!("     attitude: {}", fmt(|s| s.attitude));
         }
     }
-    let rejected: u64 = results
-        .iter()
-        .flatten()
+    // The smoothed rows repeat their method's counts.
+    let filters = || rows.iter().filter(|r| !r.smoothed);
+    let rejected: u64 = filters()
+        .flat_map(|r| &r.runs)
         .map(|r| r.counts.updates_rejected)
         .sum();
-    let accepted: u64 = results
-        .iter()
-        .flatten()
+    let accepted: u64 = filters()
+        .flat_map(|r| &r.runs)
         .map(|r| r.counts.updates_accepted)
         .sum();
     println!("\nfilter updates: {accepted} accepted, {rejected} rejected by the innovation gate");

@@ -36,6 +36,12 @@ pub struct WellArgs {
     /// String rotation (deg/s)
     #[arg(long, default_value_t = d().toolface_rate_deg_per_s, allow_hyphen_values = true)]
     pub toolface_rate_deg_per_s: f64,
+    /// Toolface indexing: turn the string by this angle during every connection (deg, 0 = none)
+    #[arg(long, default_value_t = d().toolface_index_deg, allow_hyphen_values = true)]
+    pub toolface_index_deg: f64,
+    /// Duration of each indexing turn, centred in the stop (s)
+    #[arg(long, default_value_t = d().toolface_index_duration_s, allow_hyphen_values = true)]
+    pub toolface_index_duration_s: f64,
     /// Drilling speed along the hole (m/min)
     #[arg(long, default_value_t = d().speed_m_per_min, allow_hyphen_values = true)]
     pub speed_m_per_min: f64,
@@ -68,6 +74,8 @@ impl WellArgs {
             build_rate_deg_per_30m: self.build_rate_deg_per_30m,
             turn_rate_deg_per_30m: self.turn_rate_deg_per_30m,
             toolface_rate_deg_per_s: self.toolface_rate_deg_per_s,
+            toolface_index_deg: self.toolface_index_deg,
+            toolface_index_duration_s: self.toolface_index_duration_s,
             speed_m_per_min: self.speed_m_per_min,
             pipe_length_m: self.pipe_length_m,
             stop_duration_s: self.stop_duration_s,
