@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{d9f8e256-8c55-a731-a2d2-cd76b43b04ab}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{91d13c00-a1a6-7237-72ca-ae3aabf8e4fb}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FogMwd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -44,8 +44,8 @@
   <DefaultExperiment startTime="0.0" stopTime="5100.0" stepSize="1.0"/>
   <ModelVariables>
     <!-- 1 -->
-    <ScalarVariable name="method" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Aiding method: 0 = free INS, 1 = M1 (ZUPT), 2 = M2 (pipe speed), 3 = M3 (NHC + MCM stations)">
-      <Integer min="0" max="3" start="3"/>
+    <ScalarVariable name="method" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Aiding method: 0 = free INS, 1 = M1 (ZUPT), 2 = M2 (pipe speed), 3 = M3 (NHC + MCM stations), 4 = M4 (ours: M3 + ZUPT in the stops + the axial speed from the tally)">
+      <Integer min="0" max="4" start="3"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="source" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Where the motion comes from: 0 = external inputs, 1 = the built-in standard trajectory (truth, errors and maxima outputs), 2 = FPGA frames (one 58-byte frame per communication step in frame.word[1..15]; raw sensor readings, sensor model bypassed; timing checked)">
@@ -200,11 +200,11 @@
       <Real unit="rad/s" min="-20.0" max="20.0" start="0.0"/>
     </ScalarVariable>
     <!-- 40 -->
-    <ScalarVariable name="imu.angularRate[2]" valueReference="39" causality="input" variability="continuous" description="External mode: body angular rate, y">
+    <ScalarVariable name="imu.angularRate[2]" valueReference="39" causality="input" variability="continuous" description="External mode: body angular rate, y (the tool axis, down-hole)">
       <Real unit="rad/s" min="-20.0" max="20.0" start="0.0"/>
     </ScalarVariable>
     <!-- 41 -->
-    <ScalarVariable name="imu.angularRate[3]" valueReference="40" causality="input" variability="continuous" description="External mode: body angular rate, z (tool axis)">
+    <ScalarVariable name="imu.angularRate[3]" valueReference="40" causality="input" variability="continuous" description="External mode: body angular rate, z (the high side at toolface 0)">
       <Real unit="rad/s" min="-20.0" max="20.0" start="0.0"/>
     </ScalarVariable>
     <!-- 42 -->
@@ -212,11 +212,11 @@
       <Real unit="m/s2" min="-196.133" max="196.133" start="0.0"/>
     </ScalarVariable>
     <!-- 43 -->
-    <ScalarVariable name="imu.specificForce[2]" valueReference="42" causality="input" variability="continuous" description="External mode: body specific force, y">
+    <ScalarVariable name="imu.specificForce[2]" valueReference="42" causality="input" variability="continuous" description="External mode: body specific force, y (the tool axis, down-hole)">
       <Real unit="m/s2" min="-196.133" max="196.133" start="0.0"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="imu.specificForce[3]" valueReference="43" causality="input" variability="continuous" description="External mode: body specific force, z (tool axis)">
+    <ScalarVariable name="imu.specificForce[3]" valueReference="43" causality="input" variability="continuous" description="External mode: body specific force, z (the high side at toolface 0)">
       <Real unit="m/s2" min="-196.133" max="196.133" start="0.0"/>
     </ScalarVariable>
     <!-- 45 -->
@@ -224,393 +224,396 @@
       <Real unit="m" min="0.0" max="20000.0" start="0.0"/>
     </ScalarVariable>
     <!-- 46 -->
-    <ScalarVariable name="drilling" valueReference="45" causality="input" variability="discrete" description="External mode: true while drilling (string moving), false while stopped">
-      <Boolean start="false"/>
+    <ScalarVariable name="drilling.rop" valueReference="45" causality="input" variability="continuous" description="External mode: the rig's rate of penetration while drilling (0 = not known); M4 uses it until the pipe tally has given a stand's drilling speed">
+      <Real unit="m/s" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="frame.word[1]" valueReference="46" causality="input" variability="discrete" description="Frames mode: bytes 0-3 of the frame of this step, little-endian">
-      <Integer min="-2147483648" max="2147483647" start="0"/>
+    <ScalarVariable name="drilling" valueReference="46" causality="input" variability="discrete" description="External mode: true while drilling (string moving), false while stopped">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="frame.word[2]" valueReference="47" causality="input" variability="discrete" description="Frames mode: bytes 4-7 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[1]" valueReference="47" causality="input" variability="discrete" description="Frames mode: bytes 0-3 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="frame.word[3]" valueReference="48" causality="input" variability="discrete" description="Frames mode: bytes 8-11 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[2]" valueReference="48" causality="input" variability="discrete" description="Frames mode: bytes 4-7 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="frame.word[4]" valueReference="49" causality="input" variability="discrete" description="Frames mode: bytes 12-15 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[3]" valueReference="49" causality="input" variability="discrete" description="Frames mode: bytes 8-11 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="frame.word[5]" valueReference="50" causality="input" variability="discrete" description="Frames mode: bytes 16-19 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[4]" valueReference="50" causality="input" variability="discrete" description="Frames mode: bytes 12-15 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="frame.word[6]" valueReference="51" causality="input" variability="discrete" description="Frames mode: bytes 20-23 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[5]" valueReference="51" causality="input" variability="discrete" description="Frames mode: bytes 16-19 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="frame.word[7]" valueReference="52" causality="input" variability="discrete" description="Frames mode: bytes 24-27 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[6]" valueReference="52" causality="input" variability="discrete" description="Frames mode: bytes 20-23 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 54 -->
-    <ScalarVariable name="frame.word[8]" valueReference="53" causality="input" variability="discrete" description="Frames mode: bytes 28-31 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[7]" valueReference="53" causality="input" variability="discrete" description="Frames mode: bytes 24-27 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 55 -->
-    <ScalarVariable name="frame.word[9]" valueReference="54" causality="input" variability="discrete" description="Frames mode: bytes 32-35 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[8]" valueReference="54" causality="input" variability="discrete" description="Frames mode: bytes 28-31 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 56 -->
-    <ScalarVariable name="frame.word[10]" valueReference="55" causality="input" variability="discrete" description="Frames mode: bytes 36-39 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[9]" valueReference="55" causality="input" variability="discrete" description="Frames mode: bytes 32-35 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 57 -->
-    <ScalarVariable name="frame.word[11]" valueReference="56" causality="input" variability="discrete" description="Frames mode: bytes 40-43 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[10]" valueReference="56" causality="input" variability="discrete" description="Frames mode: bytes 36-39 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 58 -->
-    <ScalarVariable name="frame.word[12]" valueReference="57" causality="input" variability="discrete" description="Frames mode: bytes 44-47 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[11]" valueReference="57" causality="input" variability="discrete" description="Frames mode: bytes 40-43 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 59 -->
-    <ScalarVariable name="frame.word[13]" valueReference="58" causality="input" variability="discrete" description="Frames mode: bytes 48-51 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[12]" valueReference="58" causality="input" variability="discrete" description="Frames mode: bytes 44-47 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="frame.word[14]" valueReference="59" causality="input" variability="discrete" description="Frames mode: bytes 52-55 of the frame of this step, little-endian">
+    <ScalarVariable name="frame.word[13]" valueReference="59" causality="input" variability="discrete" description="Frames mode: bytes 48-51 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 61 -->
-    <ScalarVariable name="frame.word[15]" valueReference="60" causality="input" variability="discrete" description="Frames mode: bytes 56-57 of the frame of this step, little-endian (high half unused)">
+    <ScalarVariable name="frame.word[14]" valueReference="60" causality="input" variability="discrete" description="Frames mode: bytes 52-55 of the frame of this step, little-endian">
       <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 62 -->
-    <ScalarVariable name="latitude" valueReference="61" causality="output" variability="continuous" description="Estimated latitude">
-      <Real unit="deg"/>
+    <ScalarVariable name="frame.word[15]" valueReference="61" causality="input" variability="discrete" description="Frames mode: bytes 56-57 of the frame of this step, little-endian (high half unused)">
+      <Integer min="-2147483648" max="2147483647" start="0"/>
     </ScalarVariable>
     <!-- 63 -->
-    <ScalarVariable name="longitude" valueReference="62" causality="output" variability="continuous" description="Estimated longitude">
+    <ScalarVariable name="latitude" valueReference="62" causality="output" variability="continuous" description="Estimated latitude">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 64 -->
-    <ScalarVariable name="height" valueReference="63" causality="output" variability="continuous" description="Estimated height above the WGS-84 ellipsoid">
-      <Real unit="m"/>
+    <ScalarVariable name="longitude" valueReference="63" causality="output" variability="continuous" description="Estimated longitude">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 65 -->
-    <ScalarVariable name="velocity[1]" valueReference="64" causality="output" variability="continuous" description="Estimated velocity, east">
-      <Real unit="m/s"/>
+    <ScalarVariable name="height" valueReference="64" causality="output" variability="continuous" description="Estimated height above the WGS-84 ellipsoid">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 66 -->
-    <ScalarVariable name="velocity[2]" valueReference="65" causality="output" variability="continuous" description="Estimated velocity, north">
+    <ScalarVariable name="velocity[1]" valueReference="65" causality="output" variability="continuous" description="Estimated velocity, east">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 67 -->
-    <ScalarVariable name="velocity[3]" valueReference="66" causality="output" variability="continuous" description="Estimated velocity, up">
+    <ScalarVariable name="velocity[2]" valueReference="66" causality="output" variability="continuous" description="Estimated velocity, north">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 68 -->
-    <ScalarVariable name="inclination" valueReference="67" causality="output" variability="continuous" description="Estimated inclination">
-      <Real unit="deg"/>
+    <ScalarVariable name="velocity[3]" valueReference="67" causality="output" variability="continuous" description="Estimated velocity, up">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 69 -->
-    <ScalarVariable name="azimuth" valueReference="68" causality="output" variability="continuous" description="Estimated azimuth">
+    <ScalarVariable name="inclination" valueReference="68" causality="output" variability="continuous" description="Estimated inclination">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 70 -->
-    <ScalarVariable name="toolface" valueReference="69" causality="output" variability="continuous" description="Estimated toolface">
+    <ScalarVariable name="azimuth" valueReference="69" causality="output" variability="continuous" description="Estimated azimuth">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 71 -->
-    <ScalarVariable name="offset.north" valueReference="70" causality="output" variability="continuous" description="Estimated north displacement from the tie-in">
-      <Real unit="m"/>
+    <ScalarVariable name="toolface" valueReference="70" causality="output" variability="continuous" description="Estimated toolface">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 72 -->
-    <ScalarVariable name="offset.east" valueReference="71" causality="output" variability="continuous" description="Estimated east displacement from the tie-in">
+    <ScalarVariable name="offset.north" valueReference="71" causality="output" variability="continuous" description="Estimated north displacement from the tie-in">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 73 -->
-    <ScalarVariable name="offset.tvd" valueReference="72" causality="output" variability="continuous" description="Estimated true vertical depth below the tie-in">
+    <ScalarVariable name="offset.east" valueReference="72" causality="output" variability="continuous" description="Estimated east displacement from the tie-in">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 74 -->
-    <ScalarVariable name="estimate.gyroBias[1]" valueReference="73" causality="output" variability="continuous" description="Estimated FOG bias, x">
-      <Real unit="deg/h"/>
+    <ScalarVariable name="offset.tvd" valueReference="73" causality="output" variability="continuous" description="Estimated true vertical depth below the tie-in">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 75 -->
-    <ScalarVariable name="estimate.gyroBias[2]" valueReference="74" causality="output" variability="continuous" description="Estimated FOG bias, y">
+    <ScalarVariable name="estimate.gyroBias[1]" valueReference="74" causality="output" variability="continuous" description="Estimated FOG bias, x">
       <Real unit="deg/h"/>
     </ScalarVariable>
     <!-- 76 -->
-    <ScalarVariable name="estimate.gyroBias[3]" valueReference="75" causality="output" variability="continuous" description="Estimated FOG bias, z">
+    <ScalarVariable name="estimate.gyroBias[2]" valueReference="75" causality="output" variability="continuous" description="Estimated FOG bias, y">
       <Real unit="deg/h"/>
     </ScalarVariable>
     <!-- 77 -->
-    <ScalarVariable name="estimate.accelBias[1]" valueReference="76" causality="output" variability="continuous" description="Estimated accelerometer bias, x">
-      <Real unit="m/s2"/>
+    <ScalarVariable name="estimate.gyroBias[3]" valueReference="76" causality="output" variability="continuous" description="Estimated FOG bias, z">
+      <Real unit="deg/h"/>
     </ScalarVariable>
     <!-- 78 -->
-    <ScalarVariable name="estimate.accelBias[2]" valueReference="77" causality="output" variability="continuous" description="Estimated accelerometer bias, y">
+    <ScalarVariable name="estimate.accelBias[1]" valueReference="77" causality="output" variability="continuous" description="Estimated accelerometer bias, x">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 79 -->
-    <ScalarVariable name="estimate.accelBias[3]" valueReference="78" causality="output" variability="continuous" description="Estimated accelerometer bias, z">
+    <ScalarVariable name="estimate.accelBias[2]" valueReference="78" causality="output" variability="continuous" description="Estimated accelerometer bias, y">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 80 -->
-    <ScalarVariable name="sigma.position[1]" valueReference="79" causality="output" variability="continuous" description="1 sigma of the position, east">
-      <Real unit="m"/>
+    <ScalarVariable name="estimate.accelBias[3]" valueReference="79" causality="output" variability="continuous" description="Estimated accelerometer bias, z">
+      <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 81 -->
-    <ScalarVariable name="sigma.position[2]" valueReference="80" causality="output" variability="continuous" description="1 sigma of the position, north">
+    <ScalarVariable name="sigma.position[1]" valueReference="80" causality="output" variability="continuous" description="1 sigma of the position, east">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 82 -->
-    <ScalarVariable name="sigma.position[3]" valueReference="81" causality="output" variability="continuous" description="1 sigma of the position, up">
+    <ScalarVariable name="sigma.position[2]" valueReference="81" causality="output" variability="continuous" description="1 sigma of the position, north">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 83 -->
-    <ScalarVariable name="sigma.attitude[1]" valueReference="82" causality="output" variability="continuous" description="1 sigma of the misalignment, east">
-      <Real unit="deg"/>
+    <ScalarVariable name="sigma.position[3]" valueReference="82" causality="output" variability="continuous" description="1 sigma of the position, up">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 84 -->
-    <ScalarVariable name="sigma.attitude[2]" valueReference="83" causality="output" variability="continuous" description="1 sigma of the misalignment, north">
+    <ScalarVariable name="sigma.attitude[1]" valueReference="83" causality="output" variability="continuous" description="1 sigma of the misalignment, east">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 85 -->
-    <ScalarVariable name="sigma.attitude[3]" valueReference="84" causality="output" variability="continuous" description="1 sigma of the misalignment, up">
+    <ScalarVariable name="sigma.attitude[2]" valueReference="84" causality="output" variability="continuous" description="1 sigma of the misalignment, north">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 86 -->
-    <ScalarVariable name="reading.angularRate[1]" valueReference="85" causality="output" variability="continuous" description="Sensor reading of the last sample (after the sensor model), gyro x">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="sigma.attitude[3]" valueReference="85" causality="output" variability="continuous" description="1 sigma of the misalignment, up">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 87 -->
-    <ScalarVariable name="reading.angularRate[2]" valueReference="86" causality="output" variability="continuous" description="Sensor reading of the last sample, gyro y">
+    <ScalarVariable name="reading.angularRate[1]" valueReference="86" causality="output" variability="continuous" description="Sensor reading of the last sample (after the sensor model), gyro x">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 88 -->
-    <ScalarVariable name="reading.angularRate[3]" valueReference="87" causality="output" variability="continuous" description="Sensor reading of the last sample, gyro z">
+    <ScalarVariable name="reading.angularRate[2]" valueReference="87" causality="output" variability="continuous" description="Sensor reading of the last sample, gyro y">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 89 -->
-    <ScalarVariable name="reading.specificForce[1]" valueReference="88" causality="output" variability="continuous" description="Sensor reading of the last sample, accelerometer x">
-      <Real unit="m/s2"/>
+    <ScalarVariable name="reading.angularRate[3]" valueReference="88" causality="output" variability="continuous" description="Sensor reading of the last sample, gyro z">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 90 -->
-    <ScalarVariable name="reading.specificForce[2]" valueReference="89" causality="output" variability="continuous" description="Sensor reading of the last sample, accelerometer y">
+    <ScalarVariable name="reading.specificForce[1]" valueReference="89" causality="output" variability="continuous" description="Sensor reading of the last sample, accelerometer x">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 91 -->
-    <ScalarVariable name="reading.specificForce[3]" valueReference="90" causality="output" variability="continuous" description="Sensor reading of the last sample, accelerometer z">
+    <ScalarVariable name="reading.specificForce[2]" valueReference="90" causality="output" variability="continuous" description="Sensor reading of the last sample, accelerometer y">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 92 -->
-    <ScalarVariable name="samples" valueReference="91" causality="output" variability="discrete" description="Sensor samples integrated since the start">
-      <Integer/>
+    <ScalarVariable name="reading.specificForce[3]" valueReference="91" causality="output" variability="continuous" description="Sensor reading of the last sample, accelerometer z">
+      <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 93 -->
-    <ScalarVariable name="events.samplesRejected" valueReference="92" causality="output" variability="discrete" description="Samples the engine refused (held over by the last good one)">
+    <ScalarVariable name="samples" valueReference="92" causality="output" variability="discrete" description="Sensor samples integrated since the start">
       <Integer/>
     </ScalarVariable>
     <!-- 94 -->
-    <ScalarVariable name="events.updatesRejected" valueReference="93" causality="output" variability="discrete" description="Filter updates rejected by the innovation gate">
+    <ScalarVariable name="events.samplesRejected" valueReference="93" causality="output" variability="discrete" description="Samples the engine refused (held over by the last good one)">
       <Integer/>
     </ScalarVariable>
     <!-- 95 -->
-    <ScalarVariable name="frames.received" valueReference="94" causality="output" variability="discrete" description="Frames mode: frames received (= accepted + repaired + rejected)">
+    <ScalarVariable name="events.updatesRejected" valueReference="94" causality="output" variability="discrete" description="Filter updates rejected by the innovation gate">
       <Integer/>
     </ScalarVariable>
     <!-- 96 -->
-    <ScalarVariable name="frames.accepted" valueReference="95" causality="output" variability="discrete" description="Frames mode: frames accepted">
+    <ScalarVariable name="frames.received" valueReference="95" causality="output" variability="discrete" description="Frames mode: frames received (= accepted + repaired + rejected)">
       <Integer/>
     </ScalarVariable>
     <!-- 97 -->
-    <ScalarVariable name="frames.repaired" valueReference="96" causality="output" variability="discrete" description="Frames mode: frames after a gap, integrated over the true interval">
+    <ScalarVariable name="frames.accepted" valueReference="96" causality="output" variability="discrete" description="Frames mode: frames accepted">
       <Integer/>
     </ScalarVariable>
     <!-- 98 -->
-    <ScalarVariable name="frames.rejected" valueReference="97" causality="output" variability="discrete" description="Frames mode: frames rejected (the sum of the rejection counters)">
+    <ScalarVariable name="frames.repaired" valueReference="97" causality="output" variability="discrete" description="Frames mode: frames after a gap, integrated over the true interval">
       <Integer/>
     </ScalarVariable>
     <!-- 99 -->
-    <ScalarVariable name="frames.missing" valueReference="98" causality="output" variability="discrete" description="Frames mode: frames missing inside bridged gaps">
+    <ScalarVariable name="frames.rejected" valueReference="98" causality="output" variability="discrete" description="Frames mode: frames rejected (the sum of the rejection counters)">
       <Integer/>
     </ScalarVariable>
     <!-- 100 -->
-    <ScalarVariable name="frames.crcFailures" valueReference="99" causality="output" variability="discrete" description="Frames mode: frames rejected for their CRC">
+    <ScalarVariable name="frames.missing" valueReference="99" causality="output" variability="discrete" description="Frames mode: frames missing inside bridged gaps">
       <Integer/>
     </ScalarVariable>
     <!-- 101 -->
-    <ScalarVariable name="frames.malformed" valueReference="100" causality="output" variability="discrete" description="Frames mode: frames rejected for their sync word">
+    <ScalarVariable name="frames.crcFailures" valueReference="100" causality="output" variability="discrete" description="Frames mode: frames rejected for their CRC">
       <Integer/>
     </ScalarVariable>
     <!-- 102 -->
-    <ScalarVariable name="frames.duplicates" valueReference="101" causality="output" variability="discrete" description="Frames mode: duplicate frames rejected">
+    <ScalarVariable name="frames.malformed" valueReference="101" causality="output" variability="discrete" description="Frames mode: frames rejected for their sync word">
       <Integer/>
     </ScalarVariable>
     <!-- 103 -->
-    <ScalarVariable name="frames.reordered" valueReference="102" causality="output" variability="discrete" description="Frames mode: late (reordered) frames rejected">
+    <ScalarVariable name="frames.duplicates" valueReference="102" causality="output" variability="discrete" description="Frames mode: duplicate frames rejected">
       <Integer/>
     </ScalarVariable>
     <!-- 104 -->
-    <ScalarVariable name="frames.timestampFaults" valueReference="103" causality="output" variability="discrete" description="Frames mode: frames rejected for a timestamp not after the last">
+    <ScalarVariable name="frames.reordered" valueReference="103" causality="output" variability="discrete" description="Frames mode: late (reordered) frames rejected">
       <Integer/>
     </ScalarVariable>
     <!-- 105 -->
-    <ScalarVariable name="frames.muxSkew" valueReference="104" causality="output" variability="discrete" description="Frames mode: frames rejected for multiplexer offsets out of spec">
+    <ScalarVariable name="frames.timestampFaults" valueReference="104" causality="output" variability="discrete" description="Frames mode: frames rejected for a timestamp not after the last">
       <Integer/>
     </ScalarVariable>
     <!-- 106 -->
-    <ScalarVariable name="frames.gapsTooLong" valueReference="105" causality="output" variability="discrete" description="Frames mode: frames rejected after a gap too long to bridge">
+    <ScalarVariable name="frames.muxSkew" valueReference="105" causality="output" variability="discrete" description="Frames mode: frames rejected for multiplexer offsets out of spec">
       <Integer/>
     </ScalarVariable>
     <!-- 107 -->
-    <ScalarVariable name="frames.lastStatus" valueReference="106" causality="output" variability="discrete" description="Frames mode: status bits of the last usable frame (1,2,4 accelerometer x,y,z saturated; 8 A/D fault)">
+    <ScalarVariable name="frames.gapsTooLong" valueReference="106" causality="output" variability="discrete" description="Frames mode: frames rejected after a gap too long to bridge">
       <Integer/>
     </ScalarVariable>
     <!-- 108 -->
-    <ScalarVariable name="frames.lastVerdict" valueReference="107" causality="output" variability="discrete" description="Frames mode: the last frame was 0 accepted, 1 repaired, 2 rejected">
+    <ScalarVariable name="frames.lastStatus" valueReference="107" causality="output" variability="discrete" description="Frames mode: status bits of the last usable frame (1,2,4 accelerometer x,y,z saturated; 8 A/D fault)">
       <Integer/>
     </ScalarVariable>
     <!-- 109 -->
-    <ScalarVariable name="frames.jitterMax" valueReference="108" causality="output" variability="continuous" description="Frames mode: largest deviation of a frame interval from the nominal period">
-      <Real unit="s"/>
+    <ScalarVariable name="frames.lastVerdict" valueReference="108" causality="output" variability="discrete" description="Frames mode: the last frame was 0 accepted, 1 repaired, 2 rejected">
+      <Integer/>
     </ScalarVariable>
     <!-- 110 -->
-    <ScalarVariable name="frames.jitterStd" valueReference="109" causality="output" variability="continuous" description="Frames mode: standard deviation of the frame interval">
+    <ScalarVariable name="frames.jitterMax" valueReference="109" causality="output" variability="continuous" description="Frames mode: largest deviation of a frame interval from the nominal period">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 111 -->
-    <ScalarVariable name="truth.latitude" valueReference="110" causality="output" variability="continuous" description="Built-in trajectory: true latitude">
-      <Real unit="deg"/>
+    <ScalarVariable name="frames.jitterStd" valueReference="110" causality="output" variability="continuous" description="Frames mode: standard deviation of the frame interval">
+      <Real unit="s"/>
     </ScalarVariable>
     <!-- 112 -->
-    <ScalarVariable name="truth.longitude" valueReference="111" causality="output" variability="continuous" description="Built-in trajectory: true longitude">
+    <ScalarVariable name="truth.latitude" valueReference="111" causality="output" variability="continuous" description="Built-in trajectory: true latitude">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 113 -->
-    <ScalarVariable name="truth.height" valueReference="112" causality="output" variability="continuous" description="Built-in trajectory: true height">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- 114 -->
-    <ScalarVariable name="truth.inclination" valueReference="113" causality="output" variability="continuous" description="Built-in trajectory: true inclination">
+    <ScalarVariable name="truth.longitude" valueReference="112" causality="output" variability="continuous" description="Built-in trajectory: true longitude">
       <Real unit="deg"/>
     </ScalarVariable>
+    <!-- 114 -->
+    <ScalarVariable name="truth.height" valueReference="113" causality="output" variability="continuous" description="Built-in trajectory: true height">
+      <Real unit="m"/>
+    </ScalarVariable>
     <!-- 115 -->
-    <ScalarVariable name="truth.azimuth" valueReference="114" causality="output" variability="continuous" description="Built-in trajectory: true azimuth">
+    <ScalarVariable name="truth.inclination" valueReference="114" causality="output" variability="continuous" description="Built-in trajectory: true inclination">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 116 -->
-    <ScalarVariable name="truth.toolface" valueReference="115" causality="output" variability="continuous" description="Built-in trajectory: true toolface">
+    <ScalarVariable name="truth.azimuth" valueReference="115" causality="output" variability="continuous" description="Built-in trajectory: true azimuth">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 117 -->
-    <ScalarVariable name="truth.md" valueReference="116" causality="output" variability="continuous" description="Built-in trajectory: true measured depth">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- 118 -->
-    <ScalarVariable name="truth.drilling" valueReference="117" causality="output" variability="discrete" description="Built-in trajectory: the string is moving">
-      <Boolean/>
-    </ScalarVariable>
-    <!-- 119 -->
-    <ScalarVariable name="error.inclination" valueReference="118" causality="output" variability="continuous" description="Built-in trajectory: inclination error (solution minus truth)">
+    <ScalarVariable name="truth.toolface" valueReference="116" causality="output" variability="continuous" description="Built-in trajectory: true toolface">
       <Real unit="deg"/>
     </ScalarVariable>
+    <!-- 118 -->
+    <ScalarVariable name="truth.md" valueReference="117" causality="output" variability="continuous" description="Built-in trajectory: true measured depth">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 119 -->
+    <ScalarVariable name="truth.drilling" valueReference="118" causality="output" variability="discrete" description="Built-in trajectory: the string is moving">
+      <Boolean/>
+    </ScalarVariable>
     <!-- 120 -->
-    <ScalarVariable name="error.toolface" valueReference="119" causality="output" variability="continuous" description="Built-in trajectory: toolface error">
+    <ScalarVariable name="error.inclination" valueReference="119" causality="output" variability="continuous" description="Built-in trajectory: inclination error (solution minus truth)">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 121 -->
-    <ScalarVariable name="error.azimuth" valueReference="120" causality="output" variability="continuous" description="Built-in trajectory: azimuth error">
+    <ScalarVariable name="error.toolface" valueReference="120" causality="output" variability="continuous" description="Built-in trajectory: toolface error">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 122 -->
-    <ScalarVariable name="error.east" valueReference="121" causality="output" variability="continuous" description="Built-in trajectory: east position error">
-      <Real unit="m"/>
+    <ScalarVariable name="error.azimuth" valueReference="121" causality="output" variability="continuous" description="Built-in trajectory: azimuth error">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 123 -->
-    <ScalarVariable name="error.north" valueReference="122" causality="output" variability="continuous" description="Built-in trajectory: north position error">
+    <ScalarVariable name="error.east" valueReference="122" causality="output" variability="continuous" description="Built-in trajectory: east position error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 124 -->
-    <ScalarVariable name="error.vertical" valueReference="123" causality="output" variability="continuous" description="Built-in trajectory: vertical position error">
+    <ScalarVariable name="error.north" valueReference="123" causality="output" variability="continuous" description="Built-in trajectory: north position error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 125 -->
-    <ScalarVariable name="error.horizontal" valueReference="124" causality="output" variability="continuous" description="Built-in trajectory: horizontal position error">
+    <ScalarVariable name="error.vertical" valueReference="124" causality="output" variability="continuous" description="Built-in trajectory: vertical position error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 126 -->
-    <ScalarVariable name="maxError.inclination" valueReference="125" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the absolute inclination error over every sample so far">
-      <Real unit="deg"/>
+    <ScalarVariable name="error.horizontal" valueReference="125" causality="output" variability="continuous" description="Built-in trajectory: horizontal position error">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 127 -->
-    <ScalarVariable name="maxError.toolface" valueReference="126" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute toolface error">
+    <ScalarVariable name="maxError.inclination" valueReference="126" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the absolute inclination error over every sample so far">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 128 -->
-    <ScalarVariable name="maxError.azimuth" valueReference="127" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute azimuth error">
+    <ScalarVariable name="maxError.toolface" valueReference="127" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute toolface error">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 129 -->
-    <ScalarVariable name="maxError.east" valueReference="128" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute east error">
-      <Real unit="m"/>
+    <ScalarVariable name="maxError.azimuth" valueReference="128" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute azimuth error">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 130 -->
-    <ScalarVariable name="maxError.north" valueReference="129" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute north error">
+    <ScalarVariable name="maxError.east" valueReference="129" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute east error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 131 -->
-    <ScalarVariable name="maxError.vertical" valueReference="130" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute vertical error">
+    <ScalarVariable name="maxError.north" valueReference="130" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute north error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 132 -->
-    <ScalarVariable name="maxError.horizontal" valueReference="131" causality="output" variability="continuous" description="Built-in trajectory: running maximum horizontal error">
+    <ScalarVariable name="maxError.vertical" valueReference="131" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute vertical error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 133 -->
-    <ScalarVariable name="maxError.velocity" valueReference="132" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the largest ENU velocity error component">
-      <Real unit="m/s"/>
+    <ScalarVariable name="maxError.horizontal" valueReference="132" causality="output" variability="continuous" description="Built-in trajectory: running maximum horizontal error">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 134 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.inclination" valueReference="133" causality="output" variability="continuous" description="Built-in trajectory: as maxError.inclination, from the first pipe connection on">
-      <Real unit="deg"/>
+    <ScalarVariable name="maxError.velocity" valueReference="133" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the largest ENU velocity error component">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 135 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.toolface" valueReference="134" causality="output" variability="continuous" description="Built-in trajectory: as maxError.toolface, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.inclination" valueReference="134" causality="output" variability="continuous" description="Built-in trajectory: as maxError.inclination, from the first pipe connection on">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 136 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.azimuth" valueReference="135" causality="output" variability="continuous" description="Built-in trajectory: as maxError.azimuth, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.toolface" valueReference="135" causality="output" variability="continuous" description="Built-in trajectory: as maxError.toolface, from the first pipe connection on">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 137 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.east" valueReference="136" causality="output" variability="continuous" description="Built-in trajectory: as maxError.east, from the first pipe connection on">
-      <Real unit="m"/>
+    <ScalarVariable name="maxErrorAfterFirstConnection.azimuth" valueReference="136" causality="output" variability="continuous" description="Built-in trajectory: as maxError.azimuth, from the first pipe connection on">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 138 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.north" valueReference="137" causality="output" variability="continuous" description="Built-in trajectory: as maxError.north, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.east" valueReference="137" causality="output" variability="continuous" description="Built-in trajectory: as maxError.east, from the first pipe connection on">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 139 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.vertical" valueReference="138" causality="output" variability="continuous" description="Built-in trajectory: as maxError.vertical, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.north" valueReference="138" causality="output" variability="continuous" description="Built-in trajectory: as maxError.north, from the first pipe connection on">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 140 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.horizontal" valueReference="139" causality="output" variability="continuous" description="Built-in trajectory: as maxError.horizontal, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.vertical" valueReference="139" causality="output" variability="continuous" description="Built-in trajectory: as maxError.vertical, from the first pipe connection on">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 141 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.velocity" valueReference="140" causality="output" variability="continuous" description="Built-in trajectory: as maxError.velocity, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.horizontal" valueReference="140" causality="output" variability="continuous" description="Built-in trajectory: as maxError.horizontal, from the first pipe connection on">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 142 -->
+    <ScalarVariable name="maxErrorAfterFirstConnection.velocity" valueReference="141" causality="output" variability="continuous" description="Built-in trajectory: as maxError.velocity, from the first pipe connection on">
       <Real unit="m/s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
       <Unknown index="65"/>
@@ -690,9 +693,9 @@
       <Unknown index="139"/>
       <Unknown index="140"/>
       <Unknown index="141"/>
+      <Unknown index="142"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
       <Unknown index="65"/>
@@ -772,6 +775,7 @@
       <Unknown index="139"/>
       <Unknown index="140"/>
       <Unknown index="141"/>
+      <Unknown index="142"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -13,20 +13,22 @@
 //! | M1 | ZUPT at every filter epoch while stopped |
 //! | M2 | body velocity `[0, v̄, 0]` at every filter epoch after the first connection, `v̄` = last stand's length / time between its connections |
 //! | M3 | NHC at every filter epoch while drilling, and the MCM station position at each connection |
-//! | M4 | M3, plus ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
+//! | M4 | NHC, the MCM station's along-hole position at each connection (see [`StationAlongHole`]), ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
 //!
 //! After every accepted update the estimated errors are fed back into the INS and the bias
 //! estimates (closed loop).
 
-use crate::aiding::{self, NonHolonomic, PipeSpeed, StationPosition, Zupt};
+use crate::aiding::{self, NonHolonomic, PipeSpeed, StationAlongHole, StationPosition, Zupt};
 use crate::error::ParamError;
 use crate::filter::kalman::chi2_gate_9999;
 use crate::filter::model::{self, Mat15, Vec15, ACC, ATT, GYR, POS, VEL};
 use crate::filter::{Kalman, Observation, ProcessNoise};
+use crate::nav::angles::hole_direction_enu;
 use crate::nav::angles::SurveyAngles;
 use crate::nav::earth::{self, Position};
 use crate::nav::{NavState, Strapdown};
 use crate::sensor::{ImuSample, SensorErrorParams};
+use crate::wellpath::{self, Station};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::fmt;
 use std::str::FromStr;
@@ -719,13 +721,34 @@ impl Engine {
             .sqrt();
         self.chain_tally_var += self.tuning.pipe_tally_sigma_m.powi(2);
         self.chain_angle_sigma += course * angle_sigma;
-        if matches!(self.method, Method::M3 | Method::M4) {
-            let obs = StationPosition {
-                station: mcm_position,
-                sigma_m: (self.chain_tally_var + self.chain_angle_sigma.powi(2)).sqrt(),
+        match self.method {
+            Method::M3 => {
+                let obs = StationPosition {
+                    station: mcm_position,
+                    sigma_m: (self.chain_tally_var + self.chain_angle_sigma.powi(2)).sqrt(),
+                }
+                .observe(self.ins.state());
+                self.apply(&obs, "MCM station");
             }
-            .observe(self.ins.state());
-            self.apply(&obs, "MCM station");
+            Method::M4 => {
+                // Along the hole, the chain's angle error shows only through the turn of the
+                // hole since the tie-in (its across-hole error projected onto today's axis).
+                let tie_in = self.stations[0].angles;
+                let turned = wellpath::dogleg(
+                    &Station::new(0.0, tie_in.inclination, tie_in.azimuth),
+                    &Station::new(md, angles.inclination, angles.azimuth),
+                );
+                let obs = StationAlongHole {
+                    station: mcm_position,
+                    axis_enu: hole_direction_enu(angles.inclination, angles.azimuth),
+                    sigma_m: (self.chain_tally_var
+                        + (self.chain_angle_sigma * turned.sin()).powi(2))
+                    .sqrt(),
+                }
+                .observe(self.ins.state());
+                self.apply(&obs, "MCM station (along hole)");
+            }
+            _ => {}
         }
         let angles = self.solution().angles;
         self.stations.push(StationRecord {

@@ -194,7 +194,8 @@ fn method_of(code: i32) -> Method {
         0 => Method::Ins,
         1 => Method::M1,
         2 => Method::M2,
-        _ => Method::M3,
+        3 => Method::M3,
+        _ => Method::M4,
     }
 }
 
@@ -499,7 +500,7 @@ impl Model {
         let input = DrillingInput {
             drilling: v.b(vr::DRILLING),
             connection_md,
-            rop_m_s: None,
+            rop_m_s: Some(v.r(vr::ROP)).filter(|r| *r > 0.0),
         };
         self.solution = self.engine.step(reading, &input);
         self.reading = *reading;

@@ -98,8 +98,8 @@ use Start::{Boolean as B, Integer as I, None as NO, Real as R, String as S};
 
 variables! {
     // ---- parameters (fixed: set before ExitInitializationMode) ----
-    METHOD = "method", Integer, Parameter, Fixed, "", I(3), [0.0, 3.0],
-        "Aiding method: 0 = free INS, 1 = M1 (ZUPT), 2 = M2 (pipe speed), 3 = M3 (NHC + MCM stations)";
+    METHOD = "method", Integer, Parameter, Fixed, "", I(3), [0.0, 4.0],
+        "Aiding method: 0 = free INS, 1 = M1 (ZUPT), 2 = M2 (pipe speed), 3 = M3 (NHC + MCM stations), 4 = M4 (ours: M3 + ZUPT in the stops + the axial speed from the tally)";
     SOURCE = "source", Integer, Parameter, Fixed, "", I(1), [0.0, 2.0],
         "Where the motion comes from: 0 = external inputs, 1 = the built-in standard trajectory (truth, errors and maxima outputs), 2 = FPGA frames (one 58-byte frame per communication step in frame.word[1..15]; raw sensor readings, sensor model bypassed; timing checked)";
     SENSOR_ENABLED = "sensor.enabled", Boolean, Parameter, Fixed, "", B(true), [0.0, 1.0],
@@ -179,17 +179,19 @@ variables! {
     RATE_X = "imu.angularRate[1]", Real, Input, Continuous, "rad/s", R(0.0), [-20.0, 20.0],
         "External mode: body angular rate omega_ib^b, x (true motion, or the raw reading when sensor.enabled = false)";
     RATE_Y = "imu.angularRate[2]", Real, Input, Continuous, "rad/s", R(0.0), [-20.0, 20.0],
-        "External mode: body angular rate, y";
+        "External mode: body angular rate, y (the tool axis, down-hole)";
     RATE_Z = "imu.angularRate[3]", Real, Input, Continuous, "rad/s", R(0.0), [-20.0, 20.0],
-        "External mode: body angular rate, z (tool axis)";
+        "External mode: body angular rate, z (the high side at toolface 0)";
     FORCE_X = "imu.specificForce[1]", Real, Input, Continuous, "m/s2", R(0.0), [-196.133, 196.133],
         "External mode: body specific force f^b, x (true motion, or the raw reading when sensor.enabled = false)";
     FORCE_Y = "imu.specificForce[2]", Real, Input, Continuous, "m/s2", R(0.0), [-196.133, 196.133],
-        "External mode: body specific force, y";
+        "External mode: body specific force, y (the tool axis, down-hole)";
     FORCE_Z = "imu.specificForce[3]", Real, Input, Continuous, "m/s2", R(0.0), [-196.133, 196.133],
-        "External mode: body specific force, z (tool axis)";
+        "External mode: body specific force, z (the high side at toolface 0)";
     TALLY_MD = "tally.md", Real, Input, Continuous, "m", R(0.0), [0.0, 20000.0],
         "External mode: measured depth of the pipe tally; a change is a pipe connection (survey station) at the first sample of the step";
+    ROP = "drilling.rop", Real, Input, Continuous, "m/s", R(0.0), [0.0, 1.0],
+        "External mode: the rig's rate of penetration while drilling (0 = not known); M4 uses it until the pipe tally has given a stand's drilling speed";
     DRILLING = "drilling", Boolean, Input, Discrete, "", B(false), [0.0, 1.0],
         "External mode: true while drilling (string moving), false while stopped";
     FRAME_W1 = "frame.word[1]", Integer, Input, Discrete, "", I(0), [-2147483648.0, 2147483647.0],

@@ -158,6 +158,56 @@ impl StationPosition {
     }
 }
 
+/// M4's station update: only the along-hole component of the INS position against the
+/// minimum-curvature station, `aᵀ (p − p_station) = 0 + w`, with `a` the tool axis (ENU) at the
+/// station. The tally measures the hole's length; the station's other two components come from
+/// the INS's own survey angles, so they carry no new information and their error is correlated
+/// from station to station, which a full-position update would treat as fresh each time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationAlongHole {
+    pub station: Position,
+    /// Unit tool axis in ENU at the station.
+    pub axis_enu: Vector3<f64>,
+    /// Standard deviation of the station's along-hole position (m).
+    pub sigma_m: f64,
+}
+
+impl StationAlongHole {
+    fn metres_per_unit(&self) -> Vector3<f64> {
+        let lat = self.station.latitude;
+        let rmh = earth::meridian_radius(lat) + self.station.height;
+        let rnh = earth::prime_vertical_radius(lat) + self.station.height;
+        // (latitude, longitude, height) → (north, east, up) metres, as weights on the axis.
+        Vector3::new(
+            self.axis_enu.y * rmh,
+            self.axis_enu.x * rnh * lat.cos(),
+            self.axis_enu.z,
+        )
+    }
+
+    pub fn predict(&self, nav: &NavState) -> SVector<f64, 1> {
+        let w = self.metres_per_unit();
+        SVector::<f64, 1>::new(
+            w.x * (nav.position.latitude - self.station.latitude)
+                + w.y * (nav.position.longitude - self.station.longitude)
+                + w.z * (nav.position.height - self.station.height),
+        )
+    }
+
+    pub fn observe(&self, nav: &NavState) -> Observation<1> {
+        let w = self.metres_per_unit();
+        let mut h = SMatrix::<f64, 1, N>::zeros();
+        h[(0, POS)] = w.x;
+        h[(0, POS + 1)] = w.y;
+        h[(0, POS + 2)] = w.z;
+        Observation {
+            z: self.predict(nav),
+            h,
+            r: SMatrix::<f64, 1, 1>::new(self.sigma_m * self.sigma_m),
+        }
+    }
+}
+
 /// The next minimum-curvature station (paper Eq. 8 and 21, with `h_k = h_{k−1} − ΔTVD`, since
 /// TVD grows downwards: ALGORITHMS.md §5) from the previous station, both stations' survey
 /// angles and the course length.
@@ -268,6 +318,26 @@ mod tests {
             sigma_m: 0.1,
         };
         check_jacobian(&m.observe(&nav()).h, |n| m.predict(n));
+    }
+
+    #[test]
+    fn station_along_hole_jacobian_matches_finite_differences() {
+        let axis = crate::nav::angles::hole_direction_enu(0.6, 2.9);
+        let m = StationAlongHole {
+            station: Position::from_degrees(35.0001, 116.0001, -1005.0),
+            axis_enu: axis,
+            sigma_m: 0.01,
+        };
+        check_jacobian(&m.observe(&nav()).h, |n| m.predict(n));
+        // One metre along the axis is one metre of innovation; one metre across it is none.
+        let mut moved = nav();
+        let loc = earth::Local::at(moved.position.latitude, moved.position.height);
+        let at = |n: &NavState| m.predict(n)[0];
+        let before = at(&moved);
+        moved.position.latitude += axis.y / loc.rmh;
+        moved.position.longitude += axis.x / (loc.rnh * loc.cos_lat);
+        moved.position.height += axis.z;
+        assert!((at(&moved) - before - 1.0).abs() < 1e-6);
     }
 
     #[test]

@@ -279,6 +279,9 @@ fn ellipse(centre: Vector2<f64>, c: &Matrix2<f64>, k: f64, scale: f64) -> (Vec<f
     (xs, ys)
 }
 
+/// Width over height of the plotting area of a 900 × 800 figure (axes and caption removed).
+const PLOT_ASPECT: f64 = 796.0 / 700.0;
+
 fn write_plots(
     dir: &Path,
     rows: &[Row],
@@ -357,6 +360,27 @@ fn write_plots(
                 label: String::new(),
                 x,
                 y,
+            });
+        }
+        // Equal scales on both axes (so the ellipses keep their shape): two lone corner points,
+        // which widen the axis ranges and draw nothing, for the plot area's ≈ 8:7 aspect.
+        let all = || series.iter().flat_map(|s| s.x.iter().zip(&s.y));
+        let (x0, x1) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |b, p| {
+            (b.0.min(*p.0), b.1.max(*p.0))
+        });
+        let (y0, y1) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |b, p| {
+            (b.0.min(*p.1), b.1.max(*p.1))
+        });
+        let half = (0.5 * (x1 - x0)).max(0.5 * (y1 - y0) * PLOT_ASPECT);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        for (x, y) in [
+            (cx - half, cy - half / PLOT_ASPECT),
+            (cx + half, cy + half / PLOT_ASPECT),
+        ] {
+            series.push(Series {
+                label: String::new(),
+                x: vec![x],
+                y: vec![y],
             });
         }
         let fig = Figure {
