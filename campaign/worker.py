@@ -1,0 +1,215 @@
+"""One campaign run: a simulation of FogMwd.fmu through fmpy, on whichever Dask worker gets it.
+
+This module is shipped to the workers by value (cloudpickle), so a worker of an existing cluster
+needs only fmpy and numpy installed and the FMU's path readable, not this repository on its
+Python path. It must therefore import nothing from the rest of `campaign`.
+
+A run never raises for a problem of the run itself (a parameter the FMU refuses, a noise file it
+cannot read, a step it discards): it returns a row with status "error" and the message the FMU
+logged, so the campaign stores it instead of losing it. Only a lost worker makes the task fail,
+and Dask reschedules that.
+"""
+
+import hashlib
+import math
+import os
+import tempfile
+import time
+
+# `simulate --json` keys (src/evaluate.rs MaxErrors) and the FMU variable suffixes, in the
+# table order of MaxErrors::values (the FMU's maxError.* outputs follow it).
+MAXIMA = {
+    "inclination_deg": "inclination",
+    "toolface_deg": "toolface",
+    "azimuth_deg": "azimuth",
+    "east_m": "east",
+    "north_m": "north",
+    "vertical_m": "vertical",
+    "horizontal_m": "horizontal",
+    "velocity_m_s": "velocity",
+}
+# The instantaneous errors the FMU outputs (error.*): final values and values at the stations.
+ERRORS = {
+    "inclination_deg": "inclination",
+    "toolface_deg": "toolface",
+    "azimuth_deg": "azimuth",
+    "east_m": "east",
+    "north_m": "north",
+    "vertical_m": "vertical",
+    "horizontal_m": "horizontal",
+}
+METHOD_NAMES = ("INS", "M1", "M2", "M3")
+
+
+def _extracted(fmu_path):
+    """The FMU unzipped once per machine and FMU content (the cache survives worker restarts).
+
+    Keyed by the file's digest, so a rebuilt FMU is never confused with an old extraction; the
+    directory is created under a temporary name and renamed, so concurrent workers never see a
+    half-extracted one.
+    """
+    import fmpy
+
+    with open(fmu_path, "rb") as f:
+        digest = hashlib.sha256(f.read()).hexdigest()[:16]
+    root = os.path.join(tempfile.gettempdir(), f"fogmwd-campaign-fmu-{digest}")
+    if not os.path.isdir(root):
+        tmp = tempfile.mkdtemp(prefix=f"fogmwd-campaign-fmu-{digest}-", dir=tempfile.gettempdir())
+        fmpy.extract(fmu_path, tmp)
+        try:
+            os.rename(tmp, root)
+        except OSError:
+            # Another worker renamed its copy first: use that one.
+            import shutil
+
+            shutil.rmtree(tmp, ignore_errors=True)
+    return root
+
+
+def _nan_row():
+    row = {}
+    for key in MAXIMA:
+        row[f"max_{key}"] = math.nan
+        row[f"max_after_{key}"] = math.nan
+    for key in ERRORS:
+        row[f"final_{key}"] = math.nan
+        row[f"station_{key}"] = []
+    row["station_md_m"] = []
+    row["station_time_s"] = []
+    row["samples"] = 0
+    return row
+
+
+def run_one(spec, fmu_path):
+    """Simulates one run and returns its result row (see campaign/README.md for the columns).
+
+    `spec`: {"run_key", "grade", "profile", "method", "seed", "step", "parameters": {name: value}}.
+    """
+    started = time.perf_counter()
+    row = {
+        "run_key": spec["run_key"],
+        "grade": spec["grade"],
+        "profile": spec["profile"],
+        "method": int(spec["method"]),
+        "method_name": METHOD_NAMES[int(spec["method"])],
+        "seed": int(spec["seed"]),
+        "step_s": float(spec["step"]),
+        "parameters": spec["parameters_json"],
+        **_nan_row(),
+        "status": "ok",
+        "error": "",
+        "worker": f"{os.uname().nodename}:{os.getpid()}",
+    }
+    log = []
+    try:
+        row.update(_simulate(spec, fmu_path, log))
+    except Exception as e:  # noqa: BLE001 - every run problem becomes a stored error row
+        # The FMU's own logged message names the variable and its range; fmpy's exception only
+        # says which call failed.
+        logged = [m for (status, m) in log if status >= 2]  # fmi2Discard and worse
+        detail = "; ".join(logged) if logged else ""
+        row["status"] = "error"
+        row["error"] = f"{type(e).__name__}: {e}" + (f" [FMU: {detail}]" if detail else "")
+    row["run_time_s"] = time.perf_counter() - started
+    return row
+
+
+def _simulate(spec, fmu_path, log):
+    from fmpy import calloc, free, read_model_description
+    from fmpy.fmi2 import (
+        FMU2Slave,
+        fmi2CallbackAllocateMemoryTYPE,
+        fmi2CallbackFreeMemoryTYPE,
+        fmi2CallbackFunctions,
+        fmi2CallbackLoggerTYPE,
+    )
+
+    unzipped = _extracted(fmu_path)
+    md = read_model_description(os.path.join(unzipped, "modelDescription.xml"))
+    variables = {v.name: v for v in md.modelVariables}
+
+    def logger(_env, _name, status, _category, message):
+        log.append((status, message.decode(errors="replace")))
+
+    callbacks = fmi2CallbackFunctions()
+    # Keep the ctypes callback objects referenced for the instance's lifetime.
+    keep = fmi2CallbackLoggerTYPE(logger)
+    callbacks.logger = keep
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzipped,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=f"run-{spec['run_key']}",
+    )
+    fmu.instantiate(callbacks=callbacks, loggingOn=False)
+    try:
+        start_values = {
+            "method": int(spec["method"]),
+            "source": 1,  # the built-in trajectory: truth, errors and maxima outputs
+            "sensor.seed": int(spec["seed"]),
+            **spec["parameters"],
+        }
+        duration = float(
+            start_values.get("trajectory.duration", variables["trajectory.duration"].start)
+        )
+        fmu.setupExperiment(startTime=0.0, stopTime=duration)
+        fmu.enterInitializationMode()
+        for name, value in start_values.items():
+            v = variables[name]
+            ref = [v.valueReference]
+            if v.type == "Real":
+                fmu.setReal(ref, [float(value)])
+            elif v.type == "Integer":
+                fmu.setInteger(ref, [int(value)])
+            elif v.type == "Boolean":
+                fmu.setBoolean(ref, [bool(value)])
+            else:
+                fmu.setString(ref, [str(value)])
+        fmu.exitInitializationMode()
+
+        vr = lambda name: variables[name].valueReference  # noqa: E731
+        err_refs = [vr(f"error.{s}") for s in ERRORS.values()]
+        md_ref, drilling_ref = vr("truth.md"), vr("truth.drilling")
+        stations = {key: [] for key in ERRORS}
+        station_md, station_t = [], []
+        # Communication points k·step (the last one the end of the run). The FMU integrates
+        # every 100 Hz sample whatever the step, so the maxima do not depend on it; the step
+        # only sets where the station errors are read: at the first communication point after
+        # each pipe connection (drilling → stopped), while the string is at rest.
+        step = float(spec["step"])
+        n = max(1, math.ceil(duration / step - 1e-9))
+        t = 0.0
+        was_drilling = True
+        for k in range(1, n + 1):
+            t_next = duration if k == n else k * step
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=t_next - t)
+            t = t_next
+            drilling = fmu.getBoolean([drilling_ref])[0]
+            if was_drilling and not drilling:
+                errs = fmu.getReal(err_refs)
+                for key, x in zip(ERRORS, errs):
+                    stations[key].append(x)
+                station_md.append(fmu.getReal([md_ref])[0])
+                station_t.append(t)
+            was_drilling = drilling
+
+        out = {}
+        whole = fmu.getReal([vr(f"maxError.{s}") for s in MAXIMA.values()])
+        after = fmu.getReal([vr(f"maxErrorAfterFirstConnection.{s}") for s in MAXIMA.values()])
+        final = fmu.getReal(err_refs)
+        for key, w, a in zip(MAXIMA, whole, after):
+            out[f"max_{key}"] = w
+            out[f"max_after_{key}"] = a
+        for key, x in zip(ERRORS, final):
+            out[f"final_{key}"] = x
+            out[f"station_{key}"] = stations[key]
+        out["station_md_m"] = station_md
+        out["station_time_s"] = station_t
+        out["samples"] = fmu.getInteger([vr("samples")])[0]
+        fmu.terminate()
+        return out
+    finally:
+        fmu.freeInstance()
