@@ -172,10 +172,13 @@ def test_builtin_m3_running_maxima_equal_the_cli(fmu_path, native_m3, step):
     last = result[-1]
     assert last["time"] == pytest.approx(5100.0)
     assert last["samples"] == 510_000
+    # Bit for bit, not to a tolerance: the FMU and `simulate` run the same core code on the same
+    # sample sequence (same epochs, sensor model, tuning and engine), and the JSON prints the
+    # shortest decimal that reads back to the same f64.
     for key, var in MAXIMA.items():
-        assert last[f"maxError.{var}"] == pytest.approx(native_m3[key], rel=1e-9, abs=0), key
-        assert last[f"maxErrorAfterFirstConnection.{var}"] == pytest.approx(
-            native_m3["after_first_connection"][key], rel=1e-9, abs=0
+        assert last[f"maxError.{var}"] == native_m3[key], key
+        assert last[f"maxErrorAfterFirstConnection.{var}"] == (
+            native_m3["after_first_connection"][key]
         ), key
 
 
@@ -278,7 +281,7 @@ def test_builtin_m3_with_recorded_noise_equals_the_cli(fmu_path, model, run_fogm
     last = fmpy.simulate_fmu(fmu_path, step_size=7.0, output_interval=7.0, output=names,
                              start_values={"sensor.noise": 3}, validate=False)[-1]
     for key, var in MAXIMA.items():
-        assert last[f"maxError.{var}"] == pytest.approx(native[key], rel=1e-9, abs=0), key
+        assert last[f"maxError.{var}"] == native[key], key
 
 
 def test_a_missing_noise_file_is_refused_by_name(model):
