@@ -49,9 +49,13 @@ def cmd_run(args):
     if not todo:
         return 0
     started = time.monotonic()
-    client = open_client(args.scheduler, args.workers)
     try:
-        where = args.scheduler or f"a LocalCluster of {args.workers} worker processes"
+        client = open_client(args.scheduler, args.workers)
+    except (OSError, TimeoutError) as e:
+        raise UsageError(f"cannot reach the Dask scheduler {args.scheduler}: {e}" if args.scheduler
+                         else f"cannot start a LocalCluster: {e}") from None
+    try:
+        where = args.scheduler or f"a LocalCluster of {args.workers} worker process(es)"
         print(f"campaign: scheduling on {where}", file=sys.stderr)
         written = run_campaign(todo, store, fmu, client, retries=args.retries,
                                batch=args.batch, progress=not args.quiet)

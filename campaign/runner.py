@@ -11,7 +11,9 @@
   exactly once.
 """
 
+import logging
 import math
+import os
 import sys
 import time
 
@@ -74,13 +76,32 @@ def open_client(scheduler=None, workers=2):
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler, timeout="30s")
+        client = Client(scheduler, timeout="30s")
+        ship_code(client)
+        return client
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs="error")
+                           dashboard_address=None, silence_logs=logging.ERROR)
     client = Client(cluster)
     # Closing the client closes the cluster it made.
     client._fogmwd_cluster = cluster
     return client
+
+
+def ship_code(client):
+    """Uploads the run function's module (campaign/worker.py, in a zip as `campaign.worker`) to
+    the scheduler and the workers, present and future: a cluster started elsewhere then needs
+    fmpy, not this repository on its Python path. (The scheduler unpickles the task graph too,
+    so the module must be importable there; Client.upload_file serves both.)"""
+    import tempfile
+    import zipfile
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "fogmwd_campaign.zip")
+        with zipfile.ZipFile(path, "w") as z:
+            z.writestr("campaign/__init__.py", "")
+            z.write(os.path.join(here, "worker.py"), "campaign/worker.py")
+        client.upload_file(path)
 
 
 def close_client(client):
@@ -95,14 +116,10 @@ def run_campaign(runs, store, fmu_path, client, *, retries=2, batch=20, flush_s=
     """Runs `runs` (grid.expand's specs, already filtered by `pending`) on `client` and stores
     every row. Returns the number of rows written. `on_result(row, done)` is called after each
     row (tests use it to kill a worker mid-campaign)."""
-    import cloudpickle
     from dask.distributed import as_completed
 
     from . import worker
 
-    # Ship the run function by value: workers of an existing cluster then need fmpy, not this
-    # repository on their Python path.
-    cloudpickle.register_pickle_by_value(worker)
     if not runs:
         return 0
     store = store if isinstance(store, Store) else Store(store)

@@ -1,7 +1,7 @@
 """One campaign run: a simulation of FogMwd.fmu through fmpy, on whichever Dask worker gets it.
 
-This module is shipped to the workers by value (cloudpickle), so a worker of an existing cluster
-needs only fmpy and numpy installed and the FMU's path readable, not this repository on its
+An existing cluster gets this one file uploaded (runner.ship_code), so its scheduler and workers
+need only fmpy and dask installed and the FMU's path readable, not this repository on their
 Python path. It must therefore import nothing from the rest of `campaign`.
 
 A run never raises for a problem of the run itself (a parameter the FMU refuses, a noise file it

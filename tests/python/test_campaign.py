@@ -206,7 +206,7 @@ def test_a_run_the_fmu_refuses_is_stored_with_its_error_and_resumed(tmp_path, fm
     bad = rows["missing_file"]
     assert bad["status"] == "error"
     # The FMU's logged message names the file; fmpy's exception the call that failed.
-    assert "no_such_noise.txt" in bad["error"] and "exitInitializationMode" in bad["error"]
+    assert "no_such_noise.txt" in bad["error"] and "fmi2ExitInitializationMode" in bad["error"]
     proc = campaign("run", grid, "--out", out, "--fmu", fmu_path)
     assert "2 already stored, 0 to run" in proc.stderr
     proc = campaign("run", grid, "--out", out, "--workers", 1, "--retry-errors", "--fmu", fmu_path)
@@ -263,7 +263,7 @@ def test_a_missing_fmu_or_results_folder_is_refused_without_a_traceback(tmp_path
 
 def test_an_existing_cluster_by_scheduler_address_runs_a_grade_by_profile_grid(tmp_path, fmu_path):
     # `dask scheduler` and `dask worker` started outside the repository and without it on the
-    # Python path: the run function travels by value, the worker needs only fmpy.
+    # Python path: the client uploads campaign/worker.py to them.
     bindir = pathlib.Path(sys.executable).parent
     sched_file = tmp_path / "scheduler.json"
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
@@ -308,9 +308,9 @@ step = 20.0
     assert len(rows) == 16 and all(r["status"] == "ok" for r in rows)
     stats = summarize(table, ("method_name", "grade", "profile"))
     assert len(stats) == 8 and all(s["runs"] == 2 for s in stats.values())
-    # 2 m pipes: 2 min of drilling per stand, so a connection at 61 s; 10 m pipes: none in 200 s.
+    # 2 m pipes: a minute of drilling per stand, connections at 61 s and 181 s; 10 m: none.
     pipes = {r["profile"]: len(r["station_md_m"]) for r in rows}
-    assert pipes == {"short": 0, "short_pipes": 1}
+    assert pipes == {"short": 0, "short_pipes": 2}
     # The noisier grade is worse in inclination for each method, profile and seed.
     by = {(r["method_name"], r["grade"], r["profile"], r["seed"]): r for r in rows}
     noisier = sum(by[(m, "noisy", p, s)]["max_inclination_deg"]
