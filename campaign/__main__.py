@@ -115,7 +115,8 @@ def main(argv=None):
                    "tcp://10.0.0.5:8786 (then --workers is ignored)")
     r.add_argument("--retries", type=int, default=2,
                    help="resubmissions of a task that failed (e.g. its worker died; default 2)")
-    r.add_argument("--batch", type=int, default=20, help="rows per Parquet part (default 20)")
+    r.add_argument("--batch", type=int, default=50,
+                   help="rows per Parquet part, at most (a part is also written every 30 s; default 50)")
     r.add_argument("--retry-errors", action="store_true",
                    help="run again the runs stored with status error")
     r.add_argument("--quiet", action="store_true", help="no progress bar")

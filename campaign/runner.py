@@ -111,7 +111,7 @@ def close_client(client):
         cluster.close()
 
 
-def run_campaign(runs, store, fmu_path, client, *, retries=2, batch=20, flush_s=5.0,
+def run_campaign(runs, store, fmu_path, client, *, retries=2, batch=50, flush_s=30.0,
                  progress=True, on_result=None):
     """Runs `runs` (grid.expand's specs, already filtered by `pending`) on `client` and stores
     every row. Returns the number of rows written. `on_result(row, done)` is called after each

@@ -10,6 +10,7 @@ logged, so the campaign stores it instead of losing it. Only a lost worker makes
 and Dask reschedules that.
 """
 
+import functools
 import hashlib
 import math
 import os
@@ -42,13 +43,22 @@ METHOD_NAMES = ("INS", "M1", "M2", "M3")
 
 
 def _extracted(fmu_path):
-    """The FMU unzipped once per machine and FMU content (the cache survives worker restarts).
+    """The FMU unzipped once per machine and FMU content, and its model description.
 
-    Keyed by the file's digest, so a rebuilt FMU is never confused with an old extraction; the
-    directory is created under a temporary name and renamed, so concurrent workers never see a
-    half-extracted one.
+    The extraction is keyed by the file's digest, so a rebuilt FMU is never confused with an old
+    one, and survives worker restarts; it is made under a temporary name and renamed, so
+    concurrent workers never see a half-extracted one. Within a process the result is cached by
+    the file's identity (path, size, mtime): hashing 5 MB and parsing the description per run
+    cost ~0.1 s of a ~0.7 s run.
     """
+    st = os.stat(fmu_path)
+    return _extracted_cached(os.path.abspath(fmu_path), st.st_size, st.st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=4)
+def _extracted_cached(fmu_path, _size, _mtime_ns):
     import fmpy
+    from fmpy import read_model_description
 
     with open(fmu_path, "rb") as f:
         digest = hashlib.sha256(f.read()).hexdigest()[:16]
@@ -63,7 +73,7 @@ def _extracted(fmu_path):
             import shutil
 
             shutil.rmtree(tmp, ignore_errors=True)
-    return root
+    return root, read_model_description(os.path.join(root, "modelDescription.xml"))
 
 
 def _nan_row():
@@ -115,7 +125,7 @@ def run_one(spec, fmu_path):
 
 
 def _simulate(spec, fmu_path, log):
-    from fmpy import calloc, free, read_model_description
+    from fmpy import calloc, free
     from fmpy.fmi2 import (
         FMU2Slave,
         fmi2CallbackAllocateMemoryTYPE,
@@ -124,8 +134,7 @@ def _simulate(spec, fmu_path, log):
         fmi2CallbackLoggerTYPE,
     )
 
-    unzipped = _extracted(fmu_path)
-    md = read_model_description(os.path.join(unzipped, "modelDescription.xml"))
+    unzipped, md = _extracted(fmu_path)
     variables = {v.name: v for v in md.modelVariables}
 
     def logger(_env, _name, status, _category, message):

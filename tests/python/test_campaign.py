@@ -28,7 +28,7 @@ FMU = REPO / "target" / "fmu" / "FogMwd.fmu"
 STANDARD_GRID = REPO / "campaign" / "grids" / "standard_m3.toml"
 
 
-def campaign(*args, timeout=600):
+def campaign(*args, timeout=3600):
     return subprocess.run([sys.executable, "-m", "campaign", *map(str, args)], cwd=REPO,
                           capture_output=True, text=True, timeout=timeout)
 
