@@ -152,7 +152,8 @@ def test_killing_a_worker_mid_campaign_loses_no_run(standard, fmu_path, model_de
                 busy = {a: ks for a, ks in client.processing().items() if ks}
                 assert busy, "no worker was running a task"
                 addr = max(busy, key=lambda a: len(busy[a]))
-                killed.update(pid=pids[addr], tasks=len(busy[addr]))
+                killed.update(pid=pids[addr], keys=[k.removeprefix("fogmwd-run-")
+                                                    for k in busy[addr]])
                 os.kill(pids[addr], signal.SIGKILL)
 
         written = run_campaign(runs, store, fmu_path, client, batch=4, progress=False,
@@ -170,6 +171,10 @@ def test_killing_a_worker_mid_campaign_loses_no_run(standard, fmu_path, model_de
     keys = [r["run_key"] for r in raw]
     assert sorted(keys) == sorted(r["run_key"] for r in runs)  # every run, each exactly once
     assert all(r["status"] == "ok" for r in raw), [r["error"] for r in raw]
+    # The runs the killed worker held were completed by another worker process.
+    worker_of = {r["run_key"]: r["worker"] for r in raw}
+    assert killed["keys"]
+    assert all(not worker_of[k].endswith(f":{killed['pid']}") for k in killed["keys"])
     # The same runs as in the 200-run campaign (same grid cell, same key): identical rows.
     ref = {r["run_key"]: r for r in reference.to_pylist()}
     for r in raw:
