@@ -1,8 +1,8 @@
 """Schedules the runs on Dask distributed and stores their rows as they arrive.
 
-- Cluster: a LocalCluster of `workers` processes with one thread each (the FMU run is CPU-bound
-  and holds the GIL only between fmpy calls; processes keep the runs independent), or an existing
-  cluster by its scheduler address.
+- Cluster: a LocalCluster of `workers` processes with one thread each (a run is CPU-bound: one
+  run per core, and a crash or a kill takes down one run, not the client), or an existing cluster
+  by its scheduler address.
 - Resumable: runs whose key is already stored are not submitted.
 - Fault tolerant: a run problem comes back as an error row (campaign/worker.py); a lost worker's
   tasks are rescheduled by the scheduler (and `retries` resubmits a task that raised, e.g. a
@@ -18,7 +18,7 @@ import sys
 import time
 
 from .store import Store
-from .worker import METHOD_NAMES, _nan_row, run_one
+from .worker import METHOD_NAMES, _nan_row
 
 
 def _error_row(spec, message):
