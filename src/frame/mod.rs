@@ -1,7 +1,8 @@
 //! The FPGA-style sensor frame (paper §2.3, Fig. 3): one frame per 10 ms sample, carrying the
 //! three FOG angle increments, the three multiplexed accelerometer A/D words with their
 //! conversion offsets, six temperature words, status bits and a CRC. Defined once here; the
-//! FMU and the HIL bench use this module (layout table in `hil/README.md` when the bench lands).
+//! FMU and the HIL bench use this module (the same table in `hil/README.md`; `describe()` gives it
+//! as data to tools that patch frames).
 //!
 //! Layout, little-endian, [`FRAME_LEN`] = 58 bytes:
 //!
@@ -30,6 +31,20 @@ pub use timing::{JitterStats, Rejection, TimingChecker, TimingCounts, TimingLimi
 
 pub const SYNC: u16 = 0xA55A;
 pub const FRAME_LEN: usize = 58;
+
+/// Byte offsets of the fields (the layout table above; [`Frame::encode`]/[`Frame::decode`] and
+/// [`describe`] use these, so the table has one owner).
+pub mod offset {
+    pub const SYNC: usize = 0;
+    pub const COUNTER: usize = 2;
+    pub const TIMESTAMP: usize = 4;
+    pub const FOG: usize = 12;
+    pub const ACCEL: usize = 24;
+    pub const MUX_OFFSET: usize = 36;
+    pub const TEMPERATURE: usize = 42;
+    pub const STATUS: usize = 54;
+    pub const CRC: usize = 56;
+}
 
 /// Status bits.
 pub mod status {
@@ -139,47 +154,55 @@ pub fn crc16_ccitt(data: &[u8]) -> u16 {
 
 impl Frame {
     pub fn encode(&self) -> [u8; FRAME_LEN] {
+        use offset as o;
         let mut b = [0u8; FRAME_LEN];
-        b[0..2].copy_from_slice(&SYNC.to_le_bytes());
-        b[2..4].copy_from_slice(&self.counter.to_le_bytes());
-        b[4..12].copy_from_slice(&self.timestamp_us.to_le_bytes());
+        b[o::SYNC..o::SYNC + 2].copy_from_slice(&SYNC.to_le_bytes());
+        b[o::COUNTER..o::COUNTER + 2].copy_from_slice(&self.counter.to_le_bytes());
+        b[o::TIMESTAMP..o::TIMESTAMP + 8].copy_from_slice(&self.timestamp_us.to_le_bytes());
         for k in 0..3 {
-            b[12 + 4 * k..16 + 4 * k].copy_from_slice(&self.fog[k].to_le_bytes());
-            b[24 + 4 * k..28 + 4 * k].copy_from_slice(&self.accel[k].to_le_bytes());
-            b[36 + 2 * k..38 + 2 * k].copy_from_slice(&self.mux_offset_us[k].to_le_bytes());
+            b[o::FOG + 4 * k..o::FOG + 4 * k + 4].copy_from_slice(&self.fog[k].to_le_bytes());
+            b[o::ACCEL + 4 * k..o::ACCEL + 4 * k + 4].copy_from_slice(&self.accel[k].to_le_bytes());
+            b[o::MUX_OFFSET + 2 * k..o::MUX_OFFSET + 2 * k + 2]
+                .copy_from_slice(&self.mux_offset_us[k].to_le_bytes());
         }
         for k in 0..6 {
-            b[42 + 2 * k..44 + 2 * k].copy_from_slice(&self.temperature[k].to_le_bytes());
+            b[o::TEMPERATURE + 2 * k..o::TEMPERATURE + 2 * k + 2]
+                .copy_from_slice(&self.temperature[k].to_le_bytes());
         }
-        b[54..56].copy_from_slice(&self.status.to_le_bytes());
-        let crc = crc16_ccitt(&b[..56]);
-        b[56..58].copy_from_slice(&crc.to_le_bytes());
+        b[o::STATUS..o::STATUS + 2].copy_from_slice(&self.status.to_le_bytes());
+        let crc = crc16_ccitt(&b[..o::CRC]);
+        b[o::CRC..o::CRC + 2].copy_from_slice(&crc.to_le_bytes());
         b
     }
 
     pub fn decode(bytes: &[u8]) -> Result<Frame, FrameError> {
+        use offset as o;
         if bytes.len() != FRAME_LEN {
             return Err(FrameError::Length { got: bytes.len() });
         }
         let u16_at = |i: usize| u16::from_le_bytes([bytes[i], bytes[i + 1]]);
         let i32_at = |i: usize| i32::from_le_bytes(bytes[i..i + 4].try_into().expect("4 bytes"));
-        let sync = u16_at(0);
+        let sync = u16_at(o::SYNC);
         if sync != SYNC {
             return Err(FrameError::Sync { got: sync });
         }
-        let stored = u16_at(56);
-        let computed = crc16_ccitt(&bytes[..56]);
+        let stored = u16_at(o::CRC);
+        let computed = crc16_ccitt(&bytes[..o::CRC]);
         if stored != computed {
             return Err(FrameError::Crc { computed, stored });
         }
         Ok(Frame {
-            counter: u16_at(2),
-            timestamp_us: u64::from_le_bytes(bytes[4..12].try_into().expect("8 bytes")),
-            fog: [i32_at(12), i32_at(16), i32_at(20)],
-            accel: [i32_at(24), i32_at(28), i32_at(32)],
-            mux_offset_us: [u16_at(36), u16_at(38), u16_at(40)],
-            temperature: std::array::from_fn(|k| u16_at(42 + 2 * k) as i16),
-            status: u16_at(54),
+            counter: u16_at(o::COUNTER),
+            timestamp_us: u64::from_le_bytes(
+                bytes[o::TIMESTAMP..o::TIMESTAMP + 8]
+                    .try_into()
+                    .expect("8 bytes"),
+            ),
+            fog: std::array::from_fn(|k| i32_at(o::FOG + 4 * k)),
+            accel: std::array::from_fn(|k| i32_at(o::ACCEL + 4 * k)),
+            mux_offset_us: std::array::from_fn(|k| u16_at(o::MUX_OFFSET + 2 * k)),
+            temperature: std::array::from_fn(|k| u16_at(o::TEMPERATURE + 2 * k) as i16),
+            status: u16_at(o::STATUS),
         })
     }
 
@@ -255,9 +278,103 @@ impl Frame {
     }
 }
 
+/// One field of the layout, for tools that read or patch frames (the HIL bench's fault
+/// injection) without restating the layout.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FieldDescription {
+    pub name: &'static str,
+    /// Byte offset of the first element.
+    pub offset: usize,
+    /// Elements (3 for the per-axis words, 6 temperatures).
+    pub count: usize,
+    /// Little-endian type of one element: u16, i16, i32, u64.
+    pub r#type: &'static str,
+    /// Physical value of one count, in `unit` (1 for plain integers).
+    pub scale: f64,
+    pub unit: &'static str,
+}
+
+/// The frame layout and conversions, as data (`fogmwd frames --describe`).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FrameDescription {
+    pub frame_len: usize,
+    pub sync: u16,
+    pub fields: Vec<FieldDescription>,
+    /// Status bit values.
+    pub status_bits: std::collections::BTreeMap<&'static str, u16>,
+    /// CRC-16/CCITT-FALSE over bytes `[0, crc_offset)`, stored little-endian at `crc_offset`.
+    pub crc: &'static str,
+    pub crc_offset: usize,
+    pub crc_init: u16,
+    pub crc_poly: u16,
+    pub scales: FrameScales,
+    pub timing: TimingLimits,
+}
+
+/// Describes the layout of [`Frame`] with the prototype's scales and the default timing limits.
+pub fn describe() -> FrameDescription {
+    let s = FrameScales::prototype();
+    let f = |name, offset, count, ty, scale, unit| FieldDescription {
+        name,
+        offset,
+        count,
+        r#type: ty,
+        scale,
+        unit,
+    };
+    use offset as o;
+    FrameDescription {
+        frame_len: FRAME_LEN,
+        sync: SYNC,
+        fields: vec![
+            f("sync", o::SYNC, 1, "u16", 1.0, ""),
+            f("counter", o::COUNTER, 1, "u16", 1.0, ""),
+            f("timestamp", o::TIMESTAMP, 1, "u64", 1e-6, "s"),
+            f("fog", o::FOG, 3, "i32", s.fog_lsb_rad, "rad"),
+            f("accel", o::ACCEL, 3, "i32", s.accel_lsb_m_s2, "m/s^2"),
+            f("mux_offset", o::MUX_OFFSET, 3, "u16", 1e-6, "s"),
+            f("temperature", o::TEMPERATURE, 6, "i16", s.temperature_lsb_c, "degC"),
+            f("status", o::STATUS, 1, "u16", 1.0, ""),
+            f("crc", o::CRC, 1, "u16", 1.0, ""),
+        ],
+        status_bits: [
+            ("accel_saturated_x", status::ACCEL_SATURATED_X),
+            ("accel_saturated_y", status::ACCEL_SATURATED_Y),
+            ("accel_saturated_z", status::ACCEL_SATURATED_Z),
+            ("adc_fault", status::ADC_FAULT),
+        ]
+        .into_iter()
+        .collect(),
+        crc: "CRC-16/CCITT-FALSE",
+        crc_offset: o::CRC,
+        crc_init: 0xFFFF,
+        crc_poly: 0x1021,
+        scales: s,
+        timing: TimingLimits::default(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_description_covers_every_byte_once() {
+        let d = describe();
+        let size = |t: &str| match t {
+            "u16" | "i16" => 2,
+            "i32" => 4,
+            "u64" => 8,
+            _ => panic!("{t}"),
+        };
+        let mut covered = [0u8; FRAME_LEN];
+        for fd in &d.fields {
+            for b in &mut covered[fd.offset..fd.offset + fd.count * size(fd.r#type)] {
+                *b += 1;
+            }
+        }
+        assert!(covered.iter().all(|&c| c == 1), "{covered:?}");
+    }
 
     fn sample() -> ImuSample {
         ImuSample {

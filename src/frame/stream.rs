@@ -66,18 +66,24 @@ impl FrameStream {
 
     pub fn push(&mut self, bytes: &[u8]) -> (Verdict, Option<FrameSample>) {
         let (verdict, frame) = self.checker.check_bytes(bytes);
-        let dt = match verdict {
-            Verdict::Accepted { interval_us: None } => self.nominal_dt,
+        // `dt` is the interval the sample stands for; `own` the period the frame's FOG
+        // increments cover. They differ after a gap: the increments are those of one FPGA period,
+        // so the rate is `increment / own` and it is held over the whole gap (dividing by the
+        // gap would drop the missing frames' angle).
+        let (dt, own) = match verdict {
+            Verdict::Accepted { interval_us: None } => (self.nominal_dt, self.nominal_dt),
             Verdict::Accepted {
                 interval_us: Some(us),
-            }
-            | Verdict::Repaired {
-                interval_us: us, ..
-            } => us as f64 * 1e-6,
+            } => (us as f64 * 1e-6, us as f64 * 1e-6),
+            Verdict::Repaired {
+                interval_us: us,
+                missing,
+            } => (us as f64 * 1e-6, us as f64 * 1e-6 / (missing as f64 + 1.0)),
             Verdict::Rejected(_) => return (verdict, None),
         };
         let f = frame.expect("a frame that was not rejected was decoded");
-        let sample = f.to_sample(f.timestamp_us as f64 * 1e-6, dt, &self.scales);
+        let mut sample = f.to_sample(f.timestamp_us as f64 * 1e-6, own, &self.scales);
+        sample.dt = dt;
         (
             verdict,
             Some(FrameSample {
@@ -86,5 +92,38 @@ impl FrameStream {
                 status: f.status,
             }),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn a_gap_holds_the_rate_of_the_frame_after_it_over_the_whole_interval() {
+        let limits = TimingLimits::default();
+        let mut enc = FrameEncoder::new(FrameScales::prototype(), &limits);
+        let rate = Vector3::new(0.1, -0.2, 0.3);
+        let bytes: Vec<_> = (1..=5)
+            .map(|k| {
+                let s = ImuSample {
+                    time: k as f64 * 0.01,
+                    dt: 0.01,
+                    gyro: rate,
+                    accel: Vector3::new(0.0, -9.8, 0.0),
+                };
+                enc.encode(&s, &[25.0; 6])
+            })
+            .collect();
+        let mut stream = FrameStream::new(FrameScales::prototype(), limits);
+        stream.push(&bytes[0]);
+        stream.push(&bytes[1]);
+        // Frames 3 and 4 lost: frame 5 bridges 30 ms at its own rate.
+        let (v, s) = stream.push(&bytes[4]);
+        assert!(matches!(v, Verdict::Repaired { missing: 2, .. }), "{v:?}");
+        let s = s.unwrap().sample;
+        assert!((s.dt - 0.03).abs() < 1e-12);
+        assert!((s.gyro - rate).norm() < 1e-9, "{:?}", s.gyro);
     }
 }

@@ -86,7 +86,31 @@ const GAUSS: [(f64, f64); 3] = [
     (0.887_298_334_620_741_7, 5.0 / 18.0),
 ];
 
+/// Mean body rate about body axis `axis` (rad/s) while the table turns about it at
+/// `table_rate_rad_s` from an attitude `angles` (any attitude of the turn: the axis stays fixed
+/// in the local frame, so the Earth rate's component along it is constant):
+/// `ω_k = rate + (C_n^b ω_ie^n)_k`.
+pub fn axis_rate_rad_s(position: &Position, angles: &SurveyAngles, axis: usize, table_rate_rad_s: f64) -> f64 {
+    let w_ie = earth::earth_rate_enu(position.latitude);
+    table_rate_rad_s + (angles.c_nb() * w_ie)[axis]
+}
+
 impl TurntableProgram {
+    /// A program of any steps, validated.
+    pub fn new(
+        position: Position,
+        steps: Vec<TurntableStep>,
+        sample_rate_hz: f64,
+    ) -> Result<Self, ParamError> {
+        let p = TurntableProgram {
+            position,
+            sample_rate_hz,
+            steps,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
     /// A multi-position static program: every (inclination, azimuth, toolface) in degrees for
     /// `dwell_s` each.
     pub fn static_positions(
@@ -236,8 +260,10 @@ mod tests {
         };
         let s = p.samples();
         let mean_y = s.iter().map(|x| x.imu.gyro.y).sum::<f64>() / s.len() as f64;
-        // 10 °/s plus the Earth rate's component along the axis, averaged over one turn.
-        assert!((mean_y - 10f64.to_radians()).abs() < 1e-4, "{mean_y}");
+        // 10 °/s plus the Earth rate's component along the axis, constant over the turn.
+        let want = axis_rate_rad_s(&lab, &s[17].angles, 1, 10f64.to_radians());
+        assert!((mean_y - want).abs() < 1e-12, "{mean_y} {want}");
+        assert!((want - 10f64.to_radians()).abs() > 1e-6); // the Earth rate is in it
         let end = s.last().unwrap().angles;
         assert!(angle_difference(end.toolface, 0.0).abs() < 1e-9, "{end:?}"); // 360° in 36 s
         assert!(TurntableProgram {

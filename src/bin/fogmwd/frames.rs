@@ -12,8 +12,12 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct FramesArgs {
     /// Binary frame log to write (58 bytes per frame, src/frame/mod.rs layout)
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "describe")]
+    pub out: Option<PathBuf>,
+    /// Print the frame layout, status bits, CRC and scales as JSON (for tools such as the HIL
+    /// bench, which patch frames without restating the layout) and exit
+    #[arg(long, conflicts_with = "out")]
+    pub describe: bool,
     /// CSV of the drilling inputs and the truth per frame (default: OUT with .csv appended)
     #[arg(long)]
     pub inputs: Option<PathBuf>,
@@ -28,6 +32,13 @@ pub struct FramesArgs {
 }
 
 pub fn run(args: &FramesArgs) -> Result<(), String> {
+    let Some(out) = &args.out else {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&fogmwd::frame::describe()).expect("plain data")
+        );
+        return Ok(());
+    };
     let trajectory = Trajectory::new(args.well.params()).map_err(flag_error)?;
     let recording = match &args.noise {
         Noise::Recorded(path) => Some(fogmwd::sensor::RecordedNoise::load(path)?),
@@ -39,13 +50,13 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
     let inputs = args
         .inputs
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{}.csv", args.out.display())));
+        .unwrap_or_else(|| PathBuf::from(format!("{}.csv", out.display())));
     let create = |p: &PathBuf| {
         File::create(p)
             .map(BufWriter::new)
             .map_err(|e| format!("cannot create {}: {e}", p.display()))
     };
-    let (mut bin, mut csv) = (create(&args.out)?, create(&inputs)?);
+    let (mut bin, mut csv) = (create(out)?, create(&inputs)?);
     let io = |e: std::io::Error| format!("writing frames: {e}");
     writeln!(csv, "time_s,drilling,tally_md_m,connection,truth_inclination_deg,truth_azimuth_deg,truth_toolface_deg").map_err(io)?;
     let mut n = 0u64;
@@ -74,7 +85,7 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
     csv.flush().map_err(io)?;
     eprintln!(
         "fogmwd: wrote {n} frames to {} and their inputs to {}",
-        args.out.display(),
+        out.display(),
         inputs.display()
     );
     Ok(())
