@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import binascii
+import gc
 import json
 import math
 import os
@@ -140,6 +141,9 @@ def parser() -> argparse.ArgumentParser:
 
     g = p.add_argument_group("streaming")
     g.add_argument("--realtime", action="store_true", help="pace one step per 10 ms on an absolute monotonic clock")
+    g.add_argument("--rt-priority", type=_count("--rt-priority", 99),
+                   help="run the streaming loop under SCHED_FIFO at this priority (1-99; needs the "
+                        "privilege, as on a real bench) so other work on the machine cannot delay a step")
     g.add_argument("--max-frames", type=_count("--max-frames"), help="stream only the first N frames")
     g.add_argument("--max-deadline-misses", type=_count("--max-deadline-misses"), default=0,
                    help="steps finishing later than the 10 ms budget accepted (default 0)")
@@ -383,29 +387,40 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         words = [np.frombuffer(f + pad, dtype="<i4").tolist() for _, f in delivered]
         period_ns = layout.period_us * 1000
         latency_ns = np.zeros(len(words), dtype=np.int64)
+        compute_ns = np.zeros(len(words), dtype=np.int64)
         saturated_seen = 0
         verdicts = [0, 0, 0]
         h = layout.period_us * 1e-6
         t = 0.0
-        start = time.monotonic_ns() + 20_000_000  # 20 ms to settle before the first release
-        for k, w in enumerate(words):
-            release = start + k * period_ns
-            if args.realtime:
-                now = time.monotonic_ns()
-                if now < release:
-                    time.sleep((release - now) * 1e-9)
-            else:
-                release = time.monotonic_ns()
-            word_val[:] = w
-            fmu.fmi2SetInteger(fmu.component, word_vr, nwords, word_val)
-            fmu.fmi2DoStep(fmu.component, t, h, 1)
-            fmu.fmi2GetInteger(fmu.component, out_vr, 2, out_val)
-            latency_ns[k] = time.monotonic_ns() - release
-            t += h
-            v = out_val[0]
-            verdicts[v] += 1
-            if v != 2 and out_val[1] & sat_mask:
-                saturated_seen += 1
+        policy = set_priority(args.rt_priority)
+        # No collector pauses inside the loop (it allocates little; collected after).
+        gc.disable()
+        try:
+            start = time.monotonic_ns() + 20_000_000  # 20 ms to settle before the first release
+            for k, w in enumerate(words):
+                release = start + k * period_ns
+                if args.realtime:
+                    now = time.monotonic_ns()
+                    if now < release:
+                        time.sleep((release - now) * 1e-9)
+                begin = time.monotonic_ns()
+                if not args.realtime:
+                    release = begin
+                word_val[:] = w
+                fmu.fmi2SetInteger(fmu.component, word_vr, nwords, word_val)
+                fmu.fmi2DoStep(fmu.component, t, h, 1)
+                fmu.fmi2GetInteger(fmu.component, out_vr, 2, out_val)
+                end = time.monotonic_ns()
+                latency_ns[k] = end - release
+                compute_ns[k] = end - begin
+                t += h
+                v = out_val[0]
+                verdicts[v] += 1
+                if v != 2 and out_val[1] & sat_mask:
+                    saturated_seen += 1
+        finally:
+            gc.enable()
+            restore_priority(policy)
         names = [f"frames.{c}" for c in COUNTERS]
         counts = dict(zip(COUNTERS, fmu.getInteger([vrs[n] for n in names])))
         jitter_max_s, jitter_std_s = fmu.getReal([vrs["frames.jitterMax"], vrs["frames.jitterStd"]])
@@ -414,22 +429,49 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         fmu.freeInstance()
     finally:
         shutil.rmtree(unzip, ignore_errors=True)
-    lat_ms = latency_ns / 1e6
+    lat_ms, cmp_ms = latency_ns / 1e6, compute_ns / 1e6
     budget_ms = layout.period_us / 1000
+    pct = lambda x: float(np.percentile(x, 99.9)) if len(x) else 0.0  # noqa: E731
     latency = {
         "mode": "realtime" if args.realtime else "as fast as possible",
+        "rt_priority": args.rt_priority,
         "steps": len(words),
         "budget_ms": budget_ms,
+        # From the step's release on the absolute schedule to the end of its doStep and read-back.
         "max_ms": float(lat_ms.max()) if len(lat_ms) else 0.0,
-        "p99_9_ms": float(np.percentile(lat_ms, 99.9)) if len(lat_ms) else 0.0,
+        "p99_9_ms": pct(lat_ms),
         "mean_ms": float(lat_ms.mean()) if len(lat_ms) else 0.0,
         "deadline_misses": int((lat_ms > budget_ms).sum()),
+        # The FMU's share: from the start of the step's calls to their end.
+        "compute_max_ms": float(cmp_ms.max()) if len(cmp_ms) else 0.0,
+        "compute_p99_9_ms": pct(cmp_ms),
+        "compute_mean_ms": float(cmp_ms.mean()) if len(cmp_ms) else 0.0,
     }
     fmu_report = {"counts": counts, "jitter_max_us": jitter_max_s * 1e6, "jitter_std_us": jitter_std_s * 1e6,
                   "saturated_frames_seen": saturated_seen,
                   "verdicts": {"accepted": verdicts[0], "repaired": verdicts[1], "rejected": verdicts[2]},
                   "samples": samples, "samples_rejected_by_engine": samples_rejected}
     return fmu_report, latency
+
+
+def set_priority(priority):
+    """SCHED_FIFO for the streaming loop; returns what to restore."""
+    if priority is None:
+        return None
+    if not hasattr(os, "sched_setscheduler"):
+        raise BenchError("--rt-priority: this platform has no sched_setscheduler")
+    old = (os.sched_getscheduler(0), os.sched_getparam(0))
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (PermissionError, OSError) as e:
+        raise BenchError(f"--rt-priority {priority}: SCHED_FIFO refused ({e}); run without it or with the privilege "
+                         "(CAP_SYS_NICE)") from None
+    return old
+
+
+def restore_priority(old):
+    if old is not None:
+        os.sched_setscheduler(0, old[0], old[1])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -590,8 +632,11 @@ def print_report(r: dict):
     print(f"faults injected: drop {len(f['drop'])}, duplicate {len(f['duplicate'])}, reorder {len(f['reorder'])}, "
           f"crc {len(f['crc'])}, jitter ±{f['jitter_us']} us, saturated {f['saturated_frames']} frames")
     lat = r["latency"]
-    print(f"latency ({lat['mode']}, {lat['steps']} steps, budget {lat['budget_ms']} ms): max {lat['max_ms']:.3f} ms, "
-          f"p99.9 {lat['p99_9_ms']:.3f} ms, mean {lat['mean_ms']:.3f} ms, deadline misses {lat['deadline_misses']}")
+    print(f"latency ({lat['mode']}{', SCHED_FIFO ' + str(lat['rt_priority']) if lat['rt_priority'] else ''}, "
+          f"{lat['steps']} steps, budget {lat['budget_ms']} ms): max {lat['max_ms']:.3f} ms, "
+          f"p99.9 {lat['p99_9_ms']:.3f} ms, mean {lat['mean_ms']:.3f} ms, deadline misses {lat['deadline_misses']}; "
+          f"FMU step max {lat['compute_max_ms']:.3f} ms, p99.9 {lat['compute_p99_9_ms']:.3f} ms, "
+          f"mean {lat['compute_mean_ms']:.3f} ms")
     print("PASS" if r["pass"] else "FAIL")
 
 

@@ -90,7 +90,12 @@ const GAUSS: [(f64, f64); 3] = [
 /// `table_rate_rad_s` from an attitude `angles` (any attitude of the turn: the axis stays fixed
 /// in the local frame, so the Earth rate's component along it is constant):
 /// `ω_k = rate + (C_n^b ω_ie^n)_k`.
-pub fn axis_rate_rad_s(position: &Position, angles: &SurveyAngles, axis: usize, table_rate_rad_s: f64) -> f64 {
+pub fn axis_rate_rad_s(
+    position: &Position,
+    angles: &SurveyAngles,
+    axis: usize,
+    table_rate_rad_s: f64,
+) -> f64 {
     let w_ie = earth::earth_rate_enu(position.latitude);
     table_rate_rad_s + (angles.c_nb() * w_ie)[axis]
 }

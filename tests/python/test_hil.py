@@ -156,21 +156,26 @@ def test_a_rate_program_checks_the_gyro_scale_factor(bench):
 
 @pytest.mark.skipif(not RECORDING.exists(), reason=f"the shared recording is absent: {RECORDING}")
 def test_recorded_noise_levels_within_the_limits_and_reports_the_gyrocompass_limit(bench):
-    # Minutes 9-16 of the vehicle log (540-960 s) are its calm stretch; before them the platform
-    # moves. Six 60 s dwells (360 s) replay the window once without wrapping.
+    # The vehicle log is calm from 600 s to 960 s: per-minute means of all six channels agree
+    # there (x gyro within 0.3 deg/h, accelerometers within 0.5 mg). The minute before (540-600 s)
+    # follows a 0.6 deg platform tilt at 480-540 s and its x gyro mean is 1.2 deg/h off (hil/README.md);
+    # from 960 s the platform moves again. Six 60 s dwells replay the 360 s once, without wrapping.
     positions = "5,0,0;30,60,45;45,120,90;60,180,-45;90,240,180;120,300,-90"
     proc, r = bench("--positions", positions, "--dwell-s", 60, "--noise", f"recorded:{RECORDING}",
-                    "--noise-format", "psins", "--record-from-s", 540, "--record-to-s", 960, expect=0)
+                    "--noise-format", "psins", "--record-from-s", 600, "--record-to-s", 960, expect=0)
     adds_up(r)
     d = r["analysis"]["description"]
-    assert d["recorded_wraps"] == 0 and d["record_window_s"] == [540.0, 960.0]
+    assert d["recorded_wraps"] == 1 and d["record_window_s"] == [600.0, 960.0]  # once round, exactly
+    assert d["frames"] == 36000
     for p in r["analysis"]["positions"]:
         assert p["commanded_deg"][0] >= 5
         assert abs(p["inclination_error_deg"]) < 0.05, p
         assert abs(p["toolface_error_deg"]) < 0.1, p
-        # Beside the gyrocompass error: the limit of the injected 0.2 °/h bias and the noise term.
+        # Beside the gyrocompass error: the limit of the injected 0.2 deg/h bias and the noise term;
+        # the error is what they explain (within the limit plus 3 sigma of the noise).
         assert p["azimuth_limit_source"] == "injected"
         assert 0 < p["azimuth_limit_deg"] < 2 and p["azimuth_noise_deg"] > 0
+        assert abs(p["azimuth_error_deg"]) < p["azimuth_limit_deg"] + 3 * p["azimuth_noise_deg"], p
         print(f"I {p['commanded_deg'][0]:5.1f}: dI {p['inclination_error_deg']:+.4f} dT {p['toolface_error_deg']:+.4f} "
               f"dA {p['azimuth_error_deg']:+.3f} (limit {p['azimuth_limit_deg']:.3f}, noise {p['azimuth_noise_deg']:.3f})")
 
@@ -180,9 +185,9 @@ def test_the_recorded_replay_removes_the_mean_and_adds_the_fixed_biases(fogmwd_b
     # A program exactly as long as the window replays each row once: the mean of the errors put
     # on the ideal signals is then the injected bias alone.
     log = tmp_path / "rec.bin"
-    subprocess.run([fogmwd_bin, "turntable", "--out", log, "--dwell-s", 10, "--noise", f"recorded:{RECORDING}",
-                    "--noise-format", "psins", "--record-from-s", 540, "--record-to-s", 600,
-                    "--gyro-bias-deg-h", "0.3,-0.2,0.1"], check=True, capture_output=True)
+    cmd = ["turntable", "--out", log, "--dwell-s", 10, "--noise", f"recorded:{RECORDING}",
+           "--noise-format", "psins", "--record-from-s", 540, "--record-to-s", 600, "--gyro-bias-deg-h", "0.3,-0.2,0.1"]
+    subprocess.run([fogmwd_bin, *map(str, cmd)], check=True, capture_output=True)
     d = json.loads(pathlib.Path(f"{log}.json").read_text())
     assert d["frames"] == 6000 and d["recorded_wraps"] == 1  # exactly once round: back at the start
     assert max(map(abs, d["residual_mean_gyro_deg_h"])) < 1e-9
@@ -191,18 +196,27 @@ def test_the_recorded_replay_removes_the_mean_and_adds_the_fixed_biases(fogmwd_b
 
 
 def test_calibration_through_the_bench_recovers_the_injected_values(bench):
-    # Six positions × 5 min (30 min of frames) of synthetic prototype output: the documented CI
-    # length; the 6 × 30 min program is reported in hil/README.md.
+    # Six positions x 5 min (30 min of frames) of synthetic prototype output: the CI length. The
+    # gyro-bias estimate averages 1800 s of Table 3 noise (ARW 1.2-1.4 deg/h*sqrt(s), a 30 s
+    # Gauss-Markov bias of 0.22-0.29 deg/h): its 1 sigma is 0.05-0.06 deg/h, so 0.05 deg/h needs the
+    # 6 x 30 min program (1 sigma 0.02 deg/h; run and reported in hil/README.md); here 3 sigma.
     _, r = bench("--positions", "six-position", "--dwell-s", 300, "--seed", 11,
                  "--accel-bias-m-s2", "1e-3,-5e-4,2e-3", "--accel-scale-factor-ppm", "50,-40,60",
                  "--gyro-bias-deg-h", "0.2,-0.1,0.3",
                  "--max-accel-bias-error-ug", 20, "--max-accel-scale-factor-error-ppm", 50,
-                 "--max-gyro-bias-error-deg-h", 0.1, expect=0)
+                 "--max-gyro-bias-error-deg-h", 0.18, expect=0)
     adds_up(r)
-    e = r["analysis"]["calibration"]["errors"]
+    cal = r["analysis"]["calibration"]
+    assert cal["injected"]["accel_scale_factor_ppm"] == [50, -40, 60]
+    e = cal["errors"]
     print("calibration errors, 6 x 300 s:", e)
     assert max(map(abs, e["accel_bias_ug"])) < 20
     assert max(map(abs, e["accel_scale_factor_ppm"])) < 50
+    assert max(map(abs, e["gyro_bias_deg_h"])) < 0.18
+    # A tighter gyro limit than the program can reach fails by name.
+    proc, _ = bench("--positions", "six-position", "--dwell-s", 30, "--seed", 11,
+                    "--gyro-bias-deg-h", "0.2,-0.1,0.3", "--max-gyro-bias-error-deg-h", 0.001, expect=1)
+    assert "calibration: gyro bias" in proc.stderr and "--max-gyro-bias-error-deg-h 0.001" in proc.stderr
 
 
 def test_a_real_time_run_paces_each_step_and_reports_its_latency(bench):

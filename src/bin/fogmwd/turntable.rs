@@ -104,6 +104,16 @@ pub struct TurntableArgs {
     pub longitude_deg: f64,
     #[arg(long, default_value_t = 380.0, allow_hyphen_values = true)]
     pub height_m: f64,
+    #[command(flatten)]
+    pub limits: Box<LimitArgs>,
+    /// Print the report as JSON
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The limits of `--analyse` (boxed in the arguments: they are most of their size).
+#[derive(clap::Args)]
+pub struct LimitArgs {
     /// Largest static inclination error accepted at inclinations of 5° to 175° (deg)
     #[arg(long, default_value_t = 0.05)]
     pub max_inclination_error_deg: f64,
@@ -140,9 +150,6 @@ pub struct TurntableArgs {
     /// checked)
     #[arg(long)]
     pub max_gyro_scale_factor_error_ppm: Option<f64>,
-    /// Print the report as JSON
-    #[arg(long)]
-    pub json: bool,
 }
 
 fn triple(flag: &str, spec: &str, range: (f64, f64), unit: &str) -> Result<[f64; 3], String> {
@@ -152,7 +159,10 @@ fn triple(flag: &str, spec: &str, range: (f64, f64), unit: &str) -> Result<[f64;
         .collect::<Result<_, _>>()
         .map_err(|e| format!("--{flag} `{spec}`: {e} (accepted: three numbers x,y,z)"))?;
     match v[..] {
-        [x, y, z] if v.iter().all(|a| a.is_finite() && (range.0..=range.1).contains(a)) => {
+        [x, y, z]
+            if v.iter()
+                .all(|a| a.is_finite() && (range.0..=range.1).contains(a)) =>
+        {
             Ok([x, y, z])
         }
         _ => Err(format!(
@@ -202,8 +212,8 @@ fn rate_steps(spec: &str) -> Result<Vec<TurntableStep>, String> {
                 Some("z") => 2,
                 _ => {
                     return Err(format!(
-                        "--rates `{p}`: axis accepted: x, y or z, then RATE_DEG_S,DURATION_S[,I,A,T]"
-                    ))
+                    "--rates `{p}`: axis accepted: x, y or z, then RATE_DEG_S,DURATION_S[,I,A,T]"
+                ))
                 }
             };
             let v = numbers("rates", &fields[1..].join(","))?;
@@ -256,7 +266,8 @@ impl Injected {
                 gyro_scale_factor_ppm: [0.0; 3],
             });
         }
-        let paper = FixedBias::paper();
+        // The paper's fixed biases (§4.2), as the preset states them.
+        let paper = SensorErrorParams::paper();
         let get = |f: &Option<String>, name, range, unit, default: [f64; 3]| match f {
             Some(s) => triple(name, s, range, unit),
             None => Ok(default),
@@ -267,7 +278,7 @@ impl Injected {
                 "accel-bias-m-s2",
                 (-1.0, 1.0),
                 "m/s²",
-                paper.accel.into(),
+                paper.accel.map(|a| a.constant_bias_m_s2),
             )?,
             accel_scale_factor_ppm: get(
                 &args.accel_scale_factor_ppm,
@@ -281,7 +292,7 @@ impl Injected {
                 "gyro-bias-deg-h",
                 (-1e3, 1e3),
                 "°/h",
-                paper.gyro.map(|g| g / RAD_S_PER_DEG_H).into(),
+                paper.gyro.map(|g| g.constant_bias_deg_per_h),
             )?,
             gyro_scale_factor_ppm: get(
                 &args.gyro_scale_factor_ppm,
@@ -316,8 +327,10 @@ struct Description {
     longitude_deg: f64,
     height_m: f64,
     noise: String,
-    /// Replay window of the record (s from its first row) and how often the replay wrapped.
+    /// Replay window of the record (s from its first row), its rows, and how often the replay
+    /// came back to the record's first row (1 when the program is exactly as long as the record).
     record_window_s: Option<[f64; 2]>,
+    recorded_rows: Option<usize>,
     recorded_wraps: usize,
     dwell_s: f64,
     frames: usize,
@@ -337,25 +350,37 @@ pub fn run(args: &TurntableArgs) -> Result<(), String> {
         ("--longitude-deg", args.longitude_deg),
         ("--height-m", args.height_m),
         ("--dwell-s", args.dwell_s),
-        ("--max-inclination-error-deg", args.max_inclination_error_deg),
-        ("--max-toolface-error-deg", args.max_toolface_error_deg),
-        ("--max-jitter-us", args.max_jitter_us),
+        (
+            "--max-inclination-error-deg",
+            args.limits.max_inclination_error_deg,
+        ),
+        (
+            "--max-toolface-error-deg",
+            args.limits.max_toolface_error_deg,
+        ),
+        ("--max-jitter-us", args.limits.max_jitter_us),
     ] {
         if !v.is_finite() {
             return Err(format!("{name} {v}: accepted: a finite number"));
         }
     }
     for (name, v) in [
-        ("--max-azimuth-error-deg", args.max_azimuth_error_deg),
-        ("--max-accel-bias-error-ug", args.max_accel_bias_error_ug),
+        ("--max-azimuth-error-deg", args.limits.max_azimuth_error_deg),
+        (
+            "--max-accel-bias-error-ug",
+            args.limits.max_accel_bias_error_ug,
+        ),
         (
             "--max-accel-scale-factor-error-ppm",
-            args.max_accel_scale_factor_error_ppm,
+            args.limits.max_accel_scale_factor_error_ppm,
         ),
-        ("--max-gyro-bias-error-deg-h", args.max_gyro_bias_error_deg_h),
+        (
+            "--max-gyro-bias-error-deg-h",
+            args.limits.max_gyro_bias_error_deg_h,
+        ),
         (
             "--max-gyro-scale-factor-error-ppm",
-            args.max_gyro_scale_factor_error_ppm,
+            args.limits.max_gyro_scale_factor_error_ppm,
         ),
     ] {
         if let Some(v) = v {
@@ -378,7 +403,10 @@ pub fn run(args: &TurntableArgs) -> Result<(), String> {
     }
 }
 
-fn load_recording(args: &TurntableArgs) -> Result<Option<(RecordedNoise, Option<[f64; 2]>)>, String> {
+/// A record (or its window) and the window's bounds.
+type Recording = (RecordedNoise, Option<[f64; 2]>);
+
+fn load_recording(args: &TurntableArgs) -> Result<Option<Recording>, String> {
     let Noise::Recorded(path) = &args.noise else {
         if args.record_from_s.is_some() || args.record_to_s.is_some() {
             return Err("--record-from-s/--record-to-s need --noise recorded:FILE".into());
@@ -450,9 +478,8 @@ fn write_program(args: &TurntableArgs, lab: &Position, out: &Path) -> Result<(),
     };
     let mut enc = FrameEncoder::new(FrameScales::prototype(), &TimingLimits::default());
     let mut bin = Vec::new();
-    let mut csv = String::from(
-        "time_s,step,inclination_deg,azimuth_deg,toolface_deg,rate_axis,rate_deg_s\n",
-    );
+    let mut csv =
+        String::from("time_s,step,inclination_deg,azimuth_deg,toolface_deg,rate_axis,rate_deg_s\n");
     let mut noise_static: [Vec<f64>; 3] = Default::default();
     let (mut sum_g, mut sum_a, mut n) = (Vector3::zeros(), Vector3::zeros(), 0usize);
     for s in program.samples() {
@@ -482,9 +509,11 @@ fn write_program(args: &TurntableArgs, lab: &Position, out: &Path) -> Result<(),
         ));
     }
     if n == 0 {
-        return Err("the program has no samples: --dwell-s and the rate durations must be at \
+        return Err(
+            "the program has no samples: --dwell-s and the rate durations must be at \
                     least 0.01 s"
-            .into());
+                .into(),
+        );
     }
     let sigma = (0..3)
         .map(|k| std_of_averages(&noise_static[k], 1.0 / RATE_HZ, args.dwell_s))
@@ -505,6 +534,7 @@ fn write_program(args: &TurntableArgs, lab: &Position, out: &Path) -> Result<(),
             Noise::Recorded(p) => format!("recorded {}", p.display()),
         },
         record_window_s: recording.as_ref().and_then(|r| r.1),
+        recorded_rows: rec.map(RecordedNoise::len),
         recorded_wraps: wraps,
         dwell_s: args.dwell_s,
         frames: n,
@@ -534,8 +564,8 @@ fn write_program(args: &TurntableArgs, lab: &Position, out: &Path) -> Result<(),
         out.display(),
         csv_path.display(),
         json_path.display(),
-        if wraps > 0 {
-            format!(" (the recorded noise wrapped round {wraps} times: the program is longer than the record)")
+        if rec.is_some_and(|r| n > r.len()) {
+            format!(" (the program is longer than the record: its rows were replayed again, {wraps} wraps)")
         } else {
             String::new()
         }
@@ -569,7 +599,11 @@ fn read_rows(csv_path: &Path) -> Result<Vec<Row>, String> {
             ));
         }
         if v[1] < 0.0 || v[1].fract() != 0.0 || v[1] > 1e6 {
-            return Err(format!("{}: step {}: accepted: an integer 0 to 1e6", at(), v[1]));
+            return Err(format!(
+                "{}: step {}: accepted: an integer 0 to 1e6",
+                at(),
+                v[1]
+            ));
         }
         let angles = angles_deg(&at(), &v[2..5])?;
         let rate = if v.len() == 7 && v[5] >= 0.0 {
@@ -711,21 +745,21 @@ fn analyse(args: &TurntableArgs, lab: &Position, log: &Path) -> Result<(), Strin
         let checked = (5.0..=175.0).contains(&inc);
         let s = &sums[*k];
         let mut pass = true;
-        if checked && di.abs() > args.max_inclination_error_deg {
+        if checked && di.abs() > args.limits.max_inclination_error_deg {
             violations.push(format!(
                 "accuracy: step {k} (I {inc} deg): inclination error {di:.4} deg beyond --max-inclination-error-deg {}",
-                args.max_inclination_error_deg
+                args.limits.max_inclination_error_deg
             ));
             pass = false;
         }
-        if checked && dt.abs() > args.max_toolface_error_deg {
+        if checked && dt.abs() > args.limits.max_toolface_error_deg {
             violations.push(format!(
                 "accuracy: step {k} (I {inc} deg): toolface error {dt:.4} deg beyond --max-toolface-error-deg {}",
-                args.max_toolface_error_deg
+                args.limits.max_toolface_error_deg
             ));
             pass = false;
         }
-        if let Some(m) = args.max_azimuth_error_deg {
+        if let Some(m) = args.limits.max_azimuth_error_deg {
             if da.abs() > m {
                 violations.push(format!(
                     "accuracy: step {k} (I {inc} deg): azimuth error {da:.3} deg beyond --max-azimuth-error-deg {m}"
@@ -759,7 +793,7 @@ fn analyse(args: &TurntableArgs, lab: &Position, log: &Path) -> Result<(), Strin
         let sf_ppm = ((measured - bias) / commanded - 1.0) * 1e6;
         let injected_ppm = injected.map(|i| i.gyro_scale_factor_ppm[axis]);
         let error_ppm = injected_ppm.map(|i| sf_ppm - i);
-        if let (Some(m), Some(e)) = (args.max_gyro_scale_factor_error_ppm, error_ppm) {
+        if let (Some(m), Some(e)) = (args.limits.max_gyro_scale_factor_error_ppm, error_ppm) {
             if e.abs() > m {
                 violations.push(format!(
                     "calibration: step {k} gyro {} scale factor {sf_ppm:.1} ppm, {e:.1} ppm from the injected value, beyond --max-gyro-scale-factor-error-ppm {m}",
@@ -780,13 +814,18 @@ fn analyse(args: &TurntableArgs, lab: &Position, log: &Path) -> Result<(), Strin
         }));
     }
 
-    let calibration_json = calibration_report(args, calibration.as_ref(), injected.as_ref(), &mut violations);
+    let calibration_json = calibration_report(
+        args,
+        calibration.as_ref(),
+        injected.as_ref(),
+        &mut violations,
+    );
 
     let counts = stream.checker.counts();
     let jitter = stream.checker.jitter();
     timing_violations(args, &counts, jitter.max_abs_us, &mut violations);
     let sat_total: u64 = sums.iter().map(|s| s.excluded as u64).sum();
-    if sat_total > args.max_saturated_frames {
+    if sat_total > args.limits.max_saturated_frames {
         let axes: Vec<String> = (0..3)
             .filter(|&k| saturated[k] > 0)
             .map(|k| format!("{} {}", AXES[k], saturated[k]))
@@ -799,7 +838,7 @@ fn analyse(args: &TurntableArgs, lab: &Position, log: &Path) -> Result<(), Strin
             } else {
                 String::new()
             },
-            args.max_saturated_frames
+            args.limits.max_saturated_frames
         ));
     }
     let out = json!({
@@ -895,11 +934,31 @@ fn calibration_report(
         let sf: Vec<f64> = (0..3)
             .map(|k| c.accel_scale_factor_ppm[k] - i.accel_scale_factor_ppm[k])
             .collect();
-        let gb: Vec<f64> = (0..3).map(|k| gyro_deg_h[k] - i.gyro_bias_deg_h[k]).collect();
+        let gb: Vec<f64> = (0..3)
+            .map(|k| gyro_deg_h[k] - i.gyro_bias_deg_h[k])
+            .collect();
         for (what, errs, limit, flag, unit) in [
-            ("accelerometer bias", &ab, args.max_accel_bias_error_ug, "max-accel-bias-error-ug", "ug"),
-            ("accelerometer scale factor", &sf, args.max_accel_scale_factor_error_ppm, "max-accel-scale-factor-error-ppm", "ppm"),
-            ("gyro bias", &gb, args.max_gyro_bias_error_deg_h, "max-gyro-bias-error-deg-h", "deg/h"),
+            (
+                "accelerometer bias",
+                &ab,
+                args.limits.max_accel_bias_error_ug,
+                "max-accel-bias-error-ug",
+                "ug",
+            ),
+            (
+                "accelerometer scale factor",
+                &sf,
+                args.limits.max_accel_scale_factor_error_ppm,
+                "max-accel-scale-factor-error-ppm",
+                "ppm",
+            ),
+            (
+                "gyro bias",
+                &gb,
+                args.limits.max_gyro_bias_error_deg_h,
+                "max-gyro-bias-error-deg-h",
+                "deg/h",
+            ),
         ] {
             let Some(m) = limit else { continue };
             for k in 0..3 {
@@ -920,7 +979,7 @@ fn calibration_report(
 }
 
 fn timing_violations(args: &TurntableArgs, c: &TimingCounts, jitter_us: f64, v: &mut Vec<String>) {
-    if c.rejected > args.max_rejected_frames {
+    if c.rejected > args.limits.max_rejected_frames {
         let parts: Vec<String> = [
             ("crc", c.crc_failures),
             ("malformed", c.malformed),
@@ -938,19 +997,19 @@ fn timing_violations(args: &TurntableArgs, c: &TimingCounts, jitter_us: f64, v: 
             "timing: {} frames rejected ({}) beyond --max-rejected-frames {}",
             c.rejected,
             parts.join(", "),
-            args.max_rejected_frames
+            args.limits.max_rejected_frames
         ));
     }
-    if c.repaired > args.max_repaired_frames {
+    if c.repaired > args.limits.max_repaired_frames {
         v.push(format!(
             "timing: repaired {} frames (gaps: {} frames missing) beyond --max-repaired-frames {}",
-            c.repaired, c.missing_frames, args.max_repaired_frames
+            c.repaired, c.missing_frames, args.limits.max_repaired_frames
         ));
     }
-    if jitter_us > args.max_jitter_us {
+    if jitter_us > args.limits.max_jitter_us {
         v.push(format!(
             "timing: jitter {jitter_us} us beyond --max-jitter-us {}",
-            args.max_jitter_us
+            args.limits.max_jitter_us
         ));
     }
 }
