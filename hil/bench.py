@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import argparse
 import binascii
+import ctypes
 import gc
 import json
 import math
 import os
 import pathlib
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -383,8 +385,11 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         out_vr = (fmi2ValueReference * 2)(vrs["frames.lastVerdict"], vrs["frames.lastStatus"])
         out_val = (fmi2Integer * 2)()
         sat_mask = sum(layout.status_bits[f"accel_saturated_{a}"] for a in "xyz")
-        # Words as signed 32-bit integers, prepared before the clock starts.
-        words = [np.frombuffer(f + pad, dtype="<i4").tolist() for _, f in delivered]
+        # All frames as rows of little-endian signed 32-bit words, prepared before the clock
+        # starts; each step copies its row into the ctypes array (no Python objects per step).
+        words = np.frombuffer(b"".join(f + pad for _, f in delivered), dtype="<i4").reshape(-1, nwords)
+        words = np.ascontiguousarray(words, dtype=np.int32)
+        base, row_bytes = words.ctypes.data, 4 * nwords
         period_ns = layout.period_us * 1000
         latency_ns = np.zeros(len(words), dtype=np.int64)
         compute_ns = np.zeros(len(words), dtype=np.int64)
@@ -397,7 +402,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         gc.disable()
         try:
             start = time.monotonic_ns() + 20_000_000  # 20 ms to settle before the first release
-            for k, w in enumerate(words):
+            for k in range(len(words)):
                 release = start + k * period_ns
                 if args.realtime:
                     now = time.monotonic_ns()
@@ -406,7 +411,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
                 begin = time.monotonic_ns()
                 if not args.realtime:
                     release = begin
-                word_val[:] = w
+                ctypes.memmove(word_val, base + k * row_bytes, row_bytes)
                 fmu.fmi2SetInteger(fmu.component, word_vr, nwords, word_val)
                 fmu.fmi2DoStep(fmu.component, t, h, 1)
                 fmu.fmi2GetInteger(fmu.component, out_vr, 2, out_val)
@@ -632,15 +637,22 @@ def print_report(r: dict):
     print(f"faults injected: drop {len(f['drop'])}, duplicate {len(f['duplicate'])}, reorder {len(f['reorder'])}, "
           f"crc {len(f['crc'])}, jitter ±{f['jitter_us']} us, saturated {f['saturated_frames']} frames")
     lat = r["latency"]
-    print(f"latency ({lat['mode']}{', SCHED_FIFO ' + str(lat['rt_priority']) if lat['rt_priority'] else ''}, "
-          f"{lat['steps']} steps, budget {lat['budget_ms']} ms): max {lat['max_ms']:.3f} ms, "
-          f"p99.9 {lat['p99_9_ms']:.3f} ms, mean {lat['mean_ms']:.3f} ms, deadline misses {lat['deadline_misses']}; "
-          f"FMU step max {lat['compute_max_ms']:.3f} ms, p99.9 {lat['compute_p99_9_ms']:.3f} ms, "
-          f"mean {lat['compute_mean_ms']:.3f} ms")
+    if lat["mode"] == "realtime":
+        print(f"latency (realtime{', SCHED_FIFO ' + str(lat['rt_priority']) if lat['rt_priority'] else ''}, "
+              f"{lat['steps']} steps, budget {lat['budget_ms']} ms): max {lat['max_ms']:.3f} ms, "
+              f"p99.9 {lat['p99_9_ms']:.3f} ms, mean {lat['mean_ms']:.3f} ms, deadline misses {lat['deadline_misses']}; "
+              f"FMU step max {lat['compute_max_ms']:.3f} ms, p99.9 {lat['compute_p99_9_ms']:.3f} ms, "
+              f"mean {lat['compute_mean_ms']:.3f} ms")
+    else:
+        print(f"FMU step time (not paced, {lat['steps']} steps): max {lat['compute_max_ms']:.3f} ms, "
+              f"p99.9 {lat['compute_p99_9_ms']:.3f} ms, mean {lat['compute_mean_ms']:.3f} ms")
     print("PASS" if r["pass"] else "FAIL")
 
 
 def main(argv=None) -> int:
+    # A closed pipe (`bench.py | head`) ends the output quietly.
+    if hasattr(signal, "SIGPIPE"):
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     args = parser().parse_args(argv)
     try:
         report = run(args)

@@ -747,14 +747,14 @@ fn analyse(args: &TurntableArgs, lab: &Position, log: &Path) -> Result<(), Strin
         let mut pass = true;
         if checked && di.abs() > args.limits.max_inclination_error_deg {
             violations.push(format!(
-                "accuracy: step {k} (I {inc} deg): inclination error {di:.4} deg beyond --max-inclination-error-deg {}",
+                "accuracy: step {k} (I {inc:.2} deg): inclination error {di:.4} deg beyond --max-inclination-error-deg {}",
                 args.limits.max_inclination_error_deg
             ));
             pass = false;
         }
         if checked && dt.abs() > args.limits.max_toolface_error_deg {
             violations.push(format!(
-                "accuracy: step {k} (I {inc} deg): toolface error {dt:.4} deg beyond --max-toolface-error-deg {}",
+                "accuracy: step {k} (I {inc:.2} deg): toolface error {dt:.4} deg beyond --max-toolface-error-deg {}",
                 args.limits.max_toolface_error_deg
             ));
             pass = false;
@@ -762,7 +762,7 @@ fn analyse(args: &TurntableArgs, lab: &Position, log: &Path) -> Result<(), Strin
         if let Some(m) = args.limits.max_azimuth_error_deg {
             if da.abs() > m {
                 violations.push(format!(
-                    "accuracy: step {k} (I {inc} deg): azimuth error {da:.3} deg beyond --max-azimuth-error-deg {m}"
+                    "accuracy: step {k} (I {inc:.2} deg): azimuth error {da:.3} deg beyond --max-azimuth-error-deg {m}"
                 ));
                 pass = false;
             }
