@@ -660,7 +660,11 @@ def main(argv=None) -> int:
         print(f"bench: error: {e}", file=sys.stderr)
         return 2
     if args.json:
-        pathlib.Path(args.json).write_text(json.dumps(report, indent=1))
+        try:
+            pathlib.Path(args.json).write_text(json.dumps(report, indent=1))
+        except OSError as e:
+            print(f"bench: error: --json {args.json}: {e}", file=sys.stderr)
+            return 2
     if not args.quiet:
         print_report(report)
     for v in report["violations"]:
