@@ -124,6 +124,10 @@ mod tests {
         assert!(matches!(v, Verdict::Repaired { missing: 2, .. }), "{v:?}");
         let s = s.unwrap().sample;
         assert!((s.dt - 0.03).abs() < 1e-12);
-        assert!((s.gyro - rate).norm() < 1e-9, "{:?}", s.gyro);
+        // Within the FOG count's rounding (half a count per 10 ms), not a third of the rate.
+        let half_count = 0.5 * FrameScales::prototype().fog_lsb_rad / 0.01;
+        for k in 0..3 {
+            assert!((s.gyro[k] - rate[k]).abs() <= half_count, "{:?}", s.gyro);
+        }
     }
 }
