@@ -11,7 +11,7 @@
 //! over the step (zero-order hold at the values set before `doStep`), so the sample over
 //! `(t_{k−1}, t_k]` takes the inputs set at the step that contains it.
 
-use crate::variables::{vr, Var, VARIABLES};
+use crate::variables::vr;
 use fogmwd::evaluate::{NavError, RunMaxima};
 use fogmwd::frame::{FrameScales, FrameStream, TimingLimits, Verdict};
 use fogmwd::nav::angles::SurveyAngles;
@@ -24,77 +24,8 @@ use fogmwd::survey::{DrillingInput, Engine, FilterTuning, Method, Solution};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
-/// Every variable's current value, indexed by value reference (one vector per base type; the
-/// entries of other types are unused).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Values {
-    pub real: Vec<f64>,
-    pub integer: Vec<i32>,
-    pub boolean: Vec<bool>,
-    pub string: Vec<String>,
-}
-
-impl Values {
-    /// The start values of the table (outputs start at 0).
-    pub fn start() -> Self {
-        use crate::variables::Start;
-        let n = VARIABLES.len();
-        let mut v = Values {
-            real: vec![0.0; n],
-            integer: vec![0; n],
-            boolean: vec![false; n],
-            string: vec![String::new(); n],
-        };
-        for (i, var) in VARIABLES.iter().enumerate() {
-            match var.start {
-                Start::Real(x) => v.real[i] = x,
-                Start::Integer(x) => v.integer[i] = x,
-                Start::Boolean(x) => v.boolean[i] = x,
-                Start::String(x) => v.string[i] = x.to_string(),
-                Start::None => {}
-            }
-        }
-        v
-    }
-
-    fn r(&self, vr: u32) -> f64 {
-        self.real[vr as usize]
-    }
-    fn i(&self, vr: u32) -> i32 {
-        self.integer[vr as usize]
-    }
-    fn b(&self, vr: u32) -> bool {
-        self.boolean[vr as usize]
-    }
-    fn set(&mut self, vr: u32, x: f64) {
-        self.real[vr as usize] = x;
-    }
-}
-
-/// Checks a Real against its variable's range (FMI 2.0 §2.2.7 `min`/`max`); the message names
-/// the variable and the accepted range.
-pub fn check_real(var: &Var, x: f64) -> Result<(), String> {
-    if x.is_finite() && x >= var.min && x <= var.max {
-        Ok(())
-    } else {
-        Err(format!(
-            "invalid {}: {x} (accepted: finite, {} to {} {})",
-            var.name, var.min, var.max, var.unit
-        ))
-    }
-}
-
-pub fn check_integer(var: &Var, x: i32) -> Result<(), String> {
-    let xf = f64::from(x);
-    if xf >= var.min && xf <= var.max {
-        Ok(())
-    } else {
-        Err(format!(
-            "invalid {}: {x} (accepted: integer {} to {})",
-            var.name, var.min, var.max
-        ))
-    }
-}
+/// The variable values of an instance (the workspace's one definition, in `fmi2`).
+pub use fmi2::Values;
 
 /// How a reading is made from the motion.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -619,7 +550,7 @@ mod tests {
     /// fmu/src/variables.rs and regenerate: FOGMWD_WRITE_MODEL_DESCRIPTION=1 cargo test -p fogmwd-fmu.
     #[test]
     fn start_values_are_the_core_defaults() {
-        let v = Values::start();
+        let v = Values::start(crate::variables::VARIABLES);
         let t = FilterTuning::default();
         assert_eq!(v.r(vr::FILTER_RATE), t.filter_rate_hz);
         assert_eq!(v.r(vr::FILTER_ZUPT_SIGMA), t.zupt_sigma_m_s);

@@ -7,92 +7,10 @@
 //! "structured"`): dots for hierarchy, `[i]` (1-based) for array elements. Angles cross the
 //! boundary in degrees, everything else in SI; the unit is on every Real.
 
-/// FMI 2.0 base types (§2.2.7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Ty {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-/// FMI 2.0 causality (§2.2.7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-}
-
-/// FMI 2.0 variability (§2.2.7): parameters are `fixed` (frozen at ExitInitializationMode),
-/// inputs and outputs `continuous` (Real) or `discrete` (Integer, Boolean).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    Fixed,
-    Discrete,
-    Continuous,
-}
-
-/// A start value; outputs have none (`initial = "calculated"`, §2.2.7 Table).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Start {
-    None,
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-    String(&'static str),
-}
-
-/// One row of the table.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Var {
-    pub name: &'static str,
-    pub vr: u32,
-    pub ty: Ty,
-    pub causality: Causality,
-    pub variability: Variability,
-    /// Unit of a Real (empty for other types, which carry no unit in FMI 2.0).
-    pub unit: &'static str,
-    pub start: Start,
-    /// Accepted range of a settable Real or Integer (inclusive); ±∞ = unbounded.
-    pub min: f64,
-    pub max: f64,
-    pub description: &'static str,
-}
+use fmi2::{variables, Unit};
+pub use fmi2::{Causality, Start, Ty, Var, Variability};
 
 const INF: f64 = f64::INFINITY;
-
-macro_rules! variables {
-    ($( $id:ident = $name:literal, $ty:ident, $caus:ident, $var:ident, $unit:literal,
-        $start:expr, [$min:expr, $max:expr], $desc:literal; )*) => {
-        /// Value references by name (the position in [`VARIABLES`]).
-        #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
-        #[derive(Clone, Copy)]
-        #[repr(u32)]
-        enum Id { $($id),* }
-
-        /// Value references as constants, for the code that reads and writes them.
-        pub mod vr {
-            $(pub const $id: u32 = super::Id::$id as u32;)*
-        }
-
-        /// Every variable; `VARIABLES[vr].vr == vr`.
-        pub const VARIABLES: &[Var] = &[
-            $(Var {
-                name: $name,
-                vr: Id::$id as u32,
-                ty: Ty::$ty,
-                causality: Causality::$caus,
-                variability: Variability::$var,
-                unit: $unit,
-                start: $start,
-                min: $min,
-                max: $max,
-                description: $desc,
-            }),*
-        ];
-    };
-}
 
 use Start::{Boolean as B, Integer as I, None as NO, Real as R, String as S};
 
@@ -310,21 +228,32 @@ variables! {
 
 /// The row of a value reference of the given type, if there is one.
 pub fn lookup(vr: u32, ty: Ty) -> Option<&'static Var> {
-    VARIABLES.get(vr as usize).filter(|v| v.ty == ty)
+    fmi2::lookup(VARIABLES, vr, ty)
+}
+
+const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> Unit {
+    Unit {
+        name,
+        kg,
+        m,
+        s,
+        rad,
+        factor,
+    }
 }
 
 /// Units used by the table, with their SI base-unit exponents and factor (FMI 2.0 §2.2.2):
 /// (name, kg, m, s, rad, factor).
-const UNITS: &[(&str, i32, i32, i32, i32, f64)] = &[
-    ("1", 0, 0, 0, 0, 1.0),
-    ("Hz", 0, 0, -1, 0, 1.0),
-    ("s", 0, 0, 1, 0, 1.0),
-    ("m", 0, 1, 0, 0, 1.0),
-    ("m/s", 0, 1, -1, 0, 1.0),
-    ("m/s2", 0, 1, -2, 0, 1.0),
-    ("rad/s", 0, 0, -1, 1, 1.0),
-    ("deg", 0, 0, 0, 1, std::f64::consts::PI / 180.0),
-    ("deg/h", 0, 0, -1, 1, std::f64::consts::PI / 180.0 / 3600.0),
+const UNITS: &[Unit] = &[
+    unit("1", 0, 0, 0, 0, 1.0),
+    unit("Hz", 0, 0, -1, 0, 1.0),
+    unit("s", 0, 0, 1, 0, 1.0),
+    unit("m", 0, 1, 0, 0, 1.0),
+    unit("m/s", 0, 1, -1, 0, 1.0),
+    unit("m/s2", 0, 1, -2, 0, 1.0),
+    unit("rad/s", 0, 0, -1, 1, 1.0),
+    unit("deg", 0, 0, 0, 1, std::f64::consts::PI / 180.0),
+    unit("deg/h", 0, 0, -1, 1, std::f64::consts::PI / 180.0 / 3600.0),
 ];
 
 /// Units with a half-integer power of time (random-walk densities): FMI 2.0 base units take
@@ -344,198 +273,30 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logAll", "Every message"),
 ];
 
-fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// A Real in the shortest form that parses back to the same `f64` (Rust's `{}` does that).
-fn real(x: f64) -> String {
-    format!("{x:?}")
-}
-
-/// The `<ModelVariables>` … `<ModelStructure>` part: everything the GUID is a hash of.
-fn variables_xml() -> String {
-    use std::fmt::Write;
-    let mut out = String::from("  <ModelVariables>\n");
-    for (i, v) in VARIABLES.iter().enumerate() {
-        let causality = match v.causality {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        };
-        let variability = match v.variability {
-            Variability::Fixed => "fixed",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        };
-        let initial = if v.causality == Causality::Parameter {
-            " initial=\"exact\""
-        } else {
-            ""
-        };
-        let _ = writeln!(
-            out,
-            "    <!-- {} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"{causality}\" variability=\"{variability}\"{initial} description=\"{}\">",
-            i + 1,
-            xml_escape(v.name),
-            v.vr,
-            xml_escape(v.description)
-        );
-        let bounds = |out: &mut String| {
-            if v.causality != Causality::Output {
-                if v.min.is_finite() {
-                    let _ = write!(out, " min=\"{}\"", fmt_bound(v.ty, v.min));
-                }
-                if v.max.is_finite() {
-                    let _ = write!(out, " max=\"{}\"", fmt_bound(v.ty, v.max));
-                }
-            }
-        };
-        let mut elem = String::new();
-        match (v.ty, v.start) {
-            (Ty::Real, start) => {
-                let _ = write!(elem, "      <Real unit=\"{}\"", v.unit);
-                bounds(&mut elem);
-                if let Start::Real(s) = start {
-                    let _ = write!(elem, " start=\"{}\"", real(s));
-                }
-            }
-            (Ty::Integer, start) => {
-                elem.push_str("      <Integer");
-                bounds(&mut elem);
-                if let Start::Integer(s) = start {
-                    let _ = write!(elem, " start=\"{s}\"");
-                }
-            }
-            (Ty::Boolean, start) => {
-                elem.push_str("      <Boolean");
-                if let Start::Boolean(s) = start {
-                    let _ = write!(elem, " start=\"{s}\"");
-                }
-            }
-            (Ty::String, start) => {
-                elem.push_str("      <String");
-                if let Start::String(s) = start {
-                    let _ = write!(elem, " start=\"{}\"", xml_escape(s));
-                }
-            }
-        }
-        elem.push_str("/>\n");
-        out.push_str(&elem);
-        out.push_str("    </ScalarVariable>\n");
-    }
-    out.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
-    let outputs: Vec<usize> = VARIABLES
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| i + 1)
-        .collect();
-    for i in &outputs {
-        let _ = writeln!(out, "      <Unknown index=\"{i}\"/>");
-    }
-    out.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-    for i in &outputs {
-        let _ = writeln!(out, "      <Unknown index=\"{i}\"/>");
-    }
-    out.push_str("    </InitialUnknowns>\n  </ModelStructure>\n");
-    out
-}
-
-fn fmt_bound(ty: Ty, x: f64) -> String {
-    match ty {
-        Ty::Integer => format!("{}", x as i64),
-        _ => real(x),
-    }
-}
-
-/// 128-bit FNV-1a (two 64-bit lanes with distinct offset bases) of the text.
-fn fnv1a_128(text: &str) -> [u64; 2] {
-    const PRIME: u64 = 0x0000_0100_0000_01b3;
-    let mut lanes = [0xcbf2_9ce4_8422_2325u64, 0x6c62_272e_07bb_0142u64];
-    for (n, lane) in lanes.iter_mut().enumerate() {
-        for b in text.bytes().chain(std::iter::once(n as u8)) {
-            *lane ^= u64::from(b);
-            *lane = lane.wrapping_mul(PRIME);
-        }
-    }
-    lanes
-}
+/// Everything of FogMwd's `modelDescription.xml` besides the variables.
+const DESCRIPTION: fmi2::Description = fmi2::Description {
+    model_identifier: "FogMwd",
+    description: "FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)",
+    generated_from: "fmu/src/variables.rs",
+    generation_tool: concat!("fogmwd ", env!("CARGO_PKG_VERSION")),
+    units: UNITS,
+    units_without_base: UNITS_WITHOUT_BASE,
+    log_categories: LOG_CATEGORIES,
+    // The standard run (paper §4.1): 5100 s; a 1 s communication step keeps a default run
+    // small, and the running-maximum outputs make the result independent of it.
+    default_experiment: (0.0, 5100.0, 1.0),
+    variables: VARIABLES,
+};
 
 /// The GUID: a hash of the variable table's XML, so it changes whenever the table does
 /// (FMI 2.0 §2.2.1: the guid identifies the modelDescription the binary was built for).
 pub fn guid() -> String {
-    let [a, b] = fnv1a_128(&variables_xml());
-    format!(
-        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-        a >> 32,
-        (a >> 16) & 0xffff,
-        a & 0xffff,
-        b >> 48,
-        b & 0xffff_ffff_ffff
-    )
+    fmi2::description::guid(VARIABLES)
 }
 
 /// The complete `modelDescription.xml` (FMI 2.0 §2.2).
 pub fn model_description() -> String {
-    use std::fmt::Write;
-    let mut out = String::new();
-    out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    out.push_str(
-        "<!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->\n",
-    );
-    let _ = writeln!(
-        out,
-        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"FogMwd\" guid=\"{}\" \
-         description=\"FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)\" \
-         generationTool=\"fogmwd {}\" variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">",
-        guid(),
-        env!("CARGO_PKG_VERSION")
-    );
-    out.push_str(
-        "  <CoSimulation modelIdentifier=\"FogMwd\" canHandleVariableCommunicationStepSize=\"true\" \
-         canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" canNotUseMemoryManagementFunctions=\"true\" \
-         canBeInstantiatedOnlyOncePerProcess=\"false\" needsExecutionTool=\"false\" \
-         canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" \
-         providesDirectionalDerivative=\"false\"/>\n",
-    );
-    out.push_str("  <UnitDefinitions>\n");
-    for (name, kg, m, s, rad, factor) in UNITS {
-        let mut base = String::new();
-        for (k, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
-            if *e != 0 {
-                let _ = write!(base, " {k}=\"{e}\"");
-            }
-        }
-        if *factor != 1.0 {
-            let _ = write!(base, " factor=\"{}\"", real(*factor));
-        }
-        let _ = writeln!(
-            out,
-            "    <Unit name=\"{name}\">\n      <BaseUnit{base}/>\n    </Unit>"
-        );
-    }
-    for name in UNITS_WITHOUT_BASE {
-        let _ = writeln!(out, "    <Unit name=\"{name}\"/>");
-    }
-    out.push_str("  </UnitDefinitions>\n  <LogCategories>\n");
-    for (name, desc) in LOG_CATEGORIES {
-        let _ = writeln!(
-            out,
-            "    <Category name=\"{name}\" description=\"{}\"/>",
-            xml_escape(desc)
-        );
-    }
-    out.push_str("  </LogCategories>\n");
-    // The standard run (paper §4.1): 5100 s; a 1 s communication step keeps a default run
-    // small, and the running-maximum outputs make the result independent of it.
-    out.push_str("  <DefaultExperiment startTime=\"0.0\" stopTime=\"5100.0\" stepSize=\"1.0\"/>\n");
-    out.push_str(&variables_xml());
-    out.push_str("</fmiModelDescription>\n");
-    out
+    fmi2::description::model_description(&DESCRIPTION)
 }
 
 #[cfg(test)]
@@ -544,21 +305,7 @@ mod tests {
 
     #[test]
     fn value_references_are_positions_and_names_are_unique() {
-        let mut names = std::collections::HashSet::new();
-        for (i, v) in VARIABLES.iter().enumerate() {
-            assert_eq!(v.vr as usize, i);
-            assert!(names.insert(v.name), "duplicate {}", v.name);
-            assert!(!v.description.is_empty(), "{} has no description", v.name);
-            if v.ty == Ty::Real {
-                assert!(
-                    UNITS.iter().any(|u| u.0 == v.unit) || UNITS_WITHOUT_BASE.contains(&v.unit),
-                    "{} has unit {:?} with no definition",
-                    v.name,
-                    v.unit
-                );
-            }
-            assert_eq!(v.causality == Causality::Output, v.start == Start::None);
-        }
+        fmi2::description::check_table(&DESCRIPTION).unwrap();
     }
 
     #[test]
@@ -578,14 +325,5 @@ mod tests {
             "modelDescription/modelDescription.xml is out of date with fmu/src/variables.rs: \
              regenerate it with FOGMWD_WRITE_MODEL_DESCRIPTION=1 cargo test -p fogmwd-fmu"
         );
-    }
-
-    #[test]
-    fn guid_changes_with_the_table() {
-        let g = guid();
-        assert_eq!(g.len(), 38);
-        let [a, _] = fnv1a_128(&variables_xml());
-        let [b, _] = fnv1a_128(&(variables_xml() + " "));
-        assert_ne!(a, b);
     }
 }
