@@ -1,5 +1,7 @@
 //! `fogmwd fmu`: builds and packs the FMI 2.0 co-simulation FMU `target/fmu/FogMwd.fmu`
-//! (FMI 2.0 §2.3 archive layout):
+//! (FMI 2.0 §2.3 archive layout), or with `--model DrillModel` the drilling-model FMU
+//! `target/fmu/DrillModel.fmu` (`modelDescription.xml` from `drillmodel/modelDescription.xml`,
+//! `binaries/linux64/DrillModel.so` from the `fogmwd-drillmodel` crate, its documentation):
 //!
 //! ```text
 //! modelDescription.xml          the checked-in modelDescription/modelDescription.xml
@@ -23,15 +25,40 @@ use zip::write::SimpleFileOptions;
 /// The repository the binary was built from (the workspace root).
 const REPO: &str = env!("CARGO_MANIFEST_DIR");
 const MODEL_DESCRIPTION: &str = include_str!("../../../modelDescription/modelDescription.xml");
+const DRILL_MODEL_DESCRIPTION: &str = include_str!("../../../drillmodel/modelDescription.xml");
 const NOISE_FILE: &str = "noise_default.txt";
 const NOISE_DURATION_S: f64 = 120.0;
 
+/// The workspace's FMUs.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FmuModel {
+    /// The surveying unit (the `fogmwd-fmu` crate)
+    #[value(name = "FogMwd")]
+    FogMwd,
+    /// The drilling model that drives it in examples/coupled (the `fogmwd-drillmodel` crate)
+    #[value(name = "DrillModel")]
+    DrillModel,
+}
+
+impl FmuModel {
+    /// (model identifier, cargo package, modelDescription.xml)
+    fn parts(self) -> (&'static str, &'static str, &'static str) {
+        match self {
+            FmuModel::FogMwd => ("FogMwd", "fogmwd-fmu", MODEL_DESCRIPTION),
+            FmuModel::DrillModel => ("DrillModel", "fogmwd-drillmodel", DRILL_MODEL_DESCRIPTION),
+        }
+    }
+}
+
 #[derive(clap::Args)]
 pub struct FmuArgs {
-    /// Where to write the FMU (default: target/fmu/FogMwd.fmu in the repository)
+    /// Which FMU to pack
+    #[arg(long, value_enum, default_value = "FogMwd")]
+    pub model: FmuModel,
+    /// Where to write the FMU (default: target/fmu/<model>.fmu in the repository)
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Do not run `cargo build --release -p fogmwd-fmu`; pack the library already built
+    /// Do not run `cargo build --release -p <the model's crate>`; pack the library already built
     #[arg(long)]
     pub no_build: bool,
 }
@@ -43,22 +70,36 @@ fn target_dir() -> PathBuf {
 }
 
 pub fn run(args: &FmuArgs) -> Result<(), String> {
+    let (id, package, description) = args.model.parts();
     if !args.no_build {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let status = Command::new(&cargo)
-            .args(["build", "--release", "-p", "fogmwd-fmu"])
+            .args(["build", "--release", "-p", package])
             .current_dir(REPO)
             .status()
             .map_err(|e| format!("running {cargo} build: {e} (or use --no-build)"))?;
         if !status.success() {
             return Err(format!(
-                "{cargo} build --release -p fogmwd-fmu failed ({status})"
+                "{cargo} build --release -p {package} failed ({status})"
             ));
         }
     }
-    let lib = target_dir().join("release").join("libFogMwd.so");
+    let lib = target_dir().join("release").join(format!("lib{id}.so"));
     let binary = std::fs::read(&lib)
         .map_err(|e| format!("reading the FMU library {}: {e}", lib.display()))?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| target_dir().join("fmu").join(format!("{id}.fmu")));
+    let so_entry = format!("binaries/linux64/{id}.so");
+    if args.model == FmuModel::DrillModel {
+        let entries: [(&str, &[u8]); 3] = [
+            ("modelDescription.xml", description.as_bytes()),
+            (&so_entry, &binary),
+            ("documentation/index.html", DRILL_DOCUMENTATION.as_bytes()),
+        ];
+        return write_fmu(&out, &entries);
+    }
 
     let mut params = SensorErrorParams::paper();
     params.sample_rate_hz = 100.0;
@@ -74,25 +115,26 @@ pub fn run(args: &FmuArgs) -> Result<(), String> {
         .write(&mut noise_text)
         .map_err(|e| format!("writing the noise file: {e}"))?;
 
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| target_dir().join("fmu").join("FogMwd.fmu"));
+    let noise_entry = format!("resources/{NOISE_FILE}");
+    let entries: [(&str, &[u8]); 4] = [
+        ("modelDescription.xml", description.as_bytes()),
+        (&so_entry, &binary),
+        (&noise_entry, &noise_text),
+        ("documentation/index.html", DOCUMENTATION.as_bytes()),
+    ];
+    write_fmu(&out, &entries)
+}
+
+/// Writes the archive (deflated entries, in the order given).
+fn write_fmu(out: &Path, entries: &[(&str, &[u8])]) -> Result<(), String> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
     }
     let file =
-        std::fs::File::create(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
+        std::fs::File::create(out).map_err(|e| format!("creating {}: {e}", out.display()))?;
     let mut zip = zip::ZipWriter::new(std::io::BufWriter::new(file));
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let noise_entry = format!("resources/{NOISE_FILE}");
-    let entries: [(&str, &[u8]); 4] = [
-        ("modelDescription.xml", MODEL_DESCRIPTION.as_bytes()),
-        ("binaries/linux64/FogMwd.so", &binary),
-        (&noise_entry, &noise_text),
-        ("documentation/index.html", DOCUMENTATION.as_bytes()),
-    ];
-    for (name, bytes) in entries {
+    for &(name, bytes) in entries {
         zip.start_file(name, opts)
             .and_then(|_| zip.write_all(bytes).map_err(Into::into))
             .map_err(|e| format!("writing {name} into {}: {e}", out.display()))?;
@@ -102,6 +144,31 @@ pub fn run(args: &FmuArgs) -> Result<(), String> {
     eprintln!("fogmwd: wrote {}", out.display());
     Ok(())
 }
+
+const DRILL_DOCUMENTATION: &str = r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>DrillModel FMU</title></head>
+<body>
+<h1>DrillModel: a drilling plan as the bottom-hole assembly's true motion (FMI 2.0 co-simulation)</h1>
+<p>The parameters are a drilling plan: the tie-in (<code>initial.*</code>, named as FogMwd's),
+build and turn rates per 30 m, rate of penetration, stand length (a pipe connection at the start
+of each stop), connection and ramp durations, string rotation, and the plan's duration. The
+kinematics are FogMwd's own trajectory generator, so the default plan is the paper's standard
+well (35&deg; N, 116&deg; E, h = &minus;1000 m, inclination 20&deg; to 50&deg;, 2 m/min, a
+connection every 10 m, 5100 s).</p>
+<p>The outputs are FogMwd's external-mode inputs, wired name for name:
+<code>imu.angularRate[1..3]</code> (rad/s) and <code>imu.specificForce[1..3]</code> (m/s&sup2;),
+the ideal body rate and specific force as the mean over the last communication step;
+<code>tally.md</code> (changes at each connection) and <code>drilling</code>; plus the truth at the
+end of the step (<code>truth.*</code>) and <code>connection</code>, true in the step of a
+connection.</p>
+<h2>Time</h2>
+<p>Whole samples at <code>sampleRate</code>, as FogMwd: a step generates every sample ending at or
+before <code>t + h</code>. With <code>h</code> one sample period (the natural coupling, 0.01 s) the
+outputs are that sample exactly; a longer step outputs the mean of its samples, which FogMwd then
+holds over the step. Step the drilling model first, then FogMwd over the same interval.
+Stepping past <code>plan.duration</code> returns fmi2Discard with the outputs at its end.</p>
+</body></html>
+"#;
 
 const DOCUMENTATION: &str = r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>FogMwd FMU</title></head>
