@@ -1,0 +1,372 @@
+#!/usr/bin/env python3
+"""Co-simulation master: the DrillModel FMU drives the FogMwd FMU (FMI 2.0 co-simulation, fmpy).
+
+DrillModel turns a drilling plan into the bottom-hole assembly's true motion; its outputs are
+FogMwd's external-mode inputs (the ideal body rate and specific force over the step, the pipe
+tally and the drilling flag), wired name for name by `CONNECTIONS`. FogMwd applies its sensor
+model (seeded), runs the chosen aiding method and outputs the survey; this master compares it
+with DrillModel's truth and writes the survey stations (one per pipe connection) and the errors.
+
+Stepping (fixed communication step h, default 0.01 s = one 100 Hz sample): each step is
+sequential (Gauss-Seidel), drilling model first, because FogMwd's sample over (t, t+h] needs the
+motion over that same interval and the drilling model needs nothing from FogMwd:
+
+    DrillModel.doStep(t, h)  ->  outputs over (t, t+h]  --CONNECTIONS-->  FogMwd inputs
+    FogMwd.doStep(t, h)      ->  the estimate at t+h, compared with DrillModel's truth at t+h
+
+With h = one sample the coupled run is the built-in run of FogMwd (source = 1) on the same plan,
+bit for bit: DrillModel emits the core's samples, tally and drilling flag exactly as the built-in
+source feeds them to the engine. A longer h holds the step's mean sample (see drillmodel/).
+
+    python examples/coupled/master.py --duration 5100 --out out/coupled [--compare-builtin]
+"""
+
+import argparse
+import ctypes
+import json
+import math
+import pathlib
+import shutil
+import sys
+import tempfile
+import time
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+# The wiring: (DrillModel output, FogMwd input), applied after every DrillModel step.
+CONNECTIONS = [
+    ("imu.angularRate[1]", "imu.angularRate[1]"),
+    ("imu.angularRate[2]", "imu.angularRate[2]"),
+    ("imu.angularRate[3]", "imu.angularRate[3]"),
+    ("imu.specificForce[1]", "imu.specificForce[1]"),
+    ("imu.specificForce[2]", "imu.specificForce[2]"),
+    ("imu.specificForce[3]", "imu.specificForce[3]"),
+    ("tally.md", "tally.md"),
+    ("drilling", "drilling"),
+]
+# Parameters of the tie-in that both FMUs take under the same name: set once, on both.
+SHARED = ["sampleRate", "initial.latitude", "initial.longitude", "initial.height",
+          "initial.inclination", "initial.azimuth", "initial.toolface", "initial.md"]
+# Set once at initialization: FogMwd's INS starts at DrillModel's initial truth.
+INITIAL = [("truth.velocity[1]", "initial.velocity[1]"),
+           ("truth.velocity[2]", "initial.velocity[2]"),
+           ("truth.velocity[3]", "initial.velocity[3]"),
+           ("tally.md", "tally.md")]
+# Recorded every step.
+TRUTH = ["truth.latitude", "truth.longitude", "truth.height", "truth.inclination",
+         "truth.azimuth", "truth.toolface", "truth.velocity[1]", "truth.velocity[2]",
+         "truth.velocity[3]", "truth.md", "tally.md"]
+ESTIMATE = ["latitude", "longitude", "height", "inclination", "azimuth", "toolface",
+            "velocity[1]", "velocity[2]", "velocity[3]", "offset.east", "offset.north",
+            "offset.tvd"]
+# FogMwd's own truth outputs in built-in mode, for the replay check (same order as TRUTH[:6]).
+BUILTIN_TRUTH = ["truth.latitude", "truth.longitude", "truth.height", "truth.inclination",
+                 "truth.azimuth", "truth.toolface", "truth.md"]
+ERRORS = ["inclination_deg", "toolface_deg", "azimuth_deg", "east_m", "north_m", "vertical_m",
+          "horizontal_m", "velocity_m_s"]
+MAX_OUTPUTS = ["inclination", "toolface", "azimuth", "east", "north", "vertical", "horizontal",
+               "velocity"]
+# The drilling plan's parameters (DrillModel) and the keys of --plan JSON.
+PLAN = ["plan.buildRate", "plan.turnRate", "plan.rateOfPenetration", "plan.standLength",
+        "plan.connectionDuration", "plan.rampDuration", "plan.stringRotation", "plan.duration"]
+
+# WGS-84 (as fogmwd::nav::earth): the errors are the core's NavError, computed here from the
+# two FMUs' outputs: east/north on the truth's meridian and prime-vertical radii, to first order.
+A = 6_378_137.0
+F = 1.0 / 298.257_223_563
+E2 = F * (2.0 - F)
+
+
+def wrap180(x):
+    return (np.asarray(x) + 180.0) % 360.0 - 180.0
+
+
+def errors(est, truth):
+    """Solution minus truth, arrays of shape (n,), as fogmwd::evaluate::NavError."""
+    lat = np.radians(truth["truth.latitude"])
+    h = truth["truth.height"]
+    s2 = np.sin(lat) ** 2
+    w2 = 1.0 - E2 * s2
+    w = np.sqrt(w2)
+    rmh = A * (1.0 - E2) / (w2 * w) + h
+    rnh = A / w + h
+    east = (np.radians(est["longitude"]) - np.radians(truth["truth.longitude"])) * rnh * np.cos(lat)
+    north = (np.radians(est["latitude"]) - lat) * rmh
+    dv = np.stack([est[f"velocity[{k}]"] - truth[f"truth.velocity[{k}]"] for k in (1, 2, 3)])
+    return {
+        "inclination_deg": est["inclination"] - truth["truth.inclination"],
+        "toolface_deg": wrap180(est["toolface"] - truth["truth.toolface"]),
+        "azimuth_deg": wrap180(est["azimuth"] - truth["truth.azimuth"]),
+        "east_m": east,
+        "north_m": north,
+        "vertical_m": est["height"] - h,
+        "horizontal_m": np.hypot(east, north),
+        "velocity_m_s": np.abs(dv).max(axis=0),
+    }
+
+
+def check(function, status):
+    if status != 0:
+        raise RuntimeError(f"{function} returned status {status} (see the FMU's log above)")
+
+
+class Slave:
+    """One FMU instance with value references by name and preallocated ctypes buffers."""
+
+    def __init__(self, path, name, workdir):
+        self.md = read_model_description(path)
+        unzipped = extract(path, unzipdir=str(pathlib.Path(workdir) / name))
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipped,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=name)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+
+    def vr(self, name):
+        return self.vars[name].valueReference
+
+    def set(self, values):
+        for name, x in values.items():
+            v = self.vars[name]
+            if v.type == "Real":
+                self.fmu.setReal([v.valueReference], [float(x)])
+            elif v.type == "Integer":
+                self.fmu.setInteger([v.valueReference], [int(x)])
+            elif v.type == "Boolean":
+                self.fmu.setBoolean([v.valueReference], [bool(x)])
+            else:
+                self.fmu.setString([v.valueReference], [str(x)])
+
+    def get(self, names):
+        out = {}
+        for name in names:
+            v = self.vars[name]
+            get = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger,
+                   "Boolean": self.fmu.getBoolean}[v.type]
+            out[name] = get([v.valueReference])[0]
+        return out
+
+    def reals(self, names):
+        """A fast reader of Real outputs into a numpy row: (function, buffer as array)."""
+        n = len(names)
+        vrs = (ctypes.c_uint * n)(*[self.vr(x) for x in names])
+        buf = (ctypes.c_double * n)()
+        f, c = self.raw("fmi2GetReal"), self.fmu.component
+
+        def read():
+            check("fmi2GetReal", f(c, vrs, n, buf))
+            return buf
+
+        return read, np.ctypeslib.as_array(buf)
+
+    def raw(self, name):
+        """The FMI function itself (fmpy's wrapper logs and checks on every call: too slow
+        for 100 Hz over a 5100 s well); the caller checks the status with `check`."""
+        return self.fmu._functions[name]
+
+    def free(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        self.fmu.freeLibrary()
+
+
+def run(drill_fmu, fogmwd_fmu, plan=None, method=3, seed=1, step=0.01, compare_builtin=False):
+    """Runs the coupled simulation over the plan; returns the per-step arrays, the stations and
+    the summary (maxima, final errors, and with `compare_builtin` the replay check)."""
+    plan = dict(plan or {})
+    tie_in = {k: plan.pop(k) for k in list(plan) if k in SHARED}
+    unknown = set(plan) - set(PLAN)
+    if unknown:
+        raise ValueError(f"unknown plan parameters {sorted(unknown)} (accepted: {PLAN + SHARED})")
+    other = set(plan) - {"plan.standLength", "plan.duration"}
+    if compare_builtin and other:
+        raise ValueError(f"the built-in source has the paper's plan: {sorted(other)} cannot be "
+                         "compared (accepted with compare_builtin: plan.standLength, plan.duration)")
+    workdir = tempfile.mkdtemp(prefix="coupled-")
+    try:
+        return _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builtin,
+                    workdir)
+    finally:
+        shutil.rmtree(workdir, ignore_errors=True)
+
+
+def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builtin, workdir):
+    started = time.perf_counter()
+    drill = Slave(drill_fmu, "drill", workdir)
+    drill.set({**tie_in, **plan})
+    drill.fmu.exitInitializationMode()
+    duration = drill.get(["plan.duration"])["plan.duration"]
+    start = drill.get([d for d, _ in INITIAL])
+
+    fog = Slave(fogmwd_fmu, "fogmwd", workdir)
+    fog.set({**tie_in, "source": 0, "method": method, "sensor.enabled": True, "sensor.seed": seed,
+             **{f: start[d] for d, f in INITIAL}})
+    fog.fmu.exitInitializationMode()
+
+    builtin = None
+    if compare_builtin:
+        # FogMwd's own source over the same well: the tie-in, the plan's stand length and
+        # duration (the built-in source's other parameters are the paper's; the plan must be too).
+        builtin = Slave(fogmwd_fmu, "builtin", workdir)
+        builtin.set({**tie_in, "source": 1, "method": method, "sensor.seed": seed,
+                     "trajectory.pipeLength": plan.get("plan.standLength", 10.0),
+                     "trajectory.duration": duration})
+        builtin.fmu.exitInitializationMode()
+
+    n = int(math.floor(duration / step + 1e-9))
+    read_truth, truth_row = drill.reals(TRUTH)
+    read_est, est_row = fog.reals(ESTIMATE)
+    truth = np.empty((n, len(TRUTH)))
+    est = np.empty((n, len(ESTIMATE)))
+    if builtin is not None:
+        read_bt, bt_row = builtin.reals(ESTIMATE + BUILTIN_TRUTH)
+        bt = np.empty((n, len(ESTIMATE) + len(BUILTIN_TRUTH)))
+    # The wiring, as value-reference arrays per base type.
+    real_pairs = [(d, f) for d, f in CONNECTIONS if drill.vars[d].type == "Real"]
+    bool_pairs = [(d, f) for d, f in CONNECTIONS if drill.vars[d].type == "Boolean"]
+    read_links, _ = drill.reals([d for d, _ in real_pairs])
+    link_vrs = (ctypes.c_uint * len(real_pairs))(*[fog.vr(f) for _, f in real_pairs])
+    bool_out = (ctypes.c_uint * len(bool_pairs))(*[drill.vr(d) for d, _ in bool_pairs])
+    bool_in = (ctypes.c_uint * len(bool_pairs))(*[fog.vr(f) for _, f in bool_pairs])
+    bool_buf = (ctypes.c_int * len(bool_pairs))()
+    conn_vr = (ctypes.c_uint * 1)(drill.vr("connection"))
+    conn_buf = (ctypes.c_int * 1)()
+    dc, fc = drill.fmu.component, fog.fmu.component
+    drill_step, fog_step = drill.raw("fmi2DoStep"), fog.raw("fmi2DoStep")
+    drill_bool, fog_set_bool = drill.raw("fmi2GetBoolean"), fog.raw("fmi2SetBoolean")
+    fog_set_real = fog.raw("fmi2SetReal")
+    nr, nb = len(real_pairs), len(bool_pairs)
+    stations = []
+    for k in range(n):
+        t = k * step
+        check("DrillModel fmi2DoStep", drill_step(dc, t, step, 1))
+        check("fmi2SetReal", fog_set_real(fc, link_vrs, nr, read_links()))
+        check("fmi2GetBoolean", drill_bool(dc, bool_out, nb, bool_buf))
+        check("fmi2SetBoolean", fog_set_bool(fc, bool_in, nb, bool_buf))
+        check("FogMwd fmi2DoStep", fog_step(fc, t, step, 1))
+        read_truth()
+        read_est()
+        truth[k] = truth_row
+        est[k] = est_row
+        if builtin is not None:
+            check("FogMwd (built-in) fmi2DoStep", builtin.raw("fmi2DoStep")(
+                builtin.fmu.component, t, step, 1))
+            read_bt()
+            bt[k] = bt_row
+        check("fmi2GetBoolean", drill_bool(dc, conn_vr, 1, conn_buf))
+        if conn_buf[0]:
+            stations.append(k)
+    elapsed = time.perf_counter() - started
+
+    T = {name: truth[:, i] for i, name in enumerate(TRUTH)}
+    E = {name: est[:, i] for i, name in enumerate(ESTIMATE)}
+    err = errors(E, T)
+    first = stations[0] if stations else n
+    summary = {
+        "method": f"M{method}" if method else "INS",
+        "seed": seed,
+        "communication_step_s": step,
+        "steps": n,
+        "stations": len(stations),
+        "run_time_s": elapsed,
+        "max": {key: float(np.max(np.abs(err[key]))) for key in ERRORS},
+        "max_after_first_connection": {
+            key: float(np.max(np.abs(err[key][first:]))) if first < n else 0.0 for key in ERRORS},
+        "final": {key: float(err[key][-1]) for key in ERRORS},
+    }
+    survey = []
+    for j, k in enumerate(stations):
+        survey.append({
+            "station": j + 1, "time_s": (k + 1) * step, "md_m": T["tally.md"][k],
+            **{f"est_{x}": E[x][k] for x in ESTIMATE},
+            **{f"true_{x[6:]}": T[x][k] for x in TRUTH[:10]},
+            **{f"err_{x}": float(err[x][k]) for x in ERRORS},
+        })
+    if builtin is not None:
+        summary["builtin"] = compare(builtin, bt, est, truth, summary)
+        builtin.free()
+    drill.free()
+    fog.free()
+    return {"truth": T, "estimate": E, "errors": err, "stations": survey, "summary": summary}
+
+
+def compare(builtin, bt, est, truth, summary):
+    """The replay check against FogMwd's built-in source: estimates and truth step by step, and
+    the running maxima FogMwd computes itself against the maxima computed here."""
+    m = len(ESTIMATE)
+    mx = builtin.get([f"maxError.{v}" for v in MAX_OUTPUTS]
+                     + [f"maxErrorAfterFirstConnection.{v}" for v in MAX_OUTPUTS]
+                     + [f"error.{v}" for v in MAX_OUTPUTS[:7]])
+    diffs = {}
+    for key, var in zip(ERRORS, MAX_OUTPUTS):
+        diffs[f"max.{key}"] = abs(summary["max"][key] - mx[f"maxError.{var}"])
+        diffs[f"max_after_first_connection.{key}"] = abs(
+            summary["max_after_first_connection"][key] - mx[f"maxErrorAfterFirstConnection.{var}"])
+        if var != "velocity":
+            diffs[f"final.{key}"] = abs(summary["final"][key] - mx[f"error.{var}"])
+    truth_cols = [TRUTH.index(x) for x in BUILTIN_TRUTH[:6]] + [TRUTH.index("truth.md")]
+    return {
+        # Bit identity of every step's solution and truth (the cause of any difference below).
+        "estimates_bit_identical": bool(np.array_equal(bt[:, :m], est)),
+        "truth_bit_identical": bool(np.array_equal(bt[:, m:], truth[:, truth_cols])),
+        "largest_estimate_difference": float(np.max(np.abs(bt[:, :m] - est))),
+        "builtin_maxima": {k: mx[f"maxError.{v}"] for k, v in zip(ERRORS, MAX_OUTPUTS)},
+        "largest_error_difference": max(diffs.values()),
+        "largest_error_difference_at": max(diffs, key=diffs.get),
+        "error_differences": diffs,
+    }
+
+
+def write(result, out):
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stations = result["stations"]
+    with open(out / "survey.csv", "w") as f:
+        if stations:
+            f.write(",".join(stations[0]) + "\n")
+            for s in stations:
+                f.write(",".join(repr(float(x)) if not isinstance(x, int) else str(x)
+                                 for x in s.values()) + "\n")
+    (out / "summary.json").write_text(json.dumps(result["summary"], indent=2) + "\n")
+    step = result["summary"]["communication_step_s"]
+    with open(out / "errors.csv", "w") as f:
+        # Errors once per second (every 1/step steps): the full rate is in the arrays.
+        stride = max(1, int(round(1.0 / step)))
+        f.write("time_s," + ",".join(ERRORS) + "\n")
+        errs = result["errors"]
+        for k in range(stride - 1, len(errs[ERRORS[0]]), stride):
+            f.write(f"{(k + 1) * step!r}," + ",".join(repr(float(errs[e][k])) for e in ERRORS)
+                    + "\n")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--drill-fmu", default=str(REPO / "target/fmu/DrillModel.fmu"))
+    p.add_argument("--fogmwd-fmu", default=str(REPO / "target/fmu/FogMwd.fmu"))
+    p.add_argument("--plan", default="{}",
+                   help='JSON object of DrillModel parameters, e.g. \'{"plan.standLength": 5}\'')
+    p.add_argument("--duration", type=float, help="plan.duration (s)")
+    p.add_argument("--method", type=int, default=3, help="0 = INS, 1..3 = M1..M3 (default 3)")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--step", type=float, default=0.01, help="communication step (s)")
+    p.add_argument("--compare-builtin", action="store_true",
+                   help="also run FogMwd's built-in source on the same well and compare")
+    p.add_argument("--out", default=str(REPO / "out" / "coupled"))
+    a = p.parse_args(argv)
+    plan = json.loads(a.plan)
+    if a.duration is not None:
+        plan["plan.duration"] = a.duration
+    result = run(a.drill_fmu, a.fogmwd_fmu, plan, a.method, a.seed, a.step, a.compare_builtin)
+    write(result, a.out)
+    json.dump(result["summary"], sys.stdout, indent=2)
+    print()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,169 @@
+"""The drilling-model FMU (target/fmu/DrillModel.fmu) and the co-simulation master of
+examples/coupled/ driving FogMwd with it.
+
+tests/run_all.sh packs both FMUs after the release build; the fixtures pack the already-built
+libraries with --no-build if a file is missing.
+"""
+
+import importlib.util
+import shutil
+import subprocess
+import tempfile
+
+import numpy as np
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+from fmpy import read_model_description  # noqa: E402
+from fmpy.fmi2 import FMU2Slave  # noqa: E402
+from fmpy.validation import validate_fmu  # noqa: E402
+
+from conftest import REPO  # noqa: E402
+from test_fmu import FMI2_FUNCTIONS, Logged, raw  # noqa: E402
+
+DRILL = REPO / "target" / "fmu" / "DrillModel.fmu"
+FOGMWD = REPO / "target" / "fmu" / "FogMwd.fmu"
+
+# A short plan: 2 m stands at 2 m/min (60 s each) with 20 s connections, 300 s: three stations.
+SHORT = {"plan.standLength": 2.0, "plan.connectionDuration": 20.0, "plan.duration": 300.0}
+
+
+def load_master():
+    spec = importlib.util.spec_from_file_location("master", REPO / "examples/coupled/master.py")
+    master = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(master)
+    return master
+
+
+@pytest.fixture(scope="module")
+def fmus(run_fogmwd):
+    if not DRILL.exists():
+        run_fogmwd("fmu", "--model", "DrillModel", "--no-build")
+    if not FOGMWD.exists():
+        run_fogmwd("fmu", "--no-build")
+    return str(DRILL), str(FOGMWD)
+
+
+@pytest.fixture(scope="module")
+def master():
+    return load_master()
+
+
+@pytest.fixture(scope="module")
+def short_run(fmus, master):
+    return master.run(*fmus, plan=SHORT, method=3, seed=1)
+
+
+def test_drill_model_fmu_validates_and_exports_only_the_34_functions(fmus):
+    assert validate_fmu(fmus[0]) == []
+    md = read_model_description(fmus[0])
+    assert md.coSimulation.modelIdentifier == "DrillModel"
+    assert md.guid != read_model_description(fmus[1]).guid
+    nm = shutil.which("nm")
+    if nm is None:
+        pytest.skip("nm (binutils) not installed")
+    tmp = tempfile.mkdtemp(prefix="drill_nm_")
+    try:
+        fmpy.extract(fmus[0], tmp)
+        so = f"{tmp}/binaries/linux64/DrillModel.so"
+        out = subprocess.run([nm, "-D", "--defined-only", so], capture_output=True, text=True,
+                             check=True).stdout
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    exported = sorted(line.split()[-1] for line in out.splitlines() if " T " in line)
+    assert exported == sorted(f"fmi2{f}" for f in FMI2_FUNCTIONS)
+
+
+def test_stations_appear_at_the_planned_depths_and_times(short_run):
+    stations = short_run["stations"]
+    assert [s["md_m"] for s in stations] == pytest.approx([2.0, 4.0, 6.0], abs=1e-9)
+    # Stop k starts at k·60 s + (k−1)·20 s; the tool is at rest half a ramp (1 s) later.
+    assert [s["time_s"] for s in stations] == pytest.approx([61.0, 141.0, 221.0], abs=1e-9)
+    for s in stations:
+        assert s["true_md"] == pytest.approx(s["md_m"], abs=1e-9)
+    assert short_run["summary"]["stations"] == 3
+    assert short_run["summary"]["steps"] == 30_000
+
+
+def test_errors_are_finite_and_bounded(short_run):
+    # M3 with the paper's sensor noise: free-inertial drift until the first station, then the
+    # MCM station fixes hold the position to centimetres (the paper's Table 6 pattern).
+    s = short_run["summary"]
+    for key, whole, after in [("inclination_deg", 0.05, 0.02), ("azimuth_deg", 0.2, 0.1),
+                              ("toolface_deg", 0.2, 0.1), ("east_m", 3.0, 0.3),
+                              ("north_m", 3.0, 0.3), ("vertical_m", 3.0, 0.3),
+                              ("horizontal_m", 3.0, 0.3)]:
+        assert np.all(np.isfinite(short_run["errors"][key])), key
+        assert 0.0 < s["max"][key] < whole, (key, s["max"][key])
+        assert s["max_after_first_connection"][key] < after, key
+    # At the stations themselves the position is the minimum-curvature fix: millimetres.
+    for st in short_run["stations"]:
+        for key in ("east_m", "north_m", "vertical_m"):
+            assert abs(st[f"err_{key}"]) < 0.01, (st["station"], key, st[f"err_{key}"])
+    # The estimate moved with the tool: 6 m of hole plus the fourth stand's start.
+    tvd = short_run["estimate"]["offset.tvd"][-1]
+    assert 5.0 < tvd < 8.0
+
+
+def test_the_coupled_run_is_deterministic(fmus, master, short_run):
+    again = master.run(*fmus, plan=SHORT, method=3, seed=1)
+    for key in ("max", "max_after_first_connection", "final"):
+        assert again["summary"][key] == short_run["summary"][key]
+    other = master.run(*fmus, plan=SHORT, method=3, seed=2)
+    assert other["summary"]["max"] != short_run["summary"]["max"]
+
+
+def test_replaying_the_standard_well_reproduces_the_builtin_source(fmus, master):
+    # The paper's well over its first stand and connection: DrillModel emits the core's own
+    # samples, so FogMwd's solution and truth are bit-identical to its built-in source; the
+    # errors differ only by the master's arithmetic on degree outputs (rounding).
+    r = master.run(*fmus, plan={"plan.duration": 400.0}, method=3, seed=1, compare_builtin=True)
+    b = r["summary"]["builtin"]
+    assert b["estimates_bit_identical"]
+    assert b["truth_bit_identical"]
+    assert b["largest_error_difference"] < 1e-9, b["largest_error_difference_at"]
+    assert r["summary"]["stations"] == 1
+
+
+def test_a_bad_plan_is_refused_by_name_and_range(fmus):
+    md = read_model_description(fmus[0])
+    vrs = {v.name: v.valueReference for v in md.modelVariables}
+    tmp = tempfile.mkdtemp(prefix="drill_bad_")
+    try:
+        fmpy.extract(fmus[0], tmp)
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=tmp, modelIdentifier="DrillModel",
+                        instanceName="d")
+        log = Logged()
+        fmu.instantiate(callbacks=log.callbacks)
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        # Out of the table's range: refused by fmi2SetReal, naming the variable.
+        bad = (fmpy.fmi2.fmi2ValueReference * 1)(vrs["plan.standLength"])
+        val = (fmpy.fmi2.fmi2Real * 1)(60.0)
+        assert raw(fmu, "fmi2SetReal", fmu.component, bad, 1, val) == fmpy.fmi2.fmi2Error
+        assert "plan.standLength" in log.last() and "accepted" in log.last()
+        # In range alone, inconsistent with the plan: refused at initialization by the core's
+        # check, named as the FMU variable.
+        fmu.setReal([vrs["plan.rampDuration"]], [70.0])
+        assert raw(fmu, "fmi2ExitInitializationMode", fmu.component) == fmpy.fmi2.fmi2Error
+        assert log.last().startswith("fmi2ExitInitializationMode: invalid plan.rampDuration: 70")
+        assert "accepted" in log.last()
+        # Still usable: a good value initializes.
+        fmu.setReal([vrs["plan.rampDuration"]], [2.0])
+        fmu.exitInitializationMode()
+        fmu.doStep(0.0, 0.01)
+        fmu.terminate()
+        fmu.freeInstance()
+        fmu.freeLibrary()
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def test_a_long_communication_step_holds_the_mean_and_stays_close(fmus, master, short_run):
+    # 0.1 s steps (ten samples each): FogMwd holds the step's mean sample, so the solution is
+    # no longer the one-sample run's, but it stays near it (the errors are of the same size).
+    r = master.run(*fmus, plan=SHORT, method=3, seed=1, step=0.1)
+    assert [s["md_m"] for s in r["stations"]] == pytest.approx([2.0, 4.0, 6.0], abs=1e-9)
+    assert r["summary"]["max"] != short_run["summary"]["max"]
+    for key in ("east_m", "north_m", "vertical_m", "inclination_deg"):
+        assert r["summary"]["max"][key] < 3 * short_run["summary"]["max"][key] + 0.05, key
