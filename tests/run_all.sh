@@ -24,4 +24,5 @@ if [ ! -x "$VENV/bin/python" ] || ! cmp -s "$REQ" "$VENV/requirements.installed"
 fi
 echo "== pytest"
 ./target/release/fogmwd fmu  # packs target/fmu/FogMwd.fmu for tests/python/test_fmu.py
+./target/release/fogmwd fmu --model DrillModel  # target/fmu/DrillModel.fmu for test_coupled.py
 FOGMWD_BIN="$PWD/target/release/fogmwd" "$VENV/bin/python" -m pytest tests/python -q
