@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from drillmodel/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{a6496abd-e017-86a5-5256-76da152806f7}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{736e492a-a839-3fb8-775e-2cbc142172fc}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DrillModel" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -105,98 +105,104 @@
       <Real unit="deg/s" min="-720.0" max="720.0" start="0.0"/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="plan.duration" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Length of the plan (duration_s); stepping past it returns fmi2Discard">
-      <Real unit="s" min="1.0" max="10000000.0" start="5100.0"/>
+    <ScalarVariable name="plan.toolfaceIndex" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Toolface indexing: the string is turned by this angle during every connection, 0 = none (toolface_index_deg)">
+      <Real unit="deg" min="-360.0" max="360.0" start="0.0"/>
     </ScalarVariable>
     <!-- 17 -->
-    <ScalarVariable name="imu.angularRate[1]" valueReference="16" causality="output" variability="continuous" description="Ideal body angular rate omega_ib^b, x: the mean over the last communication step (exactly the last sample's mean when the step is one sample)">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="plan.toolfaceIndexDuration" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Duration of each indexing turn, centred in the stop's zero-speed part (toolface_index_duration_s; at least two sample periods, at most plan.connectionDuration - plan.rampDuration)">
+      <Real unit="s" min="0.0" max="86400.0" start="20.0"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="imu.angularRate[2]" valueReference="17" causality="output" variability="continuous" description="Ideal body angular rate, y (mean over the last step)">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="plan.duration" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Length of the plan (duration_s); stepping past it returns fmi2Discard">
+      <Real unit="s" min="1.0" max="10000000.0" start="5100.0"/>
     </ScalarVariable>
     <!-- 19 -->
-    <ScalarVariable name="imu.angularRate[3]" valueReference="18" causality="output" variability="continuous" description="Ideal body angular rate, z = tool axis (mean over the last step)">
+    <ScalarVariable name="imu.angularRate[1]" valueReference="18" causality="output" variability="continuous" description="Ideal body angular rate omega_ib^b, x: the mean over the last communication step (exactly the last sample's mean when the step is one sample)">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 20 -->
-    <ScalarVariable name="imu.specificForce[1]" valueReference="19" causality="output" variability="continuous" description="Ideal body specific force f^b, x (mean over the last step)">
-      <Real unit="m/s2"/>
+    <ScalarVariable name="imu.angularRate[2]" valueReference="19" causality="output" variability="continuous" description="Ideal body angular rate, y (mean over the last step)">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="imu.specificForce[2]" valueReference="20" causality="output" variability="continuous" description="Ideal body specific force, y (mean over the last step)">
-      <Real unit="m/s2"/>
+    <ScalarVariable name="imu.angularRate[3]" valueReference="20" causality="output" variability="continuous" description="Ideal body angular rate, z = tool axis (mean over the last step)">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="imu.specificForce[3]" valueReference="21" causality="output" variability="continuous" description="Ideal body specific force, z = tool axis (mean over the last step)">
+    <ScalarVariable name="imu.specificForce[1]" valueReference="21" causality="output" variability="continuous" description="Ideal body specific force f^b, x (mean over the last step)">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="tally.md" valueReference="22" causality="output" variability="continuous" description="Measured depth of the pipe tally: initial.md plus the stands drilled, changed at each connection">
-      <Real unit="m"/>
+    <ScalarVariable name="imu.specificForce[2]" valueReference="22" causality="output" variability="continuous" description="Ideal body specific force, y (mean over the last step)">
+      <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="drilling" valueReference="23" causality="output" variability="discrete" description="The string is moving at the end of the last step">
-      <Boolean/>
+    <ScalarVariable name="imu.specificForce[3]" valueReference="23" causality="output" variability="continuous" description="Ideal body specific force, z = tool axis (mean over the last step)">
+      <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="connection" valueReference="24" causality="output" variability="discrete" description="A pipe connection (survey station) happened in the last step">
-      <Boolean/>
-    </ScalarVariable>
-    <!-- 26 -->
-    <ScalarVariable name="connections" valueReference="25" causality="output" variability="discrete" description="Pipe connections so far">
-      <Integer/>
-    </ScalarVariable>
-    <!-- 27 -->
-    <ScalarVariable name="samples" valueReference="26" causality="output" variability="discrete" description="Samples generated since the start">
-      <Integer/>
-    </ScalarVariable>
-    <!-- 28 -->
-    <ScalarVariable name="truth.latitude" valueReference="27" causality="output" variability="continuous" description="True latitude">
-      <Real unit="deg"/>
-    </ScalarVariable>
-    <!-- 29 -->
-    <ScalarVariable name="truth.longitude" valueReference="28" causality="output" variability="continuous" description="True longitude">
-      <Real unit="deg"/>
-    </ScalarVariable>
-    <!-- 30 -->
-    <ScalarVariable name="truth.height" valueReference="29" causality="output" variability="continuous" description="True height above the WGS-84 ellipsoid">
+    <ScalarVariable name="tally.md" valueReference="24" causality="output" variability="continuous" description="Measured depth of the pipe tally: initial.md plus the stands drilled, changed at each connection">
       <Real unit="m"/>
     </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="drilling" valueReference="25" causality="output" variability="discrete" description="The string is moving at the end of the last step">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="connection" valueReference="26" causality="output" variability="discrete" description="A pipe connection (survey station) happened in the last step">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="connections" valueReference="27" causality="output" variability="discrete" description="Pipe connections so far">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="samples" valueReference="28" causality="output" variability="discrete" description="Samples generated since the start">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="truth.latitude" valueReference="29" causality="output" variability="continuous" description="True latitude">
+      <Real unit="deg"/>
+    </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="truth.velocity[1]" valueReference="30" causality="output" variability="continuous" description="True velocity, east">
-      <Real unit="m/s"/>
+    <ScalarVariable name="truth.longitude" valueReference="30" causality="output" variability="continuous" description="True longitude">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 32 -->
-    <ScalarVariable name="truth.velocity[2]" valueReference="31" causality="output" variability="continuous" description="True velocity, north">
-      <Real unit="m/s"/>
+    <ScalarVariable name="truth.height" valueReference="31" causality="output" variability="continuous" description="True height above the WGS-84 ellipsoid">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="truth.velocity[3]" valueReference="32" causality="output" variability="continuous" description="True velocity, up">
+    <ScalarVariable name="truth.velocity[1]" valueReference="32" causality="output" variability="continuous" description="True velocity, east">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 34 -->
-    <ScalarVariable name="truth.inclination" valueReference="33" causality="output" variability="continuous" description="True inclination">
-      <Real unit="deg"/>
+    <ScalarVariable name="truth.velocity[2]" valueReference="33" causality="output" variability="continuous" description="True velocity, north">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="truth.azimuth" valueReference="34" causality="output" variability="continuous" description="True azimuth">
-      <Real unit="deg"/>
+    <ScalarVariable name="truth.velocity[3]" valueReference="34" causality="output" variability="continuous" description="True velocity, up">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 36 -->
-    <ScalarVariable name="truth.toolface" valueReference="35" causality="output" variability="continuous" description="True toolface">
+    <ScalarVariable name="truth.inclination" valueReference="35" causality="output" variability="continuous" description="True inclination">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="truth.md" valueReference="36" causality="output" variability="continuous" description="True measured depth drilled since the tie-in">
+    <ScalarVariable name="truth.azimuth" valueReference="36" causality="output" variability="continuous" description="True azimuth">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="truth.toolface" valueReference="37" causality="output" variability="continuous" description="True toolface">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="truth.md" valueReference="38" causality="output" variability="continuous" description="True measured depth drilled since the tie-in">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
@@ -216,10 +222,10 @@
       <Unknown index="35"/>
       <Unknown index="36"/>
       <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
@@ -239,6 +245,8 @@
       <Unknown index="35"/>
       <Unknown index="36"/>
       <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

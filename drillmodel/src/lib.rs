@@ -45,6 +45,8 @@ const FIELDS: &[(&str, u32)] = &[
     ("stop_duration_s", vr::CONNECTION_DURATION),
     ("ramp_duration_s", vr::RAMP_DURATION),
     ("toolface_rate_deg_per_s", vr::STRING_ROTATION),
+    ("toolface_index_deg", vr::TOOLFACE_INDEX),
+    ("toolface_index_duration_s", vr::TOOLFACE_INDEX_DURATION),
     ("duration_s", vr::DURATION),
 ];
 
@@ -60,6 +62,8 @@ pub fn plan(v: &Values) -> TrajectoryParams {
         build_rate_deg_per_30m: v.r(vr::BUILD_RATE),
         turn_rate_deg_per_30m: v.r(vr::TURN_RATE),
         toolface_rate_deg_per_s: v.r(vr::STRING_ROTATION),
+        toolface_index_deg: v.r(vr::TOOLFACE_INDEX),
+        toolface_index_duration_s: v.r(vr::TOOLFACE_INDEX_DURATION),
         speed_m_per_min: v.r(vr::RATE_OF_PENETRATION),
         pipe_length_m: v.r(vr::STAND_LENGTH),
         stop_duration_s: v.r(vr::CONNECTION_DURATION),

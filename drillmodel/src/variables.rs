@@ -47,6 +47,10 @@ variables! {
         "Duration of each start and stop of the string, a quintic ramp (ramp_duration_s; at least two sample periods, less than the stop and the drilling time per stand)";
     STRING_ROTATION = "plan.stringRotation", Real, Parameter, Fixed, "deg/s", R(0.0), [-720.0, 720.0],
         "Rotation of the tool about its axis, constant (toolface_rate_deg_per_s)";
+    TOOLFACE_INDEX = "plan.toolfaceIndex", Real, Parameter, Fixed, "deg", R(0.0), [-360.0, 360.0],
+        "Toolface indexing: the string is turned by this angle during every connection, 0 = none (toolface_index_deg)";
+    TOOLFACE_INDEX_DURATION = "plan.toolfaceIndexDuration", Real, Parameter, Fixed, "s", R(20.0), [0.0, 86400.0],
+        "Duration of each indexing turn, centred in the stop's zero-speed part (toolface_index_duration_s; at least two sample periods, at most plan.connectionDuration - plan.rampDuration)";
     DURATION = "plan.duration", Real, Parameter, Fixed, "s", R(5100.0), [1.0, 1.0e7],
         "Length of the plan (duration_s); stepping past it returns fmi2Discard";
 
@@ -126,7 +130,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 
 const DESCRIPTION: fmi2::Description = fmi2::Description {
     model_identifier: "DrillModel",
-    description: "Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs",
+    description: "Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs",
     generated_from: "drillmodel/src/variables.rs",
     generation_tool: concat!("fogmwd ", env!("CARGO_PKG_VERSION")),
     units: UNITS,

@@ -72,7 +72,8 @@ MAX_OUTPUTS = ["inclination", "toolface", "azimuth", "east", "north", "vertical"
                "velocity"]
 # The drilling plan's parameters (DrillModel) and the keys of --plan JSON.
 PLAN = ["plan.buildRate", "plan.turnRate", "plan.rateOfPenetration", "plan.standLength",
-        "plan.connectionDuration", "plan.rampDuration", "plan.stringRotation", "plan.duration"]
+        "plan.connectionDuration", "plan.rampDuration", "plan.stringRotation",
+        "plan.toolfaceIndex", "plan.toolfaceIndexDuration", "plan.duration"]
 
 # WGS-84 (as fogmwd::nav::earth): the errors are the core's NavError, computed here from the
 # two FMUs' outputs: east/north on the truth's meridian and prime-vertical radii, to first order.

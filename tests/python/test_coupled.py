@@ -125,6 +125,19 @@ def test_replaying_the_standard_well_reproduces_the_builtin_source(fmus, master)
     assert r["summary"]["stations"] == 1
 
 
+def test_toolface_indexing_turns_the_tool_between_stations(fmus, master):
+    # 90 deg turned during every connection (10 s, inside the 18 s at rest): each station, at
+    # the start of its stop, sees the turns of the stops before it; FogMwd follows the tool.
+    plan = {**SHORT, "plan.toolfaceIndex": 90.0, "plan.toolfaceIndexDuration": 10.0}
+    r = master.run(*fmus, plan=plan, method=3, seed=1)
+    turned = [(s["true_toolface"] - 90.0 * j + 180.0) % 360.0 - 180.0
+              for j, s in enumerate(r["stations"])]
+    assert turned == pytest.approx([0.0, 0.0, 0.0], abs=1e-9)
+    final = r["truth"]["truth.toolface"][-1]  # after the third turn
+    assert (final - 270.0 + 180.0) % 360.0 - 180.0 == pytest.approx(0.0, abs=1e-9)
+    assert r["summary"]["max_after_first_connection"]["toolface_deg"] < 0.5
+
+
 def test_a_bad_plan_is_refused_by_name_and_range(fmus):
     md = read_model_description(fmus[0])
     vrs = {v.name: v.valueReference for v in md.modelVariables}

@@ -151,7 +151,8 @@ const DRILL_DOCUMENTATION: &str = r#"<!DOCTYPE html>
 <h1>DrillModel: a drilling plan as the bottom-hole assembly's true motion (FMI 2.0 co-simulation)</h1>
 <p>The parameters are a drilling plan: the tie-in (<code>initial.*</code>, named as FogMwd's),
 build and turn rates per 30 m, rate of penetration, stand length (a pipe connection at the start
-of each stop), connection and ramp durations, string rotation, and the plan's duration. The
+of each stop), connection and ramp durations, string rotation, toolface indexing at connections
+(<code>plan.toolfaceIndex</code>, <code>plan.toolfaceIndexDuration</code>), and the plan's duration. The
 kinematics are FogMwd's own trajectory generator, so the default plan is the paper's standard
 well (35&deg; N, 116&deg; E, h = &minus;1000 m, inclination 20&deg; to 50&deg;, 2 m/min, a
 connection every 10 m, 5100 s).</p>
