@@ -74,6 +74,20 @@ def test_drill_model_fmu_validates_and_exports_only_the_34_functions(fmus):
     assert exported == sorted(f"fmi2{f}" for f in FMI2_FUNCTIONS)
 
 
+def test_the_wiring_and_the_shared_tie_in_agree_with_fogmwds_description(fmus, master):
+    # The master connects by name: each wired output must be a FogMwd input of the same type and
+    # unit, and the tie-in rows it sets on both FMUs must be the same rows (range, start value).
+    drill, fog = ({v.name: v for v in read_model_description(p).modelVariables} for p in fmus)
+    for d, f in master.CONNECTIONS + master.INITIAL:
+        assert drill[d].causality == "output", d
+        assert fog[f].causality in ("input", "parameter"), f
+        assert (drill[d].type, drill[d].unit) == (fog[f].type, fog[f].unit), (d, f)
+    for name in master.SHARED:
+        a, b = drill[name], fog[name]
+        assert (a.type, a.unit, a.min, a.max, a.start, a.causality) == (
+            b.type, b.unit, b.min, b.max, b.start, b.causality), name
+
+
 def test_stations_appear_at_the_planned_depths_and_times(short_run):
     stations = short_run["stations"]
     assert [s["md_m"] for s in stations] == pytest.approx([2.0, 4.0, 6.0], abs=1e-9)
