@@ -325,7 +325,7 @@ def test_bad_use_returns_error_with_a_logged_message_and_never_crashes(model):
         # Out-of-range parameters name the variable and the accepted range.
         expect_error(fmu, log, lambda: fmu.setReal([vrs["sampleRate"]], [1e9]), "sampleRate", "1 to 10000")
         expect_error(fmu, log, lambda: fmu.setReal([vrs["initial.latitude"]], [nan]), "initial.latitude")
-        expect_error(fmu, log, lambda: fmu.setInteger([vrs["method"]], [7]), "method", "0 to 3")
+        expect_error(fmu, log, lambda: fmu.setInteger([vrs["method"]], [7]), "method", "0 to 4")
         # Unknown value references, and a reference of another type.
         expect_error(fmu, log, lambda: fmu.getReal([99999]), "unknown value reference 99999")
         expect_error(fmu, log, lambda: fmu.getReal([vrs["method"]]), "unknown value reference")

@@ -12,11 +12,20 @@ def simulate(run_fogmwd, *args):
 
 def test_json_has_the_design_schema_for_every_method(run_fogmwd):
     out = simulate(run_fogmwd, "--method", "all")
-    assert set(out["methods"]) == {"INS", "M1", "M2", "M3"}
+    assert set(out["methods"]) == {"INS", "M1", "M2", "M3", "M4"}
     for name, m in out["methods"].items():
         assert KEYS <= set(m), name
         assert KEYS <= set(m["after_first_connection"]), name
         assert m["runs"] == 1
+
+
+def test_smooth_adds_a_smoothed_row_per_aided_method(run_fogmwd):
+    out = simulate(run_fogmwd, "--method", "m4", "--smooth")
+    assert set(out["methods"]) == {"M4", "M4+smoother"}
+    m4, smoothed = out["methods"]["M4"], out["methods"]["M4+smoother"]
+    assert KEYS <= set(smoothed) and len(smoothed["station_nees"]) == len(m4["station_nees"]) == 2
+    # The definitive survey beats the real-time one on this run's horizontal maximum.
+    assert smoothed["horizontal_m"] < m4["horizontal_m"]
 
 
 def test_same_seed_gives_identical_json_and_another_seed_does_not(run_fogmwd):
