@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from drillmodel/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{736e492a-a839-3fb8-775e-2cbc142172fc}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{86bb2002-24ef-ba17-e71a-2371c55f2171}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DrillModel" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -149,55 +149,59 @@
       <Boolean/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="connection" valueReference="26" causality="output" variability="discrete" description="A pipe connection (survey station) happened in the last step">
-      <Boolean/>
+    <ScalarVariable name="drilling.rop" valueReference="26" causality="output" variability="continuous" description="The plan's rate of penetration (plan.rateOfPenetration in m/s), as the rig's set point for FogMwd's M4">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="connections" valueReference="27" causality="output" variability="discrete" description="Pipe connections so far">
-      <Integer/>
+    <ScalarVariable name="connection" valueReference="27" causality="output" variability="discrete" description="A pipe connection (survey station) happened in the last step">
+      <Boolean/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="samples" valueReference="28" causality="output" variability="discrete" description="Samples generated since the start">
+    <ScalarVariable name="connections" valueReference="28" causality="output" variability="discrete" description="Pipe connections so far">
       <Integer/>
     </ScalarVariable>
     <!-- 30 -->
-    <ScalarVariable name="truth.latitude" valueReference="29" causality="output" variability="continuous" description="True latitude">
-      <Real unit="deg"/>
+    <ScalarVariable name="samples" valueReference="29" causality="output" variability="discrete" description="Samples generated since the start">
+      <Integer/>
     </ScalarVariable>
     <!-- 31 -->
-    <ScalarVariable name="truth.longitude" valueReference="30" causality="output" variability="continuous" description="True longitude">
+    <ScalarVariable name="truth.latitude" valueReference="30" causality="output" variability="continuous" description="True latitude">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 32 -->
-    <ScalarVariable name="truth.height" valueReference="31" causality="output" variability="continuous" description="True height above the WGS-84 ellipsoid">
-      <Real unit="m"/>
+    <ScalarVariable name="truth.longitude" valueReference="31" causality="output" variability="continuous" description="True longitude">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="truth.velocity[1]" valueReference="32" causality="output" variability="continuous" description="True velocity, east">
-      <Real unit="m/s"/>
+    <ScalarVariable name="truth.height" valueReference="32" causality="output" variability="continuous" description="True height above the WGS-84 ellipsoid">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 34 -->
-    <ScalarVariable name="truth.velocity[2]" valueReference="33" causality="output" variability="continuous" description="True velocity, north">
+    <ScalarVariable name="truth.velocity[1]" valueReference="33" causality="output" variability="continuous" description="True velocity, east">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 35 -->
-    <ScalarVariable name="truth.velocity[3]" valueReference="34" causality="output" variability="continuous" description="True velocity, up">
+    <ScalarVariable name="truth.velocity[2]" valueReference="34" causality="output" variability="continuous" description="True velocity, north">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 36 -->
-    <ScalarVariable name="truth.inclination" valueReference="35" causality="output" variability="continuous" description="True inclination">
-      <Real unit="deg"/>
+    <ScalarVariable name="truth.velocity[3]" valueReference="35" causality="output" variability="continuous" description="True velocity, up">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="truth.azimuth" valueReference="36" causality="output" variability="continuous" description="True azimuth">
+    <ScalarVariable name="truth.inclination" valueReference="36" causality="output" variability="continuous" description="True inclination">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="truth.toolface" valueReference="37" causality="output" variability="continuous" description="True toolface">
+    <ScalarVariable name="truth.azimuth" valueReference="37" causality="output" variability="continuous" description="True azimuth">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="truth.md" valueReference="38" causality="output" variability="continuous" description="True measured depth drilled since the tie-in">
+    <ScalarVariable name="truth.toolface" valueReference="38" causality="output" variability="continuous" description="True toolface">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="truth.md" valueReference="39" causality="output" variability="continuous" description="True measured depth drilled since the tie-in">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
@@ -224,6 +228,7 @@
       <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
+      <Unknown index="40"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="19"/>
@@ -247,6 +252,7 @@
       <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
+      <Unknown index="40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -175,6 +175,8 @@ impl DrillModel {
             v.set(vr::TRUTH_VEL_E + k as u32, self.truth.velocity[k]);
         }
         v.set(vr::TALLY_MD, self.tally_md);
+        // As FogMwd's built-in source gives the engine the rig's rate of penetration.
+        v.set(vr::ROP, self.trajectory.params().speed_m_per_min / 60.0);
         v.boolean[vr::DRILLING as usize] = self.truth.moving;
         v.boolean[vr::CONNECTION as usize] = self.connection;
         v.integer[vr::CONNECTIONS as usize] = self.connections.min(i32::MAX as u32) as i32;

@@ -71,6 +71,8 @@ variables! {
         "Measured depth of the pipe tally: initial.md plus the stands drilled, changed at each connection";
     DRILLING = "drilling", Boolean, Output, Discrete, "", NO, [-INF, INF],
         "The string is moving at the end of the last step";
+    ROP = "drilling.rop", Real, Output, Continuous, "m/s", NO, [-INF, INF],
+        "The plan's rate of penetration (plan.rateOfPenetration in m/s), as the rig's set point for FogMwd's M4";
     CONNECTION = "connection", Boolean, Output, Discrete, "", NO, [-INF, INF],
         "A pipe connection (survey station) happened in the last step";
     CONNECTIONS = "connections", Integer, Output, Discrete, "", NO, [-INF, INF],
@@ -194,6 +196,7 @@ mod tests {
             "imu.specificForce[3]",
             "tally.md",
             "drilling",
+            "drilling.rop",
         ] {
             assert!(value_reference(name).is_some(), "{name}");
         }

@@ -47,6 +47,7 @@ CONNECTIONS = [
     ("imu.specificForce[3]", "imu.specificForce[3]"),
     ("tally.md", "tally.md"),
     ("drilling", "drilling"),
+    ("drilling.rop", "drilling.rop"),
 ]
 # Parameters of the tie-in that both FMUs take under the same name: set once, on both.
 SHARED = ["sampleRate", "initial.latitude", "initial.longitude", "initial.height",
@@ -353,7 +354,7 @@ def main(argv=None):
     p.add_argument("--plan", default="{}",
                    help='JSON object of DrillModel parameters, e.g. \'{"plan.standLength": 5}\'')
     p.add_argument("--duration", type=float, help="plan.duration (s)")
-    p.add_argument("--method", type=int, default=3, help="0 = INS, 1..3 = M1..M3 (default 3)")
+    p.add_argument("--method", type=int, default=3, help="0 = INS, 1..4 = M1..M4 (default 3)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--step", type=float, default=0.01, help="communication step (s)")
     p.add_argument("--compare-builtin", action="store_true",

@@ -127,11 +127,14 @@ def test_the_coupled_run_is_deterministic(fmus, master, short_run):
     assert other["summary"]["max"] != short_run["summary"]["max"]
 
 
-def test_replaying_the_standard_well_reproduces_the_builtin_source(fmus, master):
+@pytest.mark.parametrize("method", [3, 4])
+def test_replaying_the_standard_well_reproduces_the_builtin_source(fmus, master, method):
     # The paper's well over its first stand and connection: DrillModel emits the core's own
     # samples, so FogMwd's solution and truth are bit-identical to its built-in source; the
     # errors differ only by the master's arithmetic on degree outputs (rounding).
-    r = master.run(*fmus, plan={"plan.duration": 400.0}, method=3, seed=1, compare_builtin=True)
+    # M4 also takes the rig's rate of penetration (drilling.rop, wired like the rest).
+    r = master.run(*fmus, plan={"plan.duration": 400.0}, method=method, seed=1,
+                   compare_builtin=True)
     b = r["summary"]["builtin"]
     assert b["estimates_bit_identical"]
     assert b["truth_bit_identical"]
