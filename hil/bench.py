@@ -430,6 +430,8 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         counts = dict(zip(COUNTERS, fmu.getInteger([vrs[n] for n in names])))
         jitter_max_s, jitter_std_s = fmu.getReal([vrs["frames.jitterMax"], vrs["frames.jitterStd"]])
         samples, samples_rejected = fmu.getInteger([vrs["samples"], vrs["events.samplesRejected"]])
+        # Frames whose accelerometer reading the FMU replaced by the last good one.
+        (flagged,) = fmu.getInteger([vrs["frames.flagged"]])
         fmu.terminate()
         fmu.freeInstance()
     finally:
@@ -454,6 +456,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
     }
     fmu_report = {"counts": counts, "jitter_max_us": jitter_max_s * 1e6, "jitter_std_us": jitter_std_s * 1e6,
                   "saturated_frames_seen": saturated_seen,
+                  "flagged_frames_held": flagged,
                   "verdicts": {"accepted": verdicts[0], "repaired": verdicts[1], "rejected": verdicts[2]},
                   "samples": samples, "samples_rejected_by_engine": samples_rejected}
     return fmu_report, latency

@@ -13,7 +13,7 @@
 
 use crate::variables::vr;
 use fogmwd::evaluate::{NavError, RunMaxima};
-use fogmwd::frame::{FrameScales, FrameStream, TimingLimits, Verdict};
+use fogmwd::frame::{status, FrameScales, FrameStream, TimingLimits, Verdict};
 use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::nav::NavState;
@@ -59,6 +59,12 @@ enum Source {
         origin_us: Option<u64>,
         last_verdict: i32,
         last_status: u16,
+        /// Usable frames whose status flags a saturated accelerometer or an A/D fault, and the
+        /// accelerometer reading of the last frame without such a flag (held over flagged ones).
+        #[serde(default)]
+        flagged: u64,
+        #[serde(default)]
+        last_good_accel: Option<Vector3<f64>>,
     },
 }
 
@@ -265,6 +271,8 @@ impl Model {
                     origin_us: None,
                     last_verdict: 0,
                     last_status: 0,
+                    flagged: 0,
+                    last_good_accel: None,
                 }
             } else {
                 Source::External
@@ -393,6 +401,8 @@ impl Model {
             origin_us,
             last_verdict,
             last_status,
+            flagged,
+            last_good_accel,
         } = &mut self.source
         else {
             return;
@@ -416,6 +426,20 @@ impl Model {
         let origin = *origin_us.get_or_insert(ts_us);
         let mut reading = fs.sample;
         reading.time = self.t0 + self.dt + (ts_us - origin) as f64 * 1e-6;
+        // A clipped or faulted accelerometer word is not a measurement: hold the last good
+        // accelerometer reading over it (the FOG words come through their own chain).
+        let bad = status::ACCEL_SATURATED_X
+            | status::ACCEL_SATURATED_Y
+            | status::ACCEL_SATURATED_Z
+            | status::ADC_FAULT;
+        if fs.status & bad != 0 {
+            *flagged += 1;
+            if let Some(a) = last_good_accel {
+                reading.accel = *a;
+            }
+        } else {
+            *last_good_accel = Some(reading.accel);
+        }
         self.step_with_inputs(&reading, v, true);
         self.samples += 1;
     }
@@ -485,6 +509,7 @@ impl Model {
             stream,
             last_verdict,
             last_status,
+            flagged,
             ..
         } = &self.source
         {
@@ -503,6 +528,7 @@ impl Model {
                 (vr::FRAMES_TIMESTAMP, c.timestamp_faults),
                 (vr::FRAMES_MUX, c.mux_skew),
                 (vr::FRAMES_GAPS, c.gaps_too_long),
+                (vr::FRAMES_FLAGGED, *flagged),
             ] {
                 v.integer[r as usize] = clip(x);
             }

@@ -189,6 +189,7 @@ variables! {
     FRAMES_TIMESTAMP = "frames.timestampFaults", Integer, Output, Discrete, "", NO, [-INF, INF], "Frames mode: frames rejected for a timestamp not after the last";
     FRAMES_MUX = "frames.muxSkew", Integer, Output, Discrete, "", NO, [-INF, INF], "Frames mode: frames rejected for multiplexer offsets out of spec";
     FRAMES_GAPS = "frames.gapsTooLong", Integer, Output, Discrete, "", NO, [-INF, INF], "Frames mode: frames rejected after a gap too long to bridge";
+    FRAMES_FLAGGED = "frames.flagged", Integer, Output, Discrete, "", NO, [-INF, INF], "Frames mode: usable frames flagging a saturated accelerometer or an A/D fault; the last good accelerometer reading is held over each";
     FRAMES_STATUS = "frames.lastStatus", Integer, Output, Discrete, "", NO, [-INF, INF], "Frames mode: status bits of the last usable frame (1,2,4 accelerometer x,y,z saturated; 8 A/D fault)";
     FRAMES_VERDICT = "frames.lastVerdict", Integer, Output, Discrete, "", NO, [-INF, INF], "Frames mode: the last frame was 0 accepted, 1 repaired, 2 rejected";
     FRAMES_JITTER_MAX = "frames.jitterMax", Real, Output, Continuous, "s", NO, [-INF, INF], "Frames mode: largest deviation of a frame interval from the nominal period";

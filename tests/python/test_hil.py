@@ -105,6 +105,8 @@ def test_a_saturated_accelerometer_is_flagged_excluded_and_named(bench):
     n = r["faults"]["saturated_frames"]
     assert n == 101  # 5.00 s … 6.00 s inclusive
     assert r["fmu"]["saturated_frames_seen"] == n == r["analysis"]["saturated_frames"]["y"]
+    # The FMU held the last good accelerometer reading over each of them.
+    assert r["fmu"]["flagged_frames_held"] == n
     assert "accelerometer saturated in 101 frames (y 101" in proc.stderr
     # Excluded from the means: levelling is unaffected.
     assert all(abs(p["inclination_error_deg"]) < 0.05 for p in r["analysis"]["positions"])
