@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{91d13c00-a1a6-7237-72ca-ae3aabf8e4fb}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{e33e1941-e615-ca25-6d82-3bb6d9509b3f}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FogMwd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -472,143 +472,147 @@
       <Integer/>
     </ScalarVariable>
     <!-- 108 -->
-    <ScalarVariable name="frames.lastStatus" valueReference="107" causality="output" variability="discrete" description="Frames mode: status bits of the last usable frame (1,2,4 accelerometer x,y,z saturated; 8 A/D fault)">
+    <ScalarVariable name="frames.flagged" valueReference="107" causality="output" variability="discrete" description="Frames mode: usable frames flagging a saturated accelerometer or an A/D fault; the last good accelerometer reading is held over each">
       <Integer/>
     </ScalarVariable>
     <!-- 109 -->
-    <ScalarVariable name="frames.lastVerdict" valueReference="108" causality="output" variability="discrete" description="Frames mode: the last frame was 0 accepted, 1 repaired, 2 rejected">
+    <ScalarVariable name="frames.lastStatus" valueReference="108" causality="output" variability="discrete" description="Frames mode: status bits of the last usable frame (1,2,4 accelerometer x,y,z saturated; 8 A/D fault)">
       <Integer/>
     </ScalarVariable>
     <!-- 110 -->
-    <ScalarVariable name="frames.jitterMax" valueReference="109" causality="output" variability="continuous" description="Frames mode: largest deviation of a frame interval from the nominal period">
-      <Real unit="s"/>
+    <ScalarVariable name="frames.lastVerdict" valueReference="109" causality="output" variability="discrete" description="Frames mode: the last frame was 0 accepted, 1 repaired, 2 rejected">
+      <Integer/>
     </ScalarVariable>
     <!-- 111 -->
-    <ScalarVariable name="frames.jitterStd" valueReference="110" causality="output" variability="continuous" description="Frames mode: standard deviation of the frame interval">
+    <ScalarVariable name="frames.jitterMax" valueReference="110" causality="output" variability="continuous" description="Frames mode: largest deviation of a frame interval from the nominal period">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 112 -->
-    <ScalarVariable name="truth.latitude" valueReference="111" causality="output" variability="continuous" description="Built-in trajectory: true latitude">
-      <Real unit="deg"/>
+    <ScalarVariable name="frames.jitterStd" valueReference="111" causality="output" variability="continuous" description="Frames mode: standard deviation of the frame interval">
+      <Real unit="s"/>
     </ScalarVariable>
     <!-- 113 -->
-    <ScalarVariable name="truth.longitude" valueReference="112" causality="output" variability="continuous" description="Built-in trajectory: true longitude">
+    <ScalarVariable name="truth.latitude" valueReference="112" causality="output" variability="continuous" description="Built-in trajectory: true latitude">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 114 -->
-    <ScalarVariable name="truth.height" valueReference="113" causality="output" variability="continuous" description="Built-in trajectory: true height">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- 115 -->
-    <ScalarVariable name="truth.inclination" valueReference="114" causality="output" variability="continuous" description="Built-in trajectory: true inclination">
+    <ScalarVariable name="truth.longitude" valueReference="113" causality="output" variability="continuous" description="Built-in trajectory: true longitude">
       <Real unit="deg"/>
     </ScalarVariable>
+    <!-- 115 -->
+    <ScalarVariable name="truth.height" valueReference="114" causality="output" variability="continuous" description="Built-in trajectory: true height">
+      <Real unit="m"/>
+    </ScalarVariable>
     <!-- 116 -->
-    <ScalarVariable name="truth.azimuth" valueReference="115" causality="output" variability="continuous" description="Built-in trajectory: true azimuth">
+    <ScalarVariable name="truth.inclination" valueReference="115" causality="output" variability="continuous" description="Built-in trajectory: true inclination">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 117 -->
-    <ScalarVariable name="truth.toolface" valueReference="116" causality="output" variability="continuous" description="Built-in trajectory: true toolface">
+    <ScalarVariable name="truth.azimuth" valueReference="116" causality="output" variability="continuous" description="Built-in trajectory: true azimuth">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 118 -->
-    <ScalarVariable name="truth.md" valueReference="117" causality="output" variability="continuous" description="Built-in trajectory: true measured depth">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- 119 -->
-    <ScalarVariable name="truth.drilling" valueReference="118" causality="output" variability="discrete" description="Built-in trajectory: the string is moving">
-      <Boolean/>
-    </ScalarVariable>
-    <!-- 120 -->
-    <ScalarVariable name="error.inclination" valueReference="119" causality="output" variability="continuous" description="Built-in trajectory: inclination error (solution minus truth)">
+    <ScalarVariable name="truth.toolface" valueReference="117" causality="output" variability="continuous" description="Built-in trajectory: true toolface">
       <Real unit="deg"/>
     </ScalarVariable>
+    <!-- 119 -->
+    <ScalarVariable name="truth.md" valueReference="118" causality="output" variability="continuous" description="Built-in trajectory: true measured depth">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 120 -->
+    <ScalarVariable name="truth.drilling" valueReference="119" causality="output" variability="discrete" description="Built-in trajectory: the string is moving">
+      <Boolean/>
+    </ScalarVariable>
     <!-- 121 -->
-    <ScalarVariable name="error.toolface" valueReference="120" causality="output" variability="continuous" description="Built-in trajectory: toolface error">
+    <ScalarVariable name="error.inclination" valueReference="120" causality="output" variability="continuous" description="Built-in trajectory: inclination error (solution minus truth)">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 122 -->
-    <ScalarVariable name="error.azimuth" valueReference="121" causality="output" variability="continuous" description="Built-in trajectory: azimuth error">
+    <ScalarVariable name="error.toolface" valueReference="121" causality="output" variability="continuous" description="Built-in trajectory: toolface error">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 123 -->
-    <ScalarVariable name="error.east" valueReference="122" causality="output" variability="continuous" description="Built-in trajectory: east position error">
-      <Real unit="m"/>
+    <ScalarVariable name="error.azimuth" valueReference="122" causality="output" variability="continuous" description="Built-in trajectory: azimuth error">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 124 -->
-    <ScalarVariable name="error.north" valueReference="123" causality="output" variability="continuous" description="Built-in trajectory: north position error">
+    <ScalarVariable name="error.east" valueReference="123" causality="output" variability="continuous" description="Built-in trajectory: east position error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 125 -->
-    <ScalarVariable name="error.vertical" valueReference="124" causality="output" variability="continuous" description="Built-in trajectory: vertical position error">
+    <ScalarVariable name="error.north" valueReference="124" causality="output" variability="continuous" description="Built-in trajectory: north position error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 126 -->
-    <ScalarVariable name="error.horizontal" valueReference="125" causality="output" variability="continuous" description="Built-in trajectory: horizontal position error">
+    <ScalarVariable name="error.vertical" valueReference="125" causality="output" variability="continuous" description="Built-in trajectory: vertical position error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 127 -->
-    <ScalarVariable name="maxError.inclination" valueReference="126" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the absolute inclination error over every sample so far">
-      <Real unit="deg"/>
+    <ScalarVariable name="error.horizontal" valueReference="126" causality="output" variability="continuous" description="Built-in trajectory: horizontal position error">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 128 -->
-    <ScalarVariable name="maxError.toolface" valueReference="127" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute toolface error">
+    <ScalarVariable name="maxError.inclination" valueReference="127" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the absolute inclination error over every sample so far">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 129 -->
-    <ScalarVariable name="maxError.azimuth" valueReference="128" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute azimuth error">
+    <ScalarVariable name="maxError.toolface" valueReference="128" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute toolface error">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 130 -->
-    <ScalarVariable name="maxError.east" valueReference="129" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute east error">
-      <Real unit="m"/>
+    <ScalarVariable name="maxError.azimuth" valueReference="129" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute azimuth error">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 131 -->
-    <ScalarVariable name="maxError.north" valueReference="130" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute north error">
+    <ScalarVariable name="maxError.east" valueReference="130" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute east error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 132 -->
-    <ScalarVariable name="maxError.vertical" valueReference="131" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute vertical error">
+    <ScalarVariable name="maxError.north" valueReference="131" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute north error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 133 -->
-    <ScalarVariable name="maxError.horizontal" valueReference="132" causality="output" variability="continuous" description="Built-in trajectory: running maximum horizontal error">
+    <ScalarVariable name="maxError.vertical" valueReference="132" causality="output" variability="continuous" description="Built-in trajectory: running maximum absolute vertical error">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 134 -->
-    <ScalarVariable name="maxError.velocity" valueReference="133" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the largest ENU velocity error component">
-      <Real unit="m/s"/>
+    <ScalarVariable name="maxError.horizontal" valueReference="133" causality="output" variability="continuous" description="Built-in trajectory: running maximum horizontal error">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 135 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.inclination" valueReference="134" causality="output" variability="continuous" description="Built-in trajectory: as maxError.inclination, from the first pipe connection on">
-      <Real unit="deg"/>
+    <ScalarVariable name="maxError.velocity" valueReference="134" causality="output" variability="continuous" description="Built-in trajectory: running maximum of the largest ENU velocity error component">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 136 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.toolface" valueReference="135" causality="output" variability="continuous" description="Built-in trajectory: as maxError.toolface, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.inclination" valueReference="135" causality="output" variability="continuous" description="Built-in trajectory: as maxError.inclination, from the first pipe connection on">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 137 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.azimuth" valueReference="136" causality="output" variability="continuous" description="Built-in trajectory: as maxError.azimuth, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.toolface" valueReference="136" causality="output" variability="continuous" description="Built-in trajectory: as maxError.toolface, from the first pipe connection on">
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- 138 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.east" valueReference="137" causality="output" variability="continuous" description="Built-in trajectory: as maxError.east, from the first pipe connection on">
-      <Real unit="m"/>
+    <ScalarVariable name="maxErrorAfterFirstConnection.azimuth" valueReference="137" causality="output" variability="continuous" description="Built-in trajectory: as maxError.azimuth, from the first pipe connection on">
+      <Real unit="deg"/>
     </ScalarVariable>
     <!-- 139 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.north" valueReference="138" causality="output" variability="continuous" description="Built-in trajectory: as maxError.north, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.east" valueReference="138" causality="output" variability="continuous" description="Built-in trajectory: as maxError.east, from the first pipe connection on">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 140 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.vertical" valueReference="139" causality="output" variability="continuous" description="Built-in trajectory: as maxError.vertical, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.north" valueReference="139" causality="output" variability="continuous" description="Built-in trajectory: as maxError.north, from the first pipe connection on">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 141 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.horizontal" valueReference="140" causality="output" variability="continuous" description="Built-in trajectory: as maxError.horizontal, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.vertical" valueReference="140" causality="output" variability="continuous" description="Built-in trajectory: as maxError.vertical, from the first pipe connection on">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 142 -->
-    <ScalarVariable name="maxErrorAfterFirstConnection.velocity" valueReference="141" causality="output" variability="continuous" description="Built-in trajectory: as maxError.velocity, from the first pipe connection on">
+    <ScalarVariable name="maxErrorAfterFirstConnection.horizontal" valueReference="141" causality="output" variability="continuous" description="Built-in trajectory: as maxError.horizontal, from the first pipe connection on">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 143 -->
+    <ScalarVariable name="maxErrorAfterFirstConnection.velocity" valueReference="142" causality="output" variability="continuous" description="Built-in trajectory: as maxError.velocity, from the first pipe connection on">
       <Real unit="m/s"/>
     </ScalarVariable>
   </ModelVariables>
@@ -694,6 +698,7 @@
       <Unknown index="140"/>
       <Unknown index="141"/>
       <Unknown index="142"/>
+      <Unknown index="143"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="63"/>
@@ -776,6 +781,7 @@
       <Unknown index="140"/>
       <Unknown index="141"/>
       <Unknown index="142"/>
+      <Unknown index="143"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
