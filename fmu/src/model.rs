@@ -46,6 +46,8 @@ impl Sensor {
     }
 }
 
+// One `Source` per FMU instance: the variants' size difference costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 enum Source {
     BuiltIn {
