@@ -202,7 +202,7 @@ pub fn run_method_on(
     perturbations: &Perturbations,
     history_every: Option<usize>,
 ) -> Result<MethodRun, ParamError> {
-    run_core(
+    run_method_smoothed_on(
         trajectory,
         epochs,
         method,
@@ -236,31 +236,6 @@ impl std::fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
-/// [`run_method_on`] that, with `smooth`, also keeps the filter history and smooths it at the
-/// end ([`MethodRun::smoothed`]).
-#[allow(clippy::too_many_arguments)]
-pub fn run_method_smoothed_on(
-    trajectory: &Trajectory,
-    epochs: impl IntoIterator<Item = Epoch>,
-    method: Method,
-    tuning: &FilterTuning,
-    corrupt: impl FnMut(&ImuSample) -> ImuSample,
-    perturbations: &Perturbations,
-    history_every: Option<usize>,
-    smooth: bool,
-) -> Result<MethodRun, RunError> {
-    run_core(
-        trajectory,
-        epochs,
-        method,
-        tuning,
-        corrupt,
-        perturbations,
-        history_every,
-        smooth,
-    )
-}
-
 /// Position and attitude NEES of a state against the truth, with covariance `p`.
 fn station_check(
     nav: &NavState,
@@ -289,8 +264,10 @@ fn station_check(
     }
 }
 
+/// [`run_method_on`] that, with `smooth`, also keeps the filter history and smooths it at the
+/// end ([`MethodRun::smoothed`]).
 #[allow(clippy::too_many_arguments)]
-fn run_core(
+pub fn run_method_smoothed_on(
     trajectory: &Trajectory,
     epochs: impl IntoIterator<Item = Epoch>,
     method: Method,
