@@ -23,13 +23,12 @@ use crate::error::ParamError;
 use crate::filter::kalman::chi2_gate_9999;
 use crate::filter::model::{self, Mat15, Vec15, ACC, ATT, GYR, POS, VEL};
 use crate::filter::{Kalman, Observation, ProcessNoise};
-use crate::nav::angles::hole_direction_enu;
 use crate::nav::angles::SurveyAngles;
+use crate::nav::angles::{hole_direction_enu, wrap_pi};
 use crate::nav::earth::{self, Position};
 use crate::nav::{NavState, Strapdown};
 use crate::sensor::{ImuSample, SensorErrorParams};
-use crate::wellpath::{self, Station};
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::fmt;
 use std::str::FromStr;
 
@@ -414,6 +413,13 @@ pub struct Engine {
     /// The MCM chain's accumulated tally variance (m²) and coherent angle error (m).
     chain_tally_var: f64,
     chain_angle_sigma: f64,
+    /// M4: covariance (ENU, m²) of the chain's stand displacements that the INS's own path does
+    /// not share (see [`Engine::connection`]), and the angle variances (tilt, heading; rad²) at
+    /// the last station and at the start of the stand being drilled.
+    chain_unshared: Matrix3<f64>,
+    station_angle_var: [f64; 2],
+    stand_start_angle_var: [f64; 2],
+    was_drilling: bool,
     /// Not saved with the engine (FMU state): the log is drained after every step there.
     #[serde(skip)]
     events: Vec<EngineEvent>,
@@ -463,6 +469,10 @@ impl Engine {
             stand_drilling_speed: None,
             chain_tally_var: tuning.initial.position_m.powi(2),
             chain_angle_sigma: 0.0,
+            chain_unshared: Matrix3::zeros(),
+            station_angle_var: [0.0; 2],
+            stand_start_angle_var: [0.0; 2],
+            was_drilling: false,
             events: Vec::new(),
             history: None,
             counts: EventCounts::default(),
@@ -574,7 +584,11 @@ impl Engine {
             self.pending_dt += corrected.dt;
             if input.drilling {
                 self.drilling_time += corrected.dt;
+                if !self.was_drilling {
+                    self.stand_start_angle_var = self.angle_var();
+                }
             }
+            self.was_drilling = input.drilling;
 
             if let Some(md) = input.connection_md {
                 self.connection(md);
@@ -708,6 +722,31 @@ impl Engine {
         if self.drilling_time > 0.0 {
             self.stand_drilling_speed = Some(course / self.drilling_time);
         }
+        // What of the chain's angle error the INS's path does not share (M4). The INS drilled
+        // this stand with the attitude error it had then; the chain uses the estimates at its two
+        // stations. Its end matches (this station is estimated now); its start is the last
+        // station's estimate from before that stop's updates, which corrected the attitude by
+        // about √(var before − var after) (weight ½ in the chord); and within the stand the
+        // attitude error wanders off the chord between its ends by the gyro noise's Brownian
+        // bridge (variance q·T/12 averaged over the stand).
+        {
+            let now_var = self.angle_var();
+            let bridge = self.tuning.process.gyro_arw.powi(2) * self.drilling_time / 12.0;
+            let unshared = |k: usize| {
+                bridge + 0.25 * (self.station_angle_var[k] - self.stand_start_angle_var[k]).max(0.0)
+            };
+            let mean_inc = 0.5 * (last.angles.inclination + angles.inclination);
+            let mean_azi =
+                last.angles.azimuth + 0.5 * wrap_pi(angles.azimuth - last.angles.azimuth);
+            let (si, ci) = mean_inc.sin_cos();
+            let (sa, ca) = mean_azi.sin_cos();
+            let high_side = Vector3::new(ci * sa, ci * ca, si);
+            let lateral = Vector3::new(ca, -sa, 0.0);
+            self.chain_unshared += course.powi(2)
+                * (unshared(0) * high_side * high_side.transpose()
+                    + unshared(1) * si * si * lateral * lateral.transpose());
+            self.station_angle_var = now_var;
+        }
         self.drilling_time = 0.0;
         // The MCM chain's error: tally errors add up as independent variances; the survey
         // angles' effect over each course adds coherently, since the attitude error changes
@@ -731,19 +770,16 @@ impl Engine {
                 self.apply(&obs, "MCM station");
             }
             Method::M4 => {
-                // Along the hole, the chain's angle error shows only through the turn of the
-                // hole since the tie-in (its across-hole error projected onto today's axis).
-                let tie_in = self.stations[0].angles;
-                let turned = wellpath::dogleg(
-                    &Station::new(0.0, tie_in.inclination, tie_in.azimuth),
-                    &Station::new(md, angles.inclination, angles.azimuth),
-                );
+                // Along the hole the chain and the INS agree but for the tally and the part of
+                // the chain's angle error the INS's path does not share (see above), each
+                // stand's projected onto today's axis.
+                let axis = hole_direction_enu(angles.inclination, angles.azimuth);
                 let obs = StationAlongHole {
                     station: mcm_position,
-                    axis_enu: hole_direction_enu(angles.inclination, angles.azimuth),
+                    axis_enu: axis,
                     sigma_m: (self.chain_tally_var
-                        + (self.chain_angle_sigma * turned.sin()).powi(2))
-                    .sqrt(),
+                        + (axis.transpose() * self.chain_unshared * axis)[(0, 0)])
+                        .sqrt(),
                 }
                 .observe(self.ins.state());
                 self.apply(&obs, "MCM station (along hole)");
@@ -757,6 +793,16 @@ impl Engine {
             angles,
             mcm_position,
         });
+    }
+
+    /// Variances (rad²) of the tilt (mean of the two horizontal axes: inclination's share) and
+    /// of the heading.
+    fn angle_var(&self) -> [f64; 2] {
+        let p = &self.kf.p;
+        [
+            0.5 * (p[(ATT, ATT)] + p[(ATT + 1, ATT + 1)]),
+            p[(ATT + 2, ATT + 2)],
+        ]
     }
 
     fn apply<const M: usize>(&mut self, obs: &Observation<M>, kind: &'static str) {

@@ -1,6 +1,6 @@
 //! The generator and the mechanization against each other over the full standard run.
 
-use fogmwd::scenario::{Trajectory, TrajectoryParams};
+use fogmwd::scenario::{Trajectory, TrajectoryParams, VibrationParams};
 use fogmwd::sensor::FixedBias;
 use fogmwd::simulation::free_inertial;
 
@@ -72,4 +72,43 @@ fn toolface_indexing_at_connections_is_reproduced_too() {
         w.inclination_deg < 1e-6 && w.azimuth_deg < 1e-6 && w.toolface_deg < 1e-6,
         "{w:?}"
     );
+}
+
+#[test]
+fn a_vibrating_tool_is_reproduced_too() {
+    // Vibration (scenario::vibration) is an analytic translation of up to 20 Hz in the hole
+    // frame; integrating its error-free samples must follow the vibrating truth, velocity
+    // included, as closely as the steady well (and a rotating string must not change that).
+    let params = TrajectoryParams {
+        toolface_rate_deg_per_s: 30.0,
+        duration_s: 1100.0,
+        ..Default::default()
+    };
+    let vibration = VibrationParams {
+        drilling_lateral_m_s: 0.02,
+        rest_m_s: 0.005,
+        band_low_hz: 2.0,
+        band_high_hz: 20.0,
+        seed: 3,
+    };
+    let tr = Trajectory::with_vibration(params, vibration).unwrap();
+    let w = free_inertial(&tr, None).maxima.whole_run;
+    println!("vibrating tool, 1100 s: {w:#?}");
+    assert!(w.horizontal_m < 0.02 && w.vertical_m < 0.02, "{w:?}");
+    // 20 Hz tones are five samples a period at 100 Hz: the velocity integration's algorithmic
+    // residual grows with frequency (1.6e-5 m/s here, 3.6e-6 m/s with the band cut to 2–5 Hz),
+    // still three orders below the vibration (2e-2 m/s RMS).
+    assert!(w.velocity_m_s < 5e-5, "{w:?}");
+    assert!(
+        w.inclination_deg < 1e-5 && w.azimuth_deg < 1e-5 && w.toolface_deg < 1e-5,
+        "{w:?}"
+    );
+    // And the vibration is there: the truth's velocity differs from the steady well's.
+    let steady = Trajectory::new(params).unwrap();
+    let diff = tr
+        .epochs()
+        .zip(steady.epochs())
+        .map(|(a, b)| (a.truth.velocity - b.truth.velocity).norm())
+        .fold(0.0, f64::max);
+    assert!(diff > 0.02, "largest vibration velocity {diff}");
 }

@@ -19,6 +19,7 @@
 
 pub mod profile;
 pub mod turntable;
+pub mod vibration;
 
 use crate::error::{check_positive, check_range, ParamError};
 use crate::nav::angles::{hole_direction_enu, wrap_2pi, wrap_pi, SurveyAngles};
@@ -26,6 +27,8 @@ use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
+pub use vibration::VibrationParams;
+use vibration::{HoleFrame, Vibration};
 
 /// Everything that shapes a generated well. Units are in the names; [`Default`] is the
 /// paper's standard trajectory.
@@ -273,6 +276,8 @@ pub struct Trajectory {
     tool_index_duration: f64,
     dt: f64,
     samples: usize,
+    /// Tool vibration added to the drilled path (none by default).
+    vibration: Option<Vibration>,
 }
 
 /// Continuous-time kinematics at one instant (all but latitude and longitude).
@@ -320,7 +325,38 @@ impl Trajectory {
             tool_index_duration: p.toolface_index_duration_s,
             dt,
             samples: (p.duration_s / dt + 1e-9).floor() as usize,
+            vibration: None,
         }
+    }
+
+    /// The well of `params` drilled by a vibrating tool ([`vibration`]); `VibrationParams::none()`
+    /// gives exactly [`Trajectory::new`]'s well.
+    pub fn with_vibration(
+        params: TrajectoryParams,
+        vibration: VibrationParams,
+    ) -> Result<Self, ParamError> {
+        params.validate()?;
+        vibration.validate(params.sample_rate_hz)?;
+        let mut tr = Self::unchecked(params);
+        if !vibration.is_none() {
+            tr.vibration = Some(Vibration::new(vibration));
+        }
+        Ok(tr)
+    }
+
+    /// The vibration's parameters, if the tool vibrates.
+    pub fn vibration(&self) -> Option<&VibrationParams> {
+        self.vibration.as_ref().map(|v| v.params())
+    }
+
+    /// The same well and vibration statistics with the vibration realisation of `seed` (a Monte
+    /// Carlo gives each seed its own); a copy of `self` if the tool does not vibrate.
+    pub fn with_vibration_seed(&self, seed: u64) -> Self {
+        let mut tr = *self;
+        if let Some(v) = &self.vibration {
+            tr.vibration = Some(Vibration::new(v.params().with_seed(seed)));
+        }
+        tr
     }
 
     pub fn params(&self) -> &TrajectoryParams {
@@ -422,14 +458,24 @@ impl Trajectory {
         let u = hole_direction_enu(inc, azi);
         let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
             + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
-        Kinematics {
+        let mut k = Kinematics {
             depth,
             angles: SurveyAngles::new(inc, azi, toolface),
             toolface_rate,
             velocity: depth.speed * u,
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
             height: self.start.height - self.tvd(depth.md),
+        };
+        if let Some(vib) = &self.vibration {
+            let v = self.profile.speed;
+            let frame = HoleFrame::new(inc, azi, self.build, self.turn, depth.speed, depth.accel);
+            let s = [depth.speed / v, depth.accel / v, depth.jerk / v];
+            let d = vib.at(t, s, &frame);
+            k.velocity += d.velocity;
+            k.accel += d.accel;
+            k.height += d.displacement.z;
         }
+        k
     }
 
     /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.

@@ -29,6 +29,8 @@ pub struct DepthState {
     pub speed: f64,
     /// Acceleration along the hole (m/s²).
     pub accel: f64,
+    /// Its rate (m/s³); the vibration envelope's second derivative needs it.
+    pub jerk: f64,
 }
 
 pub(crate) fn smoothstep(x: f64) -> f64 {
@@ -37,6 +39,10 @@ pub(crate) fn smoothstep(x: f64) -> f64 {
 
 pub(crate) fn smoothstep_rate(x: f64) -> f64 {
     30.0 * x * x * (1.0 - x) * (1.0 - x)
+}
+
+fn smoothstep_second(x: f64) -> f64 {
+    60.0 * x * (1.0 - x) * (1.0 - 2.0 * x)
 }
 
 /// `∫₀ˣ S(u) du = x⁶ − 3x⁵ + 2.5x⁴`.
@@ -72,12 +78,14 @@ impl SpeedProfile {
                 md: base + v * r * smoothstep_integral(x),
                 speed: v * smoothstep(x),
                 accel: v * smoothstep_rate(x) / r,
+                jerk: v * smoothstep_second(x) / (r * r),
             }
         } else if tau < mv - half {
             DepthState {
                 md: base + v * tau,
                 speed: v,
                 accel: 0.0,
+                jerk: 0.0,
             }
         } else if tau < mv + half {
             let x = (tau - (mv - half)) / r;
@@ -85,12 +93,14 @@ impl SpeedProfile {
                 md: base + v * (mv - half) + v * r * (x - smoothstep_integral(x)),
                 speed: v * (1.0 - smoothstep(x)),
                 accel: -v * smoothstep_rate(x) / r,
+                jerk: -v * smoothstep_second(x) / (r * r),
             }
         } else if tau < period - half {
             DepthState {
                 md: base + self.pipe_length,
                 speed: 0.0,
                 accel: 0.0,
+                jerk: 0.0,
             }
         } else {
             // Ramp-up before the next cycle, first half.
@@ -99,6 +109,7 @@ impl SpeedProfile {
                 md: base + self.pipe_length + v * r * smoothstep_integral(x),
                 speed: v * smoothstep(x),
                 accel: v * smoothstep_rate(x) / r,
+                jerk: v * smoothstep_second(x) / (r * r),
             }
         }
     }
@@ -156,6 +167,12 @@ mod tests {
             let span = t + h - (t - h).max(0.0);
             let speed_fd = (up.md - down.md) / span;
             let accel_fd = (up.speed - down.speed) / span;
+            let jerk_fd = (up.accel - down.accel) / span;
+            assert!(
+                (jerk_fd - s.jerk).abs() < 1e-6,
+                "t {t}: {jerk_fd} vs {}",
+                s.jerk
+            );
             assert!((speed_fd - s.speed).abs() < 1e-8, "t {t}");
             assert!(
                 (accel_fd - s.accel).abs() < 1e-6,

@@ -2,9 +2,8 @@
 //! encoded as 58-byte frames (src/frame), with a CSV of the drilling inputs and the truth.
 
 use crate::simulate::{parse_noise, sensor_for, Noise};
-use crate::well_args::{flag_error, WellArgs};
+use crate::well_args::WellArgs;
 use fogmwd::frame::{FrameEncoder, FrameScales, TimingLimits};
-use fogmwd::scenario::Trajectory;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -39,7 +38,7 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
         );
         return Ok(());
     };
-    let trajectory = Trajectory::new(args.well.params()).map_err(flag_error)?;
+    let trajectory = args.well.trajectory(args.seed)?;
     let recording = match &args.noise {
         Noise::Recorded(path) => Some(fogmwd::sensor::RecordedNoise::load(path)?),
         _ => None,

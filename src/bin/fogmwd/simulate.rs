@@ -144,7 +144,7 @@ pub(crate) fn sensor_for(
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
-    let trajectory = Trajectory::new(args.well.params()).map_err(flag_error)?;
+    let trajectory = args.well.trajectory(args.seed)?;
     let methods = parse_methods(&args.method)?;
     let recording = match &args.noise {
         Noise::Recorded(path) => {

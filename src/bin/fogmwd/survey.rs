@@ -6,9 +6,8 @@
 
 use crate::plot::{self, Figure, Series};
 use crate::simulate::{parse_noise, sensor_for, Noise};
-use crate::well_args::{flag_error, WellArgs};
+use crate::well_args::WellArgs;
 use fogmwd::listing::{covariance_nev, station_listing, ListedStation, StationEstimate};
-use fogmwd::scenario::Trajectory;
 use fogmwd::sensor::{FixedBias, RecordedNoise};
 use fogmwd::simulation::{run_method_smoothed_on, Perturbations, StationCheck};
 use fogmwd::survey::{FilterTuning, Method};
@@ -79,7 +78,7 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
             ));
         }
     }
-    let trajectory = Trajectory::new(args.well.params()).map_err(flag_error)?;
+    let trajectory = args.well.trajectory(args.seed)?;
     let recording = match &args.noise {
         Noise::Recorded(p) => Some(RecordedNoise::load(p)?),
         _ => None,

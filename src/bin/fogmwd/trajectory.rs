@@ -1,7 +1,7 @@
 //! `fogmwd trajectory`: the truth and the error-free sensor samples as CSV.
 
-use crate::well_args::{flag_error, WellArgs};
-use fogmwd::scenario::{Trajectory, TruthSample};
+use crate::well_args::WellArgs;
+use fogmwd::scenario::TruthSample;
 use fogmwd::sensor::ImuSample;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
@@ -15,6 +15,9 @@ pub struct TrajectoryArgs {
     /// Write every N-th sample only (1 = all samples)
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub every: u64,
+    /// Seed of the tool vibration's realisation (with --vibration-* flags)
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     #[command(flatten)]
     pub well: WellArgs,
 }
@@ -26,7 +29,7 @@ vel_up_m_s,inclination_deg,azimuth_deg,toolface_deg,md_m,moving,connection,\
 gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2";
 
 pub fn run(args: &TrajectoryArgs) -> Result<(), String> {
-    let trajectory = Trajectory::new(args.well.params()).map_err(flag_error)?;
+    let trajectory = args.well.trajectory(args.seed)?;
     let sink: Box<dyn Write> = if args.out.as_os_str() == "-" {
         Box::new(io::stdout().lock())
     } else {

@@ -1,6 +1,6 @@
 //! The trajectory generator's parameters as command-line flags (defaults: the paper's well).
 
-use fogmwd::scenario::TrajectoryParams;
+use fogmwd::scenario::{Trajectory, TrajectoryParams, VibrationParams};
 
 fn d() -> TrajectoryParams {
     TrajectoryParams::default()
@@ -60,6 +60,19 @@ pub struct WellArgs {
     /// Sensor sample rate (Hz)
     #[arg(long, default_value_t = d().sample_rate_hz, allow_hyphen_values = true)]
     pub sample_rate_hz: f64,
+    /// Tool vibration: RMS velocity of each lateral axis while drilling (m/s, 0 = none; the
+    /// filter's NHC assumes 0.005)
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub vibration_drilling_lateral_m_s: f64,
+    /// Tool vibration: RMS velocity of each axis at rest (m/s, 0 = none; the ZUPT assumes 0.001)
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub vibration_rest_m_s: f64,
+    /// Tool vibration: lowest tone frequency (Hz)
+    #[arg(long, default_value_t = VibrationParams::none().band_low_hz, allow_hyphen_values = true)]
+    pub vibration_band_low_hz: f64,
+    /// Tool vibration: highest tone frequency (Hz, up to a fifth of the sample rate)
+    #[arg(long, default_value_t = VibrationParams::none().band_high_hz, allow_hyphen_values = true)]
+    pub vibration_band_high_hz: f64,
 }
 
 impl WellArgs {
@@ -83,6 +96,24 @@ impl WellArgs {
             duration_s: self.duration_s,
             sample_rate_hz: self.sample_rate_hz,
         }
+    }
+}
+
+impl WellArgs {
+    /// The generated well; a vibrating tool gets the realisation of `seed` (a Monte Carlo
+    /// reseeds it per run).
+    pub fn trajectory(&self, seed: u64) -> Result<Trajectory, String> {
+        let vibration = VibrationParams {
+            drilling_lateral_m_s: self.vibration_drilling_lateral_m_s,
+            rest_m_s: self.vibration_rest_m_s,
+            band_low_hz: self.vibration_band_low_hz,
+            band_high_hz: self.vibration_band_high_hz,
+            seed,
+        };
+        Trajectory::with_vibration(self.params(), vibration).map_err(|mut e| {
+            e.name = e.name.replace("vibration.", "vibration_");
+            flag_error(e)
+        })
     }
 }
 
