@@ -26,3 +26,14 @@ def run_fogmwd(fogmwd_bin):
         return proc
 
     return run
+
+
+@pytest.fixture(autouse=True)
+def _start_in_the_repository():
+    """Every test starts in the repository. fmpy's FMU loader changes into the library's folder
+    and changes back only if loading succeeds (fmpy/fmi1.py, no try/finally), so one failed load
+    of an FMU unzipped to a temporary folder leaves the process in a folder that is deleted a
+    moment later; a full run once lost its working directory that way and every later test that
+    asked for it failed."""
+    os.chdir(REPO)
+    yield
