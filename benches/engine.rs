@@ -35,7 +35,8 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             let f = model::system_matrix(black_box(&init), &f_n);
             let phi = model::Transition::from_system(&f, 0.1);
-            let qd = model::discrete_noise(&phi, &noise, 0.1);
+            let c_bn = init.attitude.to_rotation_matrix().into_inner();
+            let qd = model::discrete_noise(&phi, &noise, &c_bn, 0.1);
             kf.predict_blocks(&phi, &qd);
         })
     });

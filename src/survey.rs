@@ -27,6 +27,7 @@ use crate::nav::angles::SurveyAngles;
 use crate::nav::angles::{hole_direction_enu, wrap_pi};
 use crate::nav::earth::{self, Position};
 use crate::nav::{NavState, Strapdown};
+use crate::scenario::VibrationParams;
 use crate::sensor::{ImuSample, SensorErrorParams};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::fmt;
@@ -116,6 +117,11 @@ pub struct FilterTuning {
     pub gate_scale: f64,
 }
 
+/// The NHC noise of a tool that does not vibrate (m/s, see [`FilterTuning::for_tool`]).
+pub const NHC_FLOOR_M_S: f64 = 5e-4;
+/// The ZUPT noise of a tool that does not vibrate (m/s, see [`FilterTuning::for_tool`]).
+pub const ZUPT_FLOOR_M_S: f64 = 1e-4;
+
 impl Default for FilterTuning {
     /// Tuned to the paper's sensor setup ([`FilterTuning::for_sensor`] of
     /// [`SensorErrorParams::paper`]).
@@ -132,24 +138,29 @@ impl FilterTuning {
     /// The constant biases are the 1σ of the bias states (the paper's fixed biases are 1σ draws).
     pub fn for_sensor(sensor: &SensorErrorParams) -> Self {
         let deg = std::f64::consts::PI / 180.0;
-        let mut gyro_arw: f64 = 0.0;
+        let mut gyro_axes = [0.0; 3];
+        let mut accel_axes = [0.0; 3];
         let mut gyro_bias: f64 = 0.0;
-        let mut accel_vrw: f64 = 0.0;
         let mut accel_bias: f64 = 0.0;
         for k in 0..3 {
             let g = &sensor.gyro[k];
             let n = g.arw_deg_per_sqrt_h * deg / 60.0;
             let b = g.bias_instability_sigma_deg_per_h * deg / 3600.0;
-            gyro_arw = gyro_arw.max((n * n + 2.0 * g.bias_correlation_time_s * b * b).sqrt());
+            gyro_axes[k] = (n * n + 2.0 * g.bias_correlation_time_s * b * b).sqrt();
             gyro_bias = gyro_bias.max(g.constant_bias_deg_per_h.abs() * deg / 3600.0);
             let a = &sensor.accel[k];
             let s = a.bias_instability_sigma_m_s2;
-            accel_vrw = accel_vrw.max(
-                (a.vrw_m_per_s_per_sqrt_s.powi(2) + 2.0 * a.bias_correlation_time_s * s * s).sqrt(),
-            );
+            accel_axes[k] =
+                (a.vrw_m_per_s_per_sqrt_s.powi(2) + 2.0 * a.bias_correlation_time_s * s * s).sqrt();
             accel_bias = accel_bias
                 .max((a.constant_bias_m_s2.powi(2) + a.turn_on_bias_sigma_m_s2.powi(2)).sqrt());
         }
+        // Each axis keeps its own density (the largest is the scalar, the others its fractions):
+        // the paper's x accelerometer is 2.2x quieter than its z, and a filter that gives every
+        // axis the worst one's noise over-states the tilt uncertainty.
+        let largest = |v: &[f64; 3]| v.iter().cloned().fold(0.0, f64::max);
+        let (gyro_arw, accel_vrw) = (largest(&gyro_axes), largest(&accel_axes));
+        let fraction = |v: [f64; 3], m: f64| v.map(|x| if m > 0.0 { x / m } else { 1.0 });
         FilterTuning {
             // Far above the error dynamics' bandwidth (Schuler period 84 min); the aiding noise
             // is rate-independent (see AIDING_REFERENCE_RATE_HZ). 5 Hz would save 10 % of a
@@ -163,6 +174,8 @@ impl FilterTuning {
                 // 2e-5 m/s² per hour, as slow random walks.
                 gyro_bias_rw: 0.05 * deg / 3600.0 / 3600f64.sqrt(),
                 accel_bias_rw: 2.0e-5 / 3600f64.sqrt(),
+                gyro_axis_scale: fraction(gyro_axes, gyro_arw),
+                accel_axis_scale: fraction(accel_axes, accel_vrw),
             },
             initial: InitialSigma {
                 position_m: 0.01,
@@ -188,6 +201,22 @@ impl FilterTuning {
             // A steel tape on a 10 m pipe, and its stretch under load: 5 mm.
             pipe_tally_sigma_m: 0.005,
             gate_scale: 1.0,
+        }
+    }
+
+    /// [`FilterTuning::for_sensor`] with the ZUPT and NHC noise set to the vibration the tool
+    /// actually has (`VibrationParams`: its RMS velocity at rest and laterally while drilling),
+    /// down to floors for what remains on a tool that does not vibrate at all: the lateral
+    /// velocity a 0.1° misalignment of the IMU to the tool axis makes at 2 m/min (6e-5 m/s) and
+    /// a hole that is not quite straight, together [`NHC_FLOOR_M_S`]; the residual motion of a
+    /// tool on slips, [`ZUPT_FLOOR_M_S`]. The shipped default assumes a vibrating tool (5 mm/s,
+    /// 1 mm/s); this is the tuning for a simulation whose vibration is known, e.g. the paper's
+    /// vibration-free well.
+    pub fn for_tool(sensor: &SensorErrorParams, vibration: &VibrationParams) -> Self {
+        FilterTuning {
+            nhc_sigma_m_s: vibration.drilling_lateral_m_s.max(NHC_FLOOR_M_S),
+            zupt_sigma_m_s: vibration.rest_m_s.max(ZUPT_FLOOR_M_S),
+            ..Self::for_sensor(sensor)
         }
     }
 
@@ -612,7 +641,8 @@ impl Engine {
         let nav = *self.ins.state();
         let f = model::system_matrix(&nav, &f_n);
         let phi = model::Transition::from_system(&f, dt);
-        let qd = model::discrete_noise(&phi, &self.tuning.process, dt);
+        let c_bn = self.ins.state().attitude.to_rotation_matrix().into_inner();
+        let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
         self.kf.predict_blocks(&phi, &qd);
         if self.history.is_some() {
             let record = self.epoch_record(phi.full());

@@ -6,7 +6,7 @@ use crate::survey::FilterTuning;
 impl FilterTuning {
     /// Tuning for a recorded-noise replay (paper §4.2: the record's mean removed, `bias` added).
     /// Each axis' white-noise density is taken from the record as `σ·√Δt` of its mean-removed
-    /// samples; the largest axis sets the gyro ARW and the accelerometer VRW. A record of a
+    /// samples, per axis (the largest sets the scalar density). A record of a
     /// disturbed platform (the shared PSINS vehicle log is 15–50× noisier than the FOG
     /// prototype) would otherwise make the innovation gate reject every update. The constant
     /// biases' 1σ are `bias`'s magnitudes; everything else is [`FilterTuning::default`].
@@ -19,8 +19,18 @@ impl FilterTuning {
             let mean = c.iter().sum::<f64>() / n;
             (c.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()
         };
-        t.process.gyro_arw = (0..3).map(sigma).fold(0.0, f64::max) * dt.sqrt();
-        t.process.accel_vrw = (3..6).map(sigma).fold(0.0, f64::max) * dt.sqrt();
+        // Each axis its own density: the largest sets the scalar, the others are its fractions.
+        let axes = |first: usize| -> ([f64; 3], f64) {
+            let d = [0, 1, 2].map(|k| sigma(first + k) * dt.sqrt());
+            let m = d.iter().cloned().fold(0.0, f64::max);
+            (d.map(|x| if m > 0.0 { x / m } else { 1.0 }), m)
+        };
+        let (gyro_scale, gyro_arw) = axes(0);
+        let (accel_scale, accel_vrw) = axes(3);
+        t.process.gyro_arw = gyro_arw;
+        t.process.accel_vrw = accel_vrw;
+        t.process.gyro_axis_scale = gyro_scale;
+        t.process.accel_axis_scale = accel_scale;
         t.initial.gyro_bias_rad_s = bias.gyro.amax().max(1e-9);
         t.initial.accel_bias_m_s2 = bias.accel.amax().max(1e-6);
         t

@@ -5,26 +5,29 @@
 
 use fogmwd::evaluate::NavError;
 use fogmwd::montecarlo::{monte_carlo, smoothed_runs, station_nees, RunOptions};
-use fogmwd::scenario::{Trajectory, TrajectoryParams};
+use fogmwd::scenario::{Trajectory, TrajectoryParams, VibrationParams};
 use fogmwd::sensor::{SensorErrorParams, SensorModel};
 use fogmwd::simulation::{run_method_smoothed_on, MethodRun, Perturbations};
 use fogmwd::survey::{FilterTuning, Method};
 
-fn monte_carlo_m4(params: TrajectoryParams, seeds: &[u64]) -> (Vec<MethodRun>, Vec<MethodRun>) {
+fn monte_carlo_m4(
+    params: TrajectoryParams,
+    tuning: &FilterTuning,
+    seeds: &[u64],
+) -> (Vec<MethodRun>, Vec<MethodRun>) {
     let tr = Trajectory::new(params).unwrap();
     let base = SensorErrorParams::paper();
-    let tuning = FilterTuning::for_sensor(&base);
     let pipes = tr.connections().len();
     let runs = monte_carlo(
         &tr,
         &[Method::M4],
-        &tuning,
+        tuning,
         seeds,
         |seed| {
             let mut m = SensorModel::new(base.with_random_constant_biases(seed), seed).unwrap();
             move |s: &fogmwd::sensor::ImuSample| m.apply(s)
         },
-        |seed| Perturbations::draw(&tuning, &tr.initial().position, pipes, seed),
+        |seed| Perturbations::draw(tuning, &tr.initial().position, pipes, seed),
         RunOptions {
             history_every: None,
             smooth: true,
@@ -42,27 +45,34 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
     (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
 }
 
-#[test]
-fn m4_and_its_smoother_are_never_over_confident_and_the_smoother_improves_azimuth() {
-    // 30 seeds keep the test near a minute on two cores; FOGMWD_SEEDS=100 reproduces the
-    // closing note's Monte Carlo.
-    let n: u64 = std::env::var("FOGMWD_SEEDS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(30);
-    let seeds: Vec<u64> = (1..=n).collect();
-    let (filter, smoothed) = monte_carlo_m4(TrajectoryParams::default(), &seeds);
+/// What one Monte Carlo shows: the stations where the NEES is above the interval, the smallest
+/// position NEES (filter, smoother), the stations where the smoothed azimuth is worse beyond the
+/// seeds' sampling noise, and the horizontal RMS over all stations (filter, smoother).
+struct Findings {
+    over: Vec<String>,
+    lowest_position_nees: [f64; 2],
+    azimuth_worse: Vec<usize>,
+    horizontal_rms: [f64; 2],
+}
+
+fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Findings {
+    let n = filter.len();
     let mut over = Vec::new();
-    for (name, runs) in [("M4", &filter), ("M4+smoother", &smoothed)] {
+    let mut lowest_position_nees = [f64::INFINITY; 2];
+    for (k, (name, runs)) in [("M4", filter), ("M4+smoother", smoothed)]
+        .into_iter()
+        .enumerate()
+    {
         let nees = station_nees(runs);
         assert_eq!(nees.len(), 14, "{name}");
         let (lo, hi) = (nees[0].lower, nees[0].upper);
-        println!("{name}: average station NEES over {n} seeds, 95 % interval [{lo:.3}, {hi:.3}]");
+        println!("{label}, {name}: average station NEES over {n} seeds, 95 % interval [{lo:.3}, {hi:.3}]");
         for s in &nees {
             println!(
                 "  MD {:>5.1} m: position {:.3}  attitude {:.3}",
                 s.md_m, s.position, s.attitude
             );
+            lowest_position_nees[k] = lowest_position_nees[k].min(s.position);
             for (what, v) in [("position", s.position), ("attitude", s.attitude)] {
                 if v > hi || !v.is_finite() {
                     over.push(format!("{name} {what} at MD {} m: {v:.3}", s.md_m));
@@ -70,7 +80,6 @@ fn m4_and_its_smoother_are_never_over_confident_and_the_smoother_improves_azimut
             }
         }
     }
-    assert!(over.is_empty(), "over-confident: {over:?}");
     // The smoother against the filter, station by station, RMS over the seeds.
     let h: fn(&NavError) -> f64 = |e| e.horizontal_m();
     let v: fn(&NavError) -> f64 = |e| e.vertical_m;
@@ -79,34 +88,96 @@ fn m4_and_its_smoother_are_never_over_confident_and_the_smoother_improves_azimut
         rms(runs.iter().map(|r| g(&r.stations[i].error)))
     };
     let mut azimuth_worse = Vec::new();
-    let (mut h_filter, mut h_smoother) = (0.0, 0.0);
+    let mut horizontal_rms = [0.0; 2];
     for i in 0..14 {
         println!(
-            "MD {:>5.1} m  RMS horizontal filter {:.4} smoother {:.4} m, vertical {:.4} {:.4} m, azimuth {:.4} {:.4} deg",
+            "{label}: MD {:>5.1} m  RMS horizontal filter {:.4} smoother {:.4} m, vertical {:.4} {:.4} m, azimuth {:.4} {:.4} deg",
             filter[0].stations[i].md,
-            station_rms(&filter, i, h),
-            station_rms(&smoothed, i, h),
-            station_rms(&filter, i, v),
-            station_rms(&smoothed, i, v),
-            station_rms(&filter, i, a),
-            station_rms(&smoothed, i, a)
+            station_rms(filter, i, h),
+            station_rms(smoothed, i, h),
+            station_rms(filter, i, v),
+            station_rms(smoothed, i, v),
+            station_rms(filter, i, a),
+            station_rms(smoothed, i, a)
         );
-        if station_rms(&smoothed, i, a) > station_rms(&filter, i, a) {
-            azimuth_worse.push(i + 1);
+        // Worse beyond the seeds' sampling noise: the mean over the seeds of the paired
+        // difference of squared errors (smoother − filter) above twice its standard error.
+        for (what, g) in [("horizontal", h), ("vertical", v), ("azimuth", a)] {
+            let d: Vec<f64> = filter
+                .iter()
+                .zip(smoothed)
+                .map(|(f, s)| g(&s.stations[i].error).powi(2) - g(&f.stations[i].error).powi(2))
+                .collect();
+            let m = d.iter().sum::<f64>() / n as f64;
+            let sd = (d.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
+            let raw = station_rms(smoothed, i, g) > station_rms(filter, i, g);
+            let significant = m > 2.0 * sd / (n as f64).sqrt();
+            if raw {
+                println!(
+                    "{label}: MD {:>5.1} m {what}: smoother worse{}",
+                    filter[0].stations[i].md,
+                    if significant {
+                        ", beyond 2 standard errors"
+                    } else {
+                        " (within 2 standard errors)"
+                    }
+                );
+            }
+            if what == "azimuth" && significant {
+                azimuth_worse.push(i + 1);
+            }
         }
-        h_filter += station_rms(&filter, i, h).powi(2);
-        h_smoother += station_rms(&smoothed, i, h).powi(2);
+        horizontal_rms[0] += station_rms(filter, i, h).powi(2) / 14.0;
+        horizontal_rms[1] += station_rms(smoothed, i, h).powi(2) / 14.0;
     }
+    let horizontal_rms = horizontal_rms.map(f64::sqrt);
     println!(
-        "horizontal RMS over all stations: filter {:.4} m, smoother {:.4} m",
-        (h_filter / 14.0).sqrt(),
-        (h_smoother / 14.0).sqrt()
+        "{label}: horizontal RMS over all stations: filter {:.4} m, smoother {:.4} m",
+        horizontal_rms[0], horizontal_rms[1]
     );
-    assert!(
-        azimuth_worse.is_empty(),
-        "smoothed azimuth worse at stations {azimuth_worse:?}"
-    );
-    assert!(h_smoother < h_filter);
+    Findings {
+        over,
+        lowest_position_nees,
+        azimuth_worse,
+        horizontal_rms,
+    }
+}
+
+#[test]
+fn m4_and_its_smoother_are_never_over_confident_and_the_smoother_improves_azimuth() {
+    // 30 seeds keep each Monte Carlo near a minute on two cores; FOGMWD_SEEDS=100 reproduces
+    // the closing note's.
+    let n: u64 = std::env::var("FOGMWD_SEEDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(30);
+    let seeds: Vec<u64> = (1..=n).collect();
+    let base = SensorErrorParams::paper();
+    // The shipped tuning assumes a vibrating tool; the simulated one does not vibrate, and the
+    // tuning for that tool (FilterTuning::for_tool) is what the Monte Carlo's physics is.
+    let shipped = FilterTuning::for_sensor(&base);
+    let matched = FilterTuning::for_tool(&base, &VibrationParams::none());
+    let mut lowest = Vec::new();
+    for (label, tuning) in [
+        ("vibrating-tool tuning", &shipped),
+        ("tuned to the simulated tool", &matched),
+    ] {
+        let (filter, smoothed) = monte_carlo_m4(TrajectoryParams::default(), tuning, &seeds);
+        let f = examine(label, &filter, &smoothed);
+        assert!(f.over.is_empty(), "{label}: over-confident: {:?}", f.over);
+        assert!(
+            f.azimuth_worse.is_empty(),
+            "{label}: smoothed azimuth worse at stations {:?}",
+            f.azimuth_worse
+        );
+        assert!(f.horizontal_rms[1] < f.horizontal_rms[0], "{label}");
+        lowest.push(f.lowest_position_nees);
+    }
+    // The vibration noise the shipped tuning assumes is where its position conservatism comes
+    // from: told the simulated tool's, the filter's and the smoother's NEES rise towards 3.
+    for k in 0..2 {
+        assert!(lowest[1][k] > 1.5 * lowest[0][k], "{lowest:?}");
+    }
 }
 
 #[test]

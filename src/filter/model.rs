@@ -50,6 +50,24 @@ pub struct ProcessNoise {
     pub gyro_bias_rw: f64,
     /// Accelerometer-bias random-walk density (m/s²/√s).
     pub accel_bias_rw: f64,
+    /// Each body axis' white-noise density as a fraction of `gyro_arw` / `accel_vrw` (which are
+    /// the largest axis'); `[1, 1, 1]` is the same density on every axis.
+    #[serde(default = "unit_axes")]
+    pub gyro_axis_scale: [f64; 3],
+    #[serde(default = "unit_axes")]
+    pub accel_axis_scale: [f64; 3],
+}
+
+fn unit_axes() -> [f64; 3] {
+    [1.0; 3]
+}
+
+impl ProcessNoise {
+    /// Densities equal on every axis: the continuous noise covariance is then diagonal in the
+    /// navigation frame whatever the attitude.
+    pub fn is_isotropic(&self) -> bool {
+        self.gyro_axis_scale == [1.0; 3] && self.accel_axis_scale == [1.0; 3]
+    }
 }
 
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
@@ -193,12 +211,32 @@ pub fn noise_diagonal(noise: &ProcessNoise) -> Vec15 {
     d
 }
 
-/// `Q_d ≈ ½(Φ D + D Φᵀ) Δt` with `D = G Q Gᵀ` diagonal (trapezoidal; Groves §3.2.3).
-pub fn discrete_noise(phi: &Transition, noise: &ProcessNoise, dt: f64) -> Mat15 {
+/// `Q_d ≈ ½(Φ D + D Φᵀ) Δt` with `D = G Q Gᵀ` (trapezoidal; Groves §3.2.3). `D` is diagonal when
+/// the noise is isotropic; otherwise its attitude and velocity blocks are `C_b^n diag(q) C_n^b`
+/// at the attitude `c_bn` (the sensors' axes turned into the navigation frame).
+pub fn discrete_noise(
+    phi: &Transition,
+    noise: &ProcessNoise,
+    c_bn: &Matrix3<f64>,
+    dt: f64,
+) -> Mat15 {
     let d = noise_diagonal(noise);
     let mut phi_d = phi.full();
-    for j in 0..N {
-        phi_d.column_mut(j).scale_mut(d[j]);
+    if noise.is_isotropic() {
+        for j in 0..N {
+            phi_d.column_mut(j).scale_mut(d[j]);
+        }
+    } else {
+        let mut full = Mat15::from_diagonal(&d);
+        let block = |density: f64, scale: &[f64; 3]| {
+            let q = Vector3::from_iterator(scale.iter().map(|s| (density * s).powi(2)));
+            c_bn * Matrix3::from_diagonal(&q) * c_bn.transpose()
+        };
+        full.fixed_view_mut::<3, 3>(ATT, ATT)
+            .copy_from(&block(noise.gyro_arw, &noise.gyro_axis_scale));
+        full.fixed_view_mut::<3, 3>(VEL, VEL)
+            .copy_from(&block(noise.accel_vrw, &noise.accel_axis_scale));
+        phi_d *= full;
     }
     0.5 * (phi_d + phi_d.transpose()) * dt
 }
@@ -210,8 +248,8 @@ pub fn discretize(f: &Mat15, g: &NoiseMat, noise: &ProcessNoise, dt: f64) -> (Ma
     let phi = Mat15::identity() + fdt + 0.5 * fdt * fdt;
     let mut q = SVector::<f64, 12>::zeros();
     for i in 0..3 {
-        q[i] = noise.gyro_arw.powi(2);
-        q[3 + i] = noise.accel_vrw.powi(2);
+        q[i] = (noise.gyro_arw * noise.gyro_axis_scale[i]).powi(2);
+        q[3 + i] = (noise.accel_vrw * noise.accel_axis_scale[i]).powi(2);
         q[6 + i] = noise.gyro_bias_rw.powi(2);
         q[9 + i] = noise.accel_bias_rw.powi(2);
     }
@@ -241,11 +279,23 @@ mod tests {
             accel_vrw: 1e-4,
             gyro_bias_rw: 1e-8,
             accel_bias_rw: 1e-6,
+            gyro_axis_scale: [1.0; 3],
+            accel_axis_scale: [1.0; 3],
         };
         let f = system_matrix(&nav, &f_n);
-        let (phi, qd) = discretize(&f, &noise_input(&nav), &noise, 0.1);
+        let c_bn = nav.attitude.to_rotation_matrix().into_inner();
         let t = Transition::from_system(&f, 0.1);
-        assert!((t.full() - phi).abs().max() < 1e-15);
-        assert!((discrete_noise(&t, &noise, 0.1) - qd).abs().max() < 1e-20);
+        // Isotropic (the diagonal path) and per-axis densities (the rotated blocks).
+        for (gs, acs) in [([1.0; 3], [1.0; 3]), ([0.8, 1.0, 0.6], [0.45, 0.8, 1.0])] {
+            let noise = ProcessNoise {
+                gyro_axis_scale: gs,
+                accel_axis_scale: acs,
+                ..noise
+            };
+            let (phi, qd) = discretize(&f, &noise_input(&nav), &noise, 0.1);
+            assert!((t.full() - phi).abs().max() < 1e-15);
+            let block = discrete_noise(&t, &noise, &c_bn, 0.1);
+            assert!((block - qd).abs().max() < 1e-20, "{gs:?} {acs:?}");
+        }
     }
 }
