@@ -74,3 +74,28 @@ def test_recorded_noise_from_the_shared_log_drives_the_simulation(run_fogmwd, tm
     # A window outside the record is refused by name.
     proc = run_fogmwd("simulate", "--noise", f"recorded:{rec}", "--record-from-s", 5000, check=False)
     assert proc.returncode != 0 and "record" in proc.stderr
+
+
+def test_consistency_setup_and_tuning_to_the_tool_change_the_run_and_are_recorded(run_fogmwd):
+    paper = simulate(run_fogmwd, "--method", "m4", "--runs", 2)
+    drawn = simulate(run_fogmwd, "--method", "m4", "--runs", 2, "--consistency")
+    tuned = simulate(run_fogmwd, "--method", "m4", "--runs", 2, "--consistency", "--tune-to-tool")
+    assert drawn["consistency_setup"] and not paper["consistency_setup"]
+    assert drawn["methods"]["M4"]["per_run"] != paper["methods"]["M4"]["per_run"]
+    # The shipped tuning assumes a vibrating tool; tuned to this one (it does not vibrate), the
+    # NHC and ZUPT noise fall to the floors of FilterTuning::for_tool.
+    assert drawn["tuning"]["nhc_sigma_m_s"] == 5e-3 and drawn["tuning"]["zupt_sigma_m_s"] == 1e-3
+    assert tuned["tuning"]["nhc_sigma_m_s"] == 5e-4 and tuned["tuning"]["zupt_sigma_m_s"] == 1e-4
+    vib = simulate(run_fogmwd, "--method", "m4", "--tune-to-tool",
+                   "--vibration-drilling-lateral-m-s", 0.004, "--vibration-rest-m-s", 0.002)
+    assert vib["tuning"]["nhc_sigma_m_s"] == 0.004 and vib["tuning"]["zupt_sigma_m_s"] == 0.002
+
+
+def test_bad_vibration_and_consistency_flags_are_refused_by_name(run_fogmwd):
+    proc = run_fogmwd("simulate", "--vibration-band-high-hz", 60, check=False)
+    assert proc.returncode != 0 and "--vibration-band-high-hz" in proc.stderr
+    assert "20 Hz" in proc.stderr
+    proc = run_fogmwd("simulate", "--vibration-drilling-lateral-m-s", -1, check=False)
+    assert proc.returncode != 0 and "--vibration-drilling-lateral-m-s" in proc.stderr
+    proc = run_fogmwd("simulate", "--consistency", "--noise", "bias", check=False)
+    assert proc.returncode != 0 and "--consistency needs --noise synthetic" in proc.stderr

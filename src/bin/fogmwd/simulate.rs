@@ -64,6 +64,17 @@ pub struct SimulateArgs {
     /// reported as rows `M4+smoother` etc., evaluated at the filter epochs
     #[arg(long)]
     pub smooth: bool,
+    /// Consistency set-up (synthetic noise only): every seed draws its constant biases from
+    /// their 1σ, the INS's initial error from P₀ and each pipe's tally error, all from what the
+    /// filter assumes, so the station NEES measures the filter (the paper's set-up gives every
+    /// seed the same biases and an exact start)
+    #[arg(long)]
+    pub consistency: bool,
+    /// Tune the filter's ZUPT and NHC noise to the simulated tool's vibration (the
+    /// --vibration-* flags; floors for a tool that does not vibrate) instead of the shipped
+    /// tuning for a vibrating tool (5 mm/s, 1 mm/s)
+    #[arg(long)]
+    pub tune_to_tool: bool,
     /// Print one JSON object instead of the tables
     #[arg(long)]
     pub json: bool,
@@ -112,6 +123,14 @@ fn parse_methods(s: &str) -> Result<Vec<Method>, String> {
 }
 
 pub(crate) type Corruptor = Box<dyn FnMut(&ImuSample) -> ImuSample + Send>;
+
+/// The prototype's synthetic noise with this seed's own constant biases (the consistency set-up).
+fn consistency_sensor(rate_hz: f64, seed: u64) -> Result<Corruptor, String> {
+    let mut params = SensorErrorParams::paper().with_random_constant_biases(seed);
+    params.sample_rate_hz = rate_hz;
+    let mut model = SensorModel::new(params, seed).map_err(|e| e.to_string())?;
+    Ok(Box::new(move |s: &ImuSample| model.apply(s)))
+}
 
 /// Builds one realisation's sensor. A recording is loaded once and shared by the realisations
 /// (they all replay it from its first row: the seed does not change a recording).
@@ -169,9 +188,21 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     // The filter assumes the noise it is fed: the prototype's, or the recording's own.
     let tuning = match &recording {
+        Some(_) if args.tune_to_tool => {
+            return Err(
+                "--tune-to-tool needs synthetic noise (the recording sets the tuning)".into(),
+            )
+        }
         Some(rec) => FilterTuning::for_recording(rec, &FixedBias::paper()),
+        None if args.tune_to_tool => FilterTuning::for_tool(
+            &SensorErrorParams::paper(),
+            &trajectory.vibration().copied().unwrap_or_default(),
+        ),
         None => FilterTuning::default(),
     };
+    if args.consistency && !matches!(args.noise, Noise::Synthetic) {
+        return Err("--consistency needs --noise synthetic (it draws the sensor's biases)".into());
+    }
     let seeds = args_seeds(args);
     let rate = trajectory.params().sample_rate_hz;
     // Fail early (and once) on a noise source that cannot be built.
@@ -194,13 +225,29 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     bar.set_message("simulating");
     let history_every = args.plot.as_ref().map(|_| 100);
     let noise = args.noise.clone();
+    let pipes = trajectory.connections().len();
+    if args.consistency {
+        drop(consistency_sensor(rate, args.seed)?);
+    }
     let results = monte_carlo(
         &trajectory,
         &methods,
         &tuning,
         &seeds,
-        |seed| sensor_for(&noise, recording.as_ref(), rate, seed).expect("checked above"),
-        |_| Perturbations::none(),
+        |seed| {
+            if args.consistency {
+                consistency_sensor(rate, seed).expect("checked above")
+            } else {
+                sensor_for(&noise, recording.as_ref(), rate, seed).expect("checked above")
+            }
+        },
+        |seed| {
+            if args.consistency {
+                Perturbations::draw(&tuning, &trajectory.initial().position, pipes, seed)
+            } else {
+                Perturbations::none()
+            }
+        },
         RunOptions {
             history_every,
             smooth: args.smooth,
@@ -314,6 +361,7 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
         "statistic": if args.runs > 1 { "median over runs (p95 beside)" } else { "single run" },
         "seeds": {"first": args.seed, "runs": args.runs},
         "noise": noise_text(&args.noise),
+        "consistency_setup": args.consistency,
         "trajectory": trajectory.params(),
         "tuning": tuning,
     });
