@@ -538,13 +538,20 @@ def test_instantiate_free_cycles_do_not_grow_resident_memory(model):
 
 def test_per_axis_sensor_parameters_change_the_run_and_bad_ones_are_refused(fmu_path):
     common = dict(stop_time=400.0, output_interval=100.0, validate=False,
-                  output=["maxError.horizontal", "sigma.position[1]"])
+                  output=["maxError.horizontal", "sigma.position[1]", "sigma.position[2]",
+                          "sigma.position[3]"])
     base = {"trajectory.duration": 400.0, "method": 3}
     ref = fmpy.simulate_fmu(fmu_path, start_values=base, **common)[-1]
     noisy = fmpy.simulate_fmu(fmu_path, start_values={**base, "sensor.accel.vrw[2]": 1e-3}, **common)[-1]
-    # A noisier tool-axis accelerometer: the filter is retuned to it (wider 1 sigma) and the
-    # run differs.
-    assert noisy["sigma.position[1]"] > ref["sigma.position[1]"]
+    # A noisier tool-axis (y) accelerometer: the filter is retuned to it, axis by axis. On this
+    # well (azimuth 180°, toolface 0) the tool axis is along the hole, south and down: the north
+    # and up 1 sigma widen (0.19 -> 0.52 m, 0.26 -> 1.22 m), the lateral (east) one does not.
+    assert noisy["sigma.position[2]"] > 2 * ref["sigma.position[2]"]
+    assert noisy["sigma.position[3]"] > 2 * ref["sigma.position[3]"]
+    assert abs(noisy["sigma.position[1]"] / ref["sigma.position[1]"] - 1) < 0.01
     assert noisy["maxError.horizontal"] != ref["maxError.horizontal"]
+    lateral = fmpy.simulate_fmu(fmu_path, start_values={**base, "sensor.accel.vrw[1]": 1e-3},
+                                **common)[-1]
+    assert lateral["sigma.position[1]"] > 1.2 * ref["sigma.position[1]"]
     with pytest.raises(Exception):
         fmpy.simulate_fmu(fmu_path, start_values={**base, "sensor.gyro.arw[1]": -1.0}, **common)
