@@ -50,4 +50,11 @@ fn m3_station_nees_over_100_seeds_is_never_above_the_95_percent_interval() {
         n = nees.len()
     );
     assert_eq!(nees.len(), 14);
+    // What the name promises: never over-confident (conservative is allowed; see the README).
+    let over: Vec<_> = nees
+        .iter()
+        .filter(|s| s.position > hi || s.attitude > hi || !s.position.is_finite())
+        .map(|s| s.md_m)
+        .collect();
+    assert!(over.is_empty(), "NEES above {hi:.3} at MD {over:?}");
 }
