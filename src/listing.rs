@@ -7,7 +7,7 @@
 //! the offset ([`Position::enu_offset_from`]): over a few kilometres the neglected curvature
 //! term is below a millimetre.
 
-use crate::nav::angles::SurveyAngles;
+use crate::nav::angles::{hole_frame_enu, SurveyAngles};
 use crate::nav::earth::{Local, Position};
 use crate::wellpath::{dogleg, Station, DLS_COURSE_LENGTH_M};
 use nalgebra::{Matrix3, Vector3};
@@ -59,21 +59,12 @@ pub fn covariance_nev(position: &Position, p: &Matrix3<f64>) -> Matrix3<f64> {
     j * p * j.transpose()
 }
 
-/// Rows: the high side, lateral and along-hole unit vectors in NEV (vertical down) at `angles`.
+/// Rows: the high side, lateral and along-hole unit vectors in NEV (vertical down) at `angles`
+/// (the hole frame of [`hole_frame_enu`], ENU turned into NEV).
 pub fn hla_axes(angles: &SurveyAngles) -> Matrix3<f64> {
-    let (si, ci) = angles.inclination.sin_cos();
-    let (sa, ca) = angles.azimuth.sin_cos();
-    Matrix3::new(
-        ci * ca,
-        ci * sa,
-        -si, // high side: up the hole's low side
-        -sa,
-        ca,
-        0.0, // lateral: right, looking down-hole
-        si * ca,
-        si * sa,
-        ci, // along hole
-    )
+    let axes = hole_frame_enu(angles.inclination, angles.azimuth);
+    let nev = |v: &Vector3<f64>| [v.y, v.x, -v.z];
+    Matrix3::from_row_iterator(axes.iter().flat_map(nev))
 }
 
 fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {

@@ -24,7 +24,7 @@ use crate::filter::kalman::chi2_gate_9999;
 use crate::filter::model::{self, Mat15, Vec15, ACC, ATT, GYR, POS, VEL};
 use crate::filter::{Kalman, Observation, ProcessNoise};
 use crate::nav::angles::SurveyAngles;
-use crate::nav::angles::{hole_direction_enu, wrap_pi};
+use crate::nav::angles::{hole_direction_enu, hole_frame_enu, wrap_pi};
 use crate::nav::earth::{self, Position};
 use crate::nav::{NavState, Strapdown};
 use crate::scenario::VibrationParams;
@@ -768,13 +768,10 @@ impl Engine {
             let mean_inc = 0.5 * (last.angles.inclination + angles.inclination);
             let mean_azi =
                 last.angles.azimuth + 0.5 * wrap_pi(angles.azimuth - last.angles.azimuth);
-            let (si, ci) = mean_inc.sin_cos();
-            let (sa, ca) = mean_azi.sin_cos();
-            let high_side = Vector3::new(ci * sa, ci * ca, si);
-            let lateral = Vector3::new(ca, -sa, 0.0);
+            let [high_side, lateral, _] = hole_frame_enu(mean_inc, mean_azi);
             self.chain_unshared += course.powi(2)
                 * (unshared(0) * high_side * high_side.transpose()
-                    + unshared(1) * si * si * lateral * lateral.transpose());
+                    + unshared(1) * mean_inc.sin().powi(2) * lateral * lateral.transpose());
             self.station_angle_var = now_var;
         }
         self.drilling_time = 0.0;

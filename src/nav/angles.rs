@@ -201,6 +201,19 @@ pub fn hole_direction_enu(inclination: f64, azimuth: f64) -> Vector3<f64> {
     Vector3::new(si * sa, si * ca, -ci)
 }
 
+/// The hole frame in ENU at inclination `i` and azimuth `a` (radians): the high side
+/// `∂u/∂I = [cos I sin A, cos I cos A, sin I]`, the lateral (right, looking down-hole)
+/// `[cos A, −sin A, 0]` and the hole direction `u` ([`hole_direction_enu`]); orthonormal.
+pub fn hole_frame_enu(inclination: f64, azimuth: f64) -> [Vector3<f64>; 3] {
+    let (si, ci) = inclination.sin_cos();
+    let (sa, ca) = azimuth.sin_cos();
+    [
+        Vector3::new(ci * sa, ci * ca, si),
+        Vector3::new(ca, -sa, 0.0),
+        hole_direction_enu(inclination, azimuth),
+    ]
+}
+
 /// Wraps an angle to `[0, 2π)`.
 pub fn wrap_2pi(angle: f64) -> f64 {
     let w = angle.rem_euclid(TAU);

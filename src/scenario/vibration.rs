@@ -20,6 +20,7 @@
 //! translation (no angular vibration).
 
 use crate::error::{check_range, ParamError};
+use crate::nav::angles::hole_frame_enu;
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -194,17 +195,15 @@ impl HoleFrame {
     pub fn new(i: f64, a: f64, di: f64, da: f64, v: f64, acc: f64) -> Self {
         let (si, ci) = i.sin_cos();
         let (sa, ca) = a.sin_cos();
-        // Values and partial derivatives in (I, A).
-        let h = Vector3::new(ci * sa, ci * ca, si);
+        // Values (nav::angles owns the frame) and partial derivatives in (I, A).
+        let [h, l, u] = hole_frame_enu(i, a);
         let h_i = Vector3::new(-si * sa, -si * ca, ci);
         let h_a = Vector3::new(ci * ca, -ci * sa, 0.0);
         let h_ii = -h;
         let h_ia = Vector3::new(-si * ca, si * sa, 0.0);
         let h_aa = Vector3::new(-ci * sa, -ci * ca, 0.0);
-        let l = Vector3::new(ca, -sa, 0.0);
         let l_a = Vector3::new(-sa, -ca, 0.0);
         let l_aa = -l;
-        let u = Vector3::new(si * sa, si * ca, -ci);
         let u_i = h;
         let u_a = Vector3::new(si * ca, -si * sa, 0.0);
         let u_ii = h_i;
