@@ -122,6 +122,8 @@ pub struct StationCheck {
     pub nav: NavState,
     pub angles: SurveyAngles,
     pub position_covariance: Matrix3<f64>,
+    /// Covariance of the misalignment (east, north, up; rad²).
+    pub attitude_covariance: Matrix3<f64>,
     pub error: NavError,
     /// The truth there.
     pub truth: TruthSample,
@@ -251,16 +253,18 @@ fn station_check(
     );
     let phi = -(nav.attitude * t.angles.q_bn().inverse()).scaled_axis();
     let position_covariance = p.fixed_view::<3, 3>(POS, POS).into_owned();
+    let attitude_covariance = p.fixed_view::<3, 3>(ATT, ATT).into_owned();
     StationCheck {
         time: t.time,
         md: t.md,
         nav: *nav,
         angles: *angles,
         position_covariance,
+        attitude_covariance,
         error,
         truth: *t,
         nees_position: nees(&dp, &position_covariance),
-        nees_attitude: nees(&phi, &p.fixed_view::<3, 3>(ATT, ATT).into_owned()),
+        nees_attitude: nees(&phi, &attitude_covariance),
     }
 }
 
