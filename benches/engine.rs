@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fogmwd::aiding::NonHolonomic;
-use fogmwd::filter::model::{self, Mat15};
+use fogmwd::filter::model::{self, StateMat};
 use fogmwd::filter::{Kalman, ProcessNoise};
 use fogmwd::nav::Strapdown;
 use fogmwd::scenario::{Trajectory, TrajectoryParams};
@@ -33,7 +33,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("covariance_propagation", |b| {
         let mut kf = Kalman::new(tuning.initial_covariance(&init.position));
         b.iter(|| {
-            let f = model::system_matrix(black_box(&init), &f_n);
+            let f = model::system_matrix(black_box(&init), &f_n, &noise);
             let phi = model::Transition::from_system(&f, 0.1);
             let c_bn = init.attitude.to_rotation_matrix().into_inner();
             let qd = model::discrete_noise(&phi, &noise, &c_bn, 0.1);
@@ -42,7 +42,7 @@ fn benches(c: &mut Criterion) {
     });
 
     c.bench_function("nhc_update", |b| {
-        let p0: Mat15 = tuning.initial_covariance(&init.position);
+        let p0: StateMat = tuning.initial_covariance(&init.position);
         let obs = NonHolonomic { sigma_m_s: 5e-3 }.observe(&init);
         b.iter(|| {
             let mut kf = Kalman::new(p0);

@@ -244,7 +244,7 @@ fn station_check(
     angles: &SurveyAngles,
     error: NavError,
     t: &TruthSample,
-    p: &crate::filter::model::Mat15,
+    p: &crate::filter::model::StateMat,
 ) -> StationCheck {
     let dp = Vector3::new(
         nav.position.latitude - t.position.latitude,

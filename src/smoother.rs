@@ -14,12 +14,12 @@
 //! ```
 //!
 //! and the smoothed state is the corrected state with `ê_k` removed ([`crate::survey::correct`],
-//! the filter's own feedback). All matrices are 15 × 15: nalgebra's fixed-size stack matrices
+//! the filter's own feedback). All matrices are 18 × 18: nalgebra's fixed-size stack matrices
 //! beat a general dense library at that size, so `faer` is not used here. `P⁻` spans some twenty
 //! decades (latitude in radians against velocity in m/s), so it is equilibrated by its diagonal
 //! before the Cholesky solve.
 
-use crate::filter::model::{Mat15, Vec15};
+use crate::filter::model::{StateMat, StateVec};
 use crate::nav::NavState;
 use crate::survey::{correct, FilterEpoch};
 use nalgebra::Vector3;
@@ -31,8 +31,9 @@ pub struct SmoothedEpoch {
     pub nav: NavState,
     pub accel_bias: Vector3<f64>,
     pub gyro_bias: Vector3<f64>,
+    pub gyro_gm: Vector3<f64>,
     /// Covariance of the smoothed error.
-    pub p: Mat15,
+    pub p: StateMat,
 }
 
 /// The stored history cannot be smoothed.
@@ -73,18 +74,24 @@ impl fmt::Display for SmootherError {
 
 impl std::error::Error for SmootherError {}
 
-/// `P⁺ Φᵀ (P⁻)⁻¹`, solved through the Cholesky factor of the diagonally equilibrated `P⁻`.
-fn gain(p_updated: &Mat15, phi: &Mat15, p_predicted: &Mat15) -> Option<Mat15> {
-    let d = p_predicted
-        .diagonal()
-        .map(|v| if v > 0.0 { 1.0 / v.sqrt() } else { 1.0 });
-    let scaled = Mat15::from_fn(|i, j| p_predicted[(i, j)] * d[i] * d[j]);
+/// `P⁺ Φᵀ (P⁻)⁻¹`, solved through the Cholesky factor of the diagonally equilibrated `P⁻`. A
+/// state of zero variance (the `β` of a gyro without bias instability) is uncorrelated with
+/// everything, so its gain column is zero; a unit diagonal there keeps the factor defined.
+fn gain(p_updated: &StateMat, phi: &StateMat, p_predicted: &StateMat) -> Option<StateMat> {
+    let diag = p_predicted.diagonal();
+    let d = diag.map(|v| if v > 0.0 { 1.0 / v.sqrt() } else { 1.0 });
+    let mut scaled = StateMat::from_fn(|i, j| p_predicted[(i, j)] * d[i] * d[j]);
+    for (i, v) in diag.iter().enumerate() {
+        if *v <= 0.0 {
+            scaled[(i, i)] = 1.0;
+        }
+    }
     let chol = scaled.cholesky()?;
     // Aᵀ = (P⁻)⁻¹ Φ P⁺ = D (D P⁻ D)⁻¹ D Φ P⁺.
     let m = phi * p_updated;
-    let rhs = Mat15::from_fn(|i, j| d[i] * m[(i, j)]);
+    let rhs = StateMat::from_fn(|i, j| d[i] * m[(i, j)]);
     let at = chol.solve(&rhs);
-    Some(Mat15::from_fn(|i, j| at[(j, i)] * d[j]))
+    Some(StateMat::from_fn(|i, j| at[(j, i)] * d[j]))
 }
 
 /// Smooths a whole run's filter history; one output per stored epoch, in order.
@@ -96,11 +103,12 @@ pub fn smooth(history: &[FilterEpoch]) -> Result<Vec<SmoothedEpoch>, SmootherErr
             nav: last.nav,
             accel_bias: last.accel_bias,
             gyro_bias: last.gyro_bias,
+            gyro_gm: last.gyro_gm,
             p: last.p_updated,
         };
         n
     ];
-    let mut e_next = Vec15::zeros();
+    let mut e_next = StateVec::zeros();
     let mut p_next = last.p_updated;
     for k in (0..n - 1).rev() {
         let (cur, next) = (&history[k], &history[k + 1]);
@@ -123,9 +131,16 @@ pub fn smooth(history: &[FilterEpoch]) -> Result<Vec<SmoothedEpoch>, SmootherErr
             nav: cur.nav,
             accel_bias: cur.accel_bias,
             gyro_bias: cur.gyro_bias,
+            gyro_gm: cur.gyro_gm,
             p,
         };
-        correct(&mut s.nav, &mut s.accel_bias, &mut s.gyro_bias, &e);
+        correct(
+            &mut s.nav,
+            &mut s.accel_bias,
+            &mut s.gyro_bias,
+            &mut s.gyro_gm,
+            &e,
+        );
         out[k] = s;
         e_next = e;
         p_next = p;

@@ -21,7 +21,7 @@
 use crate::aiding::{self, NonHolonomic, PipeSpeed, StationAlongHole, StationPosition, Zupt};
 use crate::error::ParamError;
 use crate::filter::kalman::chi2_gate_9999;
-use crate::filter::model::{self, Mat15, Vec15, ACC, ATT, GYR, POS, VEL};
+use crate::filter::model::{self, StateMat, StateVec, ACC, ATT, GM, GYR, POS, VEL};
 use crate::filter::{Kalman, Observation, ProcessNoise};
 use crate::nav::angles::SurveyAngles;
 use crate::nav::angles::{hole_direction_enu, hole_frame_enu, wrap_pi};
@@ -118,7 +118,7 @@ pub struct FilterTuning {
 }
 
 /// The NHC noise of a tool that does not vibrate (m/s, see [`FilterTuning::for_tool`]).
-pub const NHC_FLOOR_M_S: f64 = 5e-4;
+pub const NHC_FLOOR_M_S: f64 = 1e-4;
 /// The ZUPT noise of a tool that does not vibrate (m/s, see [`FilterTuning::for_tool`]).
 pub const ZUPT_FLOOR_M_S: f64 = 1e-4;
 
@@ -132,8 +132,9 @@ impl Default for FilterTuning {
 
 impl FilterTuning {
     /// Tuning derived from the sensor error model, so the filter assumes the physics it is given.
-    /// White noise passes through; a first-order Gauss–Markov bias with a correlation time far
-    /// below the error dynamics' (Schuler period 84 min) enters as extra white noise of density
+    /// White noise passes through; the FOGs' first-order Gauss–Markov bias instability is the
+    /// filter's `β` states with the same σ and correlation time ([`crate::filter::model`]); the
+    /// accelerometers' (zero in the paper's set-up) enters as extra white noise of density
     /// `√(2T)·σ` (its low-frequency spectrum; Gelb, *Applied Optimal Estimation*, Table 3.8-1).
     /// The constant biases are the 1σ of the bias states (the paper's fixed biases are 1σ draws).
     pub fn for_sensor(sensor: &SensorErrorParams) -> Self {
@@ -142,11 +143,13 @@ impl FilterTuning {
         let mut accel_axes = [0.0; 3];
         let mut gyro_bias: f64 = 0.0;
         let mut accel_bias: f64 = 0.0;
+        let mut gyro_gm_sigma = [0.0; 3];
+        let mut gyro_gm_time_s = [0.0; 3];
         for k in 0..3 {
             let g = &sensor.gyro[k];
-            let n = g.arw_deg_per_sqrt_h * deg / 60.0;
-            let b = g.bias_instability_sigma_deg_per_h * deg / 3600.0;
-            gyro_axes[k] = (n * n + 2.0 * g.bias_correlation_time_s * b * b).sqrt();
+            gyro_axes[k] = g.arw_deg_per_sqrt_h * deg / 60.0;
+            gyro_gm_sigma[k] = g.bias_instability_sigma_deg_per_h * deg / 3600.0;
+            gyro_gm_time_s[k] = g.bias_correlation_time_s;
             gyro_bias = gyro_bias.max(g.constant_bias_deg_per_h.abs() * deg / 3600.0);
             let a = &sensor.accel[k];
             let s = a.bias_instability_sigma_m_s2;
@@ -176,6 +179,8 @@ impl FilterTuning {
                 accel_bias_rw: 2.0e-5 / 3600f64.sqrt(),
                 gyro_axis_scale: fraction(gyro_axes, gyro_arw),
                 accel_axis_scale: fraction(accel_axes, accel_vrw),
+                gyro_gm_sigma,
+                gyro_gm_time_s,
             },
             initial: InitialSigma {
                 position_m: 0.01,
@@ -207,9 +212,10 @@ impl FilterTuning {
     /// [`FilterTuning::for_sensor`] with the ZUPT and NHC noise set to the vibration the tool
     /// actually has (`VibrationParams`: its RMS velocity at rest and laterally while drilling),
     /// down to floors for what remains on a tool that does not vibrate at all: the lateral
-    /// velocity a 0.1° misalignment of the IMU to the tool axis makes at 2 m/min (6e-5 m/s) and
-    /// a hole that is not quite straight, together [`NHC_FLOOR_M_S`]; the residual motion of a
-    /// tool on slips, [`ZUPT_FLOOR_M_S`]. The shipped default assumes a vibrating tool (5 mm/s,
+    /// velocity a 0.1° misalignment of the IMU to the tool axis makes at 2 m/min (6e-5 m/s),
+    /// rounded up to [`NHC_FLOOR_M_S`]; the residual motion of a tool on slips,
+    /// [`ZUPT_FLOOR_M_S`]. (A floor of 0.5 mm/s, which also allowed for a hole that is not quite
+    /// straight, left the simulated hole's high-side position NEES at 0.5: its hole is smooth.) The shipped default assumes a vibrating tool (5 mm/s,
     /// 1 mm/s); this is the tuning for a simulation whose vibration is known, e.g. the paper's
     /// vibration-free well.
     pub fn for_tool(sensor: &SensorErrorParams, vibration: &VibrationParams) -> Self {
@@ -231,6 +237,22 @@ impl FilterTuning {
             ("process.accel_bias_rw", p.accel_bias_rw),
         ] {
             crate::error::check_range(name, v, 0.0, 1.0, "(SI density)")?;
+        }
+        for k in 0..3 {
+            let axis = ["x", "y", "z"][k];
+            crate::error::check_range(
+                &format!("process.gyro_gm_sigma[{axis}]"),
+                p.gyro_gm_sigma[k],
+                0.0,
+                1e-2,
+                "rad/s",
+            )?;
+            check_positive(
+                &format!("process.gyro_gm_time_s[{axis}]"),
+                p.gyro_gm_time_s[k],
+                1e6,
+                "s",
+            )?;
         }
         let i = &self.initial;
         for (name, v) in [
@@ -256,11 +278,11 @@ impl FilterTuning {
     }
 
     /// The initial covariance `P₀` at a tie-in position.
-    pub fn initial_covariance(&self, position: &Position) -> Mat15 {
+    pub fn initial_covariance(&self, position: &Position) -> StateMat {
         let i = &self.initial;
         let rmh = earth::meridian_radius(position.latitude) + position.height;
         let rnh = earth::prime_vertical_radius(position.latitude) + position.height;
-        let mut d = Vec15::zeros();
+        let mut d = StateVec::zeros();
         d[POS] = (i.position_m / rmh).powi(2);
         d[POS + 1] = (i.position_m / (rnh * position.latitude.cos())).powi(2);
         d[POS + 2] = i.position_m.powi(2);
@@ -268,11 +290,13 @@ impl FilterTuning {
             d[VEL + k] = i.velocity_m_s.powi(2);
             d[ACC + k] = i.accel_bias_m_s2.powi(2);
             d[GYR + k] = i.gyro_bias_rad_s.powi(2);
+            // The bias instability starts in its steady state.
+            d[GM + k] = self.process.gyro_gm_sigma[k].powi(2);
         }
         d[ATT] = i.tilt_rad.powi(2);
         d[ATT + 1] = i.tilt_rad.powi(2);
         d[ATT + 2] = i.heading_rad.powi(2);
-        Mat15::from_diagonal(&d)
+        StateMat::from_diagonal(&d)
     }
 }
 
@@ -344,7 +368,8 @@ pub struct EventCounts {
 pub struct Solution {
     pub nav: NavState,
     pub angles: SurveyAngles,
-    /// Estimated accelerometer bias (m/s²) and gyro bias (rad/s), body axes.
+    /// Estimated accelerometer bias (m/s²) and gyro bias (rad/s, the constant part and the bias
+    /// instability `β` together: what the engine removes from the samples now), body axes.
     pub accel_bias: Vector3<f64>,
     pub gyro_bias: Vector3<f64>,
     /// 1σ of the position error, east/north/up (m).
@@ -367,18 +392,20 @@ pub struct StationRecord {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilterEpoch {
     /// Transition of the error state from the previous epoch to this one (identity at the start).
-    pub phi: Mat15,
+    pub phi: StateMat,
     /// Covariance predicted to this epoch, before its updates.
-    pub p_predicted: Mat15,
+    pub p_predicted: StateMat,
     /// Covariance after this epoch's updates.
-    pub p_updated: Mat15,
+    pub p_updated: StateMat,
     /// The sum of the error estimates fed back at this epoch (zero without updates): the
     /// predicted error relative to the corrected state is `correction` plus what remains.
-    pub correction: Vec15,
+    pub correction: StateVec,
     /// The corrected state at this epoch (what the filter reports).
     pub nav: NavState,
     pub accel_bias: Vector3<f64>,
     pub gyro_bias: Vector3<f64>,
+    /// The estimate of the FOGs' bias instability `β` (rad/s).
+    pub gyro_gm: Vector3<f64>,
 }
 
 /// Removes an estimated error `x` (the [`crate::filter::model`] definitions: estimate − truth)
@@ -388,7 +415,8 @@ pub fn correct(
     nav: &mut NavState,
     accel_bias: &mut Vector3<f64>,
     gyro_bias: &mut Vector3<f64>,
-    x: &Vec15,
+    gyro_gm: &mut Vector3<f64>,
+    x: &StateVec,
 ) {
     nav.position.latitude -= x[POS];
     nav.position.longitude -= x[POS + 1];
@@ -398,6 +426,7 @@ pub fn correct(
         UnitQuaternion::from_scaled_axis(x.fixed_rows::<3>(ATT).into_owned()) * nav.attitude;
     *accel_bias += x.fixed_rows::<3>(ACC);
     *gyro_bias += x.fixed_rows::<3>(GYR);
+    *gyro_gm += x.fixed_rows::<3>(GM);
 }
 
 /// The aiding σ of [`FilterTuning`] (ZUPT, NHC, pipe speed) are those of measurements taken at
@@ -423,6 +452,9 @@ pub struct Engine {
     kf: Kalman,
     accel_bias: Vector3<f64>,
     gyro_bias: Vector3<f64>,
+    /// The FOGs' bias-instability estimate `β`, decaying between updates as its model does.
+    #[serde(default)]
+    gyro_gm: Vector3<f64>,
     /// `√(AIDING_REFERENCE_RATE_HZ / epoch rate)`: scales the aiding σ to the epoch rate.
     rate_scale: f64,
     /// Samples per filter epoch, and samples since the last covariance propagation.
@@ -480,6 +512,7 @@ impl Engine {
             kf: Kalman::new(tuning.initial_covariance(&initial.position)),
             accel_bias: Vector3::zeros(),
             gyro_bias: Vector3::zeros(),
+            gyro_gm: Vector3::zeros(),
             rate_scale: (AIDING_REFERENCE_RATE_HZ / epoch_rate_hz).sqrt(),
             samples_per_epoch,
             pending: 0,
@@ -512,7 +545,7 @@ impl Engine {
         self.method
     }
 
-    pub fn covariance(&self) -> &Mat15 {
+    pub fn covariance(&self) -> &StateMat {
         &self.kf.p
     }
 
@@ -600,7 +633,7 @@ impl Engine {
                 self.last_sample = Some(good);
             }
             let corrected = ImuSample {
-                gyro: good.gyro - self.gyro_bias,
+                gyro: good.gyro - self.gyro_bias - self.gyro_gm,
                 accel: good.accel - self.accel_bias,
                 ..good
             };
@@ -639,11 +672,13 @@ impl Engine {
         let dt = self.pending_dt;
         let f_n = self.sum_f_n_dt / dt;
         let nav = *self.ins.state();
-        let f = model::system_matrix(&nav, &f_n);
+        let f = model::system_matrix(&nav, &f_n, &self.tuning.process);
         let phi = model::Transition::from_system(&f, dt);
         let c_bn = self.ins.state().attitude.to_rotation_matrix().into_inner();
         let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
         self.kf.predict_blocks(&phi, &qd);
+        // The estimate decays with its model, so the error state β follows Φ's decay too.
+        self.gyro_gm.component_mul_assign(&phi.gm_decay());
         if self.history.is_some() {
             let record = self.epoch_record(phi.full());
             if let Some(h) = self.history.as_mut() {
@@ -854,11 +889,12 @@ impl Engine {
     }
 
     /// Closed-loop correction with the error definitions of [`crate::filter::model`].
-    fn feed_back(&mut self, x: &Vec15) {
+    fn feed_back(&mut self, x: &StateVec) {
         correct(
             self.ins.state_mut(),
             &mut self.accel_bias,
             &mut self.gyro_bias,
+            &mut self.gyro_gm,
             x,
         );
         if let Some(h) = self.history.as_mut() {
@@ -872,7 +908,7 @@ impl Engine {
     /// current state on. Costs ≈ 5.6 kB per epoch (≈ 290 MB for the standard run at 10 Hz).
     pub fn record_history(&mut self) {
         if self.history.is_none() {
-            self.history = Some(vec![self.epoch_record(Mat15::identity())]);
+            self.history = Some(vec![self.epoch_record(StateMat::identity())]);
         }
     }
 
@@ -889,15 +925,16 @@ impl Engine {
             .unwrap_or_default()
     }
 
-    fn epoch_record(&self, phi: Mat15) -> FilterEpoch {
+    fn epoch_record(&self, phi: StateMat) -> FilterEpoch {
         FilterEpoch {
             phi,
             p_predicted: self.kf.p,
             p_updated: self.kf.p,
-            correction: Vec15::zeros(),
+            correction: StateVec::zeros(),
             nav: *self.ins.state(),
             accel_bias: self.accel_bias,
             gyro_bias: self.gyro_bias,
+            gyro_gm: self.gyro_gm,
         }
     }
 
@@ -905,12 +942,13 @@ impl Engine {
     fn refresh_record(&mut self) {
         if self.history.is_some() {
             let nav = *self.ins.state();
-            let (p, ab, gb) = (self.kf.p, self.accel_bias, self.gyro_bias);
+            let (p, ab, gb, gm) = (self.kf.p, self.accel_bias, self.gyro_bias, self.gyro_gm);
             if let Some(last) = self.history.as_mut().and_then(|h| h.last_mut()) {
                 last.p_updated = p;
                 last.nav = nav;
                 last.accel_bias = ab;
                 last.gyro_bias = gb;
+                last.gyro_gm = gm;
             }
         }
     }
@@ -925,7 +963,7 @@ impl Engine {
             nav,
             angles,
             accel_bias: self.accel_bias,
-            gyro_bias: self.gyro_bias,
+            gyro_bias: self.gyro_bias + self.gyro_gm,
             position_sigma_m: Vector3::new(
                 p[(POS + 1, POS + 1)].sqrt() * loc.rnh * loc.cos_lat,
                 p[(POS, POS)].sqrt() * loc.rmh,

@@ -9,7 +9,8 @@ impl FilterTuning {
     /// samples, per axis (the largest sets the scalar density). A record of a
     /// disturbed platform (the shared PSINS vehicle log is 15–50× noisier than the FOG
     /// prototype) would otherwise make the innovation gate reject every update. The constant
-    /// biases' 1σ are `bias`'s magnitudes; everything else is [`FilterTuning::default`].
+    /// biases' 1σ are `bias`'s magnitudes; the bias-instability states are off; everything else
+    /// is [`FilterTuning::default`].
     pub fn for_recording(record: &RecordedNoise, bias: &FixedBias) -> Self {
         let mut t = FilterTuning::default();
         let dt = 1.0 / record.sample_rate_hz;
@@ -31,6 +32,9 @@ impl FilterTuning {
         t.process.accel_vrw = accel_vrw;
         t.process.gyro_axis_scale = gyro_scale;
         t.process.accel_axis_scale = accel_scale;
+        // The record's density is all the filter knows of its noise: no separate bias
+        // instability (the paper's Gauss–Markov states belong to the paper's FOGs).
+        t.process.gyro_gm_sigma = [0.0; 3];
         t.initial.gyro_bias_rad_s = bias.gyro.amax().max(1e-9);
         t.initial.accel_bias_m_s2 = bias.accel.amax().max(1e-6);
         t

@@ -1,8 +1,10 @@
 //! The linearised error model against the nonlinear mechanization (ALGORITHMS.md §4): perturb the
 //! state by δx, propagate the perturbed and the nominal INS for 30 s along the standard
-//! trajectory, and compare the difference with Φ δx.
+//! trajectory, and compare the difference with Φ δx. The gyro error includes a decaying
+//! bias-instability part `β(t) = β₀ e^{−t/T}`, the filter's Gauss–Markov states.
 
-use fogmwd::filter::model::{self, Mat15, Vec15, ACC, ATT, GYR, POS, VEL};
+use fogmwd::filter::model::{self, StateMat, StateVec, ACC, ATT, GM, GYR, POS, VEL};
+use fogmwd::filter::ProcessNoise;
 use fogmwd::nav::earth;
 use fogmwd::nav::{NavState, Strapdown};
 use fogmwd::scenario::{Trajectory, TrajectoryParams};
@@ -45,12 +47,25 @@ fn check_window(start_s: f64, span_s: f64) -> [f64; 3] {
     let phi0 = Vector3::new(1e-4, -1.5e-4, 3e-4);
     let accel_bias = Vector3::new(1e-3, -1e-3, 2e-3);
     let gyro_bias = Vector3::new(1e-6, -1.5e-6, 2e-6);
-    let mut x0 = Vec15::zeros();
+    let mut x0 = StateVec::zeros();
     x0.fixed_rows_mut::<3>(POS).copy_from(&dp0);
     x0.fixed_rows_mut::<3>(VEL).copy_from(&dv0);
     x0.fixed_rows_mut::<3>(ATT).copy_from(&phi0);
     x0.fixed_rows_mut::<3>(ACC).copy_from(&accel_bias);
     x0.fixed_rows_mut::<3>(GYR).copy_from(&gyro_bias);
+    let beta0 = Vector3::new(2e-6, 1e-6, -1.5e-6);
+    let time_s = [30.0, 50.0, 20.0];
+    x0.fixed_rows_mut::<3>(GM).copy_from(&beta0);
+    let noise = ProcessNoise {
+        gyro_arw: 0.0,
+        accel_vrw: 0.0,
+        gyro_bias_rw: 0.0,
+        accel_bias_rw: 0.0,
+        gyro_axis_scale: [1.0; 3],
+        accel_axis_scale: [1.0; 3],
+        gyro_gm_sigma: [1e-6; 3],
+        gyro_gm_time_s: time_s,
+    };
 
     let perturbed_init = NavState {
         position: fogmwd::nav::Position {
@@ -64,20 +79,27 @@ fn check_window(start_s: f64, span_s: f64) -> [f64; 3] {
     };
     let mut nominal = Strapdown::new(nominal_init);
     let mut perturbed = Strapdown::new(perturbed_init);
-    let mut phi = Mat15::identity();
+    let mut phi = StateMat::identity();
     let steps = (span_s / tr.dt()).round() as usize;
+    let mut elapsed = 0.0;
     for e in epochs.take(steps) {
         let before = *nominal.state();
         let c_bn = before.attitude.to_rotation_matrix().into_inner();
         let f_n = c_bn * e.imu.accel;
-        let f = model::system_matrix(&before, &f_n);
+        let f = model::system_matrix(&before, &f_n, &noise);
         let fdt = f * e.imu.dt;
-        phi = (Mat15::identity() + fdt + 0.5 * fdt * fdt) * phi;
+        phi = (StateMat::identity() + fdt + 0.5 * fdt * fdt) * phi;
         nominal.step(&e.imu);
         let mut biased = e.imu;
         biased.accel += accel_bias;
-        biased.gyro += gyro_bias;
+        // β over the sample interval: its mean there, as the INS integrates it.
+        let beta = Vector3::from_fn(|k, _| {
+            let t = time_s[k];
+            beta0[k] * t * ((-elapsed / t).exp() - (-(elapsed + e.imu.dt) / t).exp()) / e.imu.dt
+        });
+        biased.gyro += gyro_bias + beta;
         perturbed.step(&biased);
+        elapsed += e.imu.dt;
     }
     let predicted = phi * x0;
     let actual = error_state(perturbed.state(), nominal.state());

@@ -238,7 +238,7 @@ pub fn mcm_next_station(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::filter::model::Vec15;
+    use crate::filter::model::StateVec;
     use nalgebra::UnitQuaternion;
 
     fn nav() -> NavState {
@@ -251,7 +251,7 @@ mod tests {
     }
 
     /// Applies an error state to a navigation solution with the filter's definitions.
-    fn perturb(nav: &NavState, x: &Vec15) -> NavState {
+    fn perturb(nav: &NavState, x: &StateVec) -> NavState {
         NavState {
             position: Position {
                 latitude: nav.position.latitude + x[POS],
@@ -276,7 +276,7 @@ mod tests {
             1e-8, 1e-8, 1e-3, 1e-4, 1e-4, 1e-4, 1e-6, 1e-6, 1e-6, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0,
         ];
         for (j, step) in steps.iter().enumerate() {
-            let mut x = Vec15::zeros();
+            let mut x = StateVec::zeros();
             x[j] = *step;
             let up = predict(&perturb(&base, &x));
             x[j] = -*step;

@@ -1,6 +1,6 @@
 //! Covariance propagation and the Joseph-form measurement update with an innovation gate.
 
-use super::model::{Mat15, Transition, Vec15, N};
+use super::model::{StateMat, StateVec, Transition, N};
 use nalgebra::{SMatrix, SVector};
 
 /// One linearised observation `z = H x + v`, `v ~ N(0, R)`, of the error state.
@@ -24,47 +24,48 @@ pub struct UpdateOutcome {
 /// every update (Groves §14.1.1).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Kalman {
-    pub p: Mat15,
+    pub p: StateMat,
 }
 
 impl Kalman {
-    pub fn new(p0: Mat15) -> Self {
+    pub fn new(p0: StateMat) -> Self {
         Kalman { p: p0 }
     }
 
     /// `P ← Φ P Φᵀ + Q_d`, kept symmetric.
-    pub fn predict(&mut self, phi: &Mat15, qd: &Mat15) {
+    pub fn predict(&mut self, phi: &StateMat, qd: &StateMat) {
         let p = phi * self.p * phi.transpose() + qd;
         self.p = 0.5 * (p + p.transpose());
     }
 
-    /// `P ← Φ P Φᵀ + Q_d` for the block form `Φ = [[A, B], [0, I]]`, about half the work:
-    /// with `M₁ = A P₁₁ + B P₂₁` and `M₂ = A P₁₂ + B P₂₂`, the new blocks are
-    /// `M₁Aᵀ + M₂Bᵀ`, `M₂`, `P₂₂`.
-    pub fn predict_blocks(&mut self, phi: &Transition, qd: &Mat15) {
+    /// `P ← Φ P Φᵀ + Q_d` for the block form `Φ = [[A, B], [0, D]]` (`D` diagonal), about half
+    /// the work: with `M₁ = A P₁₁ + B P₂₁` and `M₂ = A P₁₂ + B P₂₂`, the new blocks are
+    /// `M₁Aᵀ + M₂Bᵀ`, `M₂D`, `D P₂₂ D`.
+    pub fn predict_blocks(&mut self, phi: &Transition, qd: &StateMat) {
         let p11 = self.p.fixed_view::<9, 9>(0, 0);
-        let p12 = self.p.fixed_view::<9, 6>(0, 9);
-        let p21 = self.p.fixed_view::<6, 9>(9, 0);
-        let p22 = self.p.fixed_view::<6, 6>(9, 9);
+        let p12 = self.p.fixed_view::<9, 9>(0, 9);
+        let p21 = self.p.fixed_view::<9, 9>(9, 0);
+        let p22 = self.p.fixed_view::<9, 9>(9, 9);
         let m1 = phi.a * p11 + phi.b * p21;
         let m2 = phi.a * p12 + phi.b * p22;
         let tl = m1 * phi.a.transpose() + m2 * phi.b.transpose();
-        let mut p = self.p;
+        let d = &phi.d;
+        let tr = SMatrix::<f64, 9, 9>::from_fn(|i, j| m2[(i, j)] * d[j]);
+        let br = SMatrix::<f64, 9, 9>::from_fn(|i, j| d[i] * p22[(i, j)] * d[j]);
+        let mut p = StateMat::zeros();
         p.fixed_view_mut::<9, 9>(0, 0).copy_from(&tl);
-        p.fixed_view_mut::<9, 6>(0, 9).copy_from(&m2);
-        p.fixed_view_mut::<6, 9>(9, 0).copy_from(&m2.transpose());
+        p.fixed_view_mut::<9, 9>(0, 9).copy_from(&tr);
+        p.fixed_view_mut::<9, 9>(9, 0).copy_from(&tr.transpose());
+        p.fixed_view_mut::<9, 9>(9, 9).copy_from(&br);
         p += qd;
         self.p = 0.5 * (p + p.transpose());
     }
 
-    /// Joseph-form update (Bucy & Joseph 1968; Groves Eq. 3.58). Returns the estimated error
-    /// state to feed back, or `None` (P unchanged) when the innovation fails the gate
-    /// `νᵀS⁻¹ν > gate` or `S` is not positive definite.
     pub fn update<const M: usize>(
         &mut self,
         obs: &Observation<M>,
         gate: f64,
-    ) -> (UpdateOutcome, Option<Vec15>) {
+    ) -> (UpdateOutcome, Option<StateVec>) {
         let ph_t = self.p * obs.h.transpose();
         let s = obs.h * ph_t + obs.r;
         let s = 0.5 * (s + s.transpose());
@@ -125,7 +126,7 @@ mod tests {
 
     #[test]
     fn factored_joseph_update_equals_the_dense_joseph_form() {
-        let l = Mat15::from_fn(|i, j| {
+        let l = StateMat::from_fn(|i, j| {
             if j <= i {
                 ((i * 5 + j) % 9) as f64 * 0.1 + 0.3
             } else {
@@ -143,7 +144,7 @@ mod tests {
         let (_, x) = kf.update(&obs, f64::INFINITY);
         let s = h * p0 * h.transpose() + obs.r;
         let k = p0 * h.transpose() * s.try_inverse().unwrap();
-        let i_kh = Mat15::identity() - k * h;
+        let i_kh = StateMat::identity() - k * h;
         let dense = i_kh * p0 * i_kh.transpose() + k * obs.r * k.transpose();
         assert!((kf.p - dense).abs().max() < 1e-12 * dense.abs().max());
         assert!((x.unwrap() - k * obs.z).abs().max() < 1e-12);
@@ -154,9 +155,11 @@ mod tests {
         let a = SMatrix::<f64, 9, 9>::from_fn(|i, j| {
             ((i * 7 + j * 3) % 11) as f64 * 0.01 + if i == j { 1.0 } else { 0.0 }
         });
-        let b = SMatrix::<f64, 9, 6>::from_fn(|i, j| ((i + 2 * j) % 5) as f64 * 0.02);
-        let phi = Transition { a, b };
-        let l = Mat15::from_fn(|i, j| {
+        let b = SMatrix::<f64, 9, 9>::from_fn(|i, j| ((i + 2 * j) % 5) as f64 * 0.02);
+        // Random-walk biases (1) and decaying β states.
+        let d = SVector::<f64, 9>::from_fn(|i, _| if i < 6 { 1.0 } else { 0.9 + 0.01 * i as f64 });
+        let phi = Transition { a, b, d };
+        let l = StateMat::from_fn(|i, j| {
             if j <= i {
                 ((i * 3 + j) % 7) as f64 * 0.1 + 0.5
             } else {
@@ -164,7 +167,7 @@ mod tests {
             }
         });
         let p0 = l * l.transpose();
-        let qd = Mat15::from_diagonal_element(1e-3);
+        let qd = StateMat::from_diagonal_element(1e-3);
         let mut dense = Kalman::new(p0);
         dense.predict(&phi.full(), &qd);
         let mut blocks = Kalman::new(p0);

@@ -4,4 +4,4 @@ pub mod kalman;
 pub mod model;
 
 pub use kalman::{Kalman, Observation, UpdateOutcome};
-pub use model::{Mat15, ProcessNoise, Vec15};
+pub use model::{ProcessNoise, StateMat, StateVec};

@@ -1,17 +1,23 @@
-//! The 15-state error model (paper Eq. 5–6, 9–13; ALGORITHMS.md §4) and its discretization.
+//! The error model (paper Eq. 5–6, 9–13; ALGORITHMS.md §4) and its discretization: the paper's
+//! 15 states and three more for the FOGs' bias instability.
 //!
-//! State order, as the paper's Eq. 9:
-//! `x = [δL δλ δh | δv_E δv_N δv_U | φ_E φ_N φ_U | ∇x ∇y ∇z | εx εy εz]`
+//! State order, the paper's Eq. 9 followed by the Gauss–Markov gyro biases:
+//! `x = [δL δλ δh | δv_E δv_N δv_U | φ_E φ_N φ_U | ∇x ∇y ∇z | εx εy εz | βx βy βz]`
 //! (latitude and longitude errors in radians, height in metres, velocity in m/s, misalignment in
-//! radians, accelerometer bias in m/s², gyro bias in rad/s). Definitions (the reference form of
+//! radians, accelerometer bias in m/s², gyro bias in rad/s). `β` is the FOG's bias instability,
+//! a first-order Gauss–Markov process per axis (`β̇ = −β/T + w`, steady 1σ `σ_β`): the paper's
+//! Table 3 bias stability. Entered as white noise of the same low-frequency density `√(2T)·σ_β`
+//! instead (the 15-state filter's way), it over-states by several times the tilt error the
+//! aiding lets through between its corrections a few seconds apart, where the real process is
+//! a ramp, not a random walk (100 Monte Carlo seeds: the tilt NEES across the hole was 0.3). Definitions (the reference form of
 //! ALGORITHMS.md §4, Titterton & Weston §12.3, Groves §14.2 in ENU): computed attitude
 //! `C'_b^n = (I − φ×) C_b^n`; `δv = v' − v`; `δp = p' − p`; the INS integrates
 //! `ω̃ − ε̂ = ω + ε` and `f̃ − ∇̂ = f + ∇`, so `ε`, `∇` are the residual sensor errors after the
-//! current bias estimates. The biases are random walks (a random constant when their driving
-//! noise is zero).
+//! current bias estimates (`ε` here stands for `ε + β` wherever the gyro error enters). The
+//! biases `∇`, `ε` are random walks (a random constant when their driving noise is zero).
 //!
 //! ```text
-//! φ̇  = −ω_in × φ + δω_in − C_b^n ε − C_b^n w_g
+//! φ̇  = −ω_in × φ + δω_in − C_b^n (ε + β) − C_b^n w_g
 //! δv̇ = f^n × φ − (2ω_ie + ω_en) × δv + v × (2δω_ie + δω_en) + C_b^n ∇ + δg + C_b^n w_a
 //! δL̇ = δv_N/R_Mh − v_N δh/R_Mh²
 //! δλ̇ = δv_E secL/R_Nh + v_E secL tanL δL/R_Nh − v_E secL δh/R_Nh²
@@ -26,11 +32,12 @@ use crate::nav::earth;
 use crate::nav::NavState;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-pub const N: usize = 15;
-pub type Mat15 = SMatrix<f64, N, N>;
-pub type Vec15 = SVector<f64, N>;
-/// Noise inputs: gyro white noise, accelerometer white noise, gyro-bias and accel-bias drive.
-pub type NoiseMat = SMatrix<f64, N, 12>;
+pub const N: usize = 18;
+pub type StateMat = SMatrix<f64, N, N>;
+pub type StateVec = SVector<f64, N>;
+/// Noise inputs: gyro white noise, accelerometer white noise, gyro-bias and accel-bias drive,
+/// Gauss–Markov gyro-bias drive.
+pub type NoiseMat = SMatrix<f64, N, 15>;
 
 /// First index of each state group.
 pub const POS: usize = 0;
@@ -38,6 +45,7 @@ pub const VEL: usize = 3;
 pub const ATT: usize = 6;
 pub const ACC: usize = 9;
 pub const GYR: usize = 12;
+pub const GM: usize = 15;
 
 /// Continuous-time white-noise densities driving the error model (filter tuning).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -56,10 +64,20 @@ pub struct ProcessNoise {
     pub gyro_axis_scale: [f64; 3],
     #[serde(default = "unit_axes")]
     pub accel_axis_scale: [f64; 3],
+    /// Each FOG axis' bias instability `β` (first-order Gauss–Markov): steady-state 1σ (rad/s)
+    /// and correlation time (s). Zero σ leaves the `β` states at zero.
+    #[serde(default)]
+    pub gyro_gm_sigma: [f64; 3],
+    #[serde(default = "default_gm_time")]
+    pub gyro_gm_time_s: [f64; 3],
 }
 
 fn unit_axes() -> [f64; 3] {
     [1.0; 3]
+}
+
+fn default_gm_time() -> [f64; 3] {
+    [100.0; 3]
 }
 
 impl ProcessNoise {
@@ -68,14 +86,25 @@ impl ProcessNoise {
     pub fn is_isotropic(&self) -> bool {
         self.gyro_axis_scale == [1.0; 3] && self.accel_axis_scale == [1.0; 3]
     }
+
+    /// `1/T` of each `β` state (the decay rate in `F`).
+    pub fn gm_rate(&self) -> [f64; 3] {
+        self.gyro_gm_time_s.map(|t| 1.0 / t)
+    }
+
+    /// Driving density² of each `β` state, `2σ²/T` (its steady variance is then `σ²`).
+    pub fn gm_drive(&self) -> [f64; 3] {
+        [0, 1, 2].map(|k| 2.0 * self.gyro_gm_sigma[k].powi(2) / self.gyro_gm_time_s[k])
+    }
 }
 
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
-/// The system matrix `F` at a navigation state with navigation-frame specific force `f_n`.
-pub fn system_matrix(nav: &NavState, f_n: &Vector3<f64>) -> Mat15 {
+/// The system matrix `F` at a navigation state with navigation-frame specific force `f_n`; the
+/// `β` states decay at the rates of `noise`.
+pub fn system_matrix(nav: &NavState, f_n: &Vector3<f64>, noise: &ProcessNoise) -> StateMat {
     let p = &nav.position;
     let v = &nav.velocity;
     let lat = p.latitude;
@@ -139,7 +168,7 @@ pub fn system_matrix(nav: &NavState, f_n: &Vector3<f64>) -> Mat15 {
     m_g[(2, 2)] = -earth::gravity_height_gradient(lat, p.height);
 
     let v_x = skew(v);
-    let mut f = Mat15::zeros();
+    let mut f = StateMat::zeros();
     f.fixed_view_mut::<3, 3>(POS, POS).copy_from(&m_pp);
     f.fixed_view_mut::<3, 3>(POS, VEL).copy_from(&m_pv);
     f.fixed_view_mut::<3, 3>(VEL, POS)
@@ -154,10 +183,15 @@ pub fn system_matrix(nav: &NavState, f_n: &Vector3<f64>) -> Mat15 {
     f.fixed_view_mut::<3, 3>(ATT, ATT)
         .copy_from(&(-skew(&w_in)));
     f.fixed_view_mut::<3, 3>(ATT, GYR).copy_from(&(-c_bn));
+    f.fixed_view_mut::<3, 3>(ATT, GM).copy_from(&(-c_bn));
+    for (k, r) in noise.gm_rate().into_iter().enumerate() {
+        f[(GM + k, GM + k)] = -r;
+    }
     f
 }
 
-/// The noise-input matrix `G` (columns: gyro noise, accel noise, gyro-bias drive, accel-bias drive).
+/// The noise-input matrix `G` (columns: gyro noise, accel noise, gyro-bias drive, accel-bias
+/// drive, `β` drive).
 pub fn noise_input(nav: &NavState) -> NoiseMat {
     let c_bn = nav.attitude.to_rotation_matrix().into_inner();
     let mut g = NoiseMat::zeros();
@@ -167,46 +201,63 @@ pub fn noise_input(nav: &NavState) -> NoiseMat {
         .copy_from(&Matrix3::identity());
     g.fixed_view_mut::<3, 3>(ACC, 9)
         .copy_from(&Matrix3::identity());
+    g.fixed_view_mut::<3, 3>(GM, 12)
+        .copy_from(&Matrix3::identity());
     g
 }
 
-/// The transition matrix in its block form: the biases are random walks, so
-/// `Φ = [[A, B], [0, I]]` with `A` 9×9 (navigation errors) and `B` 9×6 (bias coupling).
+/// The transition matrix in its block form: the sensor errors drive the navigation errors and
+/// are driven by nothing but themselves, so `Φ = [[A, B], [0, D]]` with `A` 9×9 (navigation
+/// errors), `B` 9×9 (sensor-error coupling) and `D` diagonal (1 for the random-walk biases, the
+/// decay for the `β` states).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transition {
     pub a: SMatrix<f64, 9, 9>,
-    pub b: SMatrix<f64, 9, 6>,
+    pub b: SMatrix<f64, 9, 9>,
+    pub d: SVector<f64, 9>,
 }
 
 impl Transition {
-    /// `Φ ≈ I + FΔt + (FΔt)²/2` from `F = [[F₁, F₂], [0, 0]]`.
-    pub fn from_system(f: &Mat15, dt: f64) -> Self {
+    /// `Φ ≈ I + FΔt + (FΔt)²/2` from `F = [[F₁, F₂], [0, F₃]]`, `F₃` diagonal.
+    pub fn from_system(f: &StateMat, dt: f64) -> Self {
         let f1 = f.fixed_view::<9, 9>(0, 0) * dt;
-        let f2 = f.fixed_view::<9, 6>(0, 9) * dt;
+        let f2 = f.fixed_view::<9, 9>(0, 9) * dt;
+        let f3 = f.fixed_view::<9, 9>(9, 9).diagonal() * dt;
+        let f2_f3 = SMatrix::<f64, 9, 9>::from_fn(|i, j| f2[(i, j)] * f3[j]);
         Transition {
             a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * f1 * f1,
-            b: f2 + 0.5 * f1 * f2,
+            b: f2 + 0.5 * (f1 * f2 + f2_f3),
+            d: f3.map(|x| 1.0 + x + 0.5 * x * x),
         }
     }
 
-    pub fn full(&self) -> Mat15 {
-        let mut phi = Mat15::identity();
+    pub fn full(&self) -> StateMat {
+        let mut phi = StateMat::zeros();
         phi.fixed_view_mut::<9, 9>(0, 0).copy_from(&self.a);
-        phi.fixed_view_mut::<9, 6>(0, 9).copy_from(&self.b);
+        phi.fixed_view_mut::<9, 9>(0, 9).copy_from(&self.b);
+        for k in 0..9 {
+            phi[(9 + k, 9 + k)] = self.d[k];
+        }
         phi
+    }
+
+    /// The decay of the `β` states over the step (their nominal values decay with them).
+    pub fn gm_decay(&self) -> Vector3<f64> {
+        self.d.fixed_rows::<3>(GM - 9).into_owned()
     }
 }
 
 /// The diagonal of `G Q Gᵀ`. With the same noise density on every axis, `C q I Cᵀ = q I`, so the
 /// continuous noise covariance is diagonal whatever the attitude ([`noise_input`] is the full
 /// form, checked against this in a test).
-pub fn noise_diagonal(noise: &ProcessNoise) -> Vec15 {
-    let mut d = Vec15::zeros();
+pub fn noise_diagonal(noise: &ProcessNoise) -> StateVec {
+    let mut d = StateVec::zeros();
     for i in 0..3 {
         d[VEL + i] = noise.accel_vrw.powi(2);
         d[ATT + i] = noise.gyro_arw.powi(2);
         d[ACC + i] = noise.accel_bias_rw.powi(2);
         d[GYR + i] = noise.gyro_bias_rw.powi(2);
+        d[GM + i] = noise.gm_drive()[i];
     }
     d
 }
@@ -219,7 +270,7 @@ pub fn discrete_noise(
     noise: &ProcessNoise,
     c_bn: &Matrix3<f64>,
     dt: f64,
-) -> Mat15 {
+) -> StateMat {
     let d = noise_diagonal(noise);
     let mut phi_d = phi.full();
     if noise.is_isotropic() {
@@ -227,7 +278,7 @@ pub fn discrete_noise(
             phi_d.column_mut(j).scale_mut(d[j]);
         }
     } else {
-        let mut full = Mat15::from_diagonal(&d);
+        let mut full = StateMat::from_diagonal(&d);
         let block = |density: f64, scale: &[f64; 3]| {
             let q = Vector3::from_iterator(scale.iter().map(|s| (density * s).powi(2)));
             c_bn * Matrix3::from_diagonal(&q) * c_bn.transpose()
@@ -243,17 +294,23 @@ pub fn discrete_noise(
 
 /// `Φ ≈ I + FΔt + (FΔt)²/2` and `Q_d ≈ ½(Φ G Q Gᵀ + G Q Gᵀ Φᵀ) Δt` in full (the reference the
 /// block form is tested against).
-pub fn discretize(f: &Mat15, g: &NoiseMat, noise: &ProcessNoise, dt: f64) -> (Mat15, Mat15) {
+pub fn discretize(
+    f: &StateMat,
+    g: &NoiseMat,
+    noise: &ProcessNoise,
+    dt: f64,
+) -> (StateMat, StateMat) {
     let fdt = f * dt;
-    let phi = Mat15::identity() + fdt + 0.5 * fdt * fdt;
-    let mut q = SVector::<f64, 12>::zeros();
+    let phi = StateMat::identity() + fdt + 0.5 * fdt * fdt;
+    let mut q = SVector::<f64, 15>::zeros();
     for i in 0..3 {
         q[i] = (noise.gyro_arw * noise.gyro_axis_scale[i]).powi(2);
         q[3 + i] = (noise.accel_vrw * noise.accel_axis_scale[i]).powi(2);
         q[6 + i] = noise.gyro_bias_rw.powi(2);
         q[9 + i] = noise.accel_bias_rw.powi(2);
+        q[12 + i] = noise.gm_drive()[i];
     }
-    let gqg = g * SMatrix::<f64, 12, 12>::from_diagonal(&q) * g.transpose();
+    let gqg = g * SMatrix::<f64, 15, 15>::from_diagonal(&q) * g.transpose();
     let phi_gqg = phi * gqg;
     let qd = 0.5 * (phi_gqg + phi_gqg.transpose()) * dt;
     (phi, qd)
@@ -281,8 +338,10 @@ mod tests {
             accel_bias_rw: 1e-6,
             gyro_axis_scale: [1.0; 3],
             accel_axis_scale: [1.0; 3],
+            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
+            gyro_gm_time_s: [30.0, 50.0, 20.0],
         };
-        let f = system_matrix(&nav, &f_n);
+        let f = system_matrix(&nav, &f_n, &noise);
         let c_bn = nav.attitude.to_rotation_matrix().into_inner();
         let t = Transition::from_system(&f, 0.1);
         // Isotropic (the diagonal path) and per-axis densities (the rotated blocks).
@@ -296,6 +355,43 @@ mod tests {
             assert!((t.full() - phi).abs().max() < 1e-15);
             let block = discrete_noise(&t, &noise, &c_bn, 0.1);
             assert!((block - qd).abs().max() < 1e-20, "{gs:?} {acs:?}");
+        }
+    }
+
+    #[test]
+    fn bias_instability_states_settle_at_their_sigma_and_forget_at_their_time() {
+        // Alone (no coupling in), a β state's variance from zero reaches σ² with time constant
+        // T/2 and its correlation with its own past decays as e^(−t/T).
+        let nav = NavState {
+            time: 0.0,
+            position: Position::from_degrees(35.0, 116.0, -1000.0),
+            velocity: Vector3::zeros(),
+            attitude: SurveyAngles::from_degrees(30.0, 180.0, 0.0).q_bn(),
+        };
+        let noise = ProcessNoise {
+            gyro_arw: 0.0,
+            accel_vrw: 0.0,
+            gyro_bias_rw: 0.0,
+            accel_bias_rw: 0.0,
+            gyro_axis_scale: [1.0; 3],
+            accel_axis_scale: [1.0; 3],
+            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
+            gyro_gm_time_s: [30.0, 50.0, 20.0],
+        };
+        let f = system_matrix(&nav, &Vector3::new(0.0, 0.0, 9.8), &noise);
+        let t = Transition::from_system(&f, 0.1);
+        let c_bn = nav.attitude.to_rotation_matrix().into_inner();
+        let qd = discrete_noise(&t, &noise, &c_bn, 0.1);
+        let mut p = crate::filter::Kalman::new(StateMat::zeros());
+        for _ in 0..5000 {
+            p.predict_blocks(&t, &qd);
+        }
+        for k in 0..3 {
+            let v = p.p[(GM + k, GM + k)];
+            let s2 = noise.gyro_gm_sigma[k].powi(2);
+            assert!((v / s2 - 1.0).abs() < 0.01, "axis {k}: {v} against {s2}");
+            let decay = t.gm_decay()[k].powi(10 * noise.gyro_gm_time_s[k] as i32);
+            assert!((decay - (-1.0f64).exp()).abs() < 1e-3, "axis {k}: {decay}");
         }
     }
 }

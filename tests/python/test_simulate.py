@@ -85,7 +85,7 @@ def test_consistency_setup_and_tuning_to_the_tool_change_the_run_and_are_recorde
     # The shipped tuning assumes a vibrating tool; tuned to this one (it does not vibrate), the
     # NHC and ZUPT noise fall to the floors of FilterTuning::for_tool.
     assert drawn["tuning"]["nhc_sigma_m_s"] == 5e-3 and drawn["tuning"]["zupt_sigma_m_s"] == 1e-3
-    assert tuned["tuning"]["nhc_sigma_m_s"] == 5e-4 and tuned["tuning"]["zupt_sigma_m_s"] == 1e-4
+    assert tuned["tuning"]["nhc_sigma_m_s"] == 1e-4 and tuned["tuning"]["zupt_sigma_m_s"] == 1e-4
     vib = simulate(run_fogmwd, "--method", "m4", "--tune-to-tool",
                    "--vibration-drilling-lateral-m-s", 0.004, "--vibration-rest-m-s", 0.002)
     assert vib["tuning"]["nhc_sigma_m_s"] == 0.004 and vib["tuning"]["zupt_sigma_m_s"] == 0.002
