@@ -50,6 +50,8 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
 /// seeds' sampling noise, and the horizontal RMS over all stations (filter, smoother).
 struct Findings {
     over: Vec<String>,
+    /// Below the interval (conservative), as "name what".
+    under: Vec<String>,
     lowest_position_nees: [f64; 2],
     azimuth_worse: Vec<usize>,
     horizontal_rms: [f64; 2],
@@ -58,6 +60,7 @@ struct Findings {
 fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Findings {
     let n = filter.len();
     let mut over = Vec::new();
+    let mut under = Vec::new();
     let mut lowest_position_nees = [f64::INFINITY; 2];
     for (k, (name, runs)) in [("M4", filter), ("M4+smoother", smoothed)]
         .into_iter()
@@ -76,6 +79,9 @@ fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Finding
             for (what, v) in [("position", s.position), ("attitude", s.attitude)] {
                 if v > hi || !v.is_finite() {
                     over.push(format!("{name} {what} at MD {} m: {v:.3}", s.md_m));
+                }
+                if v < lo {
+                    under.push(format!("{name} {what} at MD {} m: {v:.3}", s.md_m));
                 }
             }
         }
@@ -137,6 +143,7 @@ fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Finding
     );
     Findings {
         over,
+        under,
         lowest_position_nees,
         azimuth_worse,
         horizontal_rms,
@@ -144,7 +151,7 @@ fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Finding
 }
 
 #[test]
-fn m4_and_its_smoother_are_never_over_confident_and_the_smoother_improves_azimuth() {
+fn m4_is_never_over_confident_consistent_when_told_its_tool_and_smoothing_improves_azimuth() {
     // 30 seeds keep each Monte Carlo near a minute on two cores; FOGMWD_SEEDS=100 reproduces
     // the closing note's.
     let n: u64 = std::env::var("FOGMWD_SEEDS")
@@ -171,6 +178,17 @@ fn m4_and_its_smoother_are_never_over_confident_and_the_smoother_improves_azimut
             f.azimuth_worse
         );
         assert!(f.horizontal_rms[1] < f.horizontal_rms[0], "{label}");
+        if tuning == &matched {
+            // Told the tool it has, the filter is consistent: its NEES inside the interval at
+            // every station, position and attitude; the smoother's position too.
+            println!("{label}: below the interval: {:?}", f.under);
+            let strict: Vec<&String> = f
+                .under
+                .iter()
+                .filter(|u| u.starts_with("M4 ") || u.starts_with("M4+smoother position"))
+                .collect();
+            assert!(strict.is_empty(), "{label}: conservative: {strict:?}");
+        }
         lowest.push(f.lowest_position_nees);
     }
     // The vibration noise the shipped tuning assumes is where its position conservatism comes
