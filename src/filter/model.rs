@@ -252,12 +252,13 @@ impl Transition {
 /// form, checked against this in a test).
 pub fn noise_diagonal(noise: &ProcessNoise) -> StateVec {
     let mut d = StateVec::zeros();
+    let gm_drive = noise.gm_drive();
     for i in 0..3 {
         d[VEL + i] = noise.accel_vrw.powi(2);
         d[ATT + i] = noise.gyro_arw.powi(2);
         d[ACC + i] = noise.accel_bias_rw.powi(2);
         d[GYR + i] = noise.gyro_bias_rw.powi(2);
-        d[GM + i] = noise.gm_drive()[i];
+        d[GM + i] = gm_drive[i];
     }
     d
 }
@@ -303,12 +304,13 @@ pub fn discretize(
     let fdt = f * dt;
     let phi = StateMat::identity() + fdt + 0.5 * fdt * fdt;
     let mut q = SVector::<f64, 15>::zeros();
+    let gm_drive = noise.gm_drive();
     for i in 0..3 {
         q[i] = (noise.gyro_arw * noise.gyro_axis_scale[i]).powi(2);
         q[3 + i] = (noise.accel_vrw * noise.accel_axis_scale[i]).powi(2);
         q[6 + i] = noise.gyro_bias_rw.powi(2);
         q[9 + i] = noise.accel_bias_rw.powi(2);
-        q[12 + i] = noise.gm_drive()[i];
+        q[12 + i] = gm_drive[i];
     }
     let gqg = g * SMatrix::<f64, 15, 15>::from_diagonal(&q) * g.transpose();
     let phi_gqg = phi * gqg;
