@@ -61,6 +61,9 @@ impl Kalman {
         self.p = 0.5 * (p + p.transpose());
     }
 
+    /// Joseph-form update (Bucy & Joseph 1968; Groves Eq. 3.58). Returns the estimated error
+    /// state to feed back, or `None` (P unchanged) when the innovation fails the gate
+    /// `νᵀS⁻¹ν > gate` or `S` is not positive definite.
     pub fn update<const M: usize>(
         &mut self,
         obs: &Observation<M>,

@@ -9,7 +9,8 @@
 //! Table 3 bias stability. Entered as white noise of the same low-frequency density `√(2T)·σ_β`
 //! instead (the 15-state filter's way), it over-states by several times the tilt error the
 //! aiding lets through between its corrections a few seconds apart, where the real process is
-//! a ramp, not a random walk (100 Monte Carlo seeds: the tilt NEES across the hole was 0.3). Definitions (the reference form of
+//! a ramp, not a random walk (30 Monte Carlo seeds: the inclination-axis misalignment's
+//! normalised squared error was 0.2–0.5, 1 being consistent). Definitions (the reference form of
 //! ALGORITHMS.md §4, Titterton & Weston §12.3, Groves §14.2 in ENU): computed attitude
 //! `C'_b^n = (I − φ×) C_b^n`; `δv = v' − v`; `δp = p' − p`; the INS integrates
 //! `ω̃ − ε̂ = ω + ε` and `f̃ − ∇̂ = f + ∇`, so `ε`, `∇` are the residual sensor errors after the
