@@ -71,6 +71,11 @@ def test_recorded_noise_from_the_shared_log_drives_the_simulation(run_fogmwd, tm
     # Replaying a recording is deterministic: the seed does not enter.
     again = simulate(run_fogmwd, "--method", "m1,m3", "--noise", f"recorded:{rec}", *window, "--seed", 99)
     assert again["methods"]["M3"]["horizontal_m"] == m3["horizontal_m"]
+    # The recording's tuning has no bias-instability states (zero variance): the smoother copes.
+    smoothed = simulate(run_fogmwd, "--method", "m4", "--smooth", "--noise", f"recorded:{rec}", *window)
+    assert smoothed["tuning"]["process"]["gyro_gm_sigma"] == [0.0, 0.0, 0.0]
+    s_h = smoothed["methods"]["M4+smoother"]["horizontal_m"]
+    assert 0.0 < s_h < 1.0, s_h
     # A window outside the record is refused by name.
     proc = run_fogmwd("simulate", "--noise", f"recorded:{rec}", "--record-from-s", 5000, check=False)
     assert proc.returncode != 0 and "record" in proc.stderr
