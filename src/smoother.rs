@@ -14,7 +14,7 @@
 //! ```
 //!
 //! and the smoothed state is the corrected state with `ê_k` removed ([`crate::survey::correct`],
-//! the filter's own feedback). All matrices are 18 × 18: nalgebra's fixed-size stack matrices
+//! the filter's own feedback). All matrices are 21 × 21: nalgebra's fixed-size stack matrices
 //! beat a general dense library at that size, so `faer` is not used here. `P⁻` spans some twenty
 //! decades (latitude in radians against velocity in m/s), so it is equilibrated by its diagonal
 //! before the Cholesky solve.

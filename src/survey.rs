@@ -13,7 +13,7 @@
 //! | M1 | ZUPT at every filter epoch while stopped |
 //! | M2 | body velocity `[0, v̄, 0]` at every filter epoch after the first connection, `v̄` = last stand's length / time between its connections |
 //! | M3 | NHC at every filter epoch while drilling, and the MCM station position at each connection |
-//! | M4 | NHC, the MCM station's along-hole position at each connection (see [`StationAlongHole`]), ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
+//! | M4 | NHC, the MCM station's along-hole position at each connection against the chain's error state (see [`StationAlongHole`], [`crate::filter::model`]), ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
 //!
 //! After every accepted update the estimated errors are fed back into the INS and the bias
 //! estimates (closed loop).
@@ -21,7 +21,7 @@
 use crate::aiding::{self, NonHolonomic, PipeSpeed, StationAlongHole, StationPosition, Zupt};
 use crate::error::ParamError;
 use crate::filter::kalman::chi2_gate_9999;
-use crate::filter::model::{self, StateMat, StateVec, ACC, ATT, GM, GYR, POS, VEL};
+use crate::filter::model::{self, StateMat, StateVec, ACC, ATT, CHAIN, GM, GYR, POS, VEL};
 use crate::filter::{Kalman, Observation, ProcessNoise};
 use crate::nav::angles::SurveyAngles;
 use crate::nav::angles::{hole_direction_enu, hole_frame_enu, wrap_pi};
@@ -384,7 +384,8 @@ pub struct StationRecord {
     pub time: f64,
     pub md: f64,
     pub angles: SurveyAngles,
-    /// The minimum-curvature position of the station.
+    /// The minimum-curvature position of the station (M4: corrected by the estimate of the
+    /// chain's error after the station's update).
     pub mcm_position: Position,
 }
 
@@ -443,6 +444,36 @@ pub const MAX_COURSE_M: f64 = 100.0;
 /// Event log cap: counts keep growing past it, the log does not.
 const EVENT_LOG_CAP: usize = 1000;
 
+/// The minimum-curvature arc's misfit to the hole along it over one stand (m, 1σ): the tally
+/// measures the hole's length, so along the hole this is second order in the hole's departure
+/// from a circular arc. The chain's accumulated errors are its state, not this.
+const MCM_ARC_MISFIT_M: f64 = 1e-3;
+
+/// `P₀`'s chain block: the chain starts at the tie-in the INS starts from, so its error is the
+/// INS's initial position error (in ENU metres).
+fn chain_starts_at_the_tie_in(p0: &mut StateMat, tie_in: &Position) {
+    let loc = earth::Local::at(tie_in.latitude, tie_in.height);
+    // (δL, δλ, δh) → (east, north, up) metres.
+    let t = Matrix3::new(
+        0.0,
+        loc.rnh * loc.cos_lat,
+        0.0,
+        loc.rmh,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    );
+    let pp = p0.fixed_view::<3, 3>(POS, POS).into_owned();
+    let cross = t * pp;
+    p0.fixed_view_mut::<3, 3>(CHAIN, POS).copy_from(&cross);
+    p0.fixed_view_mut::<3, 3>(POS, CHAIN)
+        .copy_from(&cross.transpose());
+    p0.fixed_view_mut::<3, 3>(CHAIN, CHAIN)
+        .copy_from(&(t * pp * t.transpose()));
+}
+
 /// The surveying engine.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Engine {
@@ -471,13 +502,14 @@ pub struct Engine {
     /// drilling speed (m/s).
     drilling_time: f64,
     stand_drilling_speed: Option<f64>,
-    /// The MCM chain's accumulated tally variance (m²) and coherent angle error (m).
+    /// The MCM chain's last station: where the next stand's displacement starts from. M4
+    /// corrects it with the estimate of its error state ([`model::CHAIN`]).
+    chain: Position,
+    /// M3: the MCM chain's accumulated tally variance (m²) and coherent angle error (m).
     chain_tally_var: f64,
     chain_angle_sigma: f64,
-    /// M4: covariance (ENU, m²) of the chain's stand displacements that the INS's own path does
-    /// not share (see [`Engine::connection`]), and the angle variances (tilt, heading; rad²) at
-    /// the last station and at the start of the stand being drilled.
-    chain_unshared: Matrix3<f64>,
+    /// M4: the angle variances (tilt, heading; rad²) at the last station and at the start of the
+    /// stand being drilled (see [`Engine::connection`]).
     station_angle_var: [f64; 2],
     stand_start_angle_var: [f64; 2],
     was_drilling: bool,
@@ -505,11 +537,15 @@ impl Engine {
         let samples_per_epoch = ((sample_rate_hz / tuning.filter_rate_hz).round() as usize).max(1);
         let epoch_rate_hz = sample_rate_hz / samples_per_epoch as f64;
         let angles = SurveyAngles::from_q_bn(&initial.attitude, 0.0);
+        let mut p0 = tuning.initial_covariance(&initial.position);
+        if method == Method::M4 {
+            chain_starts_at_the_tie_in(&mut p0, &initial.position);
+        }
         Ok(Engine {
             method,
             tuning,
             ins: Strapdown::new(initial),
-            kf: Kalman::new(tuning.initial_covariance(&initial.position)),
+            kf: Kalman::new(p0),
             accel_bias: Vector3::zeros(),
             gyro_bias: Vector3::zeros(),
             gyro_gm: Vector3::zeros(),
@@ -529,9 +565,9 @@ impl Engine {
             stand_speed: None,
             drilling_time: 0.0,
             stand_drilling_speed: None,
+            chain: initial.position,
             chain_tally_var: tuning.initial.position_m.powi(2),
             chain_angle_sigma: 0.0,
-            chain_unshared: Matrix3::zeros(),
             station_angle_var: [0.0; 2],
             stand_start_angle_var: [0.0; 2],
             was_drilling: false,
@@ -778,8 +814,8 @@ impl Engine {
         }
         self.propagate();
         let angles = self.solution().angles;
-        let mcm_position =
-            aiding::mcm_next_station(&last.mcm_position, &last.angles, &angles, course);
+        let mcm_position = aiding::mcm_next_station(&self.chain, &last.angles, &angles, course);
+        self.chain = mcm_position;
         let elapsed = now - last.time;
         if elapsed > 0.0 {
             self.stand_speed = Some(course / elapsed);
@@ -787,14 +823,15 @@ impl Engine {
         if self.drilling_time > 0.0 {
             self.stand_drilling_speed = Some(course / self.drilling_time);
         }
-        // What of the chain's angle error the INS's path does not share (M4). The INS drilled
-        // this stand with the attitude error it had then; the chain uses the estimates at its two
-        // stations. Its end matches (this station is estimated now); its start is the last
-        // station's estimate from before that stop's updates, which corrected the attitude by
-        // about √(var before − var after) (weight ½ in the chord); and within the stand the
-        // attitude error wanders off the chord between its ends by the gyro noise's Brownian
-        // bridge (variance q·T/12 averaged over the stand).
-        {
+        // M4: the stand's errors join the chain's error state. Along the hole, the tally's error
+        // of this pipe. Across it, what of the chain's angle error the INS's path does not share:
+        // the INS drilled this stand with the attitude error it had then; the chain uses the
+        // estimates at its two stations. Its end matches (this station is estimated now); its
+        // start is the last station's estimate from before that stop's updates, which corrected
+        // the attitude by about √(var before − var after) (weight ½ in the chord); and within the
+        // stand the attitude error wanders off the chord between its ends by the gyro noise's
+        // Brownian bridge (variance q·T/12 averaged over the stand).
+        if self.method == Method::M4 {
             let now_var = self.angle_var();
             let bridge = self.tuning.process.gyro_arw.powi(2) * self.drilling_time / 12.0;
             let unshared = |k: usize| {
@@ -803,10 +840,12 @@ impl Engine {
             let mean_inc = 0.5 * (last.angles.inclination + angles.inclination);
             let mean_azi =
                 last.angles.azimuth + 0.5 * wrap_pi(angles.azimuth - last.angles.azimuth);
-            let [high_side, lateral, _] = hole_frame_enu(mean_inc, mean_azi);
-            self.chain_unshared += course.powi(2)
-                * (unshared(0) * high_side * high_side.transpose()
-                    + unshared(1) * mean_inc.sin().powi(2) * lateral * lateral.transpose());
+            let [high_side, lateral, along] = hole_frame_enu(mean_inc, mean_azi);
+            let stand = self.tuning.pipe_tally_sigma_m.powi(2) * along * along.transpose()
+                + course.powi(2)
+                    * (unshared(0) * high_side * high_side.transpose()
+                        + unshared(1) * mean_inc.sin().powi(2) * lateral * lateral.transpose());
+            self.add_chain_noise(&stand);
             self.station_angle_var = now_var;
         }
         self.drilling_time = 0.0;
@@ -832,16 +871,14 @@ impl Engine {
                 self.apply(&obs, "MCM station");
             }
             Method::M4 => {
-                // Along the hole the chain and the INS agree but for the tally and the part of
-                // the chain's angle error the INS's path does not share (see above), each
-                // stand's projected onto today's axis.
+                // Along the hole the chain and the INS agree but for the chain's error state
+                // (the tallies and the angle errors the INS's path does not share, see above)
+                // and the arc's misfit to the hole over the stand.
                 let axis = hole_direction_enu(angles.inclination, angles.azimuth);
                 let obs = StationAlongHole {
                     station: mcm_position,
                     axis_enu: axis,
-                    sigma_m: (self.chain_tally_var
-                        + (axis.transpose() * self.chain_unshared * axis)[(0, 0)])
-                        .sqrt(),
+                    sigma_m: MCM_ARC_MISFIT_M,
                 }
                 .observe(self.ins.state());
                 self.apply(&obs, "MCM station (along hole)");
@@ -853,8 +890,25 @@ impl Engine {
             time: now,
             md,
             angles,
-            mcm_position,
+            mcm_position: self.chain,
         });
+    }
+
+    /// Process noise `q` (ENU, m²) on the chain's error state at a connection. The epoch record
+    /// for the smoother gets it as part of this epoch's prediction: the connection's own
+    /// propagation has just opened that record, and no update has touched it yet.
+    fn add_chain_noise(&mut self, q: &Matrix3<f64>) {
+        let mut block = self.kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
+        block += q;
+        if let Some(last) = self.history.as_mut().and_then(|h| h.last_mut()) {
+            debug_assert!(
+                last.p_predicted == last.p_updated && last.correction == StateVec::zeros()
+            );
+            for p in [&mut last.p_predicted, &mut last.p_updated] {
+                let mut block = p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
+                block += q;
+            }
+        }
     }
 
     /// Variances (rad²) of the tilt (mean of the two horizontal axes: inclination's share) and
@@ -897,6 +951,11 @@ impl Engine {
             &mut self.gyro_gm,
             x,
         );
+        // The chain's error (ENU, m; zero but in M4) leaves its last station.
+        let loc = earth::Local::at(self.chain.latitude, self.chain.height);
+        self.chain.latitude -= x[CHAIN + 1] / loc.rmh;
+        self.chain.longitude -= x[CHAIN] / (loc.rnh * loc.cos_lat);
+        self.chain.height -= x[CHAIN + 2];
         if let Some(h) = self.history.as_mut() {
             if let Some(last) = h.last_mut() {
                 last.correction += x;

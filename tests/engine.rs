@@ -2,7 +2,7 @@
 //! long runs keep the covariance healthy.
 
 use fogmwd::evaluate::{NavError, RunMaxima};
-use fogmwd::filter::model::N;
+use fogmwd::filter::model::{CHAIN, N};
 use fogmwd::scenario::{Trajectory, TrajectoryParams};
 use fogmwd::sensor::{FixedBias, SensorErrorParams, SensorModel};
 use fogmwd::simulation::initial_state;
@@ -121,9 +121,12 @@ fn a_run_ten_times_longer_keeps_the_covariance_symmetric_positive_definite_and_m
     let p = eng.covariance();
     assert!(p.iter().all(|v| v.is_finite()));
     assert_eq!(*p, p.transpose(), "P must stay exactly symmetric");
-    let eig = p.symmetric_eigenvalues();
+    assert_eq!(p.nrows(), N);
+    // The chain's error states are M4's: M3 leaves them at zero, untouched by its updates.
+    assert!(p.rows(CHAIN, 3).iter().all(|v| *v == 0.0));
+    let used = p.fixed_view::<CHAIN, CHAIN>(0, 0).into_owned();
+    let eig = used.symmetric_eigenvalues();
     let min = eig.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(min > 0.0, "smallest eigenvalue {min}");
-    assert!(p.cholesky().is_some());
-    assert_eq!(p.nrows(), N);
+    assert!(used.cholesky().is_some());
 }

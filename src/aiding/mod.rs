@@ -5,7 +5,7 @@
 //! `predicted − measured`, so that `z ≈ H x` with the error definitions of [`crate::filter::model`].
 //! Each type also exposes its nonlinear prediction so tests can check `H` by finite differences.
 
-use crate::filter::model::{ATT, N, POS, VEL};
+use crate::filter::model::{ATT, CHAIN, N, POS, VEL};
 use crate::filter::Observation;
 use crate::nav::angles::SurveyAngles;
 use crate::nav::earth::{self, Position};
@@ -159,16 +159,18 @@ impl StationPosition {
 }
 
 /// M4's station update: only the along-hole component of the INS position against the
-/// minimum-curvature station, `aᵀ (p − p_station) = 0 + w`, with `a` the tool axis (ENU) at the
-/// station. The tally measures the hole's length; the station's other two components come from
-/// the INS's own survey angles, so they carry no new information and their error is correlated
-/// from station to station, which a full-position update would treat as fresh each time.
+/// minimum-curvature station, `aᵀ (p − p_station) = aᵀ (δp − δc) + w`, with `a` the tool axis
+/// (ENU) at the station and `δc` the chain's own error, a state ([`crate::filter::model`]). The
+/// tally measures the hole's length; the station's other two components come from the INS's own
+/// survey angles, so they carry no new information and their error is correlated from station to
+/// station, which a full-position update would treat as fresh each time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StationAlongHole {
     pub station: Position,
     /// Unit tool axis in ENU at the station.
     pub axis_enu: Vector3<f64>,
-    /// Standard deviation of the station's along-hole position (m).
+    /// Standard deviation of what the chain state does not hold: the minimum-curvature arc's
+    /// misfit to the hole over the last stand (m).
     pub sigma_m: f64,
 }
 
@@ -200,6 +202,9 @@ impl StationAlongHole {
         h[(0, POS)] = w.x;
         h[(0, POS + 1)] = w.y;
         h[(0, POS + 2)] = w.z;
+        for k in 0..3 {
+            h[(0, CHAIN + k)] = -self.axis_enu[k];
+        }
         Observation {
             z: self.predict(nav),
             h,
@@ -338,6 +343,17 @@ mod tests {
         moved.position.longitude += axis.x / (loc.rnh * loc.cos_lat);
         moved.position.height += axis.z;
         assert!((at(&moved) - before - 1.0).abs() < 1e-6);
+        // The chain's error enters with the opposite sign: a station 1 m further along the axis
+        // (δc = +1 m along it) is 1 m less innovation, which H's chain columns say.
+        let loc = earth::Local::at(m.station.latitude, m.station.height);
+        let mut further = m;
+        further.station.latitude += axis.y / loc.rmh;
+        further.station.longitude += axis.x / (loc.rnh * loc.cos_lat);
+        further.station.height += axis.z;
+        let h = m.observe(&nav()).h;
+        let by_h: f64 = (0..3).map(|k| h[(0, CHAIN + k)] * axis[k]).sum();
+        let by_moving = further.predict(&nav())[0] - m.predict(&nav())[0];
+        assert!((by_h + 1.0).abs() < 1e-12 && (by_moving - by_h).abs() < 1e-6);
     }
 
     #[test]

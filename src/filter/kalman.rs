@@ -1,6 +1,6 @@
 //! Covariance propagation and the Joseph-form measurement update with an innovation gate.
 
-use super::model::{StateMat, StateVec, Transition, N};
+use super::model::{StateMat, StateVec, Transition, N, S};
 use nalgebra::{SMatrix, SVector};
 
 /// One linearised observation `z = H x + v`, `v ~ N(0, R)`, of the error state.
@@ -43,20 +43,20 @@ impl Kalman {
     /// `M₁Aᵀ + M₂Bᵀ`, `M₂D`, `D P₂₂ D`.
     pub fn predict_blocks(&mut self, phi: &Transition, qd: &StateMat) {
         let p11 = self.p.fixed_view::<9, 9>(0, 0);
-        let p12 = self.p.fixed_view::<9, 9>(0, 9);
-        let p21 = self.p.fixed_view::<9, 9>(9, 0);
-        let p22 = self.p.fixed_view::<9, 9>(9, 9);
+        let p12 = self.p.fixed_view::<9, S>(0, 9);
+        let p21 = self.p.fixed_view::<S, 9>(9, 0);
+        let p22 = self.p.fixed_view::<S, S>(9, 9);
         let m1 = phi.a * p11 + phi.b * p21;
         let m2 = phi.a * p12 + phi.b * p22;
         let tl = m1 * phi.a.transpose() + m2 * phi.b.transpose();
         let d = &phi.d;
-        let tr = SMatrix::<f64, 9, 9>::from_fn(|i, j| m2[(i, j)] * d[j]);
-        let br = SMatrix::<f64, 9, 9>::from_fn(|i, j| d[i] * p22[(i, j)] * d[j]);
+        let tr = SMatrix::<f64, 9, S>::from_fn(|i, j| m2[(i, j)] * d[j]);
+        let br = SMatrix::<f64, S, S>::from_fn(|i, j| d[i] * p22[(i, j)] * d[j]);
         let mut p = StateMat::zeros();
         p.fixed_view_mut::<9, 9>(0, 0).copy_from(&tl);
-        p.fixed_view_mut::<9, 9>(0, 9).copy_from(&tr);
-        p.fixed_view_mut::<9, 9>(9, 0).copy_from(&tr.transpose());
-        p.fixed_view_mut::<9, 9>(9, 9).copy_from(&br);
+        p.fixed_view_mut::<9, S>(0, 9).copy_from(&tr);
+        p.fixed_view_mut::<S, 9>(9, 0).copy_from(&tr.transpose());
+        p.fixed_view_mut::<S, S>(9, 9).copy_from(&br);
         p += qd;
         self.p = 0.5 * (p + p.transpose());
     }
@@ -158,9 +158,15 @@ mod tests {
         let a = SMatrix::<f64, 9, 9>::from_fn(|i, j| {
             ((i * 7 + j * 3) % 11) as f64 * 0.01 + if i == j { 1.0 } else { 0.0 }
         });
-        let b = SMatrix::<f64, 9, 9>::from_fn(|i, j| ((i + 2 * j) % 5) as f64 * 0.02);
-        // Random-walk biases (1) and decaying β states.
-        let d = SVector::<f64, 9>::from_fn(|i, _| if i < 6 { 1.0 } else { 0.9 + 0.01 * i as f64 });
+        let b = SMatrix::<f64, 9, S>::from_fn(|i, j| ((i + 2 * j) % 5) as f64 * 0.02);
+        // Random-walk biases (1), decaying β states, the chain (1).
+        let d = SVector::<f64, S>::from_fn(|i, _| {
+            if (6..9).contains(&i) {
+                0.9 + 0.01 * i as f64
+            } else {
+                1.0
+            }
+        });
         let phi = Transition { a, b, d };
         let l = StateMat::from_fn(|i, j| {
             if j <= i {

@@ -1,10 +1,19 @@
 //! The error model (paper Eq. 5–6, 9–13; ALGORITHMS.md §4) and its discretization: the paper's
-//! 15 states and three more for the FOGs' bias instability.
+//! 15 states, three more for the FOGs' bias instability and three for the minimum-curvature
+//! chain's position error.
 //!
-//! State order, the paper's Eq. 9 followed by the Gauss–Markov gyro biases:
-//! `x = [δL δλ δh | δv_E δv_N δv_U | φ_E φ_N φ_U | ∇x ∇y ∇z | εx εy εz | βx βy βz]`
+//! State order, the paper's Eq. 9 followed by the Gauss–Markov gyro biases and the chain:
+//! `x = [δL δλ δh | δv_E δv_N δv_U | φ_E φ_N φ_U | ∇x ∇y ∇z | εx εy εz | βx βy βz | δc_E δc_N δc_U]`
 //! (latitude and longitude errors in radians, height in metres, velocity in m/s, misalignment in
-//! radians, accelerometer bias in m/s², gyro bias in rad/s). `β` is the FOG's bias instability,
+//! radians, accelerometer bias in m/s², gyro bias in rad/s, chain error in metres). `δc` is the
+//! error of the last survey station of the tally's minimum-curvature chain (method M4): constant
+//! between connections (`F` is zero there), it starts as the tie-in's own position error (the
+//! chain and the INS start from the same point) and each stand adds its tally error along the
+//! hole and its survey angles' error across it ([`crate::survey::Engine`] adds that noise at the
+//! connection). As a state, the station updates see one error carried from station to station,
+//! which it is; as white measurement noise of growing variance, the smoother took each station
+//! for fresh information and its vertical error at the stations came out worse than the
+//! filter's. `β` is the FOG's bias instability,
 //! a first-order Gauss–Markov process per axis (`β̇ = −β/T + w`, steady 1σ `σ_β`): the paper's
 //! Table 3 bias stability. Entered as white noise of the same low-frequency density `√(2T)·σ_β`
 //! instead (the 15-state filter's way), it over-states by several times the tilt error the
@@ -33,9 +42,13 @@ use crate::nav::earth;
 use crate::nav::NavState;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-pub const N: usize = 18;
+pub const N: usize = 21;
 pub type StateMat = SMatrix<f64, N, N>;
 pub type StateVec = SVector<f64, N>;
+/// The states after the navigation errors (sensor errors and the chain), which evolve only by
+/// themselves: `Φ`'s lower-right block (see [`Transition`]).
+pub const S: usize = N - 9;
+type NavSensor = SMatrix<f64, 9, S>;
 /// Noise inputs: gyro white noise, accelerometer white noise, gyro-bias and accel-bias drive,
 /// Gauss–Markov gyro-bias drive.
 pub type NoiseMat = SMatrix<f64, N, 15>;
@@ -47,6 +60,7 @@ pub const ATT: usize = 6;
 pub const ACC: usize = 9;
 pub const GYR: usize = 12;
 pub const GM: usize = 15;
+pub const CHAIN: usize = 18;
 
 /// Continuous-time white-noise densities driving the error model (filter tuning).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -208,23 +222,24 @@ pub fn noise_input(nav: &NavState) -> NoiseMat {
 }
 
 /// The transition matrix in its block form: the sensor errors drive the navigation errors and
-/// are driven by nothing but themselves, so `Φ = [[A, B], [0, D]]` with `A` 9×9 (navigation
-/// errors), `B` 9×9 (sensor-error coupling) and `D` diagonal (1 for the random-walk biases, the
-/// decay for the `β` states).
+/// are driven by nothing but themselves, and the chain error stands still, so
+/// `Φ = [[A, B], [0, D]]` with `A` 9×9 (navigation errors), `B` 9×[`S`] (sensor-error coupling;
+/// zero for the chain) and `D` diagonal (1 for the random-walk biases and the chain, the decay
+/// for the `β` states).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transition {
     pub a: SMatrix<f64, 9, 9>,
-    pub b: SMatrix<f64, 9, 9>,
-    pub d: SVector<f64, 9>,
+    pub b: NavSensor,
+    pub d: SVector<f64, S>,
 }
 
 impl Transition {
     /// `Φ ≈ I + FΔt + (FΔt)²/2` from `F = [[F₁, F₂], [0, F₃]]`, `F₃` diagonal.
     pub fn from_system(f: &StateMat, dt: f64) -> Self {
         let f1 = f.fixed_view::<9, 9>(0, 0) * dt;
-        let f2 = f.fixed_view::<9, 9>(0, 9) * dt;
-        let f3 = f.fixed_view::<9, 9>(9, 9).diagonal() * dt;
-        let f2_f3 = SMatrix::<f64, 9, 9>::from_fn(|i, j| f2[(i, j)] * f3[j]);
+        let f2 = f.fixed_view::<9, S>(0, 9) * dt;
+        let f3 = f.fixed_view::<S, S>(9, 9).diagonal() * dt;
+        let f2_f3 = NavSensor::from_fn(|i, j| f2[(i, j)] * f3[j]);
         Transition {
             a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * f1 * f1,
             b: f2 + 0.5 * (f1 * f2 + f2_f3),
@@ -235,8 +250,8 @@ impl Transition {
     pub fn full(&self) -> StateMat {
         let mut phi = StateMat::zeros();
         phi.fixed_view_mut::<9, 9>(0, 0).copy_from(&self.a);
-        phi.fixed_view_mut::<9, 9>(0, 9).copy_from(&self.b);
-        for k in 0..9 {
+        phi.fixed_view_mut::<9, S>(0, 9).copy_from(&self.b);
+        for k in 0..S {
             phi[(9 + k, 9 + k)] = self.d[k];
         }
         phi
@@ -264,9 +279,16 @@ pub fn noise_diagonal(noise: &ProcessNoise) -> StateVec {
     d
 }
 
-/// `Q_d ≈ ½(Φ D + D Φᵀ) Δt` with `D = G Q Gᵀ` (trapezoidal; Groves §3.2.3). `D` is diagonal when
+/// `Q_d ≈ ½(Φ D Φᵀ + D) Δt` with `D = G Q Gᵀ`: the trapezoid of the noise entering at the
+/// step's start (carried through `Φ`) and at its end. It agrees with the exact integral to
+/// second order in `Δt`, as `½(Φ D + D Φᵀ) Δt` does (Groves §3.2.3), and unlike that form it is
+/// positive semidefinite: the INS position and the chain start with one shared error, so `P`
+/// is nearly singular in their difference, and the other form's negative part (it puts noise
+/// on position–velocity but none on position) made `P⁻` indefinite there. `D` is diagonal when
 /// the noise is isotropic; otherwise its attitude and velocity blocks are `C_b^n diag(q) C_n^b`
-/// at the attitude `c_bn` (the sensors' axes turned into the navigation frame).
+/// at the attitude `c_bn` (the sensors' axes turned into the navigation frame). Evaluated on
+/// `Φ`'s blocks: with `D = diag(D₁, D₂)` (`D₂` diagonal), `Φ D Φᵀ` is
+/// `[[A D₁ Aᵀ + B D₂ Bᵀ, B D₂ D], [·, D D₂ D]]`.
 pub fn discrete_noise(
     phi: &Transition,
     noise: &ProcessNoise,
@@ -274,27 +296,38 @@ pub fn discrete_noise(
     dt: f64,
 ) -> StateMat {
     let d = noise_diagonal(noise);
-    let mut phi_d = phi.full();
-    if noise.is_isotropic() {
-        for j in 0..N {
-            phi_d.column_mut(j).scale_mut(d[j]);
-        }
-    } else {
-        let mut full = StateMat::from_diagonal(&d);
+    let mut nav = SMatrix::<f64, 9, 9>::from_diagonal(&d.fixed_rows::<9>(0).into_owned());
+    if !noise.is_isotropic() {
         let block = |density: f64, scale: &[f64; 3]| {
             let q = Vector3::from_iterator(scale.iter().map(|s| (density * s).powi(2)));
             c_bn * Matrix3::from_diagonal(&q) * c_bn.transpose()
         };
-        full.fixed_view_mut::<3, 3>(ATT, ATT)
+        nav.fixed_view_mut::<3, 3>(ATT, ATT)
             .copy_from(&block(noise.gyro_arw, &noise.gyro_axis_scale));
-        full.fixed_view_mut::<3, 3>(VEL, VEL)
+        nav.fixed_view_mut::<3, 3>(VEL, VEL)
             .copy_from(&block(noise.accel_vrw, &noise.accel_axis_scale));
-        phi_d *= full;
     }
-    0.5 * (phi_d + phi_d.transpose()) * dt
+    let sensor = d.fixed_rows::<S>(9).into_owned();
+    // Position has no noise of its own: only velocity and attitude columns of A take part.
+    let a_driven = phi.a.fixed_columns::<6>(VEL);
+    let nav_driven = nav.fixed_view::<6, 6>(VEL, VEL);
+    let b_scaled = NavSensor::from_fn(|i, j| phi.b[(i, j)] * sensor[j]);
+    let top_left = (a_driven * nav_driven) * a_driven.transpose() + b_scaled * phi.b.transpose();
+    let top_right = NavSensor::from_fn(|i, j| b_scaled[(i, j)] * phi.d[j]);
+    let mut q = StateMat::zeros();
+    q.fixed_view_mut::<9, 9>(0, 0)
+        .copy_from(&(0.5 * (top_left + nav) * dt));
+    q.fixed_view_mut::<9, S>(0, 9)
+        .copy_from(&(0.5 * top_right * dt));
+    q.fixed_view_mut::<S, 9>(9, 0)
+        .copy_from(&(0.5 * top_right.transpose() * dt));
+    for k in 0..S {
+        q[(9 + k, 9 + k)] = 0.5 * (phi.d[k] * phi.d[k] + 1.0) * sensor[k] * dt;
+    }
+    0.5 * (q + q.transpose())
 }
 
-/// `Φ ≈ I + FΔt + (FΔt)²/2` and `Q_d ≈ ½(Φ G Q Gᵀ + G Q Gᵀ Φᵀ) Δt` in full (the reference the
+/// `Φ ≈ I + FΔt + (FΔt)²/2` and `Q_d ≈ ½(Φ G Q Gᵀ Φᵀ + G Q Gᵀ) Δt` in full (the reference the
 /// block form is tested against).
 pub fn discretize(
     f: &StateMat,
@@ -314,8 +347,7 @@ pub fn discretize(
         q[12 + i] = gm_drive[i];
     }
     let gqg = g * SMatrix::<f64, 15, 15>::from_diagonal(&q) * g.transpose();
-    let phi_gqg = phi * gqg;
-    let qd = 0.5 * (phi_gqg + phi_gqg.transpose()) * dt;
+    let qd = 0.5 * (phi * gqg * phi.transpose() + gqg) * dt;
     (phi, qd)
 }
 
@@ -358,6 +390,17 @@ mod tests {
             assert!((t.full() - phi).abs().max() < 1e-15);
             let block = discrete_noise(&t, &noise, &c_bn, 0.1);
             assert!((block - qd).abs().max() < 1e-20, "{gs:?} {acs:?}");
+            // Positive semidefinite, as a covariance must be (the ½(ΦD + DΦᵀ)Δt form is not:
+            // it has position–velocity terms without position ones).
+            let eig = block.symmetric_eigenvalues();
+            let (min, max) = (eig.min(), eig.max());
+            assert!(
+                min >= -1e-12 * max,
+                "{gs:?} {acs:?}: eigenvalues {min:e} … {max:e}"
+            );
+            let d = StateMat::from_diagonal(&noise_diagonal(&noise));
+            let old = 0.5 * (t.full() * d + d * t.full().transpose()) * 0.1;
+            assert!(old.symmetric_eigenvalues().min() < -1e-6 * max);
         }
     }
 
