@@ -964,7 +964,7 @@ impl Engine {
     }
 
     /// Starts keeping every filter epoch for the smoother ([`crate::smoother`]); from the
-    /// current state on. Costs ≈ 8 kB per epoch (≈ 410 MB for the standard run at 10 Hz).
+    /// current state on. Costs ≈ 11 kB per epoch (three 21 × 21 matrices; ≈ 560 MB for the standard run at 10 Hz).
     pub fn record_history(&mut self) {
         if self.history.is_none() {
             self.history = Some(vec![self.epoch_record(StateMat::identity())]);
