@@ -25,4 +25,4 @@ fi
 echo "== pytest"
 ./target/release/fogmwd fmu  # packs target/fmu/FogMwd.fmu for tests/python/test_fmu.py
 ./target/release/fogmwd fmu --model DrillModel  # target/fmu/DrillModel.fmu for test_coupled.py
-FOGMWD_BIN="$PWD/target/release/fogmwd" "$VENV/bin/python" -m pytest tests/python -q
+FOGMWD_BIN="$PWD/target/release/fogmwd" "$VENV/bin/python" -m pytest tests/python -q -n 2 --dist loadfile --durations 15

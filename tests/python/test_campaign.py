@@ -1,8 +1,10 @@
 """The campaign runner (campaign/): Dask scheduling, Parquet results, resume, fault tolerance,
 and bit-for-bit agreement with `fogmwd simulate --runs`.
 
-The 200-run campaign is run once per module (two LocalCluster workers, ~1 minute on 2 cores)
-and shared by the tests that read it.
+The 200-run campaign is run once per module (two LocalCluster workers) and shared by the tests
+that read it. It is campaign/grids/ci_m3.toml, the standard well's first five stands (1810 s): the
+same code paths as the whole well (standard_m3.toml, which agrees bit for bit too) at 35 % of the
+work, since the campaign and its `simulate --runs` reference were a third of the CI run.
 """
 
 import json
@@ -25,7 +27,8 @@ from campaign.summary import percentile, summarize  # noqa: E402
 from campaign.worker import MAXIMA, run_one  # noqa: E402
 
 FMU = REPO / "target" / "fmu" / "FogMwd.fmu"
-STANDARD_GRID = REPO / "campaign" / "grids" / "standard_m3.toml"
+CI_GRID = REPO / "campaign" / "grids" / "ci_m3.toml"
+CI_DURATION_S = 1810
 
 
 def campaign(*args, timeout=3600):
@@ -48,11 +51,12 @@ def model_description(fmu_path):
 
 
 @pytest.fixture(scope="module")
-def standard(tmp_path_factory, fmu_path):
-    """The 200-run M3 campaign on a 2-worker LocalCluster, through the command line."""
-    out = tmp_path_factory.mktemp("campaign") / "standard"
+def campaign_200(tmp_path_factory, fmu_path):
+    """The 200-run M3 campaign (ci_m3.toml) on a 2-worker LocalCluster, through the command
+    line."""
+    out = tmp_path_factory.mktemp("campaign") / "ci_m3"
     started = time.monotonic()
-    proc = campaign("run", STANDARD_GRID, "--out", out, "--workers", 2, "--fmu", fmu_path)
+    proc = campaign("run", CI_GRID, "--out", out, "--workers", 2, "--fmu", fmu_path)
     wall = time.monotonic() - started
     assert proc.returncode == 0, proc.stderr
     print(f"\n200-run campaign on 2 workers: {wall:.1f} s wall")
@@ -61,17 +65,18 @@ def standard(tmp_path_factory, fmu_path):
 
 @pytest.fixture(scope="module")
 def simulate_200(run_fogmwd):
-    out = run_fogmwd("simulate", "--runs", 200, "--seed", 1, "--method", "m3", "--json").stdout
+    out = run_fogmwd("simulate", "--runs", 200, "--seed", 1, "--method", "m3",
+                     "--duration-s", CI_DURATION_S, "--json").stdout
     return json.loads(out)["methods"]["M3"]
 
 
-def test_200_runs_on_two_workers_equal_simulate_runs_bit_for_bit(standard, simulate_200):
-    out, table = standard
+def test_200_runs_on_two_workers_equal_simulate_runs_bit_for_bit(campaign_200, simulate_200):
+    out, table = campaign_200
     rows = table.to_pylist()
     assert len(rows) == 200
     assert [r["status"] for r in rows] == ["ok"] * 200, [r["error"] for r in rows][:3]
     assert sorted(r["seed"] for r in rows) == list(range(1, 201))
-    assert all(r["samples"] == 510_000 for r in rows)
+    assert all(r["samples"] == CI_DURATION_S * 100 for r in rows)  # 100 Hz
     # Both workers took runs.
     assert len({r["worker"] for r in rows}) == 2
     by_seed = {r["seed"]: r for r in rows}
@@ -95,32 +100,34 @@ def test_200_runs_on_two_workers_equal_simulate_runs_bit_for_bit(standard, simul
             simulate_200["p95"]["after_first_connection"][key], key
 
 
-def test_stations_are_sampled_at_each_pipe_connection(standard):
-    _, table = standard
+def test_stations_are_sampled_at_each_pipe_connection(campaign_200):
+    _, table = campaign_200
     row = table.to_pylist()[0]
-    # 14 connections on the standard well, 10 m apart, read at the first 10 s communication
-    # point after each (the string is at rest from 301 s to 359 s in the first stop).
-    assert row["station_md_m"] == pytest.approx([10.0 * k for k in range(1, 15)], abs=1e-9)
+    # 5 connections in the grid's 1810 s of the standard well, 10 m apart, read at the first
+    # 10 s communication point after each (the string is at rest from 301 s to 359 s in the first
+    # stop, the fifth connection is at 1741 s).
+    assert row["station_md_m"] == pytest.approx([10.0 * k for k in range(1, 6)], abs=1e-9)
     assert row["station_time_s"][0] == pytest.approx(310.0)
-    assert len(row["station_horizontal_m"]) == 14
+    assert row["station_time_s"][-1] == pytest.approx(1750.0)
+    assert len(row["station_horizontal_m"]) == 5
     assert all(abs(x) < row["max_horizontal_m"] + 1e-12 for x in row["station_horizontal_m"])
 
 
-def test_a_rerun_skips_every_stored_run(standard, fmu_path):
-    out, _ = standard
+def test_a_rerun_skips_every_stored_run(campaign_200, fmu_path):
+    out, _ = campaign_200
     parts = sorted(os.listdir(out))
-    proc = campaign("run", STANDARD_GRID, "--out", out, "--fmu", fmu_path)
+    proc = campaign("run", CI_GRID, "--out", out, "--fmu", fmu_path)
     assert proc.returncode == 0, proc.stderr
     assert "200 runs in the grid, 200 already stored, 0 to run" in proc.stderr
     assert sorted(os.listdir(out)) == parts
 
 
-def test_summary_prints_percentiles_and_plots_errors_versus_depth(standard, simulate_200, tmp_path):
-    out, _ = standard
+def test_summary_prints_percentiles_and_plots_errors_versus_depth(campaign_200, simulate_200, tmp_path):
+    out, _ = campaign_200
     proc = campaign("summary", out, "--plots", tmp_path / "plots")
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.splitlines()
-    m3 = [line for line in lines if line.split()[:3] == ["M3", "paper", "standard"]]
+    m3 = [line for line in lines if line.split()[:3] == ["M3", "paper", "first_five_stands"]]
     assert len(m3) == 1, proc.stdout
     assert " 200 " in m3[0]
     median = simulate_200["after_first_connection"]["horizontal_m"]
@@ -135,10 +142,10 @@ def test_summary_prints_percentiles_and_plots_errors_versus_depth(standard, simu
         p["maxima"]["horizontal_m"] for p in simulate_200["per_run"])
 
 
-def test_killing_a_worker_mid_campaign_loses_no_run(standard, fmu_path, model_description,
+def test_killing_a_worker_mid_campaign_loses_no_run(campaign_200, fmu_path, model_description,
                                                      tmp_path):
-    _, reference = standard
-    grid = grid_mod.load(STANDARD_GRID, model_description)
+    _, reference = campaign_200
+    grid = grid_mod.load(CI_GRID, model_description)
     grid["seeds"] = list(range(1, 17))
     runs = grid_mod.expand(grid)
     store = Store(tmp_path / "killed")
