@@ -48,7 +48,9 @@ pub type StateVec = SVector<f64, N>;
 /// The states after the navigation errors (sensor errors and the chain), which evolve only by
 /// themselves: `Φ`'s lower-right block (see [`Transition`]).
 pub const S: usize = N - 9;
-type NavSensor = SMatrix<f64, 9, S>;
+/// `Φ`'s upper-right block: how the sensor errors (and the chain, not at all) drive the navigation
+/// errors.
+pub type NavSensor = SMatrix<f64, 9, S>;
 /// Noise inputs: gyro white noise, accelerometer white noise, gyro-bias and accel-bias drive,
 /// Gauss–Markov gyro-bias drive.
 pub type NoiseMat = SMatrix<f64, N, 15>;
