@@ -55,6 +55,8 @@ struct Findings {
     lowest_position_nees: [f64; 2],
     azimuth_worse: Vec<usize>,
     horizontal_rms: [f64; 2],
+    /// The largest excess of the smoothed vertical RMS over the filter's at a station (m).
+    vertical_excess_m: f64,
 }
 
 fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Findings {
@@ -95,6 +97,7 @@ fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Finding
     };
     let mut azimuth_worse = Vec::new();
     let mut horizontal_rms = [0.0; 2];
+    let mut vertical_excess_m = f64::NEG_INFINITY;
     for i in 0..14 {
         println!(
             "{label}: MD {:>5.1} m  RMS horizontal filter {:.4} smoother {:.4} m, vertical {:.4} {:.4} m, azimuth {:.4} {:.4} deg",
@@ -135,6 +138,8 @@ fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Finding
         }
         horizontal_rms[0] += station_rms(filter, i, h).powi(2) / 14.0;
         horizontal_rms[1] += station_rms(smoothed, i, h).powi(2) / 14.0;
+        vertical_excess_m =
+            vertical_excess_m.max(station_rms(smoothed, i, v) - station_rms(filter, i, v));
     }
     let horizontal_rms = horizontal_rms.map(f64::sqrt);
     println!(
@@ -146,6 +151,7 @@ fn examine(label: &str, filter: &[MethodRun], smoothed: &[MethodRun]) -> Finding
         under,
         lowest_position_nees,
         azimuth_worse,
+        vertical_excess_m,
         horizontal_rms,
     }
 }
@@ -178,6 +184,21 @@ fn m4_is_never_over_confident_consistent_when_told_its_tool_and_smoothing_improv
             f.azimuth_worse
         );
         assert!(f.horizontal_rms[1] < f.horizontal_rms[0], "{label}");
+        if tuning == &matched {
+            // The vertical at the stations is the tie-in's offset and the tallies' sum, which no
+            // later measurement observes: the smoother must leave it as it is. With the chain's
+            // error as white station noise it made it up to 0.7 mm worse (30 seeds); as the
+            // chain's error state, within 0.1 mm.
+            println!(
+                "{label}: largest smoothed vertical excess {:.2} mm",
+                1e3 * f.vertical_excess_m
+            );
+            assert!(
+                f.vertical_excess_m < 3e-4,
+                "{label}: {} m",
+                f.vertical_excess_m
+            );
+        }
         if tuning == &matched {
             // Told the tool it has, the filter is consistent: its NEES inside the interval at
             // every station, position and attitude; the smoother's position too.
