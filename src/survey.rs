@@ -951,11 +951,13 @@ impl Engine {
             &mut self.gyro_gm,
             x,
         );
-        // The chain's error (ENU, m; zero but in M4) leaves its last station.
-        let loc = earth::Local::at(self.chain.latitude, self.chain.height);
-        self.chain.latitude -= x[CHAIN + 1] / loc.rmh;
-        self.chain.longitude -= x[CHAIN] / (loc.rnh * loc.cos_lat);
-        self.chain.height -= x[CHAIN + 2];
+        // The chain's error (ENU, m; a state of M4's only) leaves its last station.
+        if self.method == Method::M4 {
+            let loc = earth::Local::at(self.chain.latitude, self.chain.height);
+            self.chain.latitude -= x[CHAIN + 1] / loc.rmh;
+            self.chain.longitude -= x[CHAIN] / (loc.rnh * loc.cos_lat);
+            self.chain.height -= x[CHAIN + 2];
+        }
         if let Some(h) = self.history.as_mut() {
             if let Some(last) = h.last_mut() {
                 last.correction += x;
