@@ -136,7 +136,8 @@ impl FilterTuning {
     /// filter's `β` states with the same σ and correlation time ([`crate::filter::model`]); the
     /// accelerometers' (zero in the paper's set-up) enters as extra white noise of density
     /// `√(2T)·σ` (its low-frequency spectrum; Gelb, *Applied Optimal Estimation*, Table 3.8-1).
-    /// The constant biases are the 1σ of the bias states (the paper's fixed biases are 1σ draws).
+    /// The constant biases are the 1σ of the bias states (the paper's fixed biases are 1σ draws);
+    /// the bias states' random walks are the sensor's rate and acceleration random walks.
     pub fn for_sensor(sensor: &SensorErrorParams) -> Self {
         let deg = std::f64::consts::PI / 180.0;
         let mut gyro_axes = [0.0; 3];
@@ -145,12 +146,19 @@ impl FilterTuning {
         let mut accel_bias: f64 = 0.0;
         let mut gyro_gm_sigma = [0.0; 3];
         let mut gyro_gm_time_s = [0.0; 3];
+        let mut gyro_bias_rw: f64 = 0.0;
+        let mut accel_bias_rw: f64 = 0.0;
         for k in 0..3 {
             let g = &sensor.gyro[k];
             gyro_axes[k] = g.arw_deg_per_sqrt_h * deg / 60.0;
             gyro_gm_sigma[k] = g.bias_instability_sigma_deg_per_h * deg / 3600.0;
             gyro_gm_time_s[k] = g.bias_correlation_time_s;
             gyro_bias = gyro_bias.max(g.constant_bias_deg_per_h.abs() * deg / 3600.0);
+            // °/h/√h and m/s²/√h → per √s (1 √h = 60 √s).
+            gyro_bias_rw =
+                gyro_bias_rw.max(g.rate_random_walk_deg_per_h_per_sqrt_h * deg / 3600.0 / 60.0);
+            accel_bias_rw =
+                accel_bias_rw.max(sensor.accel[k].acceleration_random_walk_m_s2_per_sqrt_h / 60.0);
             let a = &sensor.accel[k];
             let s = a.bias_instability_sigma_m_s2;
             accel_axes[k] =
@@ -173,10 +181,13 @@ impl FilterTuning {
             process: ProcessNoise {
                 gyro_arw,
                 accel_vrw,
-                // Residual drift of the bias over hours (temperature, ageing): 0.05 °/h and
-                // 2e-5 m/s² per hour, as slow random walks.
-                gyro_bias_rw: 0.05 * deg / 3600.0 / 3600f64.sqrt(),
-                accel_bias_rw: 2.0e-5 / 3600f64.sqrt(),
+                // The sensor's own bias drift (the largest axis): zero for the paper's random
+                // constants. A drift the truth lacks made the filter forget the accelerometer
+                // biases it had separated from the tilt as the hole built: the east
+                // (inclination) attitude NEES was 0.57 with 2e-5 m/s²/√h, 0.90 without (60
+                // seeds, mean over the run after 1000 s; a straight hole had 1.1 either way).
+                gyro_bias_rw,
+                accel_bias_rw,
                 gyro_axis_scale: fraction(gyro_axes, gyro_arw),
                 accel_axis_scale: fraction(accel_axes, accel_vrw),
                 gyro_gm_sigma,

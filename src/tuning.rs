@@ -9,7 +9,8 @@ impl FilterTuning {
     /// samples, per axis (the largest sets the scalar density). A record of a
     /// disturbed platform (the shared PSINS vehicle log is 15–50× noisier than the FOG
     /// prototype) would otherwise make the innovation gate reject every update. The constant
-    /// biases' 1σ are `bias`'s magnitudes; the bias-instability states are off; everything else
+    /// biases' 1σ are `bias`'s magnitudes; the bias-instability states are off; the biases drift
+    /// as slow random walks (assumed); everything else
     /// is [`FilterTuning::default`].
     pub fn for_recording(record: &RecordedNoise, bias: &FixedBias) -> Self {
         let mut t = FilterTuning::default();
@@ -35,6 +36,12 @@ impl FilterTuning {
         // The record's density is all the filter knows of its noise: no separate bias
         // instability (the paper's Gauss–Markov states belong to the paper's FOGs).
         t.process.gyro_gm_sigma = [0.0; 3];
+        // A real unit's bias drifts over hours, which a white density does not describe and a
+        // short record cannot measure: assumed slow random walks, the prototype preset's
+        // (0.05 °/h and 2e-5 m/s² in an hour).
+        let deg = std::f64::consts::PI / 180.0;
+        t.process.gyro_bias_rw = 0.05 * deg / 3600.0 / 60.0;
+        t.process.accel_bias_rw = 2.0e-5 / 60.0;
         t.initial.gyro_bias_rad_s = bias.gyro.amax().max(1e-9);
         t.initial.accel_bias_m_s2 = bias.accel.amax().max(1e-6);
         t

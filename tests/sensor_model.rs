@@ -143,6 +143,14 @@ fn bad_parameters_are_refused_by_name() {
             Box::new(|p| p.accel[0].scale_factor_ma_per_g = 1.5),
         ),
         (
+            "gyro[z].rate_random_walk_deg_per_h_per_sqrt_h",
+            Box::new(|p| p.gyro[2].rate_random_walk_deg_per_h_per_sqrt_h = -0.1),
+        ),
+        (
+            "accel[y].acceleration_random_walk_m_s2_per_sqrt_h",
+            Box::new(|p| p.accel[1].acceleration_random_walk_m_s2_per_sqrt_h = f64::INFINITY),
+        ),
+        (
             "acquisition.adc_bits",
             Box::new(|p| p.acquisition.as_mut().unwrap().adc_bits = 40),
         ),
@@ -222,6 +230,57 @@ fn over_many_seeds_the_bias_stability_averages_to_table_3() {
             "axis {k}: accel {accel} vs {want}"
         );
     }
+}
+
+#[test]
+fn the_bias_random_walks_have_their_density_and_the_filter_assumes_it() {
+    // Only the random walks on: each sample's bias step is N(0, K²Δt), from zero.
+    let mut p = SensorErrorParams::paper();
+    for k in 0..3 {
+        p.gyro[k].constant_bias_deg_per_h = 0.0;
+        p.gyro[k].arw_deg_per_sqrt_h = 0.0;
+        p.gyro[k].bias_instability_sigma_deg_per_h = 0.0;
+        p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h = 0.05 * (k + 1) as f64;
+        p.accel[k].constant_bias_m_s2 = 0.0;
+        p.accel[k].vrw_m_per_s_per_sqrt_s = 0.0;
+        p.accel[k].acceleration_random_walk_m_s2_per_sqrt_h = 2.0e-5 * (k + 1) as f64;
+    }
+    let mut model = SensorModel::new(p, 7).unwrap();
+    let n = (3600.0 * RATE_HZ) as usize;
+    let (mut gyro_sq, mut accel_sq) = (Vector3::zeros(), Vector3::zeros());
+    let (mut last_gyro, mut last_accel) = (Vector3::zeros(), Vector3::zeros());
+    for k in 0..n {
+        let s = model.apply(&still(k));
+        // The output is the bias itself (no noise, still tool).
+        assert_eq!(s.gyro, model.current_gyro_bias());
+        let (g, a) = (model.current_gyro_bias(), model.current_accel_bias());
+        gyro_sq += (g - last_gyro).component_mul(&(g - last_gyro));
+        accel_sq += (a - last_accel).component_mul(&(a - last_accel));
+        (last_gyro, last_accel) = (g, a);
+    }
+    let hours = n as f64 / RATE_HZ / 3600.0;
+    for k in 0..3 {
+        // Σ steps² / hours = K² in (unit)²/h; 360 000 steps pin it to ±0.5 % (1σ 0.24 %).
+        let gyro = (gyro_sq[k] / hours).sqrt() / RAD_S_PER_DEG_H;
+        let accel = (accel_sq[k] / hours).sqrt();
+        let (want_g, want_a) = (0.05 * (k + 1) as f64, 2.0e-5 * (k + 1) as f64);
+        assert!((gyro / want_g - 1.0).abs() < 0.005, "axis {k}: gyro {gyro}");
+        assert!(
+            (accel / want_a - 1.0).abs() < 0.005,
+            "axis {k}: accel {accel}"
+        );
+    }
+    // The filter takes the largest axis' density as its bias random walk (per √s).
+    let t = fogmwd::survey::FilterTuning::for_sensor(&p);
+    let deg = std::f64::consts::PI / 180.0;
+    assert!((t.process.gyro_bias_rw / (0.15 * deg / 3600.0 / 60.0) - 1.0).abs() < 1e-12);
+    assert!((t.process.accel_bias_rw / (6.0e-5 / 60.0) - 1.0).abs() < 1e-12);
+    // The paper's biases are random constants: no drift in the model, none in the filter.
+    let paper = fogmwd::survey::FilterTuning::for_sensor(&SensorErrorParams::paper());
+    assert_eq!(
+        (paper.process.gyro_bias_rw, paper.process.accel_bias_rw),
+        (0.0, 0.0)
+    );
 }
 
 #[test]

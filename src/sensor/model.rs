@@ -4,14 +4,14 @@
 //!
 //! 1. temperatures of the six locations from the self-heating profile, and their noisy,
 //!    quantized readings ([`TemperatureParams`]);
-//! 2. FOG: `ω̃ = (I + M_g + diag(s_g + s_T·ΔT))·ω + b_0 + b_T·ΔT + b_GM + n_ARW`
+//! 2. FOG: `ω̃ = (I + M_g + diag(s_g + s_T·ΔT))·ω + b_0 + b_T·ΔT + b_GM + b_RRW + n_ARW`
 //!    (IEEE Std 952-1997 §6 rate equation: scale factor, misalignment, bias, drift, noise), then
 //!    the angle increment is quantized with the residual carried over, so quantization noise
 //!    does not accumulate into angle (IEEE 952 Annex C, quantization noise, `σ_A ∝ 1/τ`);
 //! 3. accelerometer: multiplexer skew (channel `k` read `(2 − k)·offset` before the frame time,
 //!    linear interpolation between this and the previous interval mean), misalignment, the
 //!    sensor equation `ã = (K_true(T)/K_cal)·(f + b)` with
-//!    `b = b_0 + b_turn-on + b_T·ΔT + b_GM + n_VRW`, clipping at the ±15 g range (flagged), then
+//!    `b = b_0 + b_turn-on + b_T·ΔT + b_GM + b_RW + n_VRW`, clipping at the ±15 g range (flagged), then
 //!    the chain of Fig. 3: current `I = K·a/g` → resistor → amplifier → A/D word → back to m/s²
 //!    with the calibrated scale factor `K_cal`.
 //!
@@ -22,7 +22,7 @@
 //! around when the run is longer, see [`SensorModel::recorded_wraps`]).
 
 use super::params::{SensorErrorParams, STANDARD_GRAVITY_M_S2};
-use super::process::{GaussMarkov, NormalStream, WhiteNoise};
+use super::process::{GaussMarkov, NormalStream, RandomWalk, WhiteNoise};
 use super::recorded::{RecordedNoise, RAD_S_PER_DEG_H};
 use super::temperature::TemperatureField;
 use super::{FixedBias, ImuSample};
@@ -39,6 +39,9 @@ const STREAM_ACCEL_WHITE: u64 = 0x30;
 const STREAM_ACCEL_GM: u64 = 0x40;
 const STREAM_ACCEL_TURN_ON: u64 = 0x50;
 pub(crate) const STREAM_TEMPERATURE: u64 = 0x60;
+// 0x70 and 0x80 belong to the random constant biases and the simulation's perturbations.
+const STREAM_GYRO_RANDOM_WALK: u64 = 0x90;
+const STREAM_ACCEL_RANDOM_WALK: u64 = 0xA0;
 
 /// What went wrong in the read-out of one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -64,6 +67,8 @@ struct Synthetic {
     gyro_gm: [GaussMarkov; 3],
     accel_white: [WhiteNoise; 3],
     accel_gm: [GaussMarkov; 3],
+    gyro_random_walk: [RandomWalk; 3],
+    accel_random_walk: [RandomWalk; 3],
     /// Constant plus turn-on accelerometer bias (m/s²).
     accel_fixed_bias: Vector3<f64>,
     gyro_fixed_bias: Vector3<f64>,
@@ -144,6 +149,19 @@ impl SensorModel {
                 STREAM_ACCEL_GM,
             )
         });
+        // °/h/√h → rad/s/√s: 1 √h = 60 √s; m/s² per √h likewise.
+        let gyro_random_walk = [0, 1, 2].map(|k| {
+            RandomWalk::new(
+                p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h * RAD_S_PER_DEG_H / 60.0,
+                NormalStream::new(seed, STREAM_GYRO_RANDOM_WALK + k as u64),
+            )
+        });
+        let accel_random_walk = [0, 1, 2].map(|k| {
+            RandomWalk::new(
+                p.accel[k].acceleration_random_walk_m_s2_per_sqrt_h / 60.0,
+                NormalStream::new(seed, STREAM_ACCEL_RANDOM_WALK + k as u64),
+            )
+        });
         let mut turn_on = NormalStream::new(seed, STREAM_ACCEL_TURN_ON);
         let accel_fixed_bias = Vector3::from_fn(|k, _| {
             // Drawn even when σ = 0, so the stream position never depends on the parameters.
@@ -165,6 +183,8 @@ impl SensorModel {
             gyro_gm,
             accel_white,
             accel_gm,
+            gyro_random_walk,
+            accel_random_walk,
             accel_fixed_bias,
             gyro_fixed_bias,
             temperature,
@@ -343,6 +363,7 @@ impl Synthetic {
             self.inv_sqrt_dt = 1.0 / dt.sqrt();
         }
         let isd = self.inv_sqrt_dt;
+        let sqrt_dt = dt * isd;
         let mut flags = SampleFlags::default();
 
         // 1. Temperatures: ΔT per sensor from the reference.
@@ -366,7 +387,8 @@ impl Synthetic {
             let g = &p.gyro[k];
             gyro_bias[k] +=
                 g.bias_temperature_coefficient_deg_per_h_per_c * gyro_dt_c[k] * RAD_S_PER_DEG_H
-                    + self.gyro_gm[k].step(dt);
+                    + self.gyro_gm[k].step(dt)
+                    + self.gyro_random_walk[k].step(sqrt_dt);
             self.gyro_scale_factor_error[k] = 1e-6
                 * (g.scale_factor_error_ppm
                     + g.scale_factor_temperature_coefficient_ppm_per_c * gyro_dt_c[k]);
@@ -416,7 +438,8 @@ impl Synthetic {
                     * 1e-6
                     * STANDARD_GRAVITY_M_S2
                     * accel_dt_c[k]
-                + self.accel_gm[k].step(dt);
+                + self.accel_gm[k].step(dt)
+                + self.accel_random_walk[k].step(sqrt_dt);
             self.accel_bias[k] = bias;
             // K_true(T)/K_cal with K_cal = K/(1 + error): Table 1's sensitivity coefficient.
             let sf_ratio = (1.0 + 1e-6 * a.scale_factor_error_ppm)

@@ -93,6 +93,11 @@ pub struct FogAxisParams {
     pub bias_temperature_coefficient_deg_per_h_per_c: f64,
     /// Scale-factor temperature coefficient (ppm per °C).
     pub scale_factor_temperature_coefficient_ppm_per_c: f64,
+    /// Rate random walk `K` (°/h/√h): the bias wanders as a random walk, `σ_A(τ) = K·√(τ/3)`
+    /// (IEEE 952 Annex C). Ageing and what the temperature model leaves; 0 = the bias is a
+    /// random constant. Absent in a file = 0.
+    #[serde(default)]
+    pub rate_random_walk_deg_per_h_per_sqrt_h: f64,
 }
 
 /// One accelerometer axis (QZ-25A, paper Table 1 and 3).
@@ -116,6 +121,10 @@ pub struct AccelAxisParams {
     pub bias_temperature_coefficient_ug_per_c: f64,
     /// Scale-factor temperature coefficient (ppm/°C; Table 1: 100 ppm/°C).
     pub scale_factor_temperature_coefficient_ppm_per_c: f64,
+    /// Acceleration random walk (m/s² per √h): the bias wanders as a random walk,
+    /// `σ_A(τ) = K·√(τ/3)`; 0 = the bias is a random constant. Absent in a file = 0.
+    #[serde(default)]
+    pub acceleration_random_walk_m_s2_per_sqrt_h: f64,
 }
 
 /// The accelerometer acquisition chain of paper Fig. 3: current → sampling resistor → amplifier
@@ -197,6 +206,8 @@ impl SensorErrorParams {
             scale_factor_error_ppm: 0.0,
             bias_temperature_coefficient_deg_per_h_per_c: 0.0,
             scale_factor_temperature_coefficient_ppm_per_c: 0.0,
+            // §4.2: the paper's biases are fixed: random constants, no drift.
+            rate_random_walk_deg_per_h_per_sqrt_h: 0.0,
         }; 3];
         let mut accel = [AccelAxisParams {
             constant_bias_m_s2: 1.0e-3,
@@ -208,6 +219,7 @@ impl SensorErrorParams {
             scale_factor_error_ppm: 0.0,
             bias_temperature_coefficient_ug_per_c: 0.0,
             scale_factor_temperature_coefficient_ppm_per_c: 0.0,
+            acceleration_random_walk_m_s2_per_sqrt_h: 0.0,
         }; 3];
         for k in 0..3 {
             let g = &mut gyro[k];
@@ -264,6 +276,10 @@ impl SensorErrorParams {
             a.scale_factor_temperature_coefficient_ppm_per_c = accel_sf_tc[k];
             // Table 1: bias repeatability 100 µg.
             a.turn_on_bias_sigma_m_s2 = 100.0e-6 * STANDARD_GRAVITY_M_S2;
+            // Assumed: slow drift over hours (ageing, what the temperature model leaves),
+            // 0.05 °/h and 2e-5 m/s² (2 µg) in an hour.
+            p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h = 0.05;
+            p.accel[k].acceleration_random_walk_m_s2_per_sqrt_h = 2.0e-5;
         }
         // Assumed: 10–20 arcsec non-orthogonality of the mounting.
         let arcsec = (1.0f64 / 3600.0).to_radians();
@@ -367,6 +383,13 @@ impl SensorErrorParams {
                 1.0e4,
                 "ppm/degC",
             )?;
+            check_range(
+                &n("rate_random_walk_deg_per_h_per_sqrt_h"),
+                g.rate_random_walk_deg_per_h_per_sqrt_h,
+                0.0,
+                100.0,
+                "deg/h/sqrt(h)",
+            )?;
         }
         for (k, a) in self.accel.iter().enumerate() {
             let n = |f: &str| format!("accel[{}].{f}", axis[k]);
@@ -432,6 +455,13 @@ impl SensorErrorParams {
                 -1.0e4,
                 1.0e4,
                 "ppm/degC",
+            )?;
+            check_range(
+                &n("acceleration_random_walk_m_s2_per_sqrt_h"),
+                a.acceleration_random_walk_m_s2_per_sqrt_h,
+                0.0,
+                1.0,
+                "m/s^2/sqrt(h)",
             )?;
         }
         for (name, m) in [

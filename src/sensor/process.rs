@@ -148,3 +148,32 @@ impl WhiteNoise {
         self.density_per_sqrt_s * inv_sqrt_dt * self.noise.draw()
     }
 }
+
+/// Random walk `ẋ = w` with density `k` (unit/√s), from zero: `x_k = x_{k−1} + k·√Δt·w_k`, so
+/// its Allan deviation is `k·√(τ/3)` (IEEE Std 952-1997, Annex C, rate random walk).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct RandomWalk {
+    density_per_sqrt_s: f64,
+    state: f64,
+    noise: NormalStream,
+}
+
+impl RandomWalk {
+    pub fn new(density_per_sqrt_s: f64, noise: NormalStream) -> Self {
+        RandomWalk {
+            density_per_sqrt_s,
+            state: 0.0,
+            noise,
+        }
+    }
+
+    /// Advances by an interval whose square root is `sqrt_dt_s` and returns the new value. A
+    /// zero density draws nothing (the stream stays where it was).
+    #[inline]
+    pub fn step(&mut self, sqrt_dt_s: f64) -> f64 {
+        if self.density_per_sqrt_s != 0.0 {
+            self.state += self.density_per_sqrt_s * sqrt_dt_s * self.noise.draw();
+        }
+        self.state
+    }
+}
