@@ -19,6 +19,8 @@ fn noiseless_prototype() -> SensorErrorParams {
         p.accel[k].vrw_m_per_s_per_sqrt_s = 0.0;
         p.accel[k].bias_instability_sigma_m_s2 = 0.0;
         p.accel[k].turn_on_bias_sigma_m_s2 = 0.0;
+        p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h = 0.0;
+        p.accel[k].acceleration_random_walk_m_s2_per_sqrt_h = 0.0;
     }
     p
 }
