@@ -200,15 +200,11 @@ fn m4_is_never_over_confident_consistent_when_told_its_tool_and_smoothing_improv
             );
         }
         if tuning == &matched {
-            // Told the tool it has, the filter is consistent: its NEES inside the interval at
-            // every station, position and attitude; the smoother's position too.
-            println!("{label}: below the interval: {:?}", f.under);
-            let strict: Vec<&String> = f
-                .under
-                .iter()
-                .filter(|u| u.starts_with("M4 ") || u.starts_with("M4+smoother position"))
-                .collect();
-            assert!(strict.is_empty(), "{label}: conservative: {strict:?}");
+            // Told the tool it has, filter and smoother are consistent: their NEES inside the
+            // interval at every station, position and attitude. (With the filter assuming a bias
+            // drift the sensor lacks, the attitude was below it at 10 of 14 stations, the
+            // smoother's at all.)
+            assert!(f.under.is_empty(), "{label}: conservative: {:?}", f.under);
         }
         lowest.push(f.lowest_position_nees);
     }
