@@ -271,15 +271,33 @@ fn the_bias_random_walks_have_their_density_and_the_filter_assumes_it() {
         );
     }
     // The filter takes the largest axis' density as its bias random walk (per √s).
-    let t = fogmwd::survey::FilterTuning::for_sensor(&p);
+    let t = fogmwd::survey::FilterTuning::for_tool(&p, &Default::default());
     let deg = std::f64::consts::PI / 180.0;
     assert!((t.process.gyro_bias_rw / (0.15 * deg / 3600.0 / 60.0) - 1.0).abs() < 1e-12);
     assert!((t.process.accel_bias_rw / (6.0e-5 / 60.0) - 1.0).abs() < 1e-12);
-    // The paper's biases are random constants: no drift in the model, none in the filter.
-    let paper = fogmwd::survey::FilterTuning::for_sensor(&SensorErrorParams::paper());
+    // The paper's biases are random constants: no drift in the model, none in the filter of a
+    // tool that does not vibrate; the shipped tuning (a vibrating tool) keeps its floor.
+    use fogmwd::scenario::VibrationParams;
+    use fogmwd::survey::{FilterTuning, VIBRATING_TOOL_ACCEL_BIAS_RW, VIBRATING_TOOL_GYRO_BIAS_RW};
+    let paper = SensorErrorParams::paper();
+    let still = FilterTuning::for_tool(&paper, &VibrationParams::none());
     assert_eq!(
-        (paper.process.gyro_bias_rw, paper.process.accel_bias_rw),
+        (still.process.gyro_bias_rw, still.process.accel_bias_rw),
         (0.0, 0.0)
+    );
+    let shipped = FilterTuning::for_sensor(&paper);
+    assert_eq!(
+        (shipped.process.gyro_bias_rw, shipped.process.accel_bias_rw),
+        (VIBRATING_TOOL_GYRO_BIAS_RW, VIBRATING_TOOL_ACCEL_BIAS_RW)
+    );
+    let vibrating = VibrationParams {
+        drilling_lateral_m_s: 5e-3,
+        rest_m_s: 1e-3,
+        ..VibrationParams::none()
+    };
+    assert_eq!(
+        FilterTuning::for_tool(&paper, &vibrating).process,
+        shipped.process
     );
 }
 
