@@ -252,18 +252,17 @@ impl FilterTuning {
     /// hole builds: the inclination-axis attitude NEES was 0.57 with it, 0.90 without (60 seeds,
     /// mean over the run after 1000 s; 1.1 either way in a straight hole).
     pub fn for_tool(sensor: &SensorErrorParams, vibration: &VibrationParams) -> Self {
-        let mut process = Self::for_sensor(sensor).process;
-        if vibration.is_none() {
-            let (g, a) = sensor_bias_random_walks(sensor);
-            process.gyro_bias_rw = g;
-            process.accel_bias_rw = a;
-        }
-        FilterTuning {
-            process,
+        let mut tuning = FilterTuning {
             nhc_sigma_m_s: vibration.drilling_lateral_m_s.max(NHC_FLOOR_M_S),
             zupt_sigma_m_s: vibration.rest_m_s.max(ZUPT_FLOOR_M_S),
             ..Self::for_sensor(sensor)
+        };
+        if vibration.is_none() {
+            let (gyro, accel) = sensor_bias_random_walks(sensor);
+            tuning.process.gyro_bias_rw = gyro;
+            tuning.process.accel_bias_rw = accel;
         }
+        tuning
     }
 
     pub fn validate(&self) -> Result<(), ParamError> {
