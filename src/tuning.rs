@@ -1,7 +1,7 @@
 //! Filter tuning for a replayed recording: the filter must assume the noise it is fed.
 
 use crate::sensor::{FixedBias, RecordedNoise};
-use crate::survey::FilterTuning;
+use crate::survey::{FilterTuning, VIBRATING_TOOL_ACCEL_BIAS_RW, VIBRATING_TOOL_GYRO_BIAS_RW};
 
 impl FilterTuning {
     /// Tuning for a recorded-noise replay (paper §4.2: the record's mean removed, `bias` added).
@@ -37,11 +37,9 @@ impl FilterTuning {
         // instability (the paper's Gauss–Markov states belong to the paper's FOGs).
         t.process.gyro_gm_sigma = [0.0; 3];
         // A real unit's bias drifts over hours, which a white density does not describe and a
-        // short record cannot measure: assumed slow random walks, the prototype preset's
-        // (0.05 °/h and 2e-5 m/s² in an hour).
-        let deg = std::f64::consts::PI / 180.0;
-        t.process.gyro_bias_rw = 0.05 * deg / 3600.0 / 60.0;
-        t.process.accel_bias_rw = 2.0e-5 / 60.0;
+        // short record cannot measure: assumed slow random walks, the vibrating tool's.
+        t.process.gyro_bias_rw = VIBRATING_TOOL_GYRO_BIAS_RW;
+        t.process.accel_bias_rw = VIBRATING_TOOL_ACCEL_BIAS_RW;
         t.initial.gyro_bias_rad_s = bias.gyro.amax().max(1e-9);
         t.initial.accel_bias_m_s2 = bias.accel.amax().max(1e-6);
         t
