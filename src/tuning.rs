@@ -7,7 +7,7 @@ impl FilterTuning {
     /// Tuning for a recorded-noise replay (paper §4.2: the record's mean removed, `bias` added).
     /// Each axis' white-noise density is taken from the record as `σ·√Δt` of its mean-removed
     /// samples, per axis (the largest sets the scalar density). A record of a
-    /// disturbed platform (the shared PSINS vehicle log is 15–50× noisier than the FOG
+    /// disturbed platform (the PSINS vehicle log in `data/recorded-imu/` is 15–50× noisier than the FOG
     /// prototype) would otherwise make the innovation gate reject every update. The constant
     /// biases' 1σ are `bias`'s magnitudes; the bias-instability states are off; the biases drift
     /// as slow random walks (assumed); everything else

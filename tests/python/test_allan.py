@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
-LASERGYRO = REPO / ".." / "shared" / "data" / "recorded-imu" / "lasergyro.imu"
+LASERGYRO = REPO / "data" / "recorded-imu" / "lasergyro.imu"
 COLUMNS = ["gyro_x_deg_h", "gyro_y_deg_h", "gyro_z_deg_h", "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2"]
 
 
@@ -90,7 +90,6 @@ def test_bad_noise_arguments_name_the_parameter(run_fogmwd, tmp_path):
 
 
 def test_real_lasergyro_recording_goes_through_allan(run_fogmwd, tmp_path):
-    assert LASERGYRO.exists(), f"the shared recording is missing: {LASERGYRO}"
     converted = tmp_path / "lasergyro.csv"
     run_fogmwd("convert-psins", "--input", LASERGYRO, "--out", converted)
     rate, _, data = load_recorded(converted)

@@ -258,9 +258,8 @@ def test_recorded_noise_from_resources_and_from_a_users_file(fmu_path, run_fogmw
     own = fmpy.simulate_fmu(fmu_path, start_values={"sensor.noise": 3, "trajectory.duration": 60.0},
                             **common)
     assert np.all(np.isfinite(own["latitude"]))
-    # A user's recording, named by an absolute path: the shared log where it lies, converted.
-    log = REPO / ".." / "shared" / "data" / "recorded-imu" / "lasergyro.imu"
-    assert log.exists(), f"the shared recording is missing: {log}"
+    # A user's recording, named by an absolute path: the repository's vehicle log, converted.
+    log = REPO / "data" / "recorded-imu" / "lasergyro.imu"
     rec = tmp_path / "lasergyro.csv"
     run_fogmwd("convert-psins", "--input", log, "--out", rec)
     start = {"sensor.noise": 3, "sensor.noiseFile": str(rec.resolve()), "trajectory.duration": 60.0}

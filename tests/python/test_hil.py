@@ -17,7 +17,7 @@ pytest.importorskip("fmpy")
 
 BENCH = REPO / "hil" / "bench.py"
 FMU = REPO / "target" / "fmu" / "FogMwd.fmu"
-RECORDING = REPO / ".." / "shared" / "data" / "recorded-imu" / "lasergyro.imu"
+RECORDING = REPO / "data" / "recorded-imu" / "lasergyro.imu"
 # Two static positions, 20 s each (4000 frames): enough for every fault kind, fast in CI.
 SHORT = ["--positions", "30,0,0;60,90,45", "--dwell-s", "20", "--seed", "3"]
 
@@ -156,7 +156,6 @@ def test_a_rate_program_checks_the_gyro_scale_factor(bench):
         assert q["injected_scale_factor_ppm"] == ppm[k]
 
 
-@pytest.mark.skipif(not RECORDING.exists(), reason=f"the shared recording is absent: {RECORDING}")
 def test_recorded_noise_levels_within_the_limits_and_reports_the_gyrocompass_limit(bench):
     # The vehicle log is calm from 600 s to 960 s: per-minute means of all six channels agree
     # there (x gyro within 0.3 deg/h, accelerometers within 0.5 mg). The minute before (540-600 s)
@@ -182,7 +181,6 @@ def test_recorded_noise_levels_within_the_limits_and_reports_the_gyrocompass_lim
               f"dA {p['azimuth_error_deg']:+.3f} (limit {p['azimuth_limit_deg']:.3f}, noise {p['azimuth_noise_deg']:.3f})")
 
 
-@pytest.mark.skipif(not RECORDING.exists(), reason=f"the shared recording is absent: {RECORDING}")
 def test_the_recorded_replay_removes_the_mean_and_adds_the_fixed_biases(fogmwd_bin, tmp_path):
     # A program exactly as long as the window replays each row once: the mean of the errors put
     # on the ideal signals is then the injected bias alone.

@@ -50,12 +50,11 @@ def test_bad_method_and_noise_are_refused_by_name(run_fogmwd):
     assert proc.returncode != 0 and "nonexistent" in proc.stderr
 
 
-def test_recorded_noise_from_the_shared_log_drives_the_simulation(run_fogmwd, tmp_path):
+def test_recorded_noise_from_the_vehicle_log_drives_the_simulation(run_fogmwd, tmp_path):
     """The paper's recipe with a real recording: mean removed, fixed biases added (§4.2)."""
     import pathlib
 
-    log = pathlib.Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "recorded-imu" / "lasergyro.imu"
-    assert log.exists(), f"the shared recording is missing: {log}"
+    log = pathlib.Path(__file__).resolve().parents[2] / "data" / "recorded-imu" / "lasergyro.imu"
     rec = tmp_path / "lasergyro.csv"
     run_fogmwd("convert-psins", "--input", log, "--out", rec)
     # Minutes 9-16 are the calmest stretch of the vehicle log (its README); the whole log holds

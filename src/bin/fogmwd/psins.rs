@@ -1,4 +1,4 @@
-//! `fogmwd convert-psins`: the PSINS text IMU log (e.g. `../shared/data/recorded-imu/lasergyro.imu`)
+//! `fogmwd convert-psins`: the PSINS text IMU log (e.g. `data/recorded-imu/lasergyro.imu`)
 //! to the recorded-noise format. A foreign format, so it lives here at the edge, not in the core.
 //!
 //! PSINS layout (see the data's README): `%` comment lines; three header rows (initial attitude
