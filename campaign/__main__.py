@@ -103,7 +103,7 @@ def cmd_summary(args):
 
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m campaign",
-                                description="FogMwd survey campaigns on Dask (see campaign/README.md)")
+                                description="FogMwd survey campaigns on Dask (see docs/campaigns.md)")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a grid, storing one Parquet row per run")
     r.add_argument("grid", help="grid file (TOML)")

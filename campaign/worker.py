@@ -91,7 +91,7 @@ def _nan_row():
 
 
 def run_one(spec, fmu_path):
-    """Simulates one run and returns its result row (see campaign/README.md for the columns).
+    """Simulates one run and returns its result row (see docs/campaigns.md for the columns).
 
     `spec`: {"run_key", "grade", "profile", "method", "seed", "step", "parameters": {name: value}}.
     """

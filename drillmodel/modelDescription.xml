@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from drillmodel/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{86bb2002-24ef-ba17-e71a-2371c55f2171}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{7874b164-a154-3c9b-3718-d754cd4976e9}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DrillModel" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -121,11 +121,11 @@
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 20 -->
-    <ScalarVariable name="imu.angularRate[2]" valueReference="19" causality="output" variability="continuous" description="Ideal body angular rate, y (mean over the last step)">
+    <ScalarVariable name="imu.angularRate[2]" valueReference="19" causality="output" variability="continuous" description="Ideal body angular rate, y (the tool axis, down-hole), mean over the last step">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="imu.angularRate[3]" valueReference="20" causality="output" variability="continuous" description="Ideal body angular rate, z = tool axis (mean over the last step)">
+    <ScalarVariable name="imu.angularRate[3]" valueReference="20" causality="output" variability="continuous" description="Ideal body angular rate, z (the high side at toolface 0; y is the tool axis), mean over the last step">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 22 -->
@@ -133,11 +133,11 @@
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="imu.specificForce[2]" valueReference="22" causality="output" variability="continuous" description="Ideal body specific force, y (mean over the last step)">
+    <ScalarVariable name="imu.specificForce[2]" valueReference="22" causality="output" variability="continuous" description="Ideal body specific force, y (the tool axis, down-hole), mean over the last step">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="imu.specificForce[3]" valueReference="23" causality="output" variability="continuous" description="Ideal body specific force, z = tool axis (mean over the last step)">
+    <ScalarVariable name="imu.specificForce[3]" valueReference="23" causality="output" variability="continuous" description="Ideal body specific force, z (the high side at toolface 0; y is the tool axis), mean over the last step">
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- 25 -->

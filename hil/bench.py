@@ -10,7 +10,7 @@ monotonic schedule), reading the FMU's frame counters, checking them against wha
 and against the core's own timing check of the stream as delivered, and the report.
 
 Exit codes: 0 every limit met, 1 a limit exceeded (each named on stderr), 2 bad input.
-See hil/README.md for every flag.
+See docs/hil.md for every flag.
 """
 
 from __future__ import annotations

@@ -58,15 +58,15 @@ variables! {
     RATE_X = "imu.angularRate[1]", Real, Output, Continuous, "rad/s", NO, [-INF, INF],
         "Ideal body angular rate omega_ib^b, x: the mean over the last communication step (exactly the last sample's mean when the step is one sample)";
     RATE_Y = "imu.angularRate[2]", Real, Output, Continuous, "rad/s", NO, [-INF, INF],
-        "Ideal body angular rate, y (mean over the last step)";
+        "Ideal body angular rate, y (the tool axis, down-hole), mean over the last step";
     RATE_Z = "imu.angularRate[3]", Real, Output, Continuous, "rad/s", NO, [-INF, INF],
-        "Ideal body angular rate, z = tool axis (mean over the last step)";
+        "Ideal body angular rate, z (the high side at toolface 0; y is the tool axis), mean over the last step";
     FORCE_X = "imu.specificForce[1]", Real, Output, Continuous, "m/s2", NO, [-INF, INF],
         "Ideal body specific force f^b, x (mean over the last step)";
     FORCE_Y = "imu.specificForce[2]", Real, Output, Continuous, "m/s2", NO, [-INF, INF],
-        "Ideal body specific force, y (mean over the last step)";
+        "Ideal body specific force, y (the tool axis, down-hole), mean over the last step";
     FORCE_Z = "imu.specificForce[3]", Real, Output, Continuous, "m/s2", NO, [-INF, INF],
-        "Ideal body specific force, z = tool axis (mean over the last step)";
+        "Ideal body specific force, z (the high side at toolface 0; y is the tool axis), mean over the last step";
     TALLY_MD = "tally.md", Real, Output, Continuous, "m", NO, [-INF, INF],
         "Measured depth of the pipe tally: initial.md plus the stands drilled, changed at each connection";
     DRILLING = "drilling", Boolean, Output, Discrete, "", NO, [-INF, INF],
@@ -134,7 +134,6 @@ const DESCRIPTION: fmi2::Description = fmi2::Description {
     model_identifier: "DrillModel",
     description: "Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs",
     generated_from: "drillmodel/src/variables.rs",
-    generation_tool: concat!("fogmwd ", env!("CARGO_PKG_VERSION")),
     units: UNITS,
     units_without_base: &[],
     log_categories: LOG_CATEGORIES,

@@ -15,6 +15,11 @@ pub struct Unit {
     pub factor: f64,
 }
 
+/// The FMUs' `version` attribute: the workspace version, which `fogmwd --version` prints too.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+/// The FMUs' `generationTool` attribute.
+pub const GENERATION_TOOL: &str = concat!("fogmwd ", env!("CARGO_PKG_VERSION"));
+
 /// Everything of a `modelDescription.xml` that is not the variable table.
 #[derive(Debug, Clone, Copy)]
 pub struct Description {
@@ -23,8 +28,6 @@ pub struct Description {
     pub description: &'static str,
     /// The source file named in the "generated from" comment.
     pub generated_from: &'static str,
-    /// `generationTool`, e.g. "fogmwd 0.1.0".
-    pub generation_tool: &'static str,
     pub units: &'static [Unit],
     /// Units with a half-integer power of time (random-walk densities): FMI 2.0 base units take
     /// integer exponents only (§2.2.2), so these are declared by name without a `BaseUnit`.
@@ -181,12 +184,13 @@ pub fn model_description(d: &Description) -> String {
     let _ = writeln!(
         out,
         "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{}\" \
-         description=\"{}\" \
+         description=\"{}\" version=\"{}\" \
          generationTool=\"{}\" variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">",
         d.model_identifier,
         guid(d.variables),
         xml_escape(d.description),
-        d.generation_tool
+        VERSION,
+        GENERATION_TOOL
     );
     // The capabilities every FMU of this crate has: synchronous doStep, variable steps, saved
     // and serialized states, no memory callbacks, inputs held over a step.

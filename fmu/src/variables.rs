@@ -279,9 +279,8 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 /// Everything of FogMwd's `modelDescription.xml` besides the variables.
 const DESCRIPTION: fmi2::Description = fmi2::Description {
     model_identifier: "FogMwd",
-    description: "FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)",
+    description: "FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3, M4)",
     generated_from: "fmu/src/variables.rs",
-    generation_tool: concat!("fogmwd ", env!("CARGO_PKG_VERSION")),
     units: UNITS,
     units_without_base: UNITS_WITHOUT_BASE,
     log_categories: LOG_CATEGORIES,

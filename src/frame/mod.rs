@@ -1,7 +1,7 @@
 //! The FPGA-style sensor frame (paper §2.3, Fig. 3): one frame per 10 ms sample, carrying the
 //! three FOG angle increments, the three multiplexed accelerometer A/D words with their
 //! conversion offsets, six temperature words, status bits and a CRC. Defined once here; the
-//! FMU and the HIL bench use this module (the same table in `hil/README.md`; `describe()` gives it
+//! FMU and the HIL bench use this module (the same table in `docs/hil.md`; `describe()` gives it
 //! as data to tools that patch frames).
 //!
 //! Layout, little-endian, [`FRAME_LEN`] = 58 bytes:

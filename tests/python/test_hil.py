@@ -159,7 +159,7 @@ def test_a_rate_program_checks_the_gyro_scale_factor(bench):
 def test_recorded_noise_levels_within_the_limits_and_reports_the_gyrocompass_limit(bench):
     # The vehicle log is calm from 600 s to 960 s: per-minute means of all six channels agree
     # there (x gyro within 0.3 deg/h, accelerometers within 0.5 mg). The minute before (540-600 s)
-    # follows a 0.6 deg platform tilt at 480-540 s and its x gyro mean is 1.2 deg/h off (hil/README.md);
+    # follows a 0.6 deg platform tilt at 480-540 s and its x gyro mean is 1.2 deg/h off (docs/hil.md);
     # from 960 s the platform moves again. Six 60 s dwells replay the 360 s once, without wrapping.
     positions = "5,0,0;30,60,45;45,120,90;60,180,-45;90,240,180;120,300,-90"
     proc, r = bench("--positions", positions, "--dwell-s", 60, "--noise", f"recorded:{RECORDING}",
@@ -199,7 +199,7 @@ def test_calibration_through_the_bench_recovers_the_injected_values(bench):
     # Six positions x 5 min (30 min of frames) of synthetic prototype output: the CI length. The
     # gyro-bias estimate averages 1800 s of Table 3 noise (ARW 1.2-1.4 deg/h*sqrt(s), a 30 s
     # Gauss-Markov bias of 0.22-0.29 deg/h): its 1 sigma is 0.05-0.06 deg/h, so 0.05 deg/h needs the
-    # 6 x 30 min program (1 sigma 0.02 deg/h; run and reported in hil/README.md); here 3 sigma.
+    # 6 x 30 min program (1 sigma 0.02 deg/h; run and reported in docs/hil.md); here 3 sigma.
     _, r = bench("--positions", "six-position", "--dwell-s", 300, "--seed", 11,
                  "--accel-bias-m-s2", "1e-3,-5e-4,2e-3", "--accel-scale-factor-ppm", "50,-40,60",
                  "--gyro-bias-deg-h", "0.2,-0.1,0.3",
@@ -234,7 +234,7 @@ def fifo_allowed():
 
 def test_a_real_time_run_paces_each_step_and_reports_its_latency(bench):
     # 300 steps (3 s). CI machines are shared: up to 5 % of the steps may miss the 10 ms budget
-    # here; the 10-minute run and its figures are in hil/README.md.
+    # here; the 10-minute run and its figures are in docs/hil.md.
     priority = ["--rt-priority", 50] if fifo_allowed() else []
     t0 = time.monotonic()
     proc, r = bench(*SHORT, "--realtime", "--max-frames", 300, "--max-deadline-misses", 15, *priority)

@@ -1,5 +1,6 @@
 //! `fogmwd simulate`: the paper's semi-physical simulation (§4) and its maximum-error tables
-//! (Tables 5 and 6) for free INS, M1, M2 and M3, over one seed or a Monte Carlo of many.
+//! (Tables 5 and 6) for free INS, M1, M2, M3 and our M4 (optionally smoothed), over one seed or a
+//! Monte Carlo of many; the paper's figures stand beside the methods it has (INS to M3).
 
 use crate::plot::{self, Figure, Series};
 use crate::well_args::{flag_error, WellArgs};
@@ -323,11 +324,21 @@ fn noise_text(n: &Noise) -> String {
 
 fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTuning, rows: &[Row]) {
     let mut per_method = Map::new();
-    for Row { name, runs, .. } in rows {
+    for Row {
+        name, runs, paper, ..
+    } in rows
+    {
         let median = maxima_percentile(runs, 0.5);
         let mut v = serde_json::to_value(median).expect("plain numbers");
         if let Value::Object(obj) = &mut v {
             obj.insert("runs".into(), json!(runs.len()));
+            // The paper's Table 5/6 figures beside the method it has, so reports need no copy.
+            if let Some(paper) = paper {
+                obj.insert(
+                    "paper".into(),
+                    serde_json::to_value(paper).expect("plain numbers"),
+                );
+            }
             obj.insert(
                 "p95".into(),
                 serde_json::to_value(maxima_percentile(runs, 0.95)).expect("plain numbers"),
