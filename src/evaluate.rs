@@ -1,5 +1,5 @@
 //! Error of a navigation solution against the truth, and running maxima as in the paper's
-//! Tables 5 and 6 (over the whole run, and again after the first pipe connection: ALGORITHMS.md §6).
+//! Tables 5 and 6 (over the whole run, and again after the first pipe connection: docs/results.md).
 
 use crate::nav::angles::{angle_difference, SurveyAngles};
 use crate::nav::NavState;
@@ -46,7 +46,7 @@ impl NavError {
     }
 }
 
-/// Maximum absolute errors (the keys of `simulate --json`, DESIGN.md).
+/// Maximum absolute errors (the keys of `simulate --json`, docs/cli.md).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
 pub struct MaxErrors {
     pub inclination_deg: f64,

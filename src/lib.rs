@@ -1,6 +1,6 @@
 //! FogMwd: a fibre-optic-gyro measurement-while-drilling surveying unit in software.
 //!
-//! Data flows one way (DESIGN.md): [`scenario`] (truth kinematics, pipe tally, stops) →
+//! Data flows one way: [`scenario`] (truth kinematics, pipe tally, stops) →
 //! [`sensor`] (samples, sensor errors) → the [`nav`] mechanization and, in later modules, the
 //! Kalman filter → survey output. [`wellpath`] holds the survey calculation methods.
 //! The numerical core knows nothing of files or the command line; the `fogmwd` binary does.

@@ -1,4 +1,4 @@
-//! The linearised error model against the nonlinear mechanization (ALGORITHMS.md §4): perturb the
+//! The linearised error model against the nonlinear mechanization (docs/algorithms.md §3): perturb the
 //! state by δx, propagate the perturbed and the nominal INS for 30 s along the standard
 //! trajectory, and compare the difference with Φ δx. The gyro error includes a decaying
 //! bias-instability part `β(t) = β₀ e^{−t/T}`, the filter's Gauss–Markov states.

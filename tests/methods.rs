@@ -38,7 +38,7 @@ fn m3_beats_m1_and_m2_after_the_first_connection_and_keeps_the_tilt_bounded() {
         );
         assert!(h(2) < h(0) && h(2) < h(1), "seed {seed}");
         let m3 = runs[2][i].maxima.whole_run;
-        // Gravity and the NHC bound the tilt; nothing observes the heading (ALGORITHMS.md §6).
+        // Gravity and the NHC bound the tilt; nothing observes the heading (docs/discussion.md).
         assert!(
             m3.inclination_deg < 0.05 && m3.toolface_deg < 0.1,
             "seed {seed}: {m3:?}"

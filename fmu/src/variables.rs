@@ -1,7 +1,7 @@
 //! The FMU's variable table: the one source of truth for value references, names, causality,
 //! units and start values. `modelDescription.xml` is generated from it ([`model_description`]);
 //! a test regenerates the checked-in `modelDescription/modelDescription.xml` and compares, so the
-//! two never drift (DESIGN.md, "one place owns each convention").
+//! two never drift (one place owns each convention).
 //!
 //! Names follow the FMI 2.0 structured naming convention (§2.2.9, `variableNamingConvention =
 //! "structured"`): dots for hierarchy, `[i]` (1-based) for array elements. Angles cross the

@@ -1,4 +1,4 @@
-//! Drilling features as observations of the error state (paper §3.2, §3.3.2; ALGORITHMS.md §5).
+//! Drilling features as observations of the error state (paper §3.2, §3.3.2; docs/algorithms.md §5).
 //!
 //! Each model is a small type that, given the INS solution, returns `(z, H, R)` as an
 //! [`Observation`]; it knows nothing of the filter or of the other models. `z` is the innovation
@@ -47,7 +47,7 @@ impl Zupt {
     }
 }
 
-/// `∂v'^b/∂(δv, φ)`: `H_δv = C_n^b`, `H_φ = −C_n^b (v^n×)` (ALGORITHMS.md §4), from
+/// `∂v'^b/∂(δv, φ)`: `H_δv = C_n^b`, `H_φ = −C_n^b (v^n×)` (docs/algorithms.md §3), from
 /// `v'^b = C_n^b (I + φ×)(v^n + δv)` with `C'_n^b = C_n^b (I + φ×)`.
 fn body_velocity_jacobian(nav: &NavState) -> (Matrix3<f64>, Matrix3<f64>) {
     let c_nb = nav.attitude.to_rotation_matrix().into_inner().transpose();
@@ -214,7 +214,7 @@ impl StationAlongHole {
 }
 
 /// The next minimum-curvature station (paper Eq. 8 and 21, with `h_k = h_{k−1} − ΔTVD`, since
-/// TVD grows downwards: ALGORITHMS.md §5) from the previous station, both stations' survey
+/// TVD grows downwards: docs/algorithms.md §5) from the previous station, both stations' survey
 /// angles and the course length.
 pub fn mcm_next_station(
     previous: &Position,

@@ -1,4 +1,4 @@
-//! The error model (paper Eq. 5–6, 9–13; ALGORITHMS.md §4) and its discretization: the paper's
+//! The error model (paper Eq. 5–6, 9–13; docs/algorithms.md §3) and its discretization: the paper's
 //! 15 states, three more for the FOGs' bias instability and three for the minimum-curvature
 //! chain's position error.
 //!
@@ -20,7 +20,7 @@
 //! aiding lets through between its corrections a few seconds apart, where the real process is
 //! a ramp, not a random walk (30 Monte Carlo seeds: the inclination-axis misalignment's
 //! normalised squared error was 0.2–0.5, 1 being consistent). Definitions (the reference form of
-//! ALGORITHMS.md §4, Titterton & Weston §12.3, Groves §14.2 in ENU): computed attitude
+//! docs/algorithms.md §3, Titterton & Weston §12.3, Groves §14.2 in ENU): computed attitude
 //! `C'_b^n = (I − φ×) C_b^n`; `δv = v' − v`; `δp = p' − p`; the INS integrates
 //! `ω̃ − ε̂ = ω + ε` and `f̃ − ∇̂ = f + ∇`, so `ε`, `∇` are the residual sensor errors after the
 //! current bias estimates (`ε` here stands for `ε + β` wherever the gyro error enters). The

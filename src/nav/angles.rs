@@ -4,7 +4,7 @@
 //! drilling direction), `z_b` completing the right-handed set (the high side at toolface 0).
 //! Navigation frame: ENU. `C_n^b` has the body axes, expressed in ENU, as its rows.
 //!
-//! This is the paper's Eq. 1 evaluated at `I' = π − I` (ALGORITHMS.md §1): as printed, Eq. 1
+//! This is the paper's Eq. 1 evaluated at `I' = π − I` (docs/algorithms.md §1.1): as printed, Eq. 1
 //! points the axis up-hole at `I = 0`, which contradicts the minimum-curvature formulas (Eq. 8).
 //! With this reading
 //!
@@ -194,7 +194,7 @@ impl SurveyAngles {
 }
 
 /// The unit hole direction in ENU for inclination `i` and azimuth `a` (radians):
-/// `[sin I sin A, sin I cos A, −cos I]` (ALGORITHMS.md §1, the MCM direction of Eq. 8).
+/// `[sin I sin A, sin I cos A, −cos I]` (docs/algorithms.md §1.1, the MCM direction of Eq. 8).
 pub fn hole_direction_enu(inclination: f64, azimuth: f64) -> Vector3<f64> {
     let (si, ci) = inclination.sin_cos();
     let (sa, ca) = azimuth.sin_cos();

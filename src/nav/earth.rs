@@ -1,4 +1,4 @@
-//! WGS-84 Earth model: radii of curvature, Earth rate, normal gravity (ALGORITHMS.md §2).
+//! WGS-84 Earth model: radii of curvature, Earth rate, normal gravity (docs/algorithms.md §1.4).
 //!
 //! Source: NIMA TR8350.2, *Department of Defense World Geodetic System 1984*, 3rd ed. (2000):
 //! defining parameters (Table 3.1), Somigliana normal gravity (Eq. 4-1) and the second-order

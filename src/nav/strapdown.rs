@@ -1,5 +1,5 @@
 //! Strapdown mechanization in ENU with latitude, longitude and height (paper Eq. 4,
-//! ALGORITHMS.md §3), integrating the increments of [`ImuSample`](crate::sensor::ImuSample).
+//! docs/algorithms.md §2), integrating the increments of [`ImuSample`](crate::sensor::ImuSample).
 //!
 //! One step from `t_{k−1}` to `t_k` (Savage, *Strapdown Analytics*, 2nd ed., ch. 7 and 8;
 //! Titterton & Weston, *Strapdown Inertial Navigation Technology*, 2nd ed., §11.2):

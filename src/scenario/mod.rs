@@ -1,5 +1,5 @@
 //! Trajectory generator: the truth and the error-free sensor samples of a drilled well
-//! (paper §4.1, ALGORITHMS.md §6).
+//! (paper §4.1, docs/cli.md).
 //!
 //! The reading of the paper's standard trajectory implemented here ([`TrajectoryParams::default`]):
 //! start at 35° N, 116° E, h = −1000 m with inclination 20°, azimuth 180°, toolface 0°; the tool

@@ -3,7 +3,7 @@
 //! both carry it.
 //!
 //! Why: the filter's non-holonomic and zero-velocity updates assume the tool's lateral velocity
-//! (drilling) and its whole velocity (at rest) are zero *plus white noise* (ALGORITHMS.md §5,
+//! (drilling) and its whole velocity (at rest) are zero *plus white noise* (docs/algorithms.md §5,
 //! "vibration"). A simulated tool that never vibrates makes those updates exact, so the filter's
 //! σ is larger than the Monte Carlo spread by construction. With vibration of the assumed RMS the
 //! truth has the physics the filter models and its consistency can be checked.

@@ -310,7 +310,7 @@ impl SensorModel {
     }
 
     /// True gyro bias of the last sample (rad/s): constant + temperature drift + bias instability
-    /// (not the white noise).
+    /// + rate random walk (not the white noise).
     pub fn current_gyro_bias(&self) -> Vector3<f64> {
         match &self.source {
             Source::Synthetic(s) => s.gyro_bias,
@@ -319,7 +319,7 @@ impl SensorModel {
     }
 
     /// True accelerometer bias of the last sample (m/s²): constant + turn-on + temperature drift +
-    /// bias instability (not the white noise), referred to the input (before the scale factor).
+    /// bias instability + acceleration random walk (not the white noise), referred to the input (before the scale factor).
     pub fn current_accel_bias(&self) -> Vector3<f64> {
         match &self.source {
             Source::Synthetic(s) => s.accel_bias,

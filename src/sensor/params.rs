@@ -5,9 +5,9 @@
 //! [`SensorErrorParams::prototype`] switches on every effect of the prototype (Fig. 1–3, Table 1)
 //! with the documented defaults below. Values the paper does not give are marked *assumed*.
 //!
-//! **Reading of Table 3** (the paper does not define "bias stability 1σ", ALGORITHMS.md §6): we read
+//! **Reading of Table 3** (the paper does not define "bias stability 1σ", docs/sensor-model.md): we read
 //! it the way Chinese FOG test practice quotes zero-bias stability, as the standard deviation of
-//! non-overlapping averages of the static output, with the averaging time
+//! averages of the static output (over all overlapping windows, `allan::std_of_averages`), with the averaging time
 //! [`BIAS_STABILITY_AVERAGING_S`] = 30 s. 10 s is impossible: the angle random walk alone gives
 //! `N/√τ` = 0.376/0.440/0.366 °/h at 10 s, above the table's 0.287/0.324/0.325 °/h; the
 //! shortest averaging time that all three axes can reach is 18.5 s (Y axis). 30 s leaves the

@@ -12,6 +12,11 @@
 //! bias and scale factor separate. Per FOG axis, only the bias `b(T)` (7 coefficients): a static
 //! calibration has no rate to separate a scale factor. Applied to raw samples before the estimator
 //! it inverts the model: `a = (ã − b(T))/(1 + s(T))`, `ω = ω̃ − b_g(T)`.
+//!
+//! As fitted, the sums over the six readings run over their retained principal components instead
+//! (those whose RMS variation over the calibration exceeds `MIN_COMPONENT_RMS_C`; see
+//! `principal_basis`), and the accelerometer model has cross-axis terms: six nearly collinear
+//! readings of one warm-up would otherwise be fitted to their noise.
 
 use super::model::STREAM_TEMPERATURE;
 use super::params::{TemperatureParams, STANDARD_GRAVITY_M_S2};

@@ -12,7 +12,7 @@
 //! | method | course assumed to be | error on a short curved course of length `ΔMD`, dogleg `DL` |
 //! |---|---|---|
 //! | AAM  | a straight line at the averaged angles | `O(ΔMD·DL²)` |
-//! | BTM  | two straight halves along the end tangents | `≈ ΔMD·DL²/12` (too long) |
+//! | BTM  | two straight halves along the end tangents | `≈ ΔMD·DL²/12` (too short: its length is `ΔMD·cos(DL/2)`) |
 //! | CAAM | a cylindrical helix, to second order | `O(ΔMD·Δ⁴)` on that helix, `O(ΔMD·DL²)` on a general arc |
 //! | MCM  | a circular arc tangent to both ends | exact on a circular arc |
 //! | CSM  | a circular arc whose chord is `ΔMD` | `≈ ΔMD·DL²/24` (too long) |

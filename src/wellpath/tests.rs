@@ -186,7 +186,8 @@ fn approximate_methods_converge_to_the_arc_at_third_order() {
 
 #[test]
 fn btm_and_csm_errors_match_their_leading_terms() {
-    // On an arc BTM overshoots the chord by ΔMD·DL²/12 and CSM by ΔMD·DL²/24 (to next order).
+    // On an arc BTM falls short of the chord by ΔMD·DL²/12 and CSM overshoots it by ΔMD·DL²/24
+    // (to next order); the distance below is unsigned.
     let arc = Arc::new(30f64.to_radians(), 45f64.to_radians(), 1.0, 300.0);
     let len = 10.0;
     let dl = len / arc.radius;

@@ -35,6 +35,6 @@ def test_builtin_m4_maxima_equal_the_cli(run_fogmwd):
     last = result[-1]
     for key, var in KEYS.items():
         assert last[f"maxError.{var}"] == native[key], key
-    # M4 holds the along-hole position through the first stand (M3 cannot: ALGORITHMS.md §6).
+    # M4 holds the along-hole position through the first stand (M3 cannot: docs/discussion.md).
     assert native["horizontal_m"] < 1.0
 

@@ -1,4 +1,4 @@
-"""`fogmwd simulate`: the JSON schema of DESIGN.md, determinism, and clear errors."""
+"""`fogmwd simulate`: the JSON schema of docs/cli.md, determinism, and clear errors."""
 
 import json
 
