@@ -6,6 +6,7 @@
 //! The numerical core knows nothing of files or the command line; the `fogmwd` binary does.
 
 pub mod aiding;
+pub mod can;
 pub mod error;
 pub mod evaluate;
 pub mod filter;

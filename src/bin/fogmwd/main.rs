@@ -1,6 +1,7 @@
 //! `fogmwd`: the command-line front end. Adapters only: parse, call the core, format.
 
 mod allan;
+mod can;
 mod fmu;
 mod frames;
 mod noise;
@@ -51,6 +52,9 @@ enum Command {
     Fmu(fmu::FmuArgs),
     /// Compute station positions from a survey (MD, inclination, azimuth) with a well-path method.
     Wellpath(wellpath::WellpathArgs),
+    /// The tool's CAN message set: the DBC file, CAN frames of a frame log, decoding, the
+    /// survey messages of a station, the telemetry-budget table.
+    Can(can::CanArgs),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +70,7 @@ fn main() -> ExitCode {
         Command::Noise(args) => noise::run(&args),
         Command::ConvertPsins(args) => psins::run(&args),
         Command::Fmu(args) => fmu::run(&args),
+        Command::Can(args) => can::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
