@@ -32,6 +32,8 @@ import tempfile
 import time
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import canbus  # noqa: E402  (hil/canbus.py: the bench over a CAN bus, --can)
 
 
 class BenchError(Exception):
@@ -140,6 +142,8 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--saturate", type=_saturation, action="append", default=[],
                    help="AXIS:FROM_S:TO_S: accelerometer word at full scale, saturation bit set, over "
                         "that window of frame time (repeatable)")
+
+    canbus.add_arguments(p, _count)
 
     g = p.add_argument_group("streaming")
     g.add_argument("--realtime", action="store_true", help="pace one step per 10 ms on an absolute monotonic clock")
@@ -355,7 +359,9 @@ CORE_NAMES = {"received": "received", "accepted": "accepted", "repaired": "repai
               "muxSkew": "mux_skew", "malformed": "malformed", "gapsTooLong": "gaps_too_long"}
 
 
-def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
+def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]], steps: list[str], bus=None):
+    """Streams the frames into the FMU (from `delivered`, or from the CAN bus); at the end of each
+    program step a station: the FMU's survey, and with a bus its messages sent back."""
     try:
         import fmpy
         from fmpy import read_model_description
@@ -389,6 +395,8 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         # starts; each step copies its row into the ctypes array (no Python objects per step).
         words = np.frombuffer(b"".join(f + pad for _, f in delivered), dtype="<i4").reshape(-1, nwords)
         words = np.ascontiguousarray(words, dtype=np.int32)
+        if bus is not None:
+            words = words.copy()  # writable: each row is filled from the bus as its frame arrives
         base, row_bytes = words.ctypes.data, 4 * nwords
         period_ns = layout.period_us * 1000
         latency_ns = np.zeros(len(words), dtype=np.int64)
@@ -397,12 +405,58 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         verdicts = [0, 0, 0]
         h = layout.period_us * 1e-6
         t = 0.0
+        stations, station_status, last_frame = [], 0, None
+        out_names = ["inclination", "azimuth", "toolface"] + [f"sigma.attitude[{k}]" for k in (1, 2, 3)]
+        fed, match = [], 0
+
+        def station(step):
+            survey = fmu.getReal([vrs[n] for n in out_names])
+            c = fmu.getInteger([vrs[f"frames.{n}"] for n in ("received", "repaired", "rejected", "missing")])
+            (rejected_samples,) = fmu.getInteger([vrs["events.samplesRejected"]])
+            temps = [struct.unpack_from("<h", last_frame, layout._off("temperature", k))[0]
+                     * layout.fields["temperature"]["scale"] for k in range(6)]
+            report = {"station": len(stations), "inclination_deg": survey[0], "azimuth_deg": survey[1],
+                      "toolface_deg": survey[2], "misalignment_sigma_deg": survey[3:6], "method": args.method,
+                      "temperatures_c": temps, "frame_status": station_status,
+                      "saturated_frames": saturated_seen, "samples_rejected": rejected_samples, "frames": c,
+                      "bus": bus.bus_counters() if bus else [0, 0, 0, 0]}
+            stations.append({"step": step, **{k: v for k, v in report.items() if k != "bus"}})
+            if bus is not None:
+                bus.send_survey(report)
+
+        steps_done = 0
+        if bus is not None:
+            bus.start(period_ns * 1e-9 if args.realtime else None)
         policy = set_priority(args.rt_priority)
         # No collector pauses inside the loop (it allocates little; collected after).
         gc.disable()
         try:
             start = time.monotonic_ns() + 20_000_000  # 20 ms to settle before the first release
             for k in range(len(words)):
+                if bus is None:
+                    idx = delivered[k][0]
+                else:
+                    frame = bus.next_frame()
+                    if frame is None:
+                        break
+                    # The frame's place in the program (its commanded angles): the frames received
+                    # are the delivered ones less those the bus lost, in order but for a frame
+                    # overtaken on the bus (CAN FD), which is found just behind.
+                    j = next((q for q in range(match, len(delivered)) if delivered[q][1] == frame), None)
+                    if j is None:
+                        j = next((q for q in range(max(0, match - 4), match) if delivered[q][1] == frame), None)
+                        if j is None:
+                            raise BenchError("can: a frame reassembled from the bus is none of the frames sent")
+                    else:
+                        match = j + 1
+                    idx = delivered[j][0]
+                    fed.append((idx, frame))
+                    words[k] = np.frombuffer(frame + pad, dtype="<i4")
+                if k and steps[idx] != steps[last_idx]:
+                    station(steps[last_idx])
+                    station_status = 0
+                last_idx = idx
+                last_frame = delivered[k][1] if bus is None else frame
                 release = start + k * period_ns
                 if args.realtime:
                     now = time.monotonic_ns()
@@ -423,6 +477,11 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
                 verdicts[v] += 1
                 if v != 2 and out_val[1] & sat_mask:
                     saturated_seen += 1
+                if v != 2:
+                    station_status |= out_val[1]
+                steps_done = k + 1
+            if steps_done:
+                station(steps[last_idx])
         finally:
             gc.enable()
             restore_priority(policy)
@@ -434,6 +493,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
         (flagged,) = fmu.getInteger([vrs["frames.flagged"]])
         fmu.terminate()
         fmu.freeInstance()
+        latency_ns, compute_ns = latency_ns[:steps_done], compute_ns[:steps_done]
     finally:
         shutil.rmtree(unzip, ignore_errors=True)
     lat_ms, cmp_ms = latency_ns / 1e6, compute_ns / 1e6
@@ -442,7 +502,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
     latency = {
         "mode": "realtime" if args.realtime else "as fast as possible",
         "rt_priority": args.rt_priority,
-        "steps": len(words),
+        "steps": int(steps_done),
         "budget_ms": budget_ms,
         # From the step's release on the absolute schedule to the end of its doStep and read-back.
         "max_ms": float(lat_ms.max()) if len(lat_ms) else 0.0,
@@ -459,7 +519,23 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]]):
                   "flagged_frames_held": flagged,
                   "verdicts": {"accepted": verdicts[0], "repaired": verdicts[1], "rejected": verdicts[2]},
                   "samples": samples, "samples_rejected_by_engine": samples_rejected}
-    return fmu_report, latency
+    return fmu_report, latency, stations, (fed if bus is not None else delivered)
+
+
+def open_bus(args, work, delivered, faults, times, expected):
+    """The CAN side of a run: the bus faults planned, the bus opened, the survey encoder started."""
+    import numpy as np
+
+    describe = canbus.Describe(json.loads(fogmwd(args, "can", "--describe").stdout))
+    fogmwd(args, "can", "--dbc", work / "fogmwd.dbc")
+    try:
+        bus_plan = canbus.plan_bus_faults(args, delivered, faults, times, np.random.default_rng([args.fault_seed, 22]))
+        expected, bus_expected = canbus.bus_expectation(args, bus_plan, expected)
+        bus = canbus.Bus(args, describe, delivered, bus_plan)
+        bus.survey_encoder = canbus.SurveyEncoder(args.fogmwd)
+        return bus, expected, bus_expected
+    except canbus.BusError as e:
+        raise BenchError(str(e)) from None
 
 
 def set_priority(priority):
@@ -543,7 +619,16 @@ def run(args) -> dict:
             raise BenchError(f"{len(frames)} frames to stream: accepted: at least 2")
         delivered, faults, expected = inject(args, layout, frames, times)
         faults["crc_bad_in_log"] = bad
-        fmu_report, latency = stream_into_fmu(args, layout, delivered)
+        steps = [r.split(",")[1] if "," in r else "" for r in rows]
+        bus = None
+        if args.can:
+            bus, expected, bus_expected = open_bus(args, work, delivered, faults, times, expected)
+        try:
+            fmu_report, latency, stations, delivered = stream_into_fmu(args, layout, delivered, steps, bus)
+        finally:
+            can_report = bus.close(work / "fogmwd.dbc") if bus is not None else None
+            if bus is not None:
+                bus.survey_encoder.close()
 
         # The core's analysis of the stream exactly as delivered (frames and their CSV rows).
         out_bin, out_csv = work / "delivered.bin", work / "delivered.bin.csv"
@@ -572,6 +657,15 @@ def run(args) -> dict:
     if differ:
         violations.append("fmu: counters differ from the core's check of the delivered stream: "
                           + ", ".join(f"{k} {c[k]} != {core[CORE_NAMES[k]]}" for k in differ))
+    if can_report is not None:
+        can_report["expected_counts"] = bus_expected
+        can_report["faults"] = bus.bus_plan
+        differ = [k for k in bus_expected if can_report["counts"][k] != bus_expected[k]]
+        if differ:
+            violations.append("can: bus counters differ from the injected bus faults: "
+                              + ", ".join(f"{k} {can_report['counts'][k]} != {bus_expected[k]} expected" for k in differ))
+        if can_report["counts"]["malformed"]:
+            violations.append(f"can: {can_report['counts']['malformed']} malformed CAN frames")
     if not args.log:
         # What was injected must be what the FMU counted (the faults are isolated by design, and
         # a generated program is clean). A recorded log may hold faults of its own: there only
@@ -598,6 +692,8 @@ def run(args) -> dict:
         "fmu": fmu_report,
         "latency": latency,
         "analysis": analysis,
+        "stations": stations,
+        **({"can": can_report} if can_report is not None else {}),
         "violations": violations,
         "pass": not violations,
     }

@@ -197,6 +197,7 @@ impl fmt::Display for CanError {
 
 impl std::error::Error for CanError {}
 
+#[allow(clippy::too_many_arguments)] // one argument per DBC field: the table reads as the DBC does
 fn sig(
     name: &'static str,
     start_bit: u32,
@@ -411,7 +412,7 @@ fn raw_fd_signals(s: &crate::frame::FrameScales) -> Vec<Signal> {
             64,
             false,
             (1e-6, 0.0),
-            (0.0, 1.8446744073709552e13),
+            (0.0, u64::MAX as f64 * 1e-6),
             "s",
             "FPGA timestamp of the z conversion, 1 us",
         ),

@@ -210,9 +210,9 @@ impl UpholeSurvey {
         let q = budget.quantisers();
         let mut word: u64 = 0;
         let mut shift = 0;
-        for k in 0..3 {
-            word |= self.raw[k] << shift;
-            shift += q[k].bits;
+        for (raw, quantiser) in self.raw.iter().zip(&q) {
+            word |= raw << shift;
+            shift += quantiser.bits;
         }
         if budget.station_bits > 0 {
             word |= self.station << shift;
@@ -280,7 +280,7 @@ mod tests {
     fn quantisation_errors_stay_within_half_an_lsb_and_the_circle_wraps() {
         let b = BitBudget::default();
         let q = b.quantisers();
-        for k in 0..3 {
+        for (k, quantiser) in q.iter().enumerate() {
             let (lo, hi) = if k == 0 {
                 (0.0, 180.0)
             } else {
@@ -288,8 +288,8 @@ mod tests {
             };
             for n in 0..=2000 {
                 let v = lo + (hi - lo) * n as f64 / 2000.0;
-                let e = q[k].error_deg(v).unwrap();
-                assert!(e.abs() <= 0.5 * q[k].lsb_deg + 1e-12, "{k} {v} {e}");
+                let e = quantiser.error_deg(v).unwrap();
+                assert!(e.abs() <= 0.5 * quantiser.lsb_deg + 1e-12, "{k} {v} {e}");
             }
         }
         let up = UpholeSurvey::quantise(&b, 180.0, 360.0 - 1e-9, 180.0, 257).unwrap();
