@@ -237,6 +237,16 @@ fn count(name: &'static str, start: u32, length: u32, comment: &'static str) -> 
     )
 }
 
+/// The six temperature signals (the frame's six words).
+pub const TEMPERATURE_NAMES: [&str; 6] = [
+    "Temperature1",
+    "Temperature2",
+    "Temperature3",
+    "Temperature4",
+    "Temperature5",
+    "Temperature6",
+];
+
 /// The message set: the one definition the DBC, the encoders and the decoders share.
 pub fn message_set() -> Vec<Message> {
     let scales = crate::frame::FrameScales::prototype();
@@ -317,7 +327,7 @@ pub fn message_set() -> Vec<Message> {
             signals: (0..6)
                 .map(|k| {
                     sig(
-                        ["Temperature1", "Temperature2", "Temperature3", "Temperature4", "Temperature5", "Temperature6"][k],
+                        TEMPERATURE_NAMES[k],
                         10 * k as u32,
                         10,
                         false,
@@ -393,6 +403,18 @@ pub fn message_set() -> Vec<Message> {
     ]
 }
 
+/// Frame words of one kind: names, first byte, bits, signed, scale, physical range, unit, comment.
+type WordRow = (
+    &'static [&'static str],
+    usize,
+    u32,
+    bool,
+    f64,
+    (f64, f64),
+    &'static str,
+    &'static str,
+);
+
 /// The CAN FD frame's signals: the FPGA frame's fields at their offsets (src/frame/mod.rs), then
 /// the sequence counter.
 fn raw_fd_signals(s: &crate::frame::FrameScales) -> Vec<Signal> {
@@ -419,65 +441,64 @@ fn raw_fd_signals(s: &crate::frame::FrameScales) -> Vec<Signal> {
     ];
     let fog_max = i32::MAX as f64 * s.fog_lsb_rad;
     let acc_max = s.adc_max_word as f64 * s.accel_lsb_m_s2;
-    for k in 0..3 {
-        let name = ["FogX", "FogY", "FogZ"][k];
-        v.push(sig(
-            name,
-            b(o::FOG + 4 * k),
+    let t = s.temperature_lsb_c;
+    // The per-axis and per-sensor words: names, first byte, bits, signed, scale, range, unit.
+    let words: [WordRow; 4] = [
+        (
+            &["FogX", "FogY", "FogZ"],
+            o::FOG,
             32,
             true,
-            (s.fog_lsb_rad, 0.0),
+            s.fog_lsb_rad,
             (-fog_max, fog_max),
             "rad",
             "FOG angle increment over the frame",
-        ));
-    }
-    for k in 0..3 {
-        let name = ["AccelX", "AccelY", "AccelZ"][k];
-        v.push(sig(
-            name,
-            b(o::ACCEL + 4 * k),
+        ),
+        (
+            &["AccelX", "AccelY", "AccelZ"],
+            o::ACCEL,
             32,
             true,
-            (s.accel_lsb_m_s2, 0.0),
+            s.accel_lsb_m_s2,
             (-acc_max, acc_max),
             "m/s^2",
             "Accelerometer A/D word (24-bit two's complement in 32 bits)",
-        ));
-    }
-    for k in 0..3 {
-        let name = ["MuxOffsetX", "MuxOffsetY", "MuxOffsetZ"][k];
-        v.push(sig(
-            name,
-            b(o::MUX_OFFSET + 2 * k),
+        ),
+        (
+            &["MuxOffsetX", "MuxOffsetY", "MuxOffsetZ"],
+            o::MUX_OFFSET,
             16,
             false,
-            (1e-6, 0.0),
+            1e-6,
             (0.0, 0.065535),
             "s",
             "Multiplexer conversion offset before the timestamp, 1 us",
-        ));
-    }
-    for k in 0..6 {
-        let name = [
-            "Temperature1",
-            "Temperature2",
-            "Temperature3",
-            "Temperature4",
-            "Temperature5",
-            "Temperature6",
-        ][k];
-        let t = s.temperature_lsb_c;
-        v.push(sig(
-            name,
-            b(o::TEMPERATURE + 2 * k),
+        ),
+        (
+            &TEMPERATURE_NAMES,
+            o::TEMPERATURE,
             16,
             true,
-            (t, 0.0),
+            t,
             (-32768.0 * t, 32767.0 * t),
             "degC",
             "Temperature word",
-        ));
+        ),
+    ];
+    for (names, first, bits, signed, scale, range, unit, comment) in words {
+        for (k, &name) in names.iter().enumerate() {
+            let at = b(first + k * bits as usize / 8);
+            v.push(sig(
+                name,
+                at,
+                bits,
+                signed,
+                (scale, 0.0),
+                range,
+                unit,
+                comment,
+            ));
+        }
     }
     v.push(count(
         "Status",

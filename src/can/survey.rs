@@ -2,7 +2,7 @@
 //! `SURVEY`, `SURVEY_SIGMA`, `TEMPERATURES`, `STATUS`, `COUNTERS`, `BUS_STATUS`, and the
 //! telemetry-quantised `UPHOLE_SURVEY` ([`super::telemetry`]).
 
-use super::{id, message, raw_value, BitBudget, CanError, UpholeSurvey};
+use super::{id, message, raw_value, BitBudget, CanError, UpholeSurvey, TEMPERATURE_NAMES};
 use crate::nav::angles::{angle_difference, wrap_2pi, wrap_pi, SurveyAngles};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -33,10 +33,6 @@ pub struct SurveyReport {
     pub frames: [u64; 4],
     /// Error frames, bus-off events, incomplete FPGA frames, out-of-order segments.
     pub bus: [u64; 4],
-}
-
-fn names<const N: usize>(prefix: &str) -> [String; N] {
-    std::array::from_fn(|k| format!("{prefix}{}", k + 1))
 }
 
 impl SurveyReport {
@@ -96,8 +92,9 @@ impl SurveyReport {
             ],
             true,
         )?;
-        let mut temps: Vec<(String, f64)> = names::<6>("Temperature")
-            .into_iter()
+        let mut temps: Vec<(String, f64)> = TEMPERATURE_NAMES
+            .iter()
+            .map(|n| n.to_string())
             .zip(self.temperatures_c)
             .collect();
         temps.push(("Station".into(), (self.station % 16) as f64));
@@ -181,7 +178,6 @@ impl SurveyReport {
         let st = get(id::STATUS)?;
         let c = get(id::COUNTERS)?;
         let b = get(id::BUS_STATUS)?;
-        let tn = names::<6>("Temperature");
         Ok(SurveyReport {
             station: raw_value(&s.1, "Station") as u64,
             inclination_deg: phys(&s, "Inclination"),
@@ -194,7 +190,7 @@ impl SurveyReport {
             ],
             misalignment_sigma_deg: None,
             method: raw_value(&g.1, "Method") as u8,
-            temperatures_c: std::array::from_fn(|k| phys(&t, &tn[k])),
+            temperatures_c: std::array::from_fn(|k| phys(&t, TEMPERATURE_NAMES[k])),
             frame_status: raw_value(&st.1, "FrameStatus") as u16,
             saturated_frames: raw_value(&st.1, "SaturatedFrames") as u64,
             samples_rejected: raw_value(&st.1, "SamplesRejected") as u64,
