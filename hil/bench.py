@@ -590,6 +590,10 @@ def read_log(layout: Layout, log: pathlib.Path, csv: pathlib.Path):
 def run(args) -> dict:
     if args.record_from_s is not None and args.record_to_s is not None and args.record_to_s <= args.record_from_s:
         raise BenchError(f"--record-to-s {args.record_to_s}: accepted: greater than --record-from-s {args.record_from_s}")
+    try:
+        canbus.check_flags(args)
+    except canbus.BusError as e:
+        raise BenchError(str(e)) from None
     layout = Layout(json.loads(fogmwd(args, "frames", "--describe").stdout))
     work = pathlib.Path(args.workdir) if args.workdir else pathlib.Path(tempfile.mkdtemp(prefix="fogmwd_bench_"))
     work.mkdir(parents=True, exist_ok=True)

@@ -64,6 +64,14 @@ def add_arguments(p: argparse.ArgumentParser, count):
     g.add_argument("--can-log", help="write every CAN frame on the bus here (candump ID#HEX lines)")
 
 
+def check_flags(args):
+    """The bus flags go with --can."""
+    given = [f"--{n.replace('_', '-')}" for n in ("can_fd", "can_lose", "can_reorder", "can_error_frames",
+                                                 "can_bus_off", "can_log") if getattr(args, n)]
+    if given and not args.can:
+        raise BusError(f"{', '.join(given)}: accepted with --can virtual|socketcan:IFACE only")
+
+
 class Describe:
     def __init__(self, d: dict):
         self.ids = {m["name"]: m["id"] for m in d["messages"]}

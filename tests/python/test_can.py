@@ -313,7 +313,8 @@ def test_bad_can_flags_are_refused_by_name_with_exit_code_2(bench):
                          (["--can", "virtual", "--can-bus-off-frames", "60"], "--can-bus-off-frames 60: accepted: 1 to 50"),
                          (["--can", "socketcan:nonexistent0"], "cannot open the bus"),
                          (["--can", "socketcan:nonexistent0", "--can-bus-off", "1"], "need --can virtual"),
-                         (["--can", "virtual", "--can-lose", "3000"], "could not place")]:
+                         (["--can", "virtual", "--can-lose", "3000"], "could not place"),
+                         (["--can-lose", "2"], "--can-lose: accepted with --can virtual|socketcan:IFACE only")]:
         proc, _ = bench(*SHORT, *flags, expect=2)
         assert named in proc.stderr, (flags, proc.stderr)
 
