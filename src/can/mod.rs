@@ -247,13 +247,27 @@ pub const TEMPERATURE_NAMES: [&str; 6] = [
     "Temperature6",
 ];
 
+/// A message the navigation computer sends the MWD system at each station (8 bytes).
+fn station(name: &'static str, id: u32, comment: &'static str, signals: Vec<Signal>) -> Message {
+    Message {
+        name,
+        id,
+        length: 8,
+        fd: false,
+        sender: "NAV",
+        receivers: &["MWD"],
+        cycle_ms: 0,
+        comment,
+        signals,
+    }
+}
+
 /// The message set: the one definition the DBC, the encoders and the decoders share.
 pub fn message_set() -> Vec<Message> {
     let scales = crate::frame::FrameScales::prototype();
     let fd = raw_fd_signals(&scales);
     let budget = BitBudget::default();
     const NAV: &[&str] = &["NAV"];
-    const MWD: &[&str] = &["MWD"];
     vec![
         Message {
             name: "RAW_SEGMENT",
@@ -281,32 +295,22 @@ pub fn message_set() -> Vec<Message> {
             comment: "CAN FD: one 58-byte FPGA frame (src/frame) whole in bytes 0-57, a sequence counter in byte 58, bytes 59-63 zero",
             signals: fd,
         },
-        Message {
-            name: "SURVEY",
-            id: id::SURVEY,
-            length: 8,
-            fd: false,
-            sender: "NAV",
-            receivers: MWD,
-            cycle_ms: 0,
-            comment: "The survey at a connection (a station): the estimated angles at full resolution",
-            signals: vec![
+        station(
+            "SURVEY",
+            id::SURVEY,
+            "The survey at a connection (a station): the estimated angles at full resolution",
+            vec![
                 sig("Inclination", 0, 18, false, (0.001, 0.0), (0.0, 180.0), "deg", "Inclination, 0 straight down"),
                 sig("Azimuth", 18, 19, false, (0.001, 0.0), (0.0, 360.0), "deg", "Azimuth from true north, clockwise"),
                 sig("Toolface", 37, 19, false, (0.001, -180.0), (-180.0, 180.0), "deg", "Toolface from the high side"),
                 count("Station", 56, 8, "Station counter, modulo 256 (the same in every message of one station)"),
             ],
-        },
-        Message {
-            name: "SURVEY_SIGMA",
-            id: id::SURVEY_SIGMA,
-            length: 8,
-            fd: false,
-            sender: "NAV",
-            receivers: MWD,
-            cycle_ms: 0,
-            comment: "The survey's 1 sigma (from the filter's misalignment covariance); a full-scale value means at least that",
-            signals: vec![
+        ),
+        station(
+            "SURVEY_SIGMA",
+            id::SURVEY_SIGMA,
+            "The survey's 1 sigma (from the filter's misalignment covariance); a full-scale value means at least that",
+            vec![
                 sig("InclinationSigma", 0, 16, false, (0.0001, 0.0), (0.0, 6.5535), "deg", "1 sigma of the inclination"),
                 sig("AzimuthSigma", 16, 16, false, (0.001, 0.0), (0.0, 65.535), "deg", "1 sigma of the azimuth"),
                 sig("ToolfaceSigma", 32, 16, false, (0.001, 0.0), (0.0, 65.535), "deg", "1 sigma of the toolface"),
@@ -314,17 +318,12 @@ pub fn message_set() -> Vec<Message> {
                 count("Reserved", 52, 4, "Zero"),
                 count("Station", 56, 8, "Station counter, modulo 256"),
             ],
-        },
-        Message {
-            name: "TEMPERATURES",
-            id: id::TEMPERATURES,
-            length: 8,
-            fd: false,
-            sender: "NAV",
-            receivers: MWD,
-            cycle_ms: 0,
-            comment: "The six temperature words of the station's last frame, 0.25 degC steps over -50 to 205.75 degC",
-            signals: (0..6)
+        ),
+        station(
+            "TEMPERATURES",
+            id::TEMPERATURES,
+            "The six temperature words of the station's last frame, 0.25 degC steps over -50 to 205.75 degC",
+            (0..6)
                 .map(|k| {
                     sig(
                         TEMPERATURE_NAMES[k],
@@ -339,67 +338,47 @@ pub fn message_set() -> Vec<Message> {
                 })
                 .chain([count("Station", 60, 4, "Station counter, modulo 16")])
                 .collect(),
-        },
-        Message {
-            name: "STATUS",
-            id: id::STATUS,
-            length: 8,
-            fd: false,
-            sender: "NAV",
-            receivers: MWD,
-            cycle_ms: 0,
-            comment: "Status at the station",
-            signals: vec![
+        ),
+        station(
+            "STATUS",
+            id::STATUS,
+            "Status at the station",
+            vec![
                 count("FrameStatus", 0, 16, "OR of the status bits of the frames since the last station (1, 2, 4: accelerometer x, y, z saturated; 8: A/D fault)"),
                 count("Station", 16, 8, "Station counter, modulo 256"),
                 count("SaturatedFrames", 24, 20, "Frames with a saturation or A/D fault bit since the start, saturating at 1048575"),
                 count("SamplesRejected", 44, 20, "Samples the engine refused since the start, saturating at 1048575"),
             ],
-        },
-        Message {
-            name: "COUNTERS",
-            id: id::COUNTERS,
-            length: 8,
-            fd: false,
-            sender: "NAV",
-            receivers: MWD,
-            cycle_ms: 0,
-            comment: "The navigation computer's frame counters since the start (src/frame/timing.rs), each saturating at 65535",
-            signals: vec![
+        ),
+        station(
+            "COUNTERS",
+            id::COUNTERS,
+            "The navigation computer's frame counters since the start (src/frame/timing.rs), each saturating at 65535",
+            vec![
                 count("Received", 0, 16, "Frames received"),
                 count("Repaired", 16, 16, "Frames after a gap, accepted with the gap bridged"),
                 count("Rejected", 32, 16, "Frames rejected"),
                 count("Missing", 48, 16, "Frames missing in the gaps"),
             ],
-        },
-        Message {
-            name: "BUS_STATUS",
-            id: id::BUS_STATUS,
-            length: 8,
-            fd: false,
-            sender: "NAV",
-            receivers: MWD,
-            cycle_ms: 0,
-            comment: "The navigation computer's CAN receive counters since the start, each saturating",
-            signals: vec![
+        ),
+        station(
+            "BUS_STATUS",
+            id::BUS_STATUS,
+            "The navigation computer's CAN receive counters since the start, each saturating",
+            vec![
                 count("ErrorFrames", 0, 16, "Error frames seen"),
                 count("BusOffEvents", 16, 8, "Bus-off events reported"),
                 count("IncompleteFrames", 24, 16, "FPGA frames abandoned with segments missing"),
                 count("OutOfOrder", 40, 16, "Segments that arrived out of index order (reassembled)"),
                 count("Station", 56, 8, "Station counter, modulo 256"),
             ],
-        },
-        Message {
-            name: "UPHOLE_SURVEY",
-            id: id::UPHOLE_SURVEY,
-            length: 8,
-            fd: false,
-            sender: "NAV",
-            receivers: MWD,
-            cycle_ms: 0,
-            comment: "The survey as the MWD system sends it uphole (mud-pulse telemetry): I, A, T quantised to the telemetry budget (src/can/telemetry.rs)",
-            signals: budget.signals(),
-        },
+        ),
+        station(
+            "UPHOLE_SURVEY",
+            id::UPHOLE_SURVEY,
+            "The survey as the MWD system sends it uphole (mud-pulse telemetry): I, A, T quantised to the telemetry budget (src/can/telemetry.rs)",
+            budget.signals(),
+        ),
     ]
 }
 
