@@ -33,9 +33,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("covariance_propagation", |b| {
         let mut kf = Kalman::new(tuning.initial_covariance(&init.position));
         b.iter(|| {
-            let f = model::system_matrix(black_box(&init), &f_n, &noise);
-            let phi = model::Transition::from_system(&f, 0.1);
-            let c_bn = init.attitude.to_rotation_matrix().into_inner();
+            let (phi, c_bn) = model::Transition::at(black_box(&init), &f_n, &noise, 0.1);
             let qd = model::discrete_noise(&phi, &noise, &c_bn, 0.1);
             kf.predict_blocks(&phi, &qd);
         })

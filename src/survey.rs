@@ -417,6 +417,13 @@ pub struct Solution {
     pub attitude_sigma_rad: Vector3<f64>,
 }
 
+/// The covariance's 1σ outputs of a [`Solution`], east/north/up.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Sigmas {
+    position_m: Vector3<f64>,
+    attitude_rad: Vector3<f64>,
+}
+
 /// A survey station the engine has taken (M3's MCM chain, and what `survey` reports).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StationRecord {
@@ -552,6 +559,10 @@ pub struct Engine {
     station_angle_var: [f64; 2],
     stand_start_angle_var: [f64; 2],
     was_drilling: bool,
+    /// The covariance-derived outputs (1σ position and attitude), derived once per filter epoch
+    /// (after its propagation and updates), not at every sample.
+    #[serde(default)]
+    sigmas: Option<Sigmas>,
     /// Not saved with the engine (FMU state): the log is drained after every step there.
     #[serde(skip)]
     events: Vec<EngineEvent>,
@@ -610,6 +621,7 @@ impl Engine {
             station_angle_var: [0.0; 2],
             stand_start_angle_var: [0.0; 2],
             was_drilling: false,
+            sigmas: None,
             events: Vec::new(),
             history: None,
             counts: EventCounts::default(),
@@ -735,6 +747,9 @@ impl Engine {
                 self.epoch_updates(input);
             }
         }
+        if self.sigmas.is_none() {
+            self.sigmas = Some(self.sigmas_now());
+        }
         let solution = self.solution();
         self.azimuth_hint = solution.angles.azimuth;
         solution
@@ -747,11 +762,10 @@ impl Engine {
         let dt = self.pending_dt;
         let f_n = self.sum_f_n_dt / dt;
         let nav = *self.ins.state();
-        let f = model::system_matrix(&nav, &f_n, &self.tuning.process);
-        let phi = model::Transition::from_system(&f, dt);
-        let c_bn = self.ins.state().attitude.to_rotation_matrix().into_inner();
+        let (phi, c_bn) = model::Transition::at(&nav, &f_n, &self.tuning.process, dt);
         let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
         self.kf.predict_blocks(&phi, &qd);
+        self.sigmas = None;
         // The estimate decays with its model, so the error state β follows Φ's decay too.
         self.gyro_gm.component_mul_assign(&phi.gm_decay());
         if self.history.is_some() {
@@ -939,6 +953,7 @@ impl Engine {
     fn add_chain_noise(&mut self, q: &Matrix3<f64>) {
         let mut block = self.kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
         block += q;
+        self.sigmas = None;
         if let Some(last) = self.history.as_mut().and_then(|h| h.last_mut()) {
             debug_assert!(
                 last.p_predicted == last.p_updated && last.correction == StateVec::zeros()
@@ -966,6 +981,7 @@ impl Engine {
         match x {
             Some(x) => {
                 self.counts.updates_accepted += 1;
+                self.sigmas = None;
                 self.feed_back(&x);
                 self.refresh_record();
             }
@@ -1053,27 +1069,38 @@ impl Engine {
         }
     }
 
-    /// The current solution (no state change).
-    pub fn solution(&self) -> Solution {
-        let nav = *self.ins.state();
+    /// The covariance's 1σ outputs at the current state.
+    fn sigmas_now(&self) -> Sigmas {
+        let nav = self.ins.state();
         let p = &self.kf.p;
         let loc = earth::Local::at(nav.position.latitude, nav.position.height);
+        Sigmas {
+            position_m: Vector3::new(
+                p[(POS + 1, POS + 1)].sqrt() * loc.rnh * loc.cos_lat,
+                p[(POS, POS)].sqrt() * loc.rmh,
+                p[(POS + 2, POS + 2)].sqrt(),
+            ),
+            attitude_rad: Vector3::new(
+                p[(ATT, ATT)].sqrt(),
+                p[(ATT + 1, ATT + 1)].sqrt(),
+                p[(ATT + 2, ATT + 2)].sqrt(),
+            ),
+        }
+    }
+
+    /// The current solution (no state change). The 1σ outputs are those derived after the last
+    /// filter epoch (or now, before the first step).
+    pub fn solution(&self) -> Solution {
+        let nav = *self.ins.state();
         let angles = SurveyAngles::from_q_bn(&nav.attitude, self.azimuth_hint);
+        let sigmas = self.sigmas.unwrap_or_else(|| self.sigmas_now());
         Solution {
             nav,
             angles,
             accel_bias: self.accel_bias,
             gyro_bias: self.gyro_bias + self.gyro_gm,
-            position_sigma_m: Vector3::new(
-                p[(POS + 1, POS + 1)].sqrt() * loc.rnh * loc.cos_lat,
-                p[(POS, POS)].sqrt() * loc.rmh,
-                p[(POS + 2, POS + 2)].sqrt(),
-            ),
-            attitude_sigma_rad: Vector3::new(
-                p[(ATT, ATT)].sqrt(),
-                p[(ATT + 1, ATT + 1)].sqrt(),
-                p[(ATT + 2, ATT + 2)].sqrt(),
-            ),
+            position_sigma_m: sigmas.position_m,
+            attitude_sigma_rad: sigmas.attitude_rad,
         }
     }
 }

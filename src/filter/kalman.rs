@@ -1,6 +1,6 @@
 //! Covariance propagation and the Joseph-form measurement update with an innovation gate.
 
-use super::model::{StateMat, StateVec, Transition, N, S};
+use super::model::{DiscreteNoise, StateMat, StateVec, Transition, N, SENSOR};
 use nalgebra::{SMatrix, SVector};
 
 /// One linearised observation `z = H x + v`, `v ~ N(0, R)`, of the error state.
@@ -38,27 +38,46 @@ impl Kalman {
         self.p = 0.5 * (p + p.transpose());
     }
 
-    /// `P ← Φ P Φᵀ + Q_d` for the block form `Φ = [[A, B], [0, D]]` (`D` diagonal), about half
-    /// the work: with `M₁ = A P₁₁ + B P₂₁` and `M₂ = A P₁₂ + B P₂₂`, the new blocks are
-    /// `M₁Aᵀ + M₂Bᵀ`, `M₂D`, `D P₂₂ D`.
-    pub fn predict_blocks(&mut self, phi: &Transition, qd: &StateMat) {
-        let p11 = self.p.fixed_view::<9, 9>(0, 0);
-        let p12 = self.p.fixed_view::<9, S>(0, 9);
-        let p21 = self.p.fixed_view::<S, 9>(9, 0);
-        let p22 = self.p.fixed_view::<S, S>(9, 9);
+    /// `P ← Φ P Φᵀ + Q_d` on `Φ`'s blocks that are not zero (`Φ = [[A, B, 0], [0, D, 0],
+    /// [0, 0, I]]`, `D` diagonal): with `M₁ = A P₁₁ + B P₂₁` and `M₂ = A P₁₂ + B P₂₂` the new
+    /// blocks are `M₁Aᵀ + M₂Bᵀ`, `M₂D`, `D P₂₂ D`, and the chain's cross-covariances
+    /// `A P₁c + B P₂c`, `D P₂c` (its own block stands still). Written in place, nothing zeroed.
+    pub fn predict_blocks(&mut self, phi: &Transition, q: &DiscreteNoise) {
+        const C: usize = 9 + SENSOR;
+        let p = &self.p;
+        let p11 = p.fixed_view::<9, 9>(0, 0);
+        let p12 = p.fixed_view::<9, SENSOR>(0, 9);
+        let p21 = p.fixed_view::<SENSOR, 9>(9, 0);
+        let p22 = p.fixed_view::<SENSOR, SENSOR>(9, 9);
+        let p1c = p.fixed_view::<9, { N - C }>(0, C);
+        let p2c = p.fixed_view::<SENSOR, { N - C }>(9, C);
         let m1 = phi.a * p11 + phi.b * p21;
         let m2 = phi.a * p12 + phi.b * p22;
-        let tl = m1 * phi.a.transpose() + m2 * phi.b.transpose();
-        let d = &phi.d;
-        let tr = SMatrix::<f64, 9, S>::from_fn(|i, j| m2[(i, j)] * d[j]);
-        let br = SMatrix::<f64, S, S>::from_fn(|i, j| d[i] * p22[(i, j)] * d[j]);
-        let mut p = StateMat::zeros();
-        p.fixed_view_mut::<9, 9>(0, 0).copy_from(&tl);
-        p.fixed_view_mut::<9, S>(0, 9).copy_from(&tr);
-        p.fixed_view_mut::<S, 9>(9, 0).copy_from(&tr.transpose());
-        p.fixed_view_mut::<S, S>(9, 9).copy_from(&br);
-        p += qd;
-        self.p = 0.5 * (p + p.transpose());
+        let tl = m1 * phi.a.transpose() + m2 * phi.b.transpose() + q.nav;
+        let d = phi.d.fixed_rows::<SENSOR>(0);
+        let tr = SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| m2[(i, j)] * d[j] + q.nav_sensor[(i, j)]);
+        let br = SMatrix::<f64, SENSOR, SENSOR>::from_fn(|i, j| {
+            let x = d[i] * p22[(i, j)] * d[j];
+            if i == j {
+                x + q.sensor[i]
+            } else {
+                x
+            }
+        });
+        let nc = phi.a * p1c + phi.b * p2c;
+        let sc = SMatrix::<f64, SENSOR, { N - C }>::from_fn(|i, j| d[i] * p2c[(i, j)]);
+        let p = &mut self.p;
+        p.fixed_view_mut::<9, 9>(0, 0)
+            .copy_from(&(0.5 * (tl + tl.transpose())));
+        p.fixed_view_mut::<9, SENSOR>(0, 9).copy_from(&tr);
+        p.fixed_view_mut::<SENSOR, 9>(9, 0).copy_from(&tr.transpose());
+        p.fixed_view_mut::<SENSOR, SENSOR>(9, 9)
+            .copy_from(&(0.5 * (br + br.transpose())));
+        p.fixed_view_mut::<9, { N - C }>(0, C).copy_from(&nc);
+        p.fixed_view_mut::<{ N - C }, 9>(C, 0).copy_from(&nc.transpose());
+        p.fixed_view_mut::<SENSOR, { N - C }>(9, C).copy_from(&sc);
+        p.fixed_view_mut::<{ N - C }, SENSOR>(C, 9)
+            .copy_from(&sc.transpose());
     }
 
     /// Joseph-form update (Bucy & Joseph 1968; Groves Eq. 3.58). Returns the estimated error
@@ -69,7 +88,15 @@ impl Kalman {
         obs: &Observation<M>,
         gate: f64,
     ) -> (UpdateOutcome, Option<StateVec>) {
-        let ph_t = self.p * obs.h.transpose();
+        // H is sparse (an identity block, or a few velocity and attitude columns): P Hᵀ and
+        // H P Hᵀ from its non-zero columns only.
+        let mut ph_t = SMatrix::<f64, N, M>::zeros();
+        for j in 0..N {
+            let hj = obs.h.column(j);
+            if hj.iter().any(|v| *v != 0.0) {
+                ph_t += self.p.column(j) * hj.transpose();
+            }
+        }
         let s = obs.h * ph_t + obs.r;
         let s = 0.5 * (s + s.transpose());
         let Some(chol) = s.cholesky() else {
@@ -95,11 +122,11 @@ impl Kalman {
         // K = P Hᵀ S⁻¹, via the Cholesky factor: Kᵀ = S⁻¹ H P.
         let k = chol.solve(&ph_t.transpose()).transpose();
         let x = k * obs.z;
-        // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ, evaluated in its factored order without
-        // forming the dense n×n factor: B = P (I − KH)ᵀ = P − (P Hᵀ) Kᵀ, then
-        // (I − KH) B = B − K (H B). O(n²m) instead of O(n³), same products.
-        let b = self.p - ph_t * k.transpose();
-        let p = b - k * (obs.h * b) + k * obs.r * k.transpose();
+        // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ expanded with U = P Hᵀ and S = H U + R:
+        // P − K Uᵀ − U Kᵀ + K S Kᵀ = P − K Uᵀ + (K S − U) Kᵀ, two rank-M products instead of the
+        // factored form's four (the second term is what rounding leaves of the optimal gain).
+        let w = k * s - ph_t;
+        let p = self.p - k * ph_t.transpose() + w * k.transpose();
         self.p = 0.5 * (p + p.transpose());
         (
             UpdateOutcome {
@@ -158,9 +185,9 @@ mod tests {
         let a = SMatrix::<f64, 9, 9>::from_fn(|i, j| {
             ((i * 7 + j * 3) % 11) as f64 * 0.01 + if i == j { 1.0 } else { 0.0 }
         });
-        let b = SMatrix::<f64, 9, S>::from_fn(|i, j| ((i + 2 * j) % 5) as f64 * 0.02);
+        let b = SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| ((i + 2 * j) % 5) as f64 * 0.02);
         // Random-walk biases (1), decaying β states, the chain (1).
-        let d = SVector::<f64, S>::from_fn(|i, _| {
+        let d = SVector::<f64, { N - 9 }>::from_fn(|i, _| {
             if (6..9).contains(&i) {
                 0.9 + 0.01 * i as f64
             } else {
@@ -176,11 +203,16 @@ mod tests {
             }
         });
         let p0 = l * l.transpose();
-        let qd = StateMat::from_diagonal_element(1e-3);
+        let q = DiscreteNoise {
+            nav: SMatrix::<f64, 9, 9>::from_diagonal_element(1e-3),
+            nav_sensor: SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| 1e-5 * (i + j) as f64),
+            sensor: SVector::<f64, SENSOR>::from_element(1e-3),
+        };
+        let qd = q.full();
         let mut dense = Kalman::new(p0);
         dense.predict(&phi.full(), &qd);
         let mut blocks = Kalman::new(p0);
-        blocks.predict_blocks(&phi, &qd);
+        blocks.predict_blocks(&phi, &q);
         assert!((dense.p - blocks.p).abs().max() < 1e-12 * dense.p.abs().max());
     }
 }

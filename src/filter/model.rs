@@ -48,9 +48,12 @@ pub type StateVec = SVector<f64, N>;
 /// The states after the navigation errors (sensor errors and the chain), which evolve only by
 /// themselves: `Φ`'s lower-right block (see [`Transition`]).
 pub const S: usize = N - 9;
-/// `Φ`'s upper-right block: how the sensor errors (and the chain, not at all) drive the navigation
-/// errors.
-pub type NavSensor = SMatrix<f64, 9, S>;
+/// The sensor errors that drive the navigation errors (accelerometer bias, gyro bias, `β`); the
+/// chain's three states after them drive nothing.
+pub const SENSOR: usize = 9;
+/// `Φ`'s upper-right block over the [`SENSOR`] columns: how the sensor errors drive the
+/// navigation errors (the chain's columns are zero).
+pub type NavSensor = SMatrix<f64, 9, SENSOR>;
 /// Noise inputs: gyro white noise, accelerometer white noise, gyro-bias and accel-bias drive,
 /// Gauss–Markov gyro-bias drive.
 pub type NoiseMat = SMatrix<f64, N, 15>;
@@ -115,13 +118,9 @@ impl ProcessNoise {
     }
 }
 
-fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
-
-/// The system matrix `F` at a navigation state with navigation-frame specific force `f_n`; the
-/// `β` states decay at the rates of `noise`.
-pub fn system_matrix(nav: &NavState, f_n: &Vector3<f64>, noise: &ProcessNoise) -> StateMat {
+/// The navigation-error block `F₁` (9 × 9) of `F` and the attitude `C_b^n` it was built at (the
+/// one rotation matrix of an epoch: the sensor-error coupling and the noise use it too).
+pub fn navigation_system(nav: &NavState, f_n: &Vector3<f64>) -> (SMatrix<f64, 9, 9>, Matrix3<f64>) {
     let p = &nav.position;
     let v = &nav.velocity;
     let lat = p.latitude;
@@ -184,23 +183,44 @@ pub fn system_matrix(nav: &NavState, f_n: &Vector3<f64>, noise: &ProcessNoise) -
     let mut m_g = Matrix3::zeros();
     m_g[(2, 2)] = -earth::gravity_height_gradient(lat, p.height);
 
-    let v_x = skew(v);
-    let mut f = StateMat::zeros();
+    let v_x = v.cross_matrix();
+    let mut f = SMatrix::<f64, 9, 9>::zeros();
     f.fixed_view_mut::<3, 3>(POS, POS).copy_from(&m_pp);
     f.fixed_view_mut::<3, 3>(POS, VEL).copy_from(&m_pv);
     f.fixed_view_mut::<3, 3>(VEL, POS)
         .copy_from(&(v_x * (2.0 * m_ie_p + m_en_p) + m_g));
     f.fixed_view_mut::<3, 3>(VEL, VEL)
-        .copy_from(&(-skew(&(2.0 * w_ie + w_en)) + v_x * m_en_v));
-    f.fixed_view_mut::<3, 3>(VEL, ATT).copy_from(&skew(f_n));
-    f.fixed_view_mut::<3, 3>(VEL, ACC).copy_from(&c_bn);
+        .copy_from(&(-(2.0 * w_ie + w_en).cross_matrix() + v_x * m_en_v));
+    f.fixed_view_mut::<3, 3>(VEL, ATT)
+        .copy_from(&f_n.cross_matrix());
     f.fixed_view_mut::<3, 3>(ATT, POS)
         .copy_from(&(m_ie_p + m_en_p));
     f.fixed_view_mut::<3, 3>(ATT, VEL).copy_from(&m_en_v);
     f.fixed_view_mut::<3, 3>(ATT, ATT)
-        .copy_from(&(-skew(&w_in)));
-    f.fixed_view_mut::<3, 3>(ATT, GYR).copy_from(&(-c_bn));
-    f.fixed_view_mut::<3, 3>(ATT, GM).copy_from(&(-c_bn));
+        .copy_from(&(-w_in.cross_matrix()));
+    (f, c_bn)
+}
+
+/// `F₂` restricted to the sensor errors that drive the navigation errors ([`SENSOR`] columns:
+/// accelerometer bias, gyro bias, `β`): `C_b^n` into the velocity rows, `−C_b^n` twice into the
+/// attitude rows.
+fn sensor_coupling(c_bn: &Matrix3<f64>) -> NavSensor {
+    let mut f2 = NavSensor::zeros();
+    f2.fixed_view_mut::<3, 3>(VEL, ACC - 9).copy_from(c_bn);
+    f2.fixed_view_mut::<3, 3>(ATT, GYR - 9).copy_from(&(-c_bn));
+    f2.fixed_view_mut::<3, 3>(ATT, GM - 9).copy_from(&(-c_bn));
+    f2
+}
+
+/// The system matrix `F` at a navigation state with navigation-frame specific force `f_n`; the
+/// `β` states decay at the rates of `noise`. The dense form, for tests and references: the
+/// engine builds `Φ` from the blocks ([`Transition::at`]).
+pub fn system_matrix(nav: &NavState, f_n: &Vector3<f64>, noise: &ProcessNoise) -> StateMat {
+    let (f1, c_bn) = navigation_system(nav, f_n);
+    let mut f = StateMat::zeros();
+    f.fixed_view_mut::<9, 9>(0, 0).copy_from(&f1);
+    f.fixed_view_mut::<9, SENSOR>(0, 9)
+        .copy_from(&sensor_coupling(&c_bn));
     for (k, r) in noise.gm_rate().into_iter().enumerate() {
         f[(GM + k, GM + k)] = -r;
     }
@@ -225,9 +245,9 @@ pub fn noise_input(nav: &NavState) -> NoiseMat {
 
 /// The transition matrix in its block form: the sensor errors drive the navigation errors and
 /// are driven by nothing but themselves, and the chain error stands still, so
-/// `Φ = [[A, B], [0, D]]` with `A` 9×9 (navigation errors), `B` 9×[`S`] (sensor-error coupling;
-/// zero for the chain) and `D` diagonal (1 for the random-walk biases and the chain, the decay
-/// for the `β` states).
+/// `Φ = [[A, B, 0], [0, D, 0], [0, 0, I]]` with `A` 9×9 (navigation errors), `B` 9×[`SENSOR`]
+/// (sensor-error coupling) and `D` diagonal (1 for the random-walk biases and the chain, the
+/// decay for the `β` states; [`S`] entries, the chain's last).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transition {
     pub a: SMatrix<f64, 9, 9>,
@@ -236,11 +256,43 @@ pub struct Transition {
 }
 
 impl Transition {
-    /// `Φ ≈ I + FΔt + (FΔt)²/2` from `F = [[F₁, F₂], [0, F₃]]`, `F₃` diagonal.
+    /// `Φ ≈ I + FΔt + (FΔt)²/2` from `F = [[F₁, F₂], [0, F₃]]`, `F₃` diagonal (the chain's
+    /// columns of `F₂` are zero).
     pub fn from_system(f: &StateMat, dt: f64) -> Self {
-        let f1 = f.fixed_view::<9, 9>(0, 0) * dt;
-        let f2 = f.fixed_view::<9, S>(0, 9) * dt;
-        let f3 = f.fixed_view::<S, S>(9, 9).diagonal() * dt;
+        let f1 = f.fixed_view::<9, 9>(0, 0).into_owned();
+        let f2 = f.fixed_view::<9, SENSOR>(0, 9).into_owned();
+        let f3 = f.fixed_view::<S, S>(9, 9).diagonal();
+        Self::from_blocks(&f1, &f2, &f3, dt)
+    }
+
+    /// `Φ` at a navigation state from `F`'s blocks, never the dense `F`; also returns the
+    /// attitude matrix `C_b^n` it was built at.
+    pub fn at(
+        nav: &NavState,
+        f_n: &Vector3<f64>,
+        noise: &ProcessNoise,
+        dt: f64,
+    ) -> (Self, Matrix3<f64>) {
+        let (f1, c_bn) = navigation_system(nav, f_n);
+        let mut f3 = SVector::<f64, S>::zeros();
+        for (k, r) in noise.gm_rate().into_iter().enumerate() {
+            f3[GM - 9 + k] = -r;
+        }
+        (
+            Self::from_blocks(&f1, &sensor_coupling(&c_bn), &f3, dt),
+            c_bn,
+        )
+    }
+
+    fn from_blocks(
+        f1: &SMatrix<f64, 9, 9>,
+        f2: &NavSensor,
+        f3: &SVector<f64, S>,
+        dt: f64,
+    ) -> Self {
+        let f1 = f1 * dt;
+        let f2 = f2 * dt;
+        let f3 = f3 * dt;
         let f2_f3 = NavSensor::from_fn(|i, j| f2[(i, j)] * f3[j]);
         Transition {
             a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * f1 * f1,
@@ -252,7 +304,7 @@ impl Transition {
     pub fn full(&self) -> StateMat {
         let mut phi = StateMat::zeros();
         phi.fixed_view_mut::<9, 9>(0, 0).copy_from(&self.a);
-        phi.fixed_view_mut::<9, S>(0, 9).copy_from(&self.b);
+        phi.fixed_view_mut::<9, SENSOR>(0, 9).copy_from(&self.b);
         for k in 0..S {
             phi[(9 + k, 9 + k)] = self.d[k];
         }
@@ -262,6 +314,31 @@ impl Transition {
     /// The decay of the `β` states over the step (their nominal values decay with them).
     pub fn gm_decay(&self) -> Vector3<f64> {
         self.d.fixed_rows::<3>(GM - 9).into_owned()
+    }
+}
+
+/// `Q_d` in the blocks that are not zero: the navigation errors' (9 × 9), their cross-covariance
+/// with the [`SENSOR`] states (9 × 9), and the sensor states' diagonal. The chain has no noise
+/// between connections.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscreteNoise {
+    pub nav: SMatrix<f64, 9, 9>,
+    pub nav_sensor: NavSensor,
+    pub sensor: SVector<f64, SENSOR>,
+}
+
+impl DiscreteNoise {
+    pub fn full(&self) -> StateMat {
+        let mut q = StateMat::zeros();
+        q.fixed_view_mut::<9, 9>(0, 0).copy_from(&self.nav);
+        q.fixed_view_mut::<9, SENSOR>(0, 9)
+            .copy_from(&self.nav_sensor);
+        q.fixed_view_mut::<SENSOR, 9>(9, 0)
+            .copy_from(&self.nav_sensor.transpose());
+        for k in 0..SENSOR {
+            q[(9 + k, 9 + k)] = self.sensor[k];
+        }
+        q
     }
 }
 
@@ -296,7 +373,7 @@ pub fn discrete_noise(
     noise: &ProcessNoise,
     c_bn: &Matrix3<f64>,
     dt: f64,
-) -> StateMat {
+) -> DiscreteNoise {
     let d = noise_diagonal(noise);
     let mut nav = SMatrix::<f64, 9, 9>::from_diagonal(&d.fixed_rows::<9>(0).into_owned());
     if !noise.is_isotropic() {
@@ -309,24 +386,21 @@ pub fn discrete_noise(
         nav.fixed_view_mut::<3, 3>(VEL, VEL)
             .copy_from(&block(noise.accel_vrw, &noise.accel_axis_scale));
     }
-    let sensor = d.fixed_rows::<S>(9).into_owned();
+    let sensor = d.fixed_rows::<SENSOR>(9).into_owned();
     // Position has no noise of its own: only velocity and attitude columns of A take part.
     let a_driven = phi.a.fixed_columns::<6>(VEL);
     let nav_driven = nav.fixed_view::<6, 6>(VEL, VEL);
     let b_scaled = NavSensor::from_fn(|i, j| phi.b[(i, j)] * sensor[j]);
     let top_left = (a_driven * nav_driven) * a_driven.transpose() + b_scaled * phi.b.transpose();
     let top_right = NavSensor::from_fn(|i, j| b_scaled[(i, j)] * phi.d[j]);
-    let mut q = StateMat::zeros();
-    q.fixed_view_mut::<9, 9>(0, 0)
-        .copy_from(&(0.5 * (top_left + nav) * dt));
-    q.fixed_view_mut::<9, S>(0, 9)
-        .copy_from(&(0.5 * top_right * dt));
-    q.fixed_view_mut::<S, 9>(9, 0)
-        .copy_from(&(0.5 * top_right.transpose() * dt));
-    for k in 0..S {
-        q[(9 + k, 9 + k)] = 0.5 * (phi.d[k] * phi.d[k] + 1.0) * sensor[k] * dt;
+    let q11 = 0.5 * (top_left + nav) * dt;
+    DiscreteNoise {
+        nav: 0.5 * (q11 + q11.transpose()),
+        nav_sensor: 0.5 * top_right * dt,
+        sensor: SVector::<f64, SENSOR>::from_fn(|k, _| {
+            0.5 * (phi.d[k] * phi.d[k] + 1.0) * sensor[k] * dt
+        }),
     }
-    0.5 * (q + q.transpose())
 }
 
 /// `Φ ≈ I + FΔt + (FΔt)²/2` and `Q_d ≈ ½(Φ G Q Gᵀ Φᵀ + G Q Gᵀ) Δt` in full (the reference the
@@ -390,7 +464,7 @@ mod tests {
             };
             let (phi, qd) = discretize(&f, &noise_input(&nav), &noise, 0.1);
             assert!((t.full() - phi).abs().max() < 1e-15);
-            let block = discrete_noise(&t, &noise, &c_bn, 0.1);
+            let block = discrete_noise(&t, &noise, &c_bn, 0.1).full();
             assert!((block - qd).abs().max() < 1e-20, "{gs:?} {acs:?}");
             // Positive semidefinite, as a covariance must be (the ½(ΦD + DΦᵀ)Δt form is not:
             // it has position–velocity terms without position ones).

@@ -69,20 +69,7 @@ impl SurveyAngles {
 
     /// `C_n^b`: rows are the body axes in ENU (module docs).
     pub fn c_nb(&self) -> Matrix3<f64> {
-        let (si, ci) = self.inclination.sin_cos();
-        let (sa, ca) = self.azimuth.sin_cos();
-        let (st, ct) = self.toolface.sin_cos();
-        Matrix3::new(
-            ct * ca - st * sa * ci,
-            -ct * sa - st * ca * ci,
-            -st * si,
-            sa * si,
-            ca * si,
-            -ci,
-            st * ca + ct * sa * ci,
-            -st * sa + ct * ca * ci,
-            ct * si,
-        )
+        AngleTrig::of(self).c_nb()
     }
 
     /// `C_b^n = (C_n^b)ᵀ`: rotates body vectors into ENU.
@@ -147,9 +134,81 @@ impl SurveyAngles {
         azimuth_rate: f64,
         toolface_rate: f64,
     ) -> Vector3<f64> {
-        let (si, ci) = self.inclination.sin_cos();
-        let (sa, ca) = self.azimuth.sin_cos();
-        let (st, ct) = self.toolface.sin_cos();
+        AngleTrig::of(self).body_rate(inclination_rate, azimuth_rate, toolface_rate)
+    }
+}
+
+/// The sines and cosines of one set of survey angles, taken once for everything built from them
+/// (`C_n^b`, its rates, the hole direction): the trajectory generator evaluates all three at
+/// every quadrature node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AngleTrig {
+    pub si: f64,
+    pub ci: f64,
+    pub sa: f64,
+    pub ca: f64,
+    pub st: f64,
+    pub ct: f64,
+}
+
+impl AngleTrig {
+    pub fn of(angles: &SurveyAngles) -> Self {
+        let (si, ci) = angles.inclination.sin_cos();
+        let (sa, ca) = angles.azimuth.sin_cos();
+        let (st, ct) = angles.toolface.sin_cos();
+        AngleTrig {
+            si,
+            ci,
+            sa,
+            ca,
+            st,
+            ct,
+        }
+    }
+
+    /// `C_n^b` ([`SurveyAngles::c_nb`]).
+    pub fn c_nb(&self) -> Matrix3<f64> {
+        let AngleTrig {
+            si,
+            ci,
+            sa,
+            ca,
+            st,
+            ct,
+        } = *self;
+        Matrix3::new(
+            ct * ca - st * sa * ci,
+            -ct * sa - st * ca * ci,
+            -st * si,
+            sa * si,
+            ca * si,
+            -ci,
+            st * ca + ct * sa * ci,
+            -st * sa + ct * ca * ci,
+            ct * si,
+        )
+    }
+
+    /// The hole direction ([`hole_direction_enu`]).
+    pub fn hole_direction_enu(&self) -> Vector3<f64> {
+        Vector3::new(self.si * self.sa, self.si * self.ca, -self.ci)
+    }
+
+    /// `ω_nb^b` ([`SurveyAngles::body_rate`]).
+    pub fn body_rate(
+        &self,
+        inclination_rate: f64,
+        azimuth_rate: f64,
+        toolface_rate: f64,
+    ) -> Vector3<f64> {
+        let AngleTrig {
+            si,
+            ci,
+            sa,
+            ca,
+            st,
+            ct,
+        } = *self;
         let d_di = Matrix3::new(
             st * sa * si,
             st * ca * si,

@@ -22,7 +22,7 @@ pub mod turntable;
 pub mod vibration;
 
 use crate::error::{check_positive, check_range, ParamError};
-use crate::nav::angles::{hole_direction_enu, wrap_2pi, wrap_pi, SurveyAngles};
+use crate::nav::angles::{wrap_2pi, wrap_pi, AngleTrig, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
@@ -284,6 +284,8 @@ pub struct Trajectory {
 struct Kinematics {
     depth: DepthState,
     angles: SurveyAngles,
+    /// Their sines and cosines (taken once per instant).
+    trig: AngleTrig,
     /// rad/s.
     toolface_rate: f64,
     velocity: Vector3<f64>,
@@ -423,7 +425,10 @@ impl Trajectory {
             k: 0,
             latitude: self.start.latitude,
             longitude: self.start.longitude,
-            rate_at_start: Self::position_rate(&self.kinematics(0.0), self.start.latitude),
+            rate_at_start: {
+                let k = self.kinematics(0.0);
+                Self::position_rate(&k, &earth::Local::at(self.start.latitude, k.height))
+            },
             next_stop: 1,
         }
     }
@@ -453,14 +458,16 @@ impl Trajectory {
         let (toolface, toolface_rate) = self.toolface(t);
         let inc = self.inc0 + self.build * depth.md;
         let azi = self.azi0 + self.turn * depth.md;
-        let (si, ci) = inc.sin_cos();
-        let (sa, ca) = azi.sin_cos();
-        let u = hole_direction_enu(inc, azi);
+        let angles = SurveyAngles::new(inc, azi, toolface);
+        let trig = AngleTrig::of(&angles);
+        let AngleTrig { si, ci, sa, ca, .. } = trig;
+        let u = trig.hole_direction_enu();
         let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
             + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
         let mut k = Kinematics {
             depth,
-            angles: SurveyAngles::new(inc, azi, toolface),
+            angles,
+            trig,
             toolface_rate,
             velocity: depth.speed * u,
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
@@ -489,27 +496,23 @@ impl Trajectory {
         md * (self.inc0 + x).cos() * sinc
     }
 
-    /// `(L̇, λ̇)` for the kinematics `k` at latitude `lat`.
-    fn position_rate(k: &Kinematics, lat: f64) -> (f64, f64) {
-        let p = Position {
-            latitude: lat,
-            longitude: 0.0,
-            height: k.height,
-        };
-        let r = p.rate(&k.velocity);
+    /// `(L̇, λ̇)` for the kinematics `k` with the Earth quantities `loc` at its point.
+    fn position_rate(k: &Kinematics, loc: &earth::Local) -> (f64, f64) {
+        let r = loc.position_rate(&k.velocity);
         (r.x, r.y)
     }
 
-    /// Body angular rate `ω_ib^b` and specific force `f^b` for the kinematics `k` at latitude `lat`.
-    fn sensors(&self, k: &Kinematics, lat: f64) -> (Vector3<f64>, Vector3<f64>) {
-        let w_ie = earth::earth_rate_enu(lat);
-        let w_en = earth::transport_rate_enu(lat, k.height, &k.velocity);
-        let f_n =
-            k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - earth::gravity_enu(lat, k.height);
-        let c_nb = k.angles.c_nb();
+    /// Body angular rate `ω_ib^b` and specific force `f^b` for the kinematics `k` with the Earth
+    /// quantities `loc` at its point.
+    fn sensors(&self, k: &Kinematics, loc: &earth::Local) -> (Vector3<f64>, Vector3<f64>) {
+        let w_ie = loc.earth_rate();
+        let w_en = loc.transport_rate(&k.velocity);
+        let gravity = Vector3::new(0.0, 0.0, -loc.g);
+        let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
+        let c_nb = k.trig.c_nb();
         let speed = k.depth.speed;
         let w_nb = k
-            .angles
+            .trig
             .body_rate(self.build * speed, self.turn * speed, k.toolface_rate);
         (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
     }
@@ -579,18 +582,18 @@ impl EpochCursor {
         let (mut dl, mut dn) = (0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
             let k = tr.kinematics(t0 + x * dt);
-            let lat = l0 + rate0 * x * dt;
-            let (a, b) = Trajectory::position_rate(&k, lat);
+            let loc = earth::Local::at(l0 + rate0 * x * dt, k.height);
+            let (a, b) = Trajectory::position_rate(&k, &loc);
             dl += w * a;
             dn += w * b;
-            let (g, f) = tr.sensors(&k, lat);
+            let (g, f) = tr.sensors(&k, &loc);
             gyro += w * g;
             accel += w * f;
         }
         let l1 = l0 + dl * dt;
         let n1 = n0 + dn * dt;
         let end = tr.kinematics(t1);
-        self.rate_at_start = Trajectory::position_rate(&end, l1);
+        self.rate_at_start = Trajectory::position_rate(&end, &earth::Local::at(l1, end.height));
 
         let mut connection = false;
         let (stop_start, _) = tr.profile.stop_window(self.next_stop);
