@@ -121,6 +121,15 @@ impl RunMaxima {
         self.seen_connection
     }
 
+    /// Includes an error whose epoch is (`after_first_connection`) or is not after the first
+    /// connection, for passes that do not run forwards (the smoother's).
+    pub fn include_at(&mut self, e: &NavError, after_first_connection: bool) {
+        self.whole_run.include(e);
+        if after_first_connection {
+            self.after_first_connection.include(e);
+        }
+    }
+
     pub fn include(&mut self, e: &NavError, truth: &TruthSample) {
         self.seen_connection |= truth.connection;
         self.whole_run.include(e);

@@ -36,14 +36,8 @@ pub fn monte_carlo<S>(
 where
     S: FnMut(&ImuSample) -> ImuSample,
 {
-    // A vibrating tool vibrates differently in every realisation: each run generates its own
-    // well then (≈ 0.3 s); otherwise all runs share one.
-    let vibrates = trajectory.vibration().is_some();
-    let shared: Vec<_> = if vibrates {
-        Vec::new()
-    } else {
-        trajectory.epochs().collect()
-    };
+    // Every run streams its own well as its engine consumes it, so a run's memory does not grow
+    // with its length (a vibrating tool also vibrates differently in every realisation).
     let jobs: Vec<(usize, u64)> = (0..methods.len())
         .flat_map(|m| seeds.iter().map(move |&s| (m, s)))
         .collect();
@@ -51,14 +45,9 @@ where
         .par_iter()
         .map(|&(m, seed)| {
             let own = trajectory.with_vibration_seed(seed);
-            let epochs: Box<dyn Iterator<Item = _>> = if vibrates {
-                Box::new(own.epochs())
-            } else {
-                Box::new(shared.iter().copied())
-            };
             let r = run_method_smoothed_on(
                 &own,
-                epochs,
+                own.epochs(),
                 methods[m],
                 tuning,
                 make_sensor(seed),

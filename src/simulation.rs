@@ -318,7 +318,7 @@ pub fn run_method_smoothed_on(
         final_error = NavError::with_angles(&sol.nav, &sol.angles, t);
         maxima.include(&final_error, t);
         if smooth {
-            if engine.history().len() > epoch_truth.len() {
+            if engine.history_len() > epoch_truth.len() {
                 epoch_truth.push((*t, sol.angles));
             } else if t.connection {
                 // A station update on an epoch boundary lands in the previous epoch's record,
@@ -349,26 +349,41 @@ pub fn run_method_smoothed_on(
         }
     }
     let smoothed = if smooth {
-        let history = engine.take_history();
-        let smoothed = crate::smoother::smooth(&history).map_err(RunError::Smoother)?;
+        let history = engine.take_history().expect("recorded since the start");
+        // The smoother hands its epochs from the last to the first; the maxima after the first
+        // connection count from that epoch on, as in the filter's forward pass.
+        let first_connection = epoch_truth
+            .iter()
+            .position(|(t, _)| t.connection)
+            .unwrap_or(epoch_truth.len());
         let mut run = SmoothedRun {
             maxima: RunMaxima::default(),
             final_error: NavError::default(),
             stations: Vec::new(),
             filter_maxima_at_epochs: RunMaxima::default(),
         };
-        for ((s, f), (t, filter_angles)) in smoothed.iter().zip(&history).zip(&epoch_truth) {
+        let mut last = true;
+        crate::smoother::smooth_each(&history, |k, s| {
+            let Some((t, filter_angles)) = epoch_truth.get(k) else {
+                return;
+            };
             let angles = SurveyAngles::from_q_bn(&s.nav.attitude, filter_angles.azimuth);
             let error = NavError::with_angles(&s.nav, &angles, t);
-            run.maxima.include(&error, t);
-            run.final_error = error;
-            run.filter_maxima_at_epochs
-                .include(&NavError::with_angles(&f.nav, filter_angles, t), t);
+            let after = k >= first_connection;
+            run.maxima.include_at(&error, after);
+            if last {
+                run.final_error = error;
+                last = false;
+            }
+            let filter_error = NavError::with_angles(history.filter_nav(k), filter_angles, t);
+            run.filter_maxima_at_epochs.include_at(&filter_error, after);
             if t.connection {
                 run.stations
                     .push(station_check(&s.nav, &angles, error, t, &s.p));
             }
-        }
+        })
+        .map_err(RunError::Smoother)?;
+        run.stations.reverse();
         Some(run)
     } else {
         None

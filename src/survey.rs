@@ -20,7 +20,9 @@
 
 use crate::aiding::{self, NonHolonomic, PipeSpeed, StationAlongHole, StationPosition, Zupt};
 use crate::error::ParamError;
+use crate::filter::error_state::SensorEstimates;
 use crate::filter::kalman::chi2_gate_9999;
+use crate::filter::smoother::{History, Propagation};
 use crate::filter::model::{self, StateMat, StateVec, ACC, ATT, CHAIN, GM, GYR, POS, VEL};
 use crate::filter::{Kalman, Observation, ProcessNoise};
 use crate::nav::angles::SurveyAngles;
@@ -29,7 +31,7 @@ use crate::nav::earth::{self, Position};
 use crate::nav::{NavState, Strapdown};
 use crate::scenario::VibrationParams;
 use crate::sensor::{ImuSample, SensorErrorParams};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use std::fmt;
 use std::str::FromStr;
 
@@ -435,46 +437,7 @@ pub struct StationRecord {
     pub mcm_position: Position,
 }
 
-/// One filter epoch as the fixed-interval smoother needs it ([`crate::smoother`]).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FilterEpoch {
-    /// Transition of the error state from the previous epoch to this one (identity at the start).
-    pub phi: StateMat,
-    /// Covariance predicted to this epoch, before its updates.
-    pub p_predicted: StateMat,
-    /// Covariance after this epoch's updates.
-    pub p_updated: StateMat,
-    /// The sum of the error estimates fed back at this epoch (zero without updates): the
-    /// predicted error relative to the corrected state is `correction` plus what remains.
-    pub correction: StateVec,
-    /// The corrected state at this epoch (what the filter reports).
-    pub nav: NavState,
-    pub accel_bias: Vector3<f64>,
-    pub gyro_bias: Vector3<f64>,
-    /// The estimate of the FOGs' bias instability `β` (rad/s).
-    pub gyro_gm: Vector3<f64>,
-}
-
-/// Removes an estimated error `x` (the [`crate::filter::model`] definitions: estimate − truth)
-/// from a navigation state and adds it to the bias estimates. The filter's feedback and the
-/// smoother's correction both use it.
-pub fn correct(
-    nav: &mut NavState,
-    accel_bias: &mut Vector3<f64>,
-    gyro_bias: &mut Vector3<f64>,
-    gyro_gm: &mut Vector3<f64>,
-    x: &StateVec,
-) {
-    nav.position.latitude -= x[POS];
-    nav.position.longitude -= x[POS + 1];
-    nav.position.height -= x[POS + 2];
-    nav.velocity -= x.fixed_rows::<3>(VEL);
-    nav.attitude =
-        UnitQuaternion::from_scaled_axis(x.fixed_rows::<3>(ATT).into_owned()) * nav.attitude;
-    *accel_bias += x.fixed_rows::<3>(ACC);
-    *gyro_bias += x.fixed_rows::<3>(GYR);
-    *gyro_gm += x.fixed_rows::<3>(GM);
-}
+pub use crate::filter::error_state::correct;
 
 /// The aiding σ of [`FilterTuning`] (ZUPT, NHC, pipe speed) are those of measurements taken at
 /// this rate (Hz). The filter applies them at its own rate with the variance scaled by
@@ -568,7 +531,7 @@ pub struct Engine {
     events: Vec<EngineEvent>,
     /// The filter epochs kept for the smoother, when asked for (not part of the FMU state).
     #[serde(skip)]
-    history: Option<Vec<FilterEpoch>>,
+    history: Option<History>,
     counts: EventCounts,
 }
 
@@ -769,9 +732,10 @@ impl Engine {
         // The estimate decays with its model, so the error state β follows Φ's decay too.
         self.gyro_gm.component_mul_assign(&phi.gm_decay());
         if self.history.is_some() {
-            let record = self.epoch_record(phi.full());
+            let estimates = self.estimates();
+            let p = self.kf.p;
             if let Some(h) = self.history.as_mut() {
-                h.push(record);
+                h.open_epoch(Propagation { nav, f_n, dt }, &p, &nav, &estimates);
             }
         }
         self.pending = 0;
@@ -954,14 +918,8 @@ impl Engine {
         let mut block = self.kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
         block += q;
         self.sigmas = None;
-        if let Some(last) = self.history.as_mut().and_then(|h| h.last_mut()) {
-            debug_assert!(
-                last.p_predicted == last.p_updated && last.correction == StateVec::zeros()
-            );
-            for p in [&mut last.p_predicted, &mut last.p_updated] {
-                let mut block = p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
-                block += q;
-            }
+        if let Some(h) = self.history.as_mut() {
+            h.chain_noise(q);
         }
     }
 
@@ -983,7 +941,12 @@ impl Engine {
                 self.counts.updates_accepted += 1;
                 self.sigmas = None;
                 self.feed_back(&x);
-                self.refresh_record();
+                if self.history.is_some() {
+                    let (nav, estimates) = (*self.ins.state(), self.estimates());
+                    if let Some(h) = self.history.as_mut() {
+                        h.update(obs, &x, &nav, &estimates);
+                    }
+                }
             }
             None => {
                 self.counts.updates_rejected += 1;
@@ -1013,59 +976,40 @@ impl Engine {
             self.chain.longitude -= x[CHAIN] / (loc.rnh * loc.cos_lat);
             self.chain.height -= x[CHAIN + 2];
         }
-        if let Some(h) = self.history.as_mut() {
-            if let Some(last) = h.last_mut() {
-                last.correction += x;
-            }
-        }
     }
 
-    /// Starts keeping every filter epoch for the smoother ([`crate::smoother`]); from the
-    /// current state on. Costs ≈ 11 kB per epoch (three 21 × 21 matrices; ≈ 560 MB for the standard run at 10 Hz).
+    /// Starts keeping every filter epoch for the smoother ([`crate::filter::smoother`]), from
+    /// the current state on; a few hundred bytes per epoch ([`History`]).
     pub fn record_history(&mut self) {
         if self.history.is_none() {
-            self.history = Some(vec![self.epoch_record(StateMat::identity())]);
+            self.history = Some(History::new(
+                self.tuning.process,
+                &self.kf.p,
+                self.ins.state(),
+                &self.estimates(),
+            ));
         }
     }
 
-    /// The recorded filter epochs (empty unless [`Engine::record_history`] was called).
-    pub fn history(&self) -> &[FilterEpoch] {
-        self.history.as_deref().unwrap_or(&[])
+    /// Filter epochs recorded so far (0 unless [`Engine::record_history`] was called).
+    pub fn history_len(&self) -> usize {
+        self.history.as_ref().map_or(0, History::len)
     }
 
-    /// Takes the recorded epochs, leaving the recording on but empty.
-    pub fn take_history(&mut self) -> Vec<FilterEpoch> {
-        self.history
-            .as_mut()
-            .map(std::mem::take)
-            .unwrap_or_default()
+    /// Takes the recorded epochs, leaving the recording on from the current state.
+    pub fn take_history(&mut self) -> Option<History> {
+        let taken = self.history.take();
+        if taken.is_some() {
+            self.record_history();
+        }
+        taken
     }
 
-    fn epoch_record(&self, phi: StateMat) -> FilterEpoch {
-        FilterEpoch {
-            phi,
-            p_predicted: self.kf.p,
-            p_updated: self.kf.p,
-            correction: StateVec::zeros(),
-            nav: *self.ins.state(),
-            accel_bias: self.accel_bias,
-            gyro_bias: self.gyro_bias,
+    fn estimates(&self) -> SensorEstimates {
+        SensorEstimates {
+            accel: self.accel_bias,
+            gyro: self.gyro_bias,
             gyro_gm: self.gyro_gm,
-        }
-    }
-
-    /// After an update: the epoch's record holds the corrected state and its covariance.
-    fn refresh_record(&mut self) {
-        if self.history.is_some() {
-            let nav = *self.ins.state();
-            let (p, ab, gb, gm) = (self.kf.p, self.accel_bias, self.gyro_bias, self.gyro_gm);
-            if let Some(last) = self.history.as_mut().and_then(|h| h.last_mut()) {
-                last.p_updated = p;
-                last.nav = nav;
-                last.accel_bias = ab;
-                last.gyro_bias = gb;
-                last.gyro_gm = gm;
-            }
         }
     }
 
