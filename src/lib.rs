@@ -6,6 +6,7 @@
 //! The numerical core knows nothing of files or the command line; the `fogmwd` binary does.
 
 pub mod aiding;
+pub mod engine;
 pub mod error;
 pub mod evaluate;
 pub mod filter;
@@ -18,7 +19,6 @@ pub mod sensor;
 pub mod simulation;
 pub mod smoother;
 pub mod survey;
-pub mod tuning;
 pub mod wellpath;
 
 pub use error::ParamError;

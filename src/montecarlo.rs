@@ -9,6 +9,10 @@ use crate::simulation::{run_method_smoothed_on, MethodRun, Perturbations, RunErr
 use crate::survey::{FilterTuning, Method};
 use rayon::prelude::*;
 
+/// Longest well (samples) a Monte Carlo generates once for all its runs (the standard 5100 s
+/// well has 510,000): beyond it each run streams its own.
+pub const SHARED_EPOCHS_MAX: usize = 600_000;
+
 /// What each run keeps besides its maxima and stations.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RunOptions {
@@ -36,8 +40,14 @@ pub fn monte_carlo<S>(
 where
     S: FnMut(&ImuSample) -> ImuSample,
 {
-    // Every run streams its own well as its engine consumes it, so a run's memory does not grow
-    // with its length (a vibrating tool also vibrates differently in every realisation).
+    // A well of up to SHARED_EPOCHS_MAX samples is generated once and shared by all runs (about
+    // 200 bytes a sample); a longer one, or a vibrating tool's (it vibrates differently in every
+    // realisation), is streamed by each run as its engine consumes it, so memory does not grow
+    // with the run's length.
+    let shared: Option<Vec<_>> = (trajectory.vibration().is_none()
+        && trajectory.len() <= SHARED_EPOCHS_MAX
+        && methods.len() * seeds.len() > 1)
+        .then(|| trajectory.epochs().collect());
     let jobs: Vec<(usize, u64)> = (0..methods.len())
         .flat_map(|m| seeds.iter().map(move |&s| (m, s)))
         .collect();
@@ -45,9 +55,13 @@ where
         .par_iter()
         .map(|&(m, seed)| {
             let own = trajectory.with_vibration_seed(seed);
+            let epochs: Box<dyn Iterator<Item = _>> = match &shared {
+                Some(epochs) => Box::new(epochs.iter().copied()),
+                None => Box::new(own.epochs()),
+            };
             let r = run_method_smoothed_on(
                 &own,
-                own.epochs(),
+                epochs,
                 methods[m],
                 tuning,
                 make_sensor(seed),

@@ -142,11 +142,7 @@ impl LocalMetres {
 
     /// `(δE, δN, δU)` → `(δL, δλ, δh)`.
     pub fn to_geodetic(&self, enu: &Vector3<f64>) -> Vector3<f64> {
-        Vector3::new(
-            enu.y / self.north_per_rad,
-            enu.x / self.east_per_rad,
-            enu.z,
-        )
+        Vector3::new(enu.y / self.north_per_rad, enu.x / self.east_per_rad, enu.z)
     }
 
     /// The matrix `T` of [`LocalMetres::to_enu`] (ENU = T · geodetic).

@@ -55,7 +55,8 @@ impl Kalman {
         let m2 = phi.a * p12 + phi.b * p22;
         let tl = m1 * phi.a.transpose() + m2 * phi.b.transpose() + q.nav;
         let d = phi.d.fixed_rows::<SENSOR>(0);
-        let tr = SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| m2[(i, j)] * d[j] + q.nav_sensor[(i, j)]);
+        let tr =
+            SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| m2[(i, j)] * d[j] + q.nav_sensor[(i, j)]);
         let br = SMatrix::<f64, SENSOR, SENSOR>::from_fn(|i, j| {
             let x = d[i] * p22[(i, j)] * d[j];
             if i == j {
@@ -70,11 +71,13 @@ impl Kalman {
         p.fixed_view_mut::<9, 9>(0, 0)
             .copy_from(&(0.5 * (tl + tl.transpose())));
         p.fixed_view_mut::<9, SENSOR>(0, 9).copy_from(&tr);
-        p.fixed_view_mut::<SENSOR, 9>(9, 0).copy_from(&tr.transpose());
+        p.fixed_view_mut::<SENSOR, 9>(9, 0)
+            .copy_from(&tr.transpose());
         p.fixed_view_mut::<SENSOR, SENSOR>(9, 9)
             .copy_from(&(0.5 * (br + br.transpose())));
         p.fixed_view_mut::<9, { N - C }>(0, C).copy_from(&nc);
-        p.fixed_view_mut::<{ N - C }, 9>(C, 0).copy_from(&nc.transpose());
+        p.fixed_view_mut::<{ N - C }, 9>(C, 0)
+            .copy_from(&nc.transpose());
         p.fixed_view_mut::<SENSOR, { N - C }>(9, C).copy_from(&sc);
         p.fixed_view_mut::<{ N - C }, SENSOR>(C, 9)
             .copy_from(&sc.transpose());

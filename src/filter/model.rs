@@ -284,12 +284,7 @@ impl Transition {
         )
     }
 
-    fn from_blocks(
-        f1: &SMatrix<f64, 9, 9>,
-        f2: &NavSensor,
-        f3: &SVector<f64, S>,
-        dt: f64,
-    ) -> Self {
+    fn from_blocks(f1: &SMatrix<f64, 9, 9>, f2: &NavSensor, f3: &SVector<f64, S>, dt: f64) -> Self {
         let f1 = f1 * dt;
         let f2 = f2 * dt;
         let f3 = f3 * dt;

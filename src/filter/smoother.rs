@@ -444,16 +444,7 @@ mod tests {
             nav.time += 0.1;
             let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
             kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
-            h.open_epoch(
-                Propagation {
-                    nav,
-                    f_n,
-                    dt: 0.1,
-                },
-                &kf.p,
-                &nav,
-                &est,
-            );
+            h.open_epoch(Propagation { nav, f_n, dt: 0.1 }, &kf.p, &nav, &est);
             if k % 50 == 0 {
                 let q = Matrix3::from_diagonal_element(1e-4);
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);

@@ -166,16 +166,13 @@ impl AngleTrig {
         }
     }
 
+    fn values(&self) -> (f64, f64, f64, f64, f64, f64) {
+        (self.si, self.ci, self.sa, self.ca, self.st, self.ct)
+    }
+
     /// `C_n^b` ([`SurveyAngles::c_nb`]).
     pub fn c_nb(&self) -> Matrix3<f64> {
-        let AngleTrig {
-            si,
-            ci,
-            sa,
-            ca,
-            st,
-            ct,
-        } = *self;
+        let (si, ci, sa, ca, st, ct) = self.values();
         Matrix3::new(
             ct * ca - st * sa * ci,
             -ct * sa - st * ca * ci,
@@ -201,14 +198,7 @@ impl AngleTrig {
         azimuth_rate: f64,
         toolface_rate: f64,
     ) -> Vector3<f64> {
-        let AngleTrig {
-            si,
-            ci,
-            sa,
-            ca,
-            st,
-            ct,
-        } = *self;
+        let (si, ci, sa, ca, st, ct) = self.values();
         let d_di = Matrix3::new(
             st * sa * si,
             st * ca * si,

@@ -1,0 +1,197 @@
+//! The input guard: what the engine refuses (bad samples, a tally that does not advance, updates
+//! the gate rejects), logged as events and counted, so nothing is silently lost and the solution
+//! continues.
+
+use crate::sensor::ImuSample;
+use std::fmt;
+
+/// Largest sample magnitudes accepted (rad/s, m/s²): beyond the prototype's FOG and ±15 g range.
+const MAX_RATE_RAD_S: f64 = 20.0;
+const MAX_SPECIFIC_FORCE: f64 = 20.0 * 9.80665;
+/// Largest course between stations (m): a stand of three 30 m pipes at most.
+pub const MAX_COURSE_M: f64 = 100.0;
+/// Event log cap: counts keep growing past it, the log does not.
+const EVENT_LOG_CAP: usize = 1000;
+
+/// Something the engine refused or noticed; the solution continues.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EngineEvent {
+    SampleRejected {
+        time: f64,
+        reason: String,
+    },
+    ConnectionRejected {
+        time: f64,
+        md: f64,
+        reason: String,
+    },
+    UpdateRejected {
+        time: f64,
+        kind: &'static str,
+        nis: f64,
+    },
+}
+
+impl fmt::Display for EngineEvent {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EngineEvent::SampleRejected { time, reason } => {
+                write!(f, "t = {time} s: sample rejected: {reason}")
+            }
+            EngineEvent::ConnectionRejected { time, md, reason } => {
+                write!(
+                    f,
+                    "t = {time} s: pipe connection at MD {md} m rejected: {reason}"
+                )
+            }
+            EngineEvent::UpdateRejected { time, kind, nis } => {
+                write!(
+                    f,
+                    "t = {time} s: {kind} update rejected by the innovation gate (NIS {nis:.1})"
+                )
+            }
+        }
+    }
+}
+
+/// Counts of what was refused, so nothing is silently lost.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct EventCounts {
+    pub samples_rejected: u64,
+    pub connections_rejected: u64,
+    pub updates_rejected: u64,
+    pub updates_accepted: u64,
+}
+
+/// Why a sample is refused, or `None` for a good one (`now`: the engine's time).
+pub fn sample_fault(sample: &ImuSample, now: f64) -> Option<String> {
+    if !timing_ok(sample, now) {
+        if !(sample.dt.is_finite() && sample.dt > 0.0 && sample.dt <= 1.0) {
+            return Some(format!("dt = {} s outside (0, 1] s", sample.dt));
+        }
+        return Some(format!(
+            "time {} s does not advance past {now} s",
+            sample.time
+        ));
+    }
+    if !sample
+        .gyro
+        .iter()
+        .all(|v| v.is_finite() && v.abs() <= MAX_RATE_RAD_S)
+    {
+        return Some(format!(
+            "gyro {:?} rad/s not finite or beyond ±{MAX_RATE_RAD_S} rad/s",
+            sample.gyro.as_slice()
+        ));
+    }
+    if !sample
+        .accel
+        .iter()
+        .all(|v| v.is_finite() && v.abs() <= MAX_SPECIFIC_FORCE)
+    {
+        return Some(format!(
+            "accelerometer {:?} m/s² not finite or beyond ±{MAX_SPECIFIC_FORCE:.1} m/s²",
+            sample.accel.as_slice()
+        ));
+    }
+    None
+}
+
+/// The sample's interval is usable: `dt` in (0, 1] s and its time after `now`.
+pub fn timing_ok(sample: &ImuSample, now: f64) -> bool {
+    sample.dt.is_finite()
+        && sample.dt > 0.0
+        && sample.dt <= 1.0
+        && sample.time.is_finite()
+        && sample.time > now
+}
+
+/// Why a connection at tally depth `md` is refused, `course` metres after the last station at
+/// `last_md`, or `None`.
+pub fn connection_fault(md: f64, last_md: f64) -> Option<String> {
+    let course = md - last_md;
+    if !md.is_finite() {
+        Some("measured depth is not finite".to_string())
+    } else if course <= 0.0 {
+        Some(format!(
+            "the pipe tally goes backwards or stands still (last station at MD {last_md} m)"
+        ))
+    } else if course > MAX_COURSE_M {
+        Some(format!(
+            "course of {course} m since the last station exceeds {MAX_COURSE_M} m"
+        ))
+    } else {
+        None
+    }
+}
+
+/// The event log (capped) and the counts (not).
+#[derive(Debug, Clone, Default)]
+pub struct EventLog {
+    events: Vec<EngineEvent>,
+}
+
+impl EventLog {
+    pub fn push(&mut self, e: EngineEvent) {
+        if self.events.len() < EVENT_LOG_CAP {
+            self.events.push(e);
+        }
+    }
+
+    pub fn take(&mut self) -> Vec<EngineEvent> {
+        std::mem::take(&mut self.events)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    fn sample(time: f64, dt: f64, gyro_x: f64) -> ImuSample {
+        ImuSample {
+            time,
+            dt,
+            gyro: Vector3::new(gyro_x, 0.0, 0.0),
+            accel: Vector3::new(0.0, 0.0, 9.8),
+        }
+    }
+
+    #[test]
+    fn good_samples_pass_and_bad_ones_are_named() {
+        assert_eq!(sample_fault(&sample(1.01, 0.01, 0.0), 1.0), None);
+        assert!(sample_fault(&sample(1.01, 0.0, 0.0), 1.0)
+            .unwrap()
+            .contains("dt"));
+        assert!(sample_fault(&sample(0.99, 0.01, 0.0), 1.0)
+            .unwrap()
+            .contains("does not advance"));
+        assert!(sample_fault(&sample(1.01, 0.01, f64::NAN), 1.0)
+            .unwrap()
+            .contains("gyro"));
+        assert!(sample_fault(&sample(1.01, 0.01, 25.0), 1.0)
+            .unwrap()
+            .contains("gyro"));
+    }
+
+    #[test]
+    fn the_tally_must_advance_by_at_most_a_stand() {
+        assert_eq!(connection_fault(10.0, 0.0), None);
+        assert!(connection_fault(10.0, 10.0).unwrap().contains("backwards"));
+        assert!(connection_fault(f64::NAN, 10.0).unwrap().contains("finite"));
+        assert!(connection_fault(200.0, 10.0).unwrap().contains("exceeds"));
+    }
+
+    #[test]
+    fn the_log_is_capped_and_drained() {
+        let mut log = EventLog::default();
+        for k in 0..(EVENT_LOG_CAP + 5) {
+            log.push(EngineEvent::SampleRejected {
+                time: k as f64,
+                reason: String::new(),
+            });
+        }
+        assert_eq!(log.take().len(), EVENT_LOG_CAP);
+        assert!(log.take().is_empty());
+    }
+}

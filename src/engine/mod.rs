@@ -1,0 +1,550 @@
+//! The engine: one step function that consumes a sensor sample plus drilling events and returns
+//! the navigation solution with its covariance. The CLI, the FMU and the HIL bench all call
+//! [`Engine::step`].
+//!
+//! Each step integrates the sample in the strapdown INS (100 Hz). The error covariance is
+//! propagated at the filter rate (default 10 Hz: the error dynamics are slow, Schuler period
+//! 84 min) with `F` evaluated at the end of the interval and the interval's mean specific force.
+//! Aiding updates follow the method (paper Table 4; ALGORITHMS.md §5):
+//!
+//! | method | updates |
+//! |---|---|
+//! | INS | none |
+//! | M1 | ZUPT at every filter epoch while stopped |
+//! | M2 | body velocity `[0, v̄, 0]` at every filter epoch after the first connection, `v̄` = last stand's length / time between its connections |
+//! | M3 | NHC at every filter epoch while drilling, and the MCM station position at each connection |
+//! | M4 | NHC, the MCM station's along-hole position at each connection against the chain's error state (see [`StationAlongHole`], [`crate::filter::model`]), ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
+//!
+//! After every accepted update the estimated errors are fed back into the INS and the bias
+//! estimates (closed loop).
+
+pub mod chain;
+pub mod guard;
+pub mod method;
+pub mod tuning;
+
+pub use crate::filter::error_state::correct;
+pub use guard::{EngineEvent, EventCounts, MAX_COURSE_M};
+pub use method::{Aiding, EpochAid, Method, StationAid};
+pub use tuning::{
+    FilterTuning, InitialSigma, AIDING_REFERENCE_RATE_HZ, NHC_FLOOR_M_S,
+    VIBRATING_TOOL_ACCEL_BIAS_RW, VIBRATING_TOOL_GYRO_BIAS_RW, ZUPT_FLOOR_M_S,
+};
+
+use crate::aiding::{NonHolonomic, PipeSpeed, StationAlongHole, StationPosition, Zupt};
+use crate::error::ParamError;
+use crate::filter::error_state::{ErrorState, LocalMetres, SensorEstimates};
+use crate::filter::kalman::chi2_gate_9999;
+use crate::filter::model::{StateMat, ATT, CHAIN, POS};
+use crate::filter::smoother::{History, Propagation};
+use crate::filter::{model, Kalman, Observation};
+use crate::nav::angles::{hole_direction_enu, SurveyAngles};
+use crate::nav::earth::Position;
+use crate::nav::{NavState, Strapdown};
+use crate::sensor::ImuSample;
+use chain::McmChain;
+use guard::EventLog;
+use nalgebra::{Matrix3, Vector3};
+
+/// What the driller's side tells the engine with a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DrillingInput {
+    /// The string is drilling (moving); `false` while stopped.
+    pub drilling: bool,
+    /// A pipe connection happened in this sample's interval: the tally's measured depth of the
+    /// new survey station (m).
+    pub connection_md: Option<f64>,
+    /// The rig's rate of penetration while drilling (m/s; its depth tracking or the automatic
+    /// driller's set point). M4 uses it until the tally gives a stand's drilling speed.
+    pub rop_m_s: Option<f64>,
+}
+
+/// The navigation solution after a step.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Solution {
+    pub nav: NavState,
+    pub angles: SurveyAngles,
+    /// Estimated accelerometer bias (m/s²) and gyro bias (rad/s, the constant part and the bias
+    /// instability `β` together: what the engine removes from the samples now), body axes.
+    pub accel_bias: Vector3<f64>,
+    pub gyro_bias: Vector3<f64>,
+    /// 1σ of the position error, east/north/up (m).
+    pub position_sigma_m: Vector3<f64>,
+    /// 1σ of the misalignment φ, east/north/up (rad).
+    pub attitude_sigma_rad: Vector3<f64>,
+}
+
+/// The covariance's 1σ outputs of a [`Solution`], east/north/up.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Sigmas {
+    position_m: Vector3<f64>,
+    attitude_rad: Vector3<f64>,
+}
+
+/// A survey station the engine has taken (M3's MCM chain, and what `survey` reports).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StationRecord {
+    pub time: f64,
+    pub md: f64,
+    pub angles: SurveyAngles,
+    /// The minimum-curvature position of the station (M4: corrected by the estimate of the
+    /// chain's error after the station's update).
+    pub mcm_position: Position,
+}
+
+/// The minimum-curvature arc's misfit to the hole along it over one stand (m, 1σ): the tally
+/// measures the hole's length, so along the hole this is second order in the hole's departure
+/// from a circular arc. The chain's accumulated errors are its state, not this.
+const MCM_ARC_MISFIT_M: f64 = 1e-3;
+
+/// `P₀`'s chain block: the chain starts at the tie-in the INS starts from, so its error is the
+/// INS's initial position error (in ENU metres).
+fn chain_starts_at_the_tie_in(p0: &mut StateMat, tie_in: &Position) {
+    let t = LocalMetres::at(tie_in).matrix();
+    let pp = p0.fixed_view::<3, 3>(POS, POS).into_owned();
+    let cross = t * pp;
+    p0.fixed_view_mut::<3, 3>(CHAIN, POS).copy_from(&cross);
+    p0.fixed_view_mut::<3, 3>(POS, CHAIN)
+        .copy_from(&cross.transpose());
+    p0.fixed_view_mut::<3, 3>(CHAIN, CHAIN)
+        .copy_from(&(t * pp * t.transpose()));
+}
+
+/// The surveying engine.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Engine {
+    method: Method,
+    tuning: FilterTuning,
+    ins: Strapdown,
+    kf: Kalman,
+    accel_bias: Vector3<f64>,
+    gyro_bias: Vector3<f64>,
+    /// The FOGs' bias-instability estimate `β`, decaying between updates as its model does.
+    #[serde(default)]
+    gyro_gm: Vector3<f64>,
+    /// `√(AIDING_REFERENCE_RATE_HZ / epoch rate)`: scales the aiding σ to the epoch rate.
+    rate_scale: f64,
+    /// Samples per filter epoch, and samples since the last covariance propagation.
+    samples_per_epoch: usize,
+    pending: usize,
+    pending_dt: f64,
+    sum_f_n_dt: Vector3<f64>,
+    last_sample: Option<ImuSample>,
+    azimuth_hint: f64,
+    stations: Vec<StationRecord>,
+    #[serde(flatten)]
+    chain: McmChain,
+    /// The covariance-derived outputs (1σ position and attitude), derived once per filter epoch
+    /// (after its propagation and updates), not at every sample.
+    #[serde(default)]
+    sigmas: Option<Sigmas>,
+    /// Not saved with the engine (FMU state): the log is drained after every step there.
+    #[serde(skip)]
+    events: EventLog,
+    /// The filter epochs kept for the smoother, when asked for (not part of the FMU state).
+    #[serde(skip)]
+    history: Option<History>,
+    counts: EventCounts,
+}
+
+impl Engine {
+    /// Starts at a tie-in: a known navigation state and the measured depth there.
+    pub fn new(
+        initial: NavState,
+        tie_in_md: f64,
+        method: Method,
+        tuning: FilterTuning,
+        sample_rate_hz: f64,
+    ) -> Result<Self, ParamError> {
+        tuning.validate()?;
+        crate::error::check_positive("sample_rate_hz", sample_rate_hz, 10_000.0, "Hz")?;
+        crate::error::check_range("tie_in_md", tie_in_md, 0.0, 20_000.0, "m")?;
+        let samples_per_epoch = ((sample_rate_hz / tuning.filter_rate_hz).round() as usize).max(1);
+        let epoch_rate_hz = sample_rate_hz / samples_per_epoch as f64;
+        let angles = SurveyAngles::from_q_bn(&initial.attitude, 0.0);
+        let mut p0 = tuning.initial_covariance(&initial.position);
+        if method.aiding().chain_state {
+            chain_starts_at_the_tie_in(&mut p0, &initial.position);
+        }
+        Ok(Engine {
+            method,
+            tuning,
+            ins: Strapdown::new(initial),
+            kf: Kalman::new(p0),
+            accel_bias: Vector3::zeros(),
+            gyro_bias: Vector3::zeros(),
+            gyro_gm: Vector3::zeros(),
+            rate_scale: (AIDING_REFERENCE_RATE_HZ / epoch_rate_hz).sqrt(),
+            samples_per_epoch,
+            pending: 0,
+            pending_dt: 0.0,
+            sum_f_n_dt: Vector3::zeros(),
+            last_sample: None,
+            azimuth_hint: angles.azimuth,
+            stations: vec![StationRecord {
+                time: initial.time,
+                md: tie_in_md,
+                angles,
+                mcm_position: initial.position,
+            }],
+            chain: McmChain::at_tie_in(initial.position, tuning.initial.position_m),
+            sigmas: None,
+            events: EventLog::default(),
+            history: None,
+            counts: EventCounts::default(),
+        })
+    }
+
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    pub fn covariance(&self) -> &StateMat {
+        &self.kf.p
+    }
+
+    pub fn stations(&self) -> &[StationRecord] {
+        &self.stations
+    }
+
+    pub fn counts(&self) -> EventCounts {
+        self.counts
+    }
+
+    /// Takes the logged events (the log is capped; [`Engine::counts`] is not).
+    pub fn take_events(&mut self) -> Vec<EngineEvent> {
+        self.events.take()
+    }
+
+    /// Checks a sample; a bad one is replaced by the last good one (held over its interval).
+    fn admit(&mut self, sample: &ImuSample) -> Option<ImuSample> {
+        let now = self.ins.state().time;
+        let Some(reason) = guard::sample_fault(sample, now) else {
+            return Some(*sample);
+        };
+        self.counts.samples_rejected += 1;
+        self.events.push(EngineEvent::SampleRejected {
+            time: sample.time,
+            reason,
+        });
+        // Hold the last good rates over the bad sample's interval, if the timing is usable.
+        match (self.last_sample, guard::timing_ok(sample, now)) {
+            (Some(last), true) => Some(ImuSample {
+                time: sample.time,
+                dt: sample.dt,
+                ..last
+            }),
+            _ => None,
+        }
+    }
+
+    /// One step: integrate the sample, propagate, aid, feed back. Bad input is refused with an
+    /// event (see [`Engine::take_events`]) and the solution continues.
+    pub fn step(&mut self, sample: &ImuSample, input: &DrillingInput) -> Solution {
+        if let Some(good) = self.admit(sample) {
+            if self.last_sample.is_none() || good == *sample {
+                self.last_sample = Some(good);
+            }
+            let corrected = ImuSample {
+                gyro: good.gyro - self.gyro_bias - self.gyro_gm,
+                accel: good.accel - self.accel_bias,
+                ..good
+            };
+            // Mean specific force in n over the interval, for F (attitude at the interval start
+            // is plenty for the error model).
+            self.sum_f_n_dt += self.ins.state().attitude * corrected.delta_velocity();
+            self.ins.step(&corrected);
+            self.pending += 1;
+            self.pending_dt += corrected.dt;
+            let p = &self.kf.p;
+            self.chain
+                .sample(corrected.dt, input.drilling, || angle_var(p));
+            if let Some(md) = input.connection_md {
+                self.connection(md);
+            }
+            if self.pending >= self.samples_per_epoch {
+                self.propagate();
+                self.epoch_updates(input);
+            }
+        }
+        if self.sigmas.is_none() {
+            self.sigmas = Some(self.sigmas_now());
+        }
+        let solution = self.solution();
+        self.azimuth_hint = solution.angles.azimuth;
+        solution
+    }
+
+    fn propagate(&mut self) {
+        if self.pending == 0 {
+            return;
+        }
+        let dt = self.pending_dt;
+        let f_n = self.sum_f_n_dt / dt;
+        let nav = *self.ins.state();
+        let (phi, c_bn) = model::Transition::at(&nav, &f_n, &self.tuning.process, dt);
+        let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
+        self.kf.predict_blocks(&phi, &qd);
+        self.sigmas = None;
+        // The estimate decays with its model, so the error state β follows Φ's decay too.
+        self.gyro_gm.component_mul_assign(&phi.gm_decay());
+        if self.history.is_some() {
+            let estimates = self.estimates();
+            let p = self.kf.p;
+            if let Some(h) = self.history.as_mut() {
+                h.open_epoch(Propagation { nav, f_n, dt }, &p, &nav, &estimates);
+            }
+        }
+        self.pending = 0;
+        self.pending_dt = 0.0;
+        self.sum_f_n_dt = Vector3::zeros();
+    }
+
+    /// The method's updates at a filter epoch ([`Aiding`]: drilling or stopped).
+    fn epoch_updates(&mut self, input: &DrillingInput) {
+        let nav = *self.ins.state();
+        let t = &self.tuning;
+        let lateral = t.nhc_sigma_m_s * self.rate_scale;
+        let aid = if input.drilling {
+            self.method.aiding().drilling
+        } else {
+            self.method.aiding().stopped
+        };
+        match aid {
+            EpochAid::None => {}
+            EpochAid::Zupt => {
+                let sigma_m_s = t.zupt_sigma_m_s * self.rate_scale;
+                self.apply(&Zupt { sigma_m_s }.observe(&nav), "ZUPT");
+            }
+            EpochAid::NonHolonomic => {
+                let obs = NonHolonomic { sigma_m_s: lateral }.observe(&nav);
+                self.apply(&obs, "NHC");
+            }
+            EpochAid::StandSpeed => {
+                if let Some(speed_m_s) = self.chain.stand_speed {
+                    let obs = PipeSpeed {
+                        speed_m_s,
+                        lateral_sigma_m_s: lateral,
+                        axial_sigma_m_s: t.pipe_speed_axial_sigma_m_s * self.rate_scale,
+                    }
+                    .observe(&nav);
+                    self.apply(&obs, "pipe speed");
+                }
+            }
+            EpochAid::AxialSpeed => {
+                if let Some(speed_m_s) = self.chain.stand_drilling_speed.or(input.rop_m_s) {
+                    let obs = PipeSpeed {
+                        speed_m_s,
+                        lateral_sigma_m_s: lateral,
+                        axial_sigma_m_s: t.axial_speed_sigma_m_s * self.rate_scale,
+                    }
+                    .observe(&nav);
+                    self.apply(&obs, "axial speed");
+                } else {
+                    let obs = NonHolonomic { sigma_m_s: lateral }.observe(&nav);
+                    self.apply(&obs, "NHC");
+                }
+            }
+        }
+    }
+
+    /// A pipe connection: checks the tally, takes the station by minimum curvature, and aids
+    /// as the method's row says ([`StationAid`]).
+    fn connection(&mut self, md: f64) {
+        let now = self.ins.state().time;
+        let last = *self.stations.last().expect("the tie-in is always present");
+        if let Some(reason) = guard::connection_fault(md, last.md) {
+            self.counts.connections_rejected += 1;
+            self.events.push(EngineEvent::ConnectionRejected {
+                time: now,
+                md,
+                reason,
+            });
+            return;
+        }
+        let course = md - last.md;
+        self.propagate();
+        let angles = self.solution().angles;
+        let station = self
+            .chain
+            .next_station(&last.angles, &angles, course, now - last.time);
+        if self.method.aiding().chain_state {
+            let q = self.chain.stand_noise(
+                &last.angles,
+                &angles,
+                course,
+                self.tuning.pipe_tally_sigma_m,
+                self.tuning.process.gyro_arw,
+                angle_var(&self.kf.p),
+            );
+            self.add_chain_noise(&q);
+        }
+        self.chain.end_stand();
+        let p = &self.kf.p;
+        let mean_inc = 0.5 * (last.angles.inclination + angles.inclination);
+        let angle_sigma = (0.5 * (p[(ATT, ATT)] + p[(ATT + 1, ATT + 1)])
+            + mean_inc.sin().powi(2) * p[(ATT + 2, ATT + 2)])
+            .sqrt();
+        let sigma_m = self
+            .chain
+            .station_sigma(course, self.tuning.pipe_tally_sigma_m, angle_sigma);
+        match self.method.aiding().connection {
+            StationAid::None => {}
+            StationAid::Position => {
+                let obs = StationPosition { station, sigma_m }.observe(self.ins.state());
+                self.apply(&obs, "MCM station");
+            }
+            StationAid::AlongHole => {
+                // Along the hole the chain and the INS agree but for the chain's error state
+                // (the tallies and the angle errors the INS's path does not share) and the
+                // arc's misfit to the hole over the stand.
+                let obs = StationAlongHole {
+                    station,
+                    axis_enu: hole_direction_enu(angles.inclination, angles.azimuth),
+                    sigma_m: MCM_ARC_MISFIT_M,
+                }
+                .observe(self.ins.state());
+                self.apply(&obs, "MCM station (along hole)");
+            }
+        }
+        let angles = self.solution().angles;
+        self.stations.push(StationRecord {
+            time: now,
+            md,
+            angles,
+            mcm_position: self.chain.chain,
+        });
+    }
+
+    /// Process noise `q` (ENU, m²) on the chain's error state at a connection. The epoch record
+    /// for the smoother gets it as part of this epoch's prediction: the connection's own
+    /// propagation has just opened that record, and no update has touched it yet.
+    fn add_chain_noise(&mut self, q: &Matrix3<f64>) {
+        let mut block = self.kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
+        block += q;
+        self.sigmas = None;
+        if let Some(h) = self.history.as_mut() {
+            h.chain_noise(q);
+        }
+    }
+
+    fn apply<const M: usize>(&mut self, obs: &Observation<M>, kind: &'static str) {
+        let gate = chi2_gate_9999(M) * self.tuning.gate_scale;
+        let (outcome, x) = self.kf.update(obs, gate);
+        match x {
+            Some(x) => {
+                self.counts.updates_accepted += 1;
+                self.sigmas = None;
+                self.feed_back(&x);
+                if self.history.is_some() {
+                    let (nav, estimates) = (*self.ins.state(), self.estimates());
+                    if let Some(h) = self.history.as_mut() {
+                        h.update(obs, &x, &nav, &estimates);
+                    }
+                }
+            }
+            None => {
+                self.counts.updates_rejected += 1;
+                let time = self.ins.state().time;
+                self.events.push(EngineEvent::UpdateRejected {
+                    time,
+                    kind,
+                    nis: outcome.nis,
+                });
+            }
+        }
+    }
+
+    /// Closed-loop correction with the error definitions of [`crate::filter::model`].
+    fn feed_back(&mut self, x: &model::StateVec) {
+        let e = ErrorState(*x);
+        let mut estimates = self.estimates();
+        e.remove_from(self.ins.state_mut(), &mut estimates);
+        self.accel_bias = estimates.accel;
+        self.gyro_bias = estimates.gyro;
+        self.gyro_gm = estimates.gyro_gm;
+        // The chain's error (a state of the chain-state methods only) leaves its last station.
+        if self.method.aiding().chain_state {
+            self.chain.correct(&e.chain());
+        }
+    }
+
+    /// Starts keeping every filter epoch for the smoother ([`crate::filter::smoother`]), from
+    /// the current state on; a few hundred bytes per epoch ([`History`]).
+    pub fn record_history(&mut self) {
+        if self.history.is_none() {
+            self.history = Some(History::new(
+                self.tuning.process,
+                &self.kf.p,
+                self.ins.state(),
+                &self.estimates(),
+            ));
+        }
+    }
+
+    /// Filter epochs recorded so far (0 unless [`Engine::record_history`] was called).
+    pub fn history_len(&self) -> usize {
+        self.history.as_ref().map_or(0, History::len)
+    }
+
+    /// Takes the recorded epochs, leaving the recording on from the current state.
+    pub fn take_history(&mut self) -> Option<History> {
+        let taken = self.history.take();
+        if taken.is_some() {
+            self.record_history();
+        }
+        taken
+    }
+
+    fn estimates(&self) -> SensorEstimates {
+        SensorEstimates {
+            accel: self.accel_bias,
+            gyro: self.gyro_bias,
+            gyro_gm: self.gyro_gm,
+        }
+    }
+
+    /// The covariance's 1σ outputs at the current state.
+    fn sigmas_now(&self) -> Sigmas {
+        let nav = self.ins.state();
+        let p = &self.kf.p;
+        let geodetic = Vector3::new(
+            p[(POS, POS)].sqrt(),
+            p[(POS + 1, POS + 1)].sqrt(),
+            p[(POS + 2, POS + 2)].sqrt(),
+        );
+        Sigmas {
+            position_m: LocalMetres::at(&nav.position).to_enu(&geodetic),
+            attitude_rad: Vector3::new(
+                p[(ATT, ATT)].sqrt(),
+                p[(ATT + 1, ATT + 1)].sqrt(),
+                p[(ATT + 2, ATT + 2)].sqrt(),
+            ),
+        }
+    }
+
+    /// The current solution (no state change). The 1σ outputs are those derived after the last
+    /// filter epoch (or now, before the first step).
+    pub fn solution(&self) -> Solution {
+        let nav = *self.ins.state();
+        let angles = SurveyAngles::from_q_bn(&nav.attitude, self.azimuth_hint);
+        let sigmas = self.sigmas.unwrap_or_else(|| self.sigmas_now());
+        Solution {
+            nav,
+            angles,
+            accel_bias: self.accel_bias,
+            gyro_bias: self.gyro_bias + self.gyro_gm,
+            position_sigma_m: sigmas.position_m,
+            attitude_sigma_rad: sigmas.attitude_rad,
+        }
+    }
+}
+
+/// Variances (rad²) of the tilt (mean of the two horizontal axes: inclination's share) and of
+/// the heading, from the covariance `p`.
+fn angle_var(p: &StateMat) -> [f64; 2] {
+    [
+        0.5 * (p[(ATT, ATT)] + p[(ATT + 1, ATT + 1)]),
+        p[(ATT + 2, ATT + 2)],
+    ]
+}
