@@ -7,6 +7,7 @@
 
 pub mod aiding;
 pub mod can;
+pub mod engine;
 pub mod error;
 pub mod evaluate;
 pub mod filter;
@@ -19,7 +20,6 @@ pub mod sensor;
 pub mod simulation;
 pub mod smoother;
 pub mod survey;
-pub mod tuning;
 pub mod wellpath;
 
 pub use error::ParamError;
