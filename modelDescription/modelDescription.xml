@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{e33e1941-e615-ca25-6d82-3bb6d9509b3f}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{05f6ccde-b7a0-ad8c-8122-dfe89d754138}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3)" generationTool="fogmwd 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FogMwd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -614,6 +614,10 @@
     <!-- 143 -->
     <ScalarVariable name="maxErrorAfterFirstConnection.velocity" valueReference="142" causality="output" variability="continuous" description="Built-in trajectory: as maxError.velocity, from the first pipe connection on">
       <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 144 -->
+    <ScalarVariable name="step.maxSamples" valueReference="143" causality="parameter" variability="fixed" initial="exact" description="The most sensor samples one fmi2DoStep may integrate (default 1e6: 10000 s at 100 Hz, about 2 s of work); a longer step is refused with fmi2Error before anything is done">
+      <Integer min="1" max="100000000" start="1000000"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -226,6 +226,46 @@ impl fmi2::Model for DrillModel {
     fn time_reached(&self) -> f64 {
         self.time()
     }
+
+    /// The plan ends the run, so a step integrates at most the plan's remaining samples; more
+    /// than [`fmi2::MAX_SAMPLES_PER_STEP`] of them is refused.
+    fn check_step(&self, t: f64, h: f64, _values: &Values) -> Result<(), String> {
+        let target = ((t + h - self.t0) / self.dt + 1e-6).floor();
+        let left = (self.trajectory.len() - self.samples().min(self.trajectory.len())) as f64;
+        let n = (target - self.samples() as f64).clamp(0.0, left);
+        let limit = fmi2::MAX_SAMPLES_PER_STEP as f64;
+        if n > limit {
+            return Err(format!(
+                "communicationStepSize = {h} s would integrate {n:.0} samples, more than the {limit} one step may (accepted: h up to {} s)",
+                limit * self.dt
+            ));
+        }
+        Ok(())
+    }
+
+    /// The plan as its parameters make it, its period, the start time, the cursor inside the
+    /// plan and `time = t0 + samples·dt` to within a sample.
+    fn check_restored(&self, values: &Values, start_time: f64, time: f64) -> Result<(), String> {
+        let remade = Trajectory::new(plan(values)).map_err(rename)?;
+        if remade != *self.trajectory || self.dt.to_bits() != remade.dt().to_bits() {
+            return Err("the plan differs from the one the plan.* parameters make".into());
+        }
+        if self.t0.to_bits() != start_time.to_bits() {
+            return Err(format!(
+                "t0 = {:?} s (accepted: the start time {start_time:?} s)",
+                self.t0
+            ));
+        }
+        let reached = self.time();
+        if self.samples() > self.trajectory.len() || !((time - reached).abs() <= self.dt * 1.001) {
+            return Err(format!(
+                "time = {time:?} s at sample {} of {} (accepted: t0 + samples * dt = {reached:?} s, to within one sample)",
+                self.samples(),
+                self.trajectory.len()
+            ));
+        }
+        Ok(())
+    }
 }
 
 fmi2::export_fmi2!(DrillModel);

@@ -825,8 +825,18 @@ pub fn do_step<M: Model>(
                 "fmi2DoStep: currentCommunicationPoint = {t} (accepted: the end of the previous step, {now} s)"
             ));
         }
+        if !(t + h).is_finite() {
+            return inst.error(&format!(
+                "fmi2DoStep: communicationStepSize = {h} (accepted: t + h finite, t = {t} s)"
+            ));
+        }
         let sim = &mut inst.sim;
-        let model = sim.model.as_mut().expect("a model exists in step complete");
+        let Some(model) = sim.model.as_mut() else {
+            return inst.error("fmi2DoStep: no model (the instance state has no simulation)");
+        };
+        if let Err(e) = model.check_step(t, h, &sim.values) {
+            return inst.error(&format!("fmi2DoStep: {e}"));
+        }
         let report = model.advance(t + h, &sim.values);
         model.write_outputs(&mut sim.values);
         for e in &report.events {
@@ -834,8 +844,7 @@ pub fn do_step<M: Model>(
         }
         let sim = &mut inst.sim;
         if let Some(why) = report.ended {
-            let model = sim.model.as_ref().expect("present");
-            sim.time = model.time_reached();
+            sim.time = sim.model.as_ref().map_or(sim.time, |m| m.time_reached());
             sim.past_end = true;
             // §4.2.4: a discarded step leaves the instance in "step failed" (outputs readable,
             // fmi2Terminated status true, no further doStep).

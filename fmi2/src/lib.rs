@@ -35,6 +35,11 @@ pub use types::*;
 
 use std::path::Path;
 
+/// The default bound on the sensor samples one `fmi2DoStep` may integrate (10,000 s at
+/// 100 Hz, about 2 s of work): a larger step is refused with `fmi2Error` before anything is
+/// done, so no call can run for ever (`fmi2CancelStep` is not supported).
+pub const MAX_SAMPLES_PER_STEP: u64 = 1_000_000;
+
 /// What a step did beyond integrating.
 #[derive(Debug, Default)]
 pub struct StepReport {
@@ -79,6 +84,20 @@ pub trait Model: Clone + serde::Serialize + serde::de::DeserializeOwned + 'stati
 
     /// The time the model has reached (after an ended step, where it stopped).
     fn time_reached(&self) -> f64;
+
+    /// Refuses `doStep(t, h)` before anything is integrated when it would cost more work than
+    /// one call may do (the model's limit, [`MAX_SAMPLES_PER_STEP`] by default): the message
+    /// names `h` and the limit. The instance is unchanged and usable after a refusal.
+    fn check_step(&self, _t: f64, _h: f64, _values: &Values) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Checks a model restored from serialized bytes against the rest of the saved state
+    /// (its values, start time and time) before anything is applied: every length, index,
+    /// range and invariant the model relies on ([`state::validate`] has checked the rest).
+    fn check_restored(&self, _values: &Values, _start_time: f64, _time: f64) -> Result<(), String> {
+        Ok(())
+    }
 
     /// The range check of a Real set by the importer; the message names the variable.
     fn check_real(var: &Var, x: f64) -> Result<(), String> {

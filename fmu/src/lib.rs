@@ -57,6 +57,14 @@ impl fmi2::Model for Model {
     fn time_reached(&self) -> f64 {
         self.time()
     }
+
+    fn check_step(&self, t: f64, h: f64, values: &Values) -> Result<(), String> {
+        Model::check_step(self, t, h, values)
+    }
+
+    fn check_restored(&self, values: &Values, start_time: f64, time: f64) -> Result<(), String> {
+        Model::check_restored(self, values, start_time, time)
+    }
 }
 
 fmi2::export_fmi2!(Model);

@@ -11,6 +11,8 @@
 //! over the step (zero-order hold at the values set before `doStep`), so the sample over
 //! `(t_{k−1}, t_k]` takes the inputs set at the step that contains it.
 
+mod checks;
+
 use crate::variables::vr;
 use fogmwd::evaluate::{NavError, RunMaxima};
 use fogmwd::frame::{status, FrameScales, FrameStream, TimingLimits, Verdict};

@@ -227,6 +227,9 @@ variables! {
     MAXC_VERTICAL = "maxErrorAfterFirstConnection.vertical", Real, Output, Continuous, "m", NO, [-INF, INF], "Built-in trajectory: as maxError.vertical, from the first pipe connection on";
     MAXC_HORIZONTAL = "maxErrorAfterFirstConnection.horizontal", Real, Output, Continuous, "m", NO, [-INF, INF], "Built-in trajectory: as maxError.horizontal, from the first pipe connection on";
     MAXC_VELOCITY = "maxErrorAfterFirstConnection.velocity", Real, Output, Continuous, "m/s", NO, [-INF, INF], "Built-in trajectory: as maxError.velocity, from the first pipe connection on";
+    // Appended, so that the value references above stay what they were.
+    STEP_MAX_SAMPLES = "step.maxSamples", Integer, Parameter, Fixed, "", I(1000000), [1.0, 100000000.0],
+        "The most sensor samples one fmi2DoStep may integrate (default 1e6: 10000 s at 100 Hz, about 2 s of work); a longer step is refused with fmi2Error before anything is done";
 }
 
 /// The row of a value reference of the given type, if there is one.

@@ -270,6 +270,40 @@ impl SensorModel {
         &self.params
     }
 
+    /// Checks a model restored from a saved FMU state before it is used: the parameters by
+    /// [`SensorErrorParams::validate`], every process's stream position inside its block, and a
+    /// replay's read position inside its record (two columns of equal length, at least 2 rows).
+    pub fn check_restored(&self) -> Result<(), String> {
+        self.params.validate().map_err(|e| e.to_string())?;
+        match &self.source {
+            Source::Synthetic(s) => {
+                for k in 0..3 {
+                    s.gyro_white[k].check_restored()?;
+                    s.gyro_gm[k].check_restored()?;
+                    s.accel_white[k].check_restored()?;
+                    s.accel_gm[k].check_restored()?;
+                    s.gyro_random_walk[k].check_restored()?;
+                    s.accel_random_walk[k].check_restored()?;
+                }
+                match &s.temperature {
+                    Some(t) => t.check_restored(),
+                    None => Ok(()),
+                }
+            }
+            Source::Recorded(r) => {
+                let n = r.gyro_rad_s.len();
+                if n < 2 || r.accel_m_s2.len() != n || r.next >= n {
+                    return Err(format!(
+                        "recorded replay at row {} of {n} gyro and {} accelerometer rows (accepted: equal lengths, at least 2 rows, the row inside the record)",
+                        r.next,
+                        r.accel_m_s2.len()
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// How often a recorded replay has wrapped around to the start of its record (0 if synthetic).
     pub fn recorded_wraps(&self) -> usize {
         match &self.source {

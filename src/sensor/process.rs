@@ -44,6 +44,17 @@ impl NormalStream {
         v
     }
 
+    /// Checks a restored stream (FMU state): the read position inside its block.
+    pub fn check_restored(&self) -> Result<(), String> {
+        if self.next > NORMAL_BLOCK {
+            return Err(format!(
+                "normal stream position {} (accepted: 0 to {NORMAL_BLOCK})",
+                self.next
+            ));
+        }
+        Ok(())
+    }
+
     #[inline(never)]
     fn refill(&mut self) {
         for v in self.block.iter_mut() {
@@ -100,6 +111,11 @@ impl GaussMarkov {
         }
     }
 
+    /// Checks a restored process (FMU state): its stream ([`NormalStream::check_restored`]).
+    pub fn check_restored(&self) -> Result<(), String> {
+        self.noise.check_restored()
+    }
+
     /// Current value.
     #[inline]
     pub fn value(&self) -> f64 {
@@ -139,6 +155,11 @@ impl WhiteNoise {
         }
     }
 
+    /// Checks a restored process (FMU state): its stream ([`NormalStream::check_restored`]).
+    pub fn check_restored(&self) -> Result<(), String> {
+        self.noise.check_restored()
+    }
+
     /// One interval mean over `dt_s`; `inv_sqrt_dt` = `1/√dt_s`, precomputed by the caller.
     #[inline]
     pub fn sample(&mut self, inv_sqrt_dt: f64) -> f64 {
@@ -165,6 +186,11 @@ impl RandomWalk {
             state: 0.0,
             noise,
         }
+    }
+
+    /// Checks a restored process (FMU state): its stream ([`NormalStream::check_restored`]).
+    pub fn check_restored(&self) -> Result<(), String> {
+        self.noise.check_restored()
     }
 
     /// Advances by an interval whose square root is `sqrt_dt_s` and returns the new value. A

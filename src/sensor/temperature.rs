@@ -48,6 +48,11 @@ impl TemperatureField {
         field
     }
 
+    /// Checks a restored field (FMU state): its stream.
+    pub fn check_restored(&self) -> Result<(), String> {
+        self.noise.check_restored()
+    }
+
     pub fn params(&self) -> &TemperatureParams {
         &self.params
     }
