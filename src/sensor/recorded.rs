@@ -29,6 +29,15 @@ pub const COLUMNS: &str =
 /// rad/s per °/h.
 pub const RAD_S_PER_DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
 
+/// The largest gyro reading a record may hold (rad/s; about 57,000 °/s): every physical FOG
+/// reads far less, and a bound keeps every figure computed from a record (means, Allan
+/// deviations) finite.
+pub const MAX_GYRO_RAD_S: f64 = 1.0e3;
+/// The largest accelerometer reading a record may hold (m/s²; about 1000 g).
+pub const MAX_ACCEL_M_S2: f64 = 1.0e4;
+/// The largest start time of a record (s; about 30 years): the row times keep their step.
+pub const MAX_START_TIME_S: f64 = 1.0e9;
+
 /// A static record: rows of gyro (rad/s) and accelerometer (m/s²) interval means.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordedNoise {
@@ -45,6 +54,47 @@ pub struct RecordedNoise {
 }
 
 impl RecordedNoise {
+    /// What every record must satisfy, whatever file it came from (so that what one reader
+    /// accepts, [`RecordedNoise::write`] writes and [`RecordedNoise::parse`] reads back): a rate
+    /// of 0 to 1e5 Hz, a finite start within ±[`MAX_START_TIME_S`], at least one row, as many
+    /// accelerometer as gyro rows, every reading finite and within [`MAX_GYRO_RAD_S`] and
+    /// [`MAX_ACCEL_M_S2`]. The error names the row and column (1-based, as in the file).
+    pub fn validate(&self) -> Result<(), String> {
+        check_positive("sample_rate_hz", self.sample_rate_hz, 1.0e5, "Hz")
+            .map_err(|e| e.to_string())?;
+        let t = self.start_time_s;
+        if !(t.is_finite() && t.abs() <= MAX_START_TIME_S) {
+            return Err(format!(
+                "invalid start time: {t} s (accepted: finite, -{MAX_START_TIME_S} to {MAX_START_TIME_S} s)"
+            ));
+        }
+        if self.gyro_rad_s.is_empty() || self.accel_m_s2.len() != self.gyro_rad_s.len() {
+            return Err(format!(
+                "{} gyro and {} accelerometer rows (accepted: at least 1, as many of each)",
+                self.gyro_rad_s.len(),
+                self.accel_m_s2.len()
+            ));
+        }
+        let rows = self.gyro_rad_s.iter().zip(&self.accel_m_s2).enumerate();
+        for (i, (g, a)) in rows {
+            for (j, (x, max, unit)) in g
+                .iter()
+                .map(|x| (x, MAX_GYRO_RAD_S, "rad/s"))
+                .chain(a.iter().map(|x| (x, MAX_ACCEL_M_S2, "m/s^2")))
+                .enumerate()
+            {
+                if !(x.is_finite() && x.abs() <= max) {
+                    return Err(format!(
+                        "row {}: column {} is {x} {unit} (accepted: finite, -{max} to {max} {unit})",
+                        i + 1,
+                        j + 2
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Number of rows.
     pub fn len(&self) -> usize {
         self.gyro_rad_s.len()
@@ -185,13 +235,15 @@ impl RecordedNoise {
                 ));
             }
         }
-        Ok(RecordedNoise {
+        let noise = RecordedNoise {
             sample_rate_hz: rate,
             start_time_s: times[0],
             source,
             gyro_rad_s: gyro,
             accel_m_s2: accel,
-        })
+        };
+        noise.validate()?;
+        Ok(noise)
     }
 
     /// Writes the file: numbers in the shortest form that reads back to the same value in file

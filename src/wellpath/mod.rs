@@ -313,7 +313,7 @@ pub struct StationPosition {
 /// north = east = TVD = 0).
 ///
 /// Rejects (naming `stations[k].md_m`, `.inclination_deg` or `.azimuth_deg`, with the accepted
-/// range): an empty survey; non-finite values; MD not strictly increasing; inclination outside
+/// range): an empty survey; non-finite values; MD outside `[0, MAX_MD_M]` or not strictly increasing; inclination outside
 /// `[0, 180]` deg; azimuth outside `[0, 360]` deg.
 pub fn survey_listing(
     method: Method,
@@ -344,6 +344,10 @@ pub fn survey_listing(
     Ok(listing)
 }
 
+/// The largest measured depth accepted (m): ten times the longest wells drilled, so every
+/// position and dogleg severity stays a plain number.
+pub const MAX_MD_M: f64 = 100_000.0;
+
 /// The checks of [`survey_listing`]. Angle bounds are compared in radians against
 /// `180f64.to_radians()` and `360f64.to_radians()`, so they accept exactly the degree values
 /// `[0, 180]` and `[0, 360]` converted with `to_radians`.
@@ -358,11 +362,11 @@ fn validate(stations: &[Station]) -> Result<(), ParamError> {
     let max_inc = 180f64.to_radians();
     let max_azi = 360f64.to_radians();
     for (k, s) in stations.iter().enumerate() {
-        if !s.md.is_finite() {
+        if !(s.md.is_finite() && (0.0..=MAX_MD_M).contains(&s.md)) {
             return Err(ParamError::new(
                 &format!("stations[{k}].md_m"),
                 s.md,
-                "finite, in m",
+                format!("finite, 0 to {MAX_MD_M} m"),
             ));
         }
         if k > 0 {

@@ -77,13 +77,14 @@ pub fn parse(text: &str, source: &str) -> Result<RecordedNoise, String> {
     let scale = header("gyro and accelerometer scale factors", 6)?;
     let interval_ms = site[4];
     let g = site[5];
-    if !(interval_ms > 0.0 && interval_ms <= 1.0e4) {
+    // 0.01 ms is the recorded-noise format's highest rate, 100 kHz.
+    if !(interval_ms >= 0.01 && interval_ms <= 1.0e4) {
         return Err(format!(
-            "sampling interval {interval_ms} ms (accepted: greater than 0, at most 10000 ms)"
+            "sampling interval {interval_ms:?} ms (accepted: 0.01 to 10000 ms)"
         ));
     }
     if !(9.7..=9.9).contains(&g) {
-        return Err(format!("g = {g} m/s^2 (accepted: 9.7 to 9.9 m/s^2)"));
+        return Err(format!("g = {g:?} m/s^2 (accepted: 9.7 to 9.9 m/s^2)"));
     }
     let dt = interval_ms * 1e-3;
     // arcsec per count → rad/s; µg·s per count → m/s².
@@ -91,15 +92,17 @@ pub fn parse(text: &str, source: &str) -> Result<RecordedNoise, String> {
     let accel_scale = [3, 4, 5].map(|k| scale[k] * 1e-6 * g / dt);
     let mut gyro = Vec::new();
     let mut accel = Vec::new();
+    let mut lines = Vec::new();
     for (i, l) in rows {
         let v = numbers(l, 6, "increment counts", i)?;
         gyro.push([0, 1, 2].map(|k| v[k] * gyro_scale[k]));
         accel.push([0, 1, 2].map(|k| v[3 + k] * accel_scale[k]));
+        lines.push(i);
     }
     if gyro.is_empty() {
         return Err("no data rows".into());
     }
-    Ok(RecordedNoise {
+    let noise = RecordedNoise {
         sample_rate_hz: 1.0 / dt,
         start_time_s: site[3] + dt,
         source: format!(
@@ -108,5 +111,22 @@ pub fn parse(text: &str, source: &str) -> Result<RecordedNoise, String> {
         ),
         gyro_rad_s: gyro,
         accel_m_s2: accel,
-    })
+    };
+    // The decoded record must be one the recorded-noise format holds (what `convert-psins`
+    // writes, its loader reads back): header products that overflow, or a t0 too far out, are
+    // refused here, naming the line.
+    noise.validate().map_err(|e| match e.strip_prefix("row ") {
+        Some(rest) => {
+            let (row, why) = rest.split_once(':').unwrap_or((rest, ""));
+            let line = row.parse::<usize>().ok().and_then(|r| lines.get(r - 1));
+            match line {
+                Some(l) => format!(
+                    "line {l}: decoded reading:{why} (check the scale factors and interval in the header)"
+                ),
+                None => e.clone(),
+            }
+        }
+        None => format!("{e} (from the header's t0 and interval)"),
+    })?;
+    Ok(noise)
 }
