@@ -1,0 +1,7 @@
+//! `recorded`: see tests/support/fuzz.rs (the body, shared with `cargo test`).
+#![no_main]
+
+#[path = "../../tests/support/fuzz.rs"]
+mod fuzz;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| fuzz::recorded(data));
