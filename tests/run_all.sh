@@ -12,6 +12,8 @@ echo "== cargo test"
 cargo test --workspace --release
 echo "== cargo build (release binary for the Python tests)"
 cargo build --workspace --release
+echo "== memcheck (valgrind on the FMU library; skipped without valgrind)"
+bash tests/memcheck.sh
 
 VENV=.venv
 REQ=tests/requirements.txt
