@@ -257,7 +257,8 @@ impl fmi2::Model for DrillModel {
             ));
         }
         let reached = self.time();
-        if self.samples() > self.trajectory.len() || !((time - reached).abs() <= self.dt * 1.001) {
+        let off = (time - reached).abs();
+        if self.samples() > self.trajectory.len() || off.is_nan() || off > self.dt * 1.001 {
             return Err(format!(
                 "time = {time:?} s at sample {} of {} (accepted: t0 + samples * dt = {reached:?} s, to within one sample)",
                 self.samples(),

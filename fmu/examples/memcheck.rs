@@ -63,26 +63,26 @@ fn main() {
     // SAFETY: each pointer is the export of the function whose signature it is given.
     let (instantiate, free, setup, enter, exit, step, terminate, reset) = unsafe {
         (
-            std::mem::transmute::<_, Inst>(load!(lib, fmi2Instantiate)),
-            std::mem::transmute::<_, Free>(load!(lib, fmi2FreeInstance)),
-            std::mem::transmute::<_, Setup>(load!(lib, fmi2SetupExperiment)),
-            std::mem::transmute::<_, Plain>(load!(lib, fmi2EnterInitializationMode)),
-            std::mem::transmute::<_, Plain>(load!(lib, fmi2ExitInitializationMode)),
-            std::mem::transmute::<_, Step>(load!(lib, fmi2DoStep)),
-            std::mem::transmute::<_, Plain>(load!(lib, fmi2Terminate)),
-            std::mem::transmute::<_, Plain>(load!(lib, fmi2Reset)),
+            std::mem::transmute::<*mut c_void, Inst>(load!(lib, fmi2Instantiate)),
+            std::mem::transmute::<*mut c_void, Free>(load!(lib, fmi2FreeInstance)),
+            std::mem::transmute::<*mut c_void, Setup>(load!(lib, fmi2SetupExperiment)),
+            std::mem::transmute::<*mut c_void, Plain>(load!(lib, fmi2EnterInitializationMode)),
+            std::mem::transmute::<*mut c_void, Plain>(load!(lib, fmi2ExitInitializationMode)),
+            std::mem::transmute::<*mut c_void, Step>(load!(lib, fmi2DoStep)),
+            std::mem::transmute::<*mut c_void, Plain>(load!(lib, fmi2Terminate)),
+            std::mem::transmute::<*mut c_void, Plain>(load!(lib, fmi2Reset)),
         )
     };
     let (get_real, set_integer, get_state, set_state, free_state, size, serialize, deserialize) = unsafe {
         (
-            std::mem::transmute::<_, GetR>(load!(lib, fmi2GetReal)),
-            std::mem::transmute::<_, SetI>(load!(lib, fmi2SetInteger)),
-            std::mem::transmute::<_, GetS>(load!(lib, fmi2GetFMUstate)),
-            std::mem::transmute::<_, SetS>(load!(lib, fmi2SetFMUstate)),
-            std::mem::transmute::<_, GetS>(load!(lib, fmi2FreeFMUstate)),
-            std::mem::transmute::<_, Size>(load!(lib, fmi2SerializedFMUstateSize)),
-            std::mem::transmute::<_, Ser>(load!(lib, fmi2SerializeFMUstate)),
-            std::mem::transmute::<_, De>(load!(lib, fmi2DeSerializeFMUstate)),
+            std::mem::transmute::<*mut c_void, GetR>(load!(lib, fmi2GetReal)),
+            std::mem::transmute::<*mut c_void, SetI>(load!(lib, fmi2SetInteger)),
+            std::mem::transmute::<*mut c_void, GetS>(load!(lib, fmi2GetFMUstate)),
+            std::mem::transmute::<*mut c_void, SetS>(load!(lib, fmi2SetFMUstate)),
+            std::mem::transmute::<*mut c_void, GetS>(load!(lib, fmi2FreeFMUstate)),
+            std::mem::transmute::<*mut c_void, Size>(load!(lib, fmi2SerializedFMUstateSize)),
+            std::mem::transmute::<*mut c_void, Ser>(load!(lib, fmi2SerializeFMUstate)),
+            std::mem::transmute::<*mut c_void, De>(load!(lib, fmi2DeSerializeFMUstate)),
         )
     };
     let cb = fmi2CallbackFunctions {

@@ -424,7 +424,7 @@ pub fn call_sequence(data: &[u8]) {
                     fmi2ExitInitializationMode(fmu.c),
                 )
             }
-            3 | 4 | 5 => {
+            3..=5 => {
                 let h = STEPS[b.u8() as usize % STEPS.len()];
                 let s = timed("fmi2DoStep", || fmi2DoStep(fmu.c, t, h, fmi2False));
                 if s == fmi2OK {

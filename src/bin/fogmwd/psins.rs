@@ -78,7 +78,7 @@ pub fn parse(text: &str, source: &str) -> Result<RecordedNoise, String> {
     let interval_ms = site[4];
     let g = site[5];
     // 0.01 ms is the recorded-noise format's highest rate, 100 kHz.
-    if !(interval_ms >= 0.01 && interval_ms <= 1.0e4) {
+    if !(0.01..=1.0e4).contains(&interval_ms) {
         return Err(format!(
             "sampling interval {interval_ms:?} ms (accepted: 0.01 to 10000 ms)"
         ));
