@@ -348,6 +348,10 @@ pub fn survey_listing(
 /// position and dogleg severity stays a plain number.
 pub const MAX_MD_M: f64 = 100_000.0;
 
+/// The shortest course between two stations (m): 1 mm, so that the dogleg severity per 30 m
+/// stays finite (a course of 1e-307 m made it infinite).
+pub const MIN_COURSE_LENGTH_M: f64 = 1.0e-3;
+
 /// The checks of [`survey_listing`]. Angle bounds are compared in radians against
 /// `180f64.to_radians()` and `360f64.to_radians()`, so they accept exactly the degree values
 /// `[0, 180]` and `[0, 360]` converted with `to_radians`.
@@ -371,13 +375,14 @@ fn validate(stations: &[Station]) -> Result<(), ParamError> {
         }
         if k > 0 {
             let previous = stations[k - 1].md;
-            if s.md <= previous {
+            // A shorter course would make the dogleg severity (per 30 m) overflow.
+            if s.md - previous < MIN_COURSE_LENGTH_M {
                 return Err(ParamError::new(
                     &format!("stations[{k}].md_m"),
                     s.md,
                     format!(
-                        "finite, greater than stations[{}].md_m = {previous} m (MD strictly \
-                         increasing)",
+                        "finite, greater than stations[{}].md_m = {previous} m by at least \
+                         {MIN_COURSE_LENGTH_M} m (MD strictly increasing)",
                         k - 1
                     ),
                 ));
