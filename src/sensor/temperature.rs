@@ -53,6 +53,11 @@ impl TemperatureField {
         field
     }
 
+    /// Checks a restored field (FMU state): its stream.
+    pub fn check_restored(&self) -> Result<(), String> {
+        self.noise.check_restored()
+    }
+
     pub fn params(&self) -> &TemperatureParams {
         &self.params
     }

@@ -313,7 +313,7 @@ pub struct StationPosition {
 /// north = east = TVD = 0).
 ///
 /// Rejects (naming `stations[k].md_m`, `.inclination_deg` or `.azimuth_deg`, with the accepted
-/// range): an empty survey; non-finite values; MD not strictly increasing; inclination outside
+/// range): an empty survey; non-finite values; MD outside `[0, MAX_MD_M]` or not strictly increasing; inclination outside
 /// `[0, 180]` deg; azimuth outside `[0, 360]` deg.
 pub fn survey_listing(
     method: Method,
@@ -344,6 +344,14 @@ pub fn survey_listing(
     Ok(listing)
 }
 
+/// The largest measured depth accepted (m): ten times the longest wells drilled, so every
+/// position and dogleg severity stays a plain number.
+pub const MAX_MD_M: f64 = 100_000.0;
+
+/// The shortest course between two stations (m): 1 mm, so that the dogleg severity per 30 m
+/// stays finite (a course of 1e-307 m made it infinite).
+pub const MIN_COURSE_LENGTH_M: f64 = 1.0e-3;
+
 /// The checks of [`survey_listing`]. Angle bounds are compared in radians against
 /// `180f64.to_radians()` and `360f64.to_radians()`, so they accept exactly the degree values
 /// `[0, 180]` and `[0, 360]` converted with `to_radians`.
@@ -358,22 +366,23 @@ fn validate(stations: &[Station]) -> Result<(), ParamError> {
     let max_inc = 180f64.to_radians();
     let max_azi = 360f64.to_radians();
     for (k, s) in stations.iter().enumerate() {
-        if !s.md.is_finite() {
+        if !(s.md.is_finite() && (0.0..=MAX_MD_M).contains(&s.md)) {
             return Err(ParamError::new(
                 &format!("stations[{k}].md_m"),
                 s.md,
-                "finite, in m",
+                format!("finite, 0 to {MAX_MD_M} m"),
             ));
         }
         if k > 0 {
             let previous = stations[k - 1].md;
-            if s.md <= previous {
+            // A shorter course would make the dogleg severity (per 30 m) overflow.
+            if s.md - previous < MIN_COURSE_LENGTH_M {
                 return Err(ParamError::new(
                     &format!("stations[{k}].md_m"),
                     s.md,
                     format!(
-                        "finite, greater than stations[{}].md_m = {previous} m (MD strictly \
-                         increasing)",
+                        "finite, greater than stations[{}].md_m = {previous} m by at least \
+                         {MIN_COURSE_LENGTH_M} m (MD strictly increasing)",
                         k - 1
                     ),
                 ));
