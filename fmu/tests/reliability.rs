@@ -200,7 +200,17 @@ fn valid_states_of_every_source_and_noise_are_accepted_and_step_on() {
         );
         let t = fmu.time().unwrap();
         assert_eq!(fmi2DoStep(fmu.c, t, 0.01, fmi2False), fmi2OK);
-        // An unedited payload resealed is the same state.
-        assert_eq!(edited_state(&bytes, &[]), bytes);
+        // An unedited payload decoded and resealed is accepted as the same state. (Not always
+        // the same bytes: serde writes a flattened struct as an indefinite-length CBOR map,
+        // the generic re-encoding as a definite-length one.)
+        let again = Fmu::new();
+        again.initialize(0, 2, 1_000_000);
+        assert_eq!(
+            again.restore(&edited_state(&bytes, &[])),
+            fmi2OK,
+            "{which} resealed: {}",
+            again.last_message()
+        );
+        assert_eq!(again.time(), Some(t), "{which} resealed");
     }
 }
