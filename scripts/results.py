@@ -273,6 +273,7 @@ def main() -> None:
     ap.add_argument("--no-figures", action="store_true", help="leave docs/figures/ as it is")
     ap.add_argument("--quick", action="store_true",
                     help="a smoke run: 2 seeds on the first two stands (710 s), figures not redrawn")
+    ap.add_argument("--figures-only", action="store_true", help="redraw docs/figures/ and stop")
     ap.add_argument("--fogmwd", type=pathlib.Path, default=REPO / "target" / "release" / "fogmwd")
     args = ap.parse_args()
     if args.runs < 2:
@@ -282,6 +283,9 @@ def main() -> None:
     well = ["--duration-s", "710"] if args.quick else []
     runs = 2 if args.quick else args.runs
     run = Runner(args.fogmwd, well)
+    if args.figures_only:
+        print("\n".join(figures(run, args.figures_dir)))
+        return
     started = time.monotonic()
     load_before = load_after()
     stamp = commit()
