@@ -5,7 +5,7 @@ Each table is stamped with the commit it was made at and the exact command (with
 nothing in docs/results.md is written by hand. Standard library only, so it runs with any
 Python 3.11 beside a built `fogmwd` binary:
 
-    bash scripts/results.sh                 # the full tables (100 seeds each; about 40 min on 2 cores)
+    bash scripts/results.sh                 # the full tables (100 seeds each; about an hour on 2 cores)
     bash scripts/results.sh --runs 10       # fewer seeds, for a quick look
     python3 scripts/results.py --quick --out /tmp/results.md   # a smoke run (a short well, 2 seeds)
 
