@@ -1,8 +1,10 @@
-"""Shared fixtures: where the fogmwd binary is, and a helper to run it."""
+"""Shared fixtures: where the fogmwd binary is, a helper to run it, and the HIL bench."""
 
+import json
 import os
 import pathlib
 import subprocess
+import sys
 
 import pytest
 
@@ -37,3 +39,24 @@ def _start_in_the_repository():
     asked for it failed."""
     os.chdir(REPO)
     yield
+
+
+@pytest.fixture(scope="module")
+def bench(fogmwd_bin, run_fogmwd, tmp_path_factory):
+    """hil/bench.py against the packed FMU: `bench(*flags, expect=exit_code)` gives
+    (the process, its JSON report or None)."""
+    fmu = REPO / "target" / "fmu" / "FogMwd.fmu"
+    if not fmu.exists():
+        run_fogmwd("fmu", "--no-build")
+
+    def run(*args, expect=None):
+        out = tmp_path_factory.mktemp("bench") / "report.json"
+        proc = subprocess.run([sys.executable, str(REPO / "hil" / "bench.py"), "--fogmwd", fogmwd_bin,
+                               "--fmu", str(fmu), "--json", str(out), *map(str, args)],
+                              capture_output=True, text=True)
+        assert "Traceback" not in proc.stderr, proc.stderr
+        if expect is not None:
+            assert proc.returncode == expect, proc.stdout + proc.stderr
+        return proc, (json.loads(out.read_text()) if out.exists() else None)
+
+    return run

@@ -213,23 +213,6 @@ def test_the_bench_reassembler_follows_the_core_rule_for_rule(describe, run_fogm
 # The bench over the virtual bus
 
 
-@pytest.fixture(scope="module")
-def bench(fogmwd_bin, run_fogmwd, tmp_path_factory):
-    if not FMU.exists():
-        run_fogmwd("fmu", "--no-build")
-
-    def run(*args, expect=None):
-        out = tmp_path_factory.mktemp("bench") / "report.json"
-        proc = subprocess.run([sys.executable, str(BENCH), "--fogmwd", fogmwd_bin, "--fmu", str(FMU),
-                               "--json", str(out), *map(str, args)], capture_output=True, text=True)
-        assert "Traceback" not in proc.stderr, proc.stderr
-        if expect is not None:
-            assert proc.returncode == expect, proc.stdout + proc.stderr
-        return proc, (json.loads(out.read_text()) if out.exists() else None)
-
-    return run
-
-
 def same_report(a, b):
     """Everything but the latency and the bus's own section."""
     strip = lambda r: {k: v for k, v in r.items() if k not in ("latency", "can")}  # noqa: E731

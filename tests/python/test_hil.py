@@ -22,24 +22,6 @@ RECORDING = REPO / "data" / "recorded-imu" / "lasergyro.imu"
 SHORT = ["--positions", "30,0,0;60,90,45", "--dwell-s", "20", "--seed", "3"]
 
 
-@pytest.fixture(scope="module")
-def bench(fogmwd_bin, run_fogmwd, tmp_path_factory):
-    if not FMU.exists():
-        run_fogmwd("fmu", "--no-build")
-
-    def run(*args, expect=None):
-        out = tmp_path_factory.mktemp("bench") / "report.json"
-        proc = subprocess.run([sys.executable, str(BENCH), "--fogmwd", fogmwd_bin, "--fmu", str(FMU),
-                               "--json", str(out), *map(str, args)], capture_output=True, text=True)
-        assert "Traceback" not in proc.stderr, proc.stderr
-        if expect is not None:
-            assert proc.returncode == expect, proc.stdout + proc.stderr
-        report = json.loads(out.read_text()) if out.exists() else None
-        return proc, report
-
-    return run
-
-
 def adds_up(report):
     c = report["fmu"]["counts"]
     assert c["received"] == report["frames_streamed"]
