@@ -5,47 +5,8 @@ use std::ffi::{c_char, CStr, CString};
 use std::sync::Mutex;
 use FogMwd::*;
 
-/// Messages logged, keyed by the component environment pointer (one `Mutex<Vec>` per test).
-unsafe extern "C" fn record(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    message: fmi2String,
-) {
-    let log = &*(env as *const Mutex<Vec<(fmi2Status, String)>>);
-    let text = CStr::from_ptr(message).to_string_lossy().into_owned();
-    log.lock().unwrap().push((status, text));
-}
-
-fn callbacks(log: &Mutex<Vec<(fmi2Status, String)>>) -> fmi2CallbackFunctions {
-    // The logger type is C-variadic, which stable Rust cannot define; a function taking the five
-    // fixed arguments is called the same way on the platforms we build for (x86-64 System V).
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-    );
-    type Variadic = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: same fixed arguments and C calling convention (see above).
-    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(record as Fixed) };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const _ as *mut _,
-    }
-}
+mod support;
+use support::callbacks;
 
 fn instantiate(cb: &fmi2CallbackFunctions) -> fmi2Component {
     let name = CString::new("test").unwrap();

@@ -21,7 +21,8 @@ pub const CALL_BUDGET: Duration = Duration::from_secs(10);
 /// `step.maxSamples` in the targets: the refusal of a long step is what is exercised, cheaply.
 pub const TARGET_MAX_SAMPLES: i32 = 2_000;
 
-type Log = Mutex<Vec<(fmi2Status, String)>>;
+/// What the logger callback records: each message with its status.
+pub type Log = Mutex<Vec<(fmi2Status, String)>>;
 
 unsafe extern "C" fn record(
     env: fmi2ComponentEnvironment,
@@ -46,35 +47,40 @@ pub struct Fmu {
     _cb: Box<fmi2CallbackFunctions>,
 }
 
+/// Callbacks whose logger appends to `log` (which must outlive the instance).
+pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    // The logger type is C-variadic, which stable Rust cannot define; a function taking the five
+    // fixed arguments is called the same way on the platforms we build for (x86-64 System V).
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+    );
+    type Variadic = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        ...
+    );
+    // SAFETY: same fixed arguments and C calling convention (see above).
+    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(record as Fixed) };
+    fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut _,
+    }
+}
+
 impl Fmu {
     pub fn new() -> Fmu {
-        // The logger type is C-variadic, which stable Rust cannot define; a function taking the
-        // five fixed arguments is called the same way on x86-64 System V (as fmu/tests/abi.rs).
-        type Fixed = unsafe extern "C" fn(
-            fmi2ComponentEnvironment,
-            fmi2String,
-            fmi2Status,
-            fmi2String,
-            fmi2String,
-        );
-        type Variadic = unsafe extern "C" fn(
-            fmi2ComponentEnvironment,
-            fmi2String,
-            fmi2Status,
-            fmi2String,
-            fmi2String,
-            ...
-        );
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
-        // SAFETY: same fixed arguments and C calling convention (see above).
-        let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(record as Fixed) };
-        let cb = Box::new(fmi2CallbackFunctions {
-            logger: Some(logger),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut _,
-        });
+        let cb = Box::new(callbacks(&log));
         let name = CString::new("fuzz").unwrap();
         let guid = CString::new(variables::guid()).unwrap();
         let c = unsafe {
