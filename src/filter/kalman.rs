@@ -6,7 +6,7 @@ use nalgebra::{SMatrix, SVector};
 /// One linearised observation `z = H x + v`, `v ~ N(0, R)`, of the error state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observation<const M: usize> {
-    /// Innovation: measured minus predicted (INS-derived) quantity, sign as `H x`.
+    /// Innovation: the INS-derived (predicted) quantity minus the measured one, so that `z ≈ H x`.
     pub z: SVector<f64, M>,
     pub h: SMatrix<f64, M, N>,
     pub r: SMatrix<f64, M, M>,
