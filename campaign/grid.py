@@ -1,6 +1,7 @@
 """The campaign grid: a small TOML file expanded into runs (seeds × methods × grades × profiles).
 
-Every FMU parameter a grid sets is checked against the FMU's own modelDescription.xml (name,
+The methods are the FMU's own (the items of its `method` enumeration), and every FMU parameter
+a grid sets is checked against the FMU's own modelDescription.xml (name,
 type, min/max), so the grid and the FMU cannot disagree on what is accepted; a bad grid is a
 `GridError` whose message names the key or variable and what is accepted.
 """
@@ -10,7 +11,8 @@ import json
 import math
 import tomllib
 
-METHODS = {"INS": 0, "M1": 1, "M2": 2, "M3": 3}
+from .worker import FmuMismatch, check_outputs, methods
+
 TOP_KEYS = {"seeds", "methods", "step", "parameters", "grades", "profiles"}
 # Set by the runner itself for every run: a grid may not set them.
 RESERVED = {"method": "the grid's `methods`", "sensor.seed": "the grid's `seeds`",
@@ -19,10 +21,14 @@ RESERVED = {"method": "the grid's `methods`", "sensor.seed": "the grid's `seeds`
 # trajectory; `parameters` (applied to every run) anything else, e.g. the filter tuning.
 SECTION_PREFIXES = {
     "grades": ("sensor.",),
-    "profiles": ("initial.", "trajectory."),
+    "profiles": ("initial.", "plan."),
     "parameters": ("",),
 }
 DEFAULT_STEP_S = 10.0
+# FMU parameters renamed in version 0.2.0 (the same quantity has the same name in FogMwd and
+# DrillModel): a grid may still use the old names until the next release. FMI 2.0 allows no
+# second settable variable on one value reference, so the FMU itself knows only the new names.
+RENAMED = {"trajectory.pipeLength": "plan.standLength", "trajectory.duration": "plan.duration"}
 
 
 class GridError(ValueError):
@@ -38,7 +44,7 @@ def flatten(table, prefix=""):
         if isinstance(value, dict):
             out.update(flatten(value, f"{name}."))
         else:
-            out[name] = value
+            out[RENAMED.get(name, name)] = value
     return out
 
 
@@ -105,19 +111,23 @@ def _seeds(raw):
     raise GridError("`seeds`: a list of integers 0 to 2147483647, or { first = N, count = N }")
 
 
-def _methods(raw):
+def _methods(raw, known):
+    """The method codes of a grid's `methods`; `known` is the FMU's {name: code}."""
     items = raw if isinstance(raw, list) else [raw]
+    by_name = {name.upper(): code for name, code in known.items()}
+    codes_known = sorted(known.values())
     out = []
     for m in items:
         if isinstance(m, str) and m.lower() == "all":
-            codes = list(METHODS.values())
-        elif isinstance(m, str) and m.upper() in METHODS:
-            codes = [METHODS[m.upper()]]
-        elif isinstance(m, int) and not isinstance(m, bool) and 0 <= m <= 3:
+            codes = codes_known
+        elif isinstance(m, str) and m.upper() in by_name:
+            codes = [by_name[m.upper()]]
+        elif isinstance(m, int) and not isinstance(m, bool) and m in codes_known:
             codes = [m]
         else:
-            raise GridError(f"`methods`: {m!r} is not a method (accepted: INS, M1, M2, M3, "
-                            "their FMU codes 0 to 3, or \"all\")")
+            raise GridError(f"`methods`: {m!r} is not a method of the FMU (accepted: "
+                            f"{', '.join(known)}, their codes {codes_known[0]} to "
+                            f"{codes_known[-1]}, or \"all\")")
         out += [c for c in codes if c not in out]
     if not out:
         raise GridError("`methods`: at least one method")
@@ -164,6 +174,11 @@ def parse(grid, model_description):
         raise GridError(f"unknown grid key(s) {', '.join(sorted(map(repr, unknown)))} "
                         f"(accepted: {', '.join(sorted(TOP_KEYS))})")
     params = fmu_parameters(model_description)
+    try:
+        known = methods(model_description)
+        check_outputs(model_description)
+    except FmuMismatch as e:
+        raise GridError(str(e)) from None
     if "seeds" not in grid:
         raise GridError("`seeds` is required (e.g. seeds = { first = 1, count = 200 })")
     step = grid.get("step", DEFAULT_STEP_S)
@@ -177,7 +192,8 @@ def parse(grid, model_description):
     common = {k: check_value(k, v, params, "[parameters]") for k, v in flatten(common).items()}
     return {
         "seeds": _seeds(grid["seeds"]),
-        "methods": _methods(grid.get("methods", "M3")),
+        "methods": _methods(grid.get("methods", "M3"), known),
+        "method_names": {code: name for name, code in known.items()},
         "step": float(step),
         "parameters": common,
         "grades": _section(grid, "grades", params),
@@ -212,6 +228,7 @@ def expand(grid):
                         "grade": grade,
                         "profile": profile,
                         "method": method,
+                        "method_name": grid["method_names"][method],
                         "seed": seed,
                         "step": grid["step"],
                         "parameters": parameters,

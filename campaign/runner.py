@@ -18,13 +18,13 @@ import sys
 import time
 
 from .store import Store
-from .worker import METHOD_NAMES, _nan_row
+from .worker import _nan_row
 
 
 def _error_row(spec, message):
     return {
         "run_key": spec["run_key"], "grade": spec["grade"], "profile": spec["profile"],
-        "method": int(spec["method"]), "method_name": METHOD_NAMES[int(spec["method"])],
+        "method": int(spec["method"]), "method_name": spec["method_name"],
         "seed": int(spec["seed"]), "step_s": float(spec["step"]),
         "parameters": spec["parameters_json"], **_nan_row(), "run_time_s": math.nan,
         "status": "error", "error": message, "worker": "",

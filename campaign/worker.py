@@ -18,7 +18,8 @@ import tempfile
 import time
 
 # `simulate --json` keys (src/evaluate.rs MaxErrors) and the FMU variable suffixes, in the
-# table order of MaxErrors::values (the FMU's maxError.* outputs follow it).
+# table order of MaxErrors::values (the FMU's maxError.* outputs follow it). These are the
+# store's columns; `check_outputs` holds them against the FMU's model description.
 MAXIMA = {
     "inclination_deg": "inclination",
     "toolface_deg": "toolface",
@@ -39,7 +40,46 @@ ERRORS = {
     "vertical_m": "vertical",
     "horizontal_m": "horizontal",
 }
-METHOD_NAMES = ("INS", "M1", "M2", "M3")
+# The FMU output groups the columns come from: {prefix: the columns' table above}.
+OUTPUT_GROUPS = {"maxError.": MAXIMA, "maxErrorAfterFirstConnection.": MAXIMA, "error.": ERRORS}
+
+
+class FmuMismatch(ValueError):
+    """The FMU is not one the campaign can run (no `method` enumeration, other outputs)."""
+
+
+def methods(model_description):
+    """{name: code} of the FMU's aiding methods: the items of its `method` variable's
+    enumeration type, in code order (the FMU derives them from the core's method table)."""
+    v = next((v for v in model_description.modelVariables if v.name == "method"), None)
+    if v is None or v.type != "Enumeration" or v.declaredType is None:
+        raise FmuMismatch("the FMU has no `method` enumeration variable (not a FogMwd FMU, "
+                          "or one older than the Method type)")
+    return {item.name: int(item.value) for item in v.declaredType.items}
+
+
+def output_columns(model_description):
+    """{prefix: {column key: variable suffix}} of the FMU's error outputs: the key is the
+    suffix and the unit (`east` in m: `east_m`, `velocity` in m/s: `velocity_m_s`)."""
+    out = {prefix: {} for prefix in OUTPUT_GROUPS}
+    for v in model_description.modelVariables:
+        for prefix in OUTPUT_GROUPS:
+            suffix = v.name[len(prefix):]
+            if v.causality == "output" and v.name.startswith(prefix) and "." not in suffix:
+                out[prefix][f"{suffix}_{v.unit.replace('/', '_')}"] = suffix
+    return out
+
+
+def check_outputs(model_description):
+    """Raises FmuMismatch unless the FMU's error outputs are the store's columns."""
+    found = output_columns(model_description)
+    for prefix, columns in OUTPUT_GROUPS.items():
+        if found[prefix] != columns:
+            missing = sorted(set(columns) - set(found[prefix]))
+            extra = sorted(set(found[prefix]) - set(columns))
+            raise FmuMismatch(f"the FMU's {prefix}* outputs are not the campaign's columns "
+                              f"(missing: {missing or 'none'}, new: {extra or 'none'}; "
+                              "campaign/worker.py MAXIMA and ERRORS are the store's columns)")
 
 
 def _extracted(fmu_path):
@@ -93,7 +133,8 @@ def _nan_row():
 def run_one(spec, fmu_path):
     """Simulates one run and returns its result row (see docs/campaigns.md for the columns).
 
-    `spec`: {"run_key", "grade", "profile", "method", "seed", "step", "parameters": {name: value}}.
+    `spec`: {"run_key", "grade", "profile", "method", "method_name", "seed", "step",
+    "parameters": {name: value}}.
     """
     started = time.perf_counter()
     row = {
@@ -101,7 +142,7 @@ def run_one(spec, fmu_path):
         "grade": spec["grade"],
         "profile": spec["profile"],
         "method": int(spec["method"]),
-        "method_name": METHOD_NAMES[int(spec["method"])],
+        "method_name": spec["method_name"],
         "seed": int(spec["seed"]),
         "step_s": float(spec["step"]),
         "parameters": spec["parameters_json"],
@@ -162,7 +203,7 @@ def _simulate(spec, fmu_path, log):
             **spec["parameters"],
         }
         duration = float(
-            start_values.get("trajectory.duration", variables["trajectory.duration"].start)
+            start_values.get("plan.duration", variables["plan.duration"].start)
         )
         fmu.setupExperiment(startTime=0.0, stopTime=duration)
         fmu.enterInitializationMode()
@@ -171,7 +212,7 @@ def _simulate(spec, fmu_path, log):
             ref = [v.valueReference]
             if v.type == "Real":
                 fmu.setReal(ref, [float(value)])
-            elif v.type == "Integer":
+            elif v.type in ("Integer", "Enumeration"):
                 fmu.setInteger(ref, [int(value)])
             elif v.type == "Boolean":
                 fmu.setBoolean(ref, [bool(value)])

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from drillmodel/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{7874b164-a154-3c9b-3718-d754cd4976e9}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{163e5de5-e691-abd1-fdf1-74993ed63a35}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DrillModel" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -45,75 +45,75 @@
   <DefaultExperiment startTime="0.0" stopTime="5100.0" stepSize="0.01"/>
   <ModelVariables>
     <!-- 1 -->
-    <ScalarVariable name="sampleRate" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Sample rate of the ideal IMU signals (sample_rate_hz); set FogMwd's sampleRate to the same">
+    <ScalarVariable name="sampleRate" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="IMU sample rate: the FMU works in whole samples at this rate whatever the communication step (set the same on both FMUs)">
       <Real unit="Hz" min="1.0" max="10000.0" start="100.0"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="initial.latitude" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Latitude of the tie-in (start_latitude_deg)">
+    <ScalarVariable name="initial.latitude" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Latitude of the tie-in">
       <Real unit="deg" min="-89.0" max="89.0" start="35.0"/>
     </ScalarVariable>
     <!-- 3 -->
-    <ScalarVariable name="initial.longitude" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Longitude of the tie-in (start_longitude_deg)">
+    <ScalarVariable name="initial.longitude" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Longitude of the tie-in">
       <Real unit="deg" min="-180.0" max="360.0" start="116.0"/>
     </ScalarVariable>
     <!-- 4 -->
-    <ScalarVariable name="initial.height" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Height of the tie-in above the WGS-84 ellipsoid (start_height_m)">
+    <ScalarVariable name="initial.height" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Height of the tie-in above the WGS-84 ellipsoid">
       <Real unit="m" min="-12000.0" max="9000.0" start="-1000.0"/>
     </ScalarVariable>
     <!-- 5 -->
-    <ScalarVariable name="initial.inclination" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Inclination at the tie-in, 0 = straight down (start_inclination_deg)">
+    <ScalarVariable name="initial.inclination" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Inclination at the tie-in (0 = straight down)">
       <Real unit="deg" min="0.0" max="180.0" start="20.0"/>
     </ScalarVariable>
     <!-- 6 -->
-    <ScalarVariable name="initial.azimuth" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Azimuth at the tie-in, from true north clockwise (start_azimuth_deg)">
+    <ScalarVariable name="initial.azimuth" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Azimuth at the tie-in (from true north, clockwise)">
       <Real unit="deg" min="0.0" max="360.0" start="180.0"/>
     </ScalarVariable>
     <!-- 7 -->
-    <ScalarVariable name="initial.toolface" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Toolface at the tie-in, from the high side (start_toolface_deg)">
+    <ScalarVariable name="initial.toolface" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Toolface at the tie-in (from the high side)">
       <Real unit="deg" min="-360.0" max="360.0" start="0.0"/>
     </ScalarVariable>
     <!-- 8 -->
-    <ScalarVariable name="initial.md" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Measured depth of the tie-in: tally.md and truth.md count from it">
+    <ScalarVariable name="initial.md" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Measured depth of the tie-in: the tally and the measured depths count from it">
       <Real unit="m" min="0.0" max="20000.0" start="0.0"/>
     </ScalarVariable>
     <!-- 9 -->
-    <ScalarVariable name="plan.buildRate" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="Inclination change per 30 m of measured depth (build_rate_deg_per_30m; default: the paper's 20 to 50 deg over 142 m)">
+    <ScalarVariable name="plan.buildRate" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="Inclination change per 30 m of measured depth (default: the paper's 20 to 50 deg over 142 m)">
       <Real unit="deg/30m" min="-30.0" max="30.0" start="6.338028169014084"/>
     </ScalarVariable>
     <!-- 10 -->
-    <ScalarVariable name="plan.turnRate" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="Azimuth change per 30 m of measured depth (turn_rate_deg_per_30m)">
+    <ScalarVariable name="plan.turnRate" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="Azimuth change per 30 m of measured depth">
       <Real unit="deg/30m" min="-30.0" max="30.0" start="0.0"/>
     </ScalarVariable>
     <!-- 11 -->
-    <ScalarVariable name="plan.rateOfPenetration" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Rate of penetration: speed along the hole while drilling a stand (speed_m_per_min)">
+    <ScalarVariable name="plan.rateOfPenetration" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Rate of penetration: speed along the hole while drilling a stand">
       <Real unit="m/min" min="0.001" max="10.0" start="2.0"/>
     </ScalarVariable>
     <!-- 12 -->
-    <ScalarVariable name="plan.standLength" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Length drilled between connections; a pipe connection (survey station) at the start of each stop (pipe_length_m)">
+    <ScalarVariable name="plan.standLength" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Length drilled between connections; a pipe connection (survey station) at the start of each stop">
       <Real unit="m" min="1.0" max="50.0" start="10.0"/>
     </ScalarVariable>
     <!-- 13 -->
-    <ScalarVariable name="plan.connectionDuration" valueReference="12" causality="parameter" variability="fixed" initial="exact" description="Duration of each stop for a connection (stop_duration_s; at least two sample periods, more than plan.rampDuration)">
+    <ScalarVariable name="plan.connectionDuration" valueReference="12" causality="parameter" variability="fixed" initial="exact" description="Duration of each stop for a connection (at least two sample periods, more than plan.rampDuration)">
       <Real unit="s" min="0.0" max="86400.0" start="60.0"/>
     </ScalarVariable>
     <!-- 14 -->
-    <ScalarVariable name="plan.rampDuration" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Duration of each start and stop of the string, a quintic ramp (ramp_duration_s; at least two sample periods, less than the stop and the drilling time per stand)">
+    <ScalarVariable name="plan.rampDuration" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Duration of each start and stop of the string, a quintic ramp (at least two sample periods, less than the stop and the drilling time per stand)">
       <Real unit="s" min="0.0" max="86400.0" start="2.0"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="plan.stringRotation" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="Rotation of the tool about its axis, constant (toolface_rate_deg_per_s)">
+    <ScalarVariable name="plan.stringRotation" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="Rotation of the tool about its axis, constant">
       <Real unit="deg/s" min="-720.0" max="720.0" start="0.0"/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="plan.toolfaceIndex" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Toolface indexing: the string is turned by this angle during every connection, 0 = none (toolface_index_deg)">
+    <ScalarVariable name="plan.toolfaceIndex" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Toolface indexing: the string is turned by this angle during every connection, 0 = none">
       <Real unit="deg" min="-360.0" max="360.0" start="0.0"/>
     </ScalarVariable>
     <!-- 17 -->
-    <ScalarVariable name="plan.toolfaceIndexDuration" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Duration of each indexing turn, centred in the stop's zero-speed part (toolface_index_duration_s; at least two sample periods, at most plan.connectionDuration - plan.rampDuration)">
+    <ScalarVariable name="plan.toolfaceIndexDuration" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Duration of each indexing turn, centred in the stop's zero-speed part (at least two sample periods, at most plan.connectionDuration - plan.rampDuration)">
       <Real unit="s" min="0.0" max="86400.0" start="20.0"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="plan.duration" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Length of the plan (duration_s); stepping past it returns fmi2Discard">
+    <ScalarVariable name="plan.duration" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Length of the plan; stepping past it returns fmi2Discard">
       <Real unit="s" min="1.0" max="10000000.0" start="5100.0"/>
     </ScalarVariable>
     <!-- 19 -->
@@ -145,7 +145,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="drilling" valueReference="25" causality="output" variability="discrete" description="The string is moving at the end of the last step">
+    <ScalarVariable name="drilling.active" valueReference="25" causality="output" variability="discrete" description="The string is moving at the end of the last step (named drilling before version 0.2.0: a name may not be both a variable and the parent of drilling.rop)">
       <Boolean/>
     </ScalarVariable>
     <!-- 27 -->

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{05f6ccde-b7a0-ad8c-8122-dfe89d754138}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3, M4)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{97c5798c-debf-55ff-14b2-a2827f6b467b}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FogMwd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -33,6 +33,17 @@
     <Unit name="deg/h0.5"/>
     <Unit name="m/s/s0.5"/>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Method" description="Which drilling features aid the INS (paper Table 4, and ours)">
+      <Enumeration>
+        <Item name="INS" value="0" description="free INS, no aiding"/>
+        <Item name="M1" value="1" description="ZUPT in the stops (paper M1)"/>
+        <Item name="M2" value="2" description="pipe speed from the stand length (paper M2)"/>
+        <Item name="M3" value="3" description="NHC while drilling + minimum-curvature stations (paper M3)"/>
+        <Item name="M4" value="4" description="ours: M3 with along-hole stations + ZUPT in the stops + the axial speed from the tally"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Pipe connections, rejected samples and filter updates"/>
     <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
@@ -44,8 +55,8 @@
   <DefaultExperiment startTime="0.0" stopTime="5100.0" stepSize="1.0"/>
   <ModelVariables>
     <!-- 1 -->
-    <ScalarVariable name="method" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Aiding method: 0 = free INS, 1 = M1 (ZUPT), 2 = M2 (pipe speed), 3 = M3 (NHC + MCM stations), 4 = M4 (ours: M3 + ZUPT in the stops + the axial speed from the tally)">
-      <Integer min="0" max="4" start="3"/>
+    <ScalarVariable name="method" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Aiding method: an item of the Method type (its value the code, its name the method's in fogmwd simulate and the campaigns)">
+      <Enumeration declaredType="Method" min="0" max="4" start="3"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="source" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Where the motion comes from: 0 = external inputs, 1 = the built-in standard trajectory (truth, errors and maxima outputs), 2 = FPGA frames (one 58-byte frame per communication step in frame.word[1..15]; raw sensor readings, sensor model bypassed; timing checked)">
@@ -68,11 +79,11 @@
       <String start="noise_default.txt"/>
     </ScalarVariable>
     <!-- 7 -->
-    <ScalarVariable name="sampleRate" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Sensor sample rate: the FMU sub-steps at this rate whatever the communication step">
+    <ScalarVariable name="sampleRate" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="IMU sample rate: the FMU works in whole samples at this rate whatever the communication step (set the same on both FMUs)">
       <Real unit="Hz" min="1.0" max="10000.0" start="100.0"/>
     </ScalarVariable>
     <!-- 8 -->
-    <ScalarVariable name="initial.latitude" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Latitude of the tie-in (start of the built-in trajectory)">
+    <ScalarVariable name="initial.latitude" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Latitude of the tie-in">
       <Real unit="deg" min="-89.0" max="89.0" start="35.0"/>
     </ScalarVariable>
     <!-- 9 -->
@@ -96,7 +107,7 @@
       <Real unit="deg" min="-360.0" max="360.0" start="0.0"/>
     </ScalarVariable>
     <!-- 14 -->
-    <ScalarVariable name="initial.md" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Measured depth of the tie-in">
+    <ScalarVariable name="initial.md" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Measured depth of the tie-in: the tally and the measured depths count from it">
       <Real unit="m" min="0.0" max="20000.0" start="0.0"/>
     </ScalarVariable>
     <!-- 15 -->
@@ -112,11 +123,11 @@
       <Real unit="m/s" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="trajectory.pipeLength" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: length drilled between stops (one pipe connection per stop)">
+    <ScalarVariable name="plan.standLength" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Length drilled between connections; a pipe connection (survey station) at the start of each stop">
       <Real unit="m" min="1.0" max="50.0" start="10.0"/>
     </ScalarVariable>
     <!-- 19 -->
-    <ScalarVariable name="trajectory.duration" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: length of the run (stepping past it returns fmi2Discard)">
+    <ScalarVariable name="plan.duration" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="Length of the plan; stepping past it returns fmi2Discard">
       <Real unit="s" min="1.0" max="10000000.0" start="5100.0"/>
     </ScalarVariable>
     <!-- 20 -->
@@ -228,7 +239,7 @@
       <Real unit="m/s" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="drilling" valueReference="46" causality="input" variability="discrete" description="External mode: true while drilling (string moving), false while stopped">
+    <ScalarVariable name="drilling.active" valueReference="46" causality="input" variability="discrete" description="External mode: true while drilling (string moving), false while stopped (named drilling before version 0.2.0: a name may not be both a variable and the parent of drilling.rop)">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 48 -->

@@ -15,7 +15,8 @@
 //! itself, bit for bit; with longer steps FogMwd holds the mean over the step, which keeps the
 //! step's angle and velocity increments but loses their variation within the step (coning,
 //! sculling, and a connection taken at the step's first sample). A step with no whole sample
-//! leaves the outputs as they were.
+//! leaves the outputs as they were. Before the first step (after initialization) they are the
+//! first sample's, so that an importer reading them at t = 0 gets the motion, not zeros.
 
 // The FMI model identifier is the crate name (DrillModel.so), in the standard's spelling.
 #![allow(non_snake_case)]
@@ -27,28 +28,7 @@ use fogmwd::error::ParamError;
 use fogmwd::scenario::{EpochCursor, Trajectory, TrajectoryParams, TruthSample};
 use nalgebra::Vector3;
 use std::path::Path;
-use variables::{vr, VARIABLES};
-
-/// The core field each plan parameter sets, for the messages of the core's checks.
-const FIELDS: &[(&str, u32)] = &[
-    ("sample_rate_hz", vr::SAMPLE_RATE),
-    ("start_latitude_deg", vr::INITIAL_LATITUDE),
-    ("start_longitude_deg", vr::INITIAL_LONGITUDE),
-    ("start_height_m", vr::INITIAL_HEIGHT),
-    ("start_inclination_deg", vr::INITIAL_INCLINATION),
-    ("start_azimuth_deg", vr::INITIAL_AZIMUTH),
-    ("start_toolface_deg", vr::INITIAL_TOOLFACE),
-    ("build_rate_deg_per_30m", vr::BUILD_RATE),
-    ("turn_rate_deg_per_30m", vr::TURN_RATE),
-    ("speed_m_per_min", vr::RATE_OF_PENETRATION),
-    ("pipe_length_m", vr::STAND_LENGTH),
-    ("stop_duration_s", vr::CONNECTION_DURATION),
-    ("ramp_duration_s", vr::RAMP_DURATION),
-    ("toolface_rate_deg_per_s", vr::STRING_ROTATION),
-    ("toolface_index_deg", vr::TOOLFACE_INDEX),
-    ("toolface_index_duration_s", vr::TOOLFACE_INDEX_DURATION),
-    ("duration_s", vr::DURATION),
-];
+use variables::vr;
 
 /// The plan as the core's trajectory parameters.
 pub fn plan(v: &Values) -> TrajectoryParams {
@@ -75,8 +55,8 @@ pub fn plan(v: &Values) -> TrajectoryParams {
 
 /// The core's error with the FMU variable's name in place of the core field's.
 fn rename(mut e: ParamError) -> String {
-    if let Some((_, r)) = FIELDS.iter().find(|(f, _)| *f == e.name) {
-        e.name = VARIABLES[*r as usize].name.to_string();
+    if let Some(s) = fogmwd::scenario::spec::by_field(&e.name) {
+        e.name = s.name.to_string();
     }
     e.to_string()
 }
@@ -102,6 +82,13 @@ impl DrillModel {
     pub fn new(v: &Values, t0: f64) -> Result<Self, String> {
         let trajectory = Trajectory::new(plan(v)).map_err(rename)?;
         let tie_in_md = v.r(vr::INITIAL_MD);
+        // Before the first step the IMU outputs are the first sample's (over [t0, t0 + dt]),
+        // so a master that feeds FogMwd the outputs at t for the step [t, t + h] (Jacobi order)
+        // starts from the true motion rather than from zeros (free fall).
+        let first = trajectory.cursor().next_epoch(&trajectory);
+        let (gyro, accel) = first.map_or((Vector3::zeros(), Vector3::zeros()), |e| {
+            (e.imu.gyro, e.imu.accel)
+        });
         Ok(DrillModel {
             cursor: trajectory.cursor(),
             truth: trajectory.initial(),
@@ -109,8 +96,8 @@ impl DrillModel {
             trajectory: Box::new(trajectory),
             t0,
             tie_in_md,
-            gyro: Vector3::zeros(),
-            accel: Vector3::zeros(),
+            gyro,
+            accel,
             tally_md: tie_in_md,
             connection: false,
             connections: 0,
@@ -195,14 +182,9 @@ impl DrillModel {
 
 impl fmi2::Model for DrillModel {
     const NAME: &'static str = "DrillModel";
-    const VARIABLES: &'static [fmi2::Var] = VARIABLES;
-    const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = variables::LOG_CATEGORIES;
+    const DESCRIPTION: fmi2::Description = variables::DESCRIPTION;
     const STATE_MAGIC: &'static [u8; 16] = b"DRILLMODEL-STATE";
     const STATE_VERSION: u32 = 1;
-
-    fn guid() -> String {
-        variables::guid()
-    }
 
     fn initialize(values: &Values, _resources: Option<&Path>, t0: f64) -> Result<Self, String> {
         DrillModel::new(values, t0)
@@ -274,6 +256,7 @@ fmi2::export_fmi2!(DrillModel);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::variables::VARIABLES;
 
     /// The plan's start values are the core's defaults (the paper's standard well): a change of
     /// a core default must show up here, not silently make the replay differ.
@@ -307,6 +290,21 @@ mod tests {
         assert_eq!(events.len(), 1);
         // The plan is over: the next step ends it.
         assert!(!m.advance_to(400.02, &mut events));
+    }
+
+    #[test]
+    fn the_outputs_before_the_first_step_are_the_first_samples() {
+        let mut v = Values::start(VARIABLES);
+        let m = DrillModel::new(&v, 0.0).unwrap();
+        m.write_outputs(&mut v);
+        let first = Trajectory::new(plan(&v)).unwrap().epochs().next().unwrap();
+        for i in 0..3 {
+            assert_eq!(v.r(vr::RATE_X + i as u32), first.imu.gyro[i]);
+            assert_eq!(v.r(vr::FORCE_X + i as u32), first.imu.accel[i]);
+        }
+        // At rest on the Earth: the specific force is gravity's, not zero.
+        assert!((first.imu.accel.norm() - 9.79).abs() < 0.05);
+        assert_eq!(m.samples(), 0);
     }
 
     #[test]

@@ -7,12 +7,20 @@ tally and the drilling flag), wired name for name by `CONNECTIONS`. FogMwd appli
 model (seeded), runs the chosen aiding method and outputs the survey; this master compares it
 with DrillModel's truth and writes the survey stations (one per pipe connection) and the errors.
 
-Stepping (fixed communication step h, default 0.01 s = one 100 Hz sample): each step is
-sequential (Gauss-Seidel), drilling model first, because FogMwd's sample over (t, t+h] needs the
-motion over that same interval and the drilling model needs nothing from FogMwd:
+Stepping (fixed communication step h, default 0.01 s = one 100 Hz sample), in one of two orders:
 
-    DrillModel.doStep(t, h)  ->  outputs over (t, t+h]  --CONNECTIONS-->  FogMwd inputs
-    FogMwd.doStep(t, h)      ->  the estimate at t+h, compared with DrillModel's truth at t+h
+- "gauss-seidel" (the default): sequential, drilling model first, because FogMwd's sample over
+  (t, t+h] needs the motion over that same interval and the drilling model needs nothing from
+  FogMwd:
+
+      DrillModel.doStep(t, h)  ->  outputs over (t, t+h]  --CONNECTIONS-->  FogMwd inputs
+      FogMwd.doStep(t, h)      ->  the estimate at t+h, compared with DrillModel's truth at t+h
+
+- "jacobi": both FMUs step from the outputs at t (the order of many system simulators, and of
+  an SSP run): FogMwd's step (t, t+h] gets DrillModel's outputs at t. DrillModel's outputs at
+  t = 0 are its first sample, so the first step is right; afterwards the outputs at t are the
+  mean over the step before t, so FogMwd integrates every later sample one step late (see
+  docs/coupled.md for what that costs).
 
 With h = one sample the coupled run is the built-in run of FogMwd (source = 1) on the same plan,
 bit for bit: DrillModel emits the core's samples, tally and drilling flag exactly as the built-in
@@ -46,7 +54,7 @@ CONNECTIONS = [
     ("imu.specificForce[2]", "imu.specificForce[2]"),
     ("imu.specificForce[3]", "imu.specificForce[3]"),
     ("tally.md", "tally.md"),
-    ("drilling", "drilling"),
+    ("drilling.active", "drilling.active"),
     ("drilling.rop", "drilling.rop"),
 ]
 # Parameters of the tie-in that both FMUs take under the same name: set once, on both.
@@ -138,7 +146,7 @@ class Slave:
             v = self.vars[name]
             if v.type == "Real":
                 self.fmu.setReal([v.valueReference], [float(x)])
-            elif v.type == "Integer":
+            elif v.type in ("Integer", "Enumeration"):
                 self.fmu.setInteger([v.valueReference], [int(x)])
             elif v.type == "Boolean":
                 self.fmu.setBoolean([v.valueReference], [bool(x)])
@@ -178,9 +186,32 @@ class Slave:
         self.fmu.freeLibrary()
 
 
-def run(drill_fmu, fogmwd_fmu, plan=None, method=3, seed=1, step=0.01, compare_builtin=False):
+ORDERS = ("gauss-seidel", "jacobi")
+
+
+def method_codes(model_description):
+    """{name: code} of FogMwd's aiding methods: its `method` enumeration's items."""
+    v = next(v for v in model_description.modelVariables if v.name == "method")
+    return {item.name: int(item.value) for item in v.declaredType.items}
+
+
+def run(drill_fmu, fogmwd_fmu, plan=None, method="M3", seed=1, step=0.01, compare_builtin=False,
+        order="gauss-seidel", start_inputs="outputs"):
     """Runs the coupled simulation over the plan; returns the per-step arrays, the stations and
-    the summary (maxima, final errors, and with `compare_builtin` the replay check)."""
+    the summary (maxima, final errors, and with `compare_builtin` the replay check). `method` is
+    a name of FogMwd's `method` enumeration (INS, M1, …) or its code. In Jacobi order FogMwd's
+    first step takes DrillModel's outputs after initialization (`start_inputs="outputs"`), or
+    zeros (`"zeros"`, as fmpy's SSP simulator, whose connectors start at 0)."""
+    if order not in ORDERS:
+        raise ValueError(f"order {order!r} (accepted: {', '.join(ORDERS)})")
+    if start_inputs not in ("outputs", "zeros"):
+        raise ValueError(f"start_inputs {start_inputs!r} (accepted: outputs, zeros)")
+    codes = method_codes(read_model_description(fogmwd_fmu))
+    names = {c: n for n, c in codes.items()}
+    if isinstance(method, str) and method.upper() in {n.upper() for n in codes}:
+        method = next(c for n, c in codes.items() if n.upper() == method.upper())
+    elif method not in names:
+        raise ValueError(f"method {method!r} (accepted: {', '.join(codes)} or their codes)")
     plan = dict(plan or {})
     tie_in = {k: plan.pop(k) for k in list(plan) if k in SHARED}
     unknown = set(plan) - set(PLAN)
@@ -192,14 +223,17 @@ def run(drill_fmu, fogmwd_fmu, plan=None, method=3, seed=1, step=0.01, compare_b
                          "compared (accepted with compare_builtin: plan.standLength, plan.duration)")
     workdir = tempfile.mkdtemp(prefix="coupled-")
     try:
-        return _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builtin,
-                    workdir)
+        return _run(drill_fmu, fogmwd_fmu, tie_in, plan, (method, names[method]), seed, step,
+                    compare_builtin, (order, start_inputs), workdir)
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
 
 
-def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builtin, workdir):
+def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builtin, order,
+         workdir):
     started = time.perf_counter()
+    method, method_name = method
+    order, start_inputs = order
     drill = Slave(drill_fmu, "drill", workdir)
     drill.set({**tie_in, **plan})
     drill.fmu.exitInitializationMode()
@@ -217,8 +251,8 @@ def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builti
         # duration (the built-in source's other parameters are the paper's; the plan must be too).
         builtin = Slave(fogmwd_fmu, "builtin", workdir)
         builtin.set({**tie_in, "source": 1, "method": method, "sensor.seed": seed,
-                     "trajectory.pipeLength": plan.get("plan.standLength", 10.0),
-                     "trajectory.duration": duration})
+                     "plan.standLength": plan.get("plan.standLength", 10.0),
+                     "plan.duration": duration})
         builtin.fmu.exitInitializationMode()
 
     n = int(math.floor(duration / step + 1e-9))
@@ -245,12 +279,24 @@ def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builti
     fog_set_real = fog.raw("fmi2SetReal")
     nr, nb = len(real_pairs), len(bool_pairs)
     stations = []
-    for k in range(n):
-        t = k * step
-        check("DrillModel fmi2DoStep", drill_step(dc, t, step, 1))
+    jacobi = order == "jacobi"
+
+    def wire():
         check("fmi2SetReal", fog_set_real(fc, link_vrs, nr, read_links()))
         check("fmi2GetBoolean", drill_bool(dc, bool_out, nb, bool_buf))
         check("fmi2SetBoolean", fog_set_bool(fc, bool_in, nb, bool_buf))
+
+    for k in range(n):
+        t = k * step
+        if jacobi and k == 0 and start_inputs == "zeros":
+            zeros = (ctypes.c_double * nr)()
+            check("fmi2SetReal", fog_set_real(fc, link_vrs, nr, zeros))
+            check("fmi2SetBoolean", fog_set_bool(fc, bool_in, nb, (ctypes.c_int * nb)()))
+        elif jacobi:
+            wire()  # the outputs at t
+        check("DrillModel fmi2DoStep", drill_step(dc, t, step, 1))
+        if not jacobi:
+            wire()  # the outputs at t + h
         check("FogMwd fmi2DoStep", fog_step(fc, t, step, 1))
         read_truth()
         read_est()
@@ -269,9 +315,14 @@ def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builti
     T = {name: truth[:, i] for i, name in enumerate(TRUTH)}
     E = {name: est[:, i] for i, name in enumerate(ESTIMATE)}
     err = errors(E, T)
-    first = stations[0] if stations else n
+    # In Jacobi order FogMwd takes each connection one step after DrillModel makes it.
+    lag = 1 if jacobi else 0
+    stations = [k for k in stations if k + lag < n]
+    first = stations[0] + lag if stations else n
     summary = {
-        "method": f"M{method}" if method else "INS",
+        "method": method_name,
+        "order": order,
+        "start_inputs": start_inputs,
         "seed": seed,
         "communication_step_s": step,
         "steps": n,
@@ -286,9 +337,9 @@ def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builti
     for j, k in enumerate(stations):
         survey.append({
             "station": j + 1, "time_s": (k + 1) * step, "md_m": T["tally.md"][k],
-            **{f"est_{x}": E[x][k] for x in ESTIMATE},
+            **{f"est_{x}": E[x][k + lag] for x in ESTIMATE},
             **{f"true_{x[6:]}": T[x][k] for x in TRUTH[:10]},
-            **{f"err_{x}": float(err[x][k]) for x in ERRORS},
+            **{f"err_{x}": float(err[x][k + lag]) for x in ERRORS},
         })
     if builtin is not None:
         summary["builtin"] = compare(builtin, bt, est, truth, summary)
@@ -354,7 +405,10 @@ def main(argv=None):
     p.add_argument("--plan", default="{}",
                    help='JSON object of DrillModel parameters, e.g. \'{"plan.standLength": 5}\'')
     p.add_argument("--duration", type=float, help="plan.duration (s)")
-    p.add_argument("--method", type=int, default=3, help="0 = INS, 1..4 = M1..M4 (default 3)")
+    p.add_argument("--method", default="M3",
+                   help="a method of FogMwd's `method` enumeration: INS, M1, … (default M3)")
+    p.add_argument("--order", choices=ORDERS, default="gauss-seidel",
+                   help="the stepping order (default gauss-seidel; see the module docs)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--step", type=float, default=0.01, help="communication step (s)")
     p.add_argument("--compare-builtin", action="store_true",
@@ -364,7 +418,9 @@ def main(argv=None):
     plan = json.loads(a.plan)
     if a.duration is not None:
         plan["plan.duration"] = a.duration
-    result = run(a.drill_fmu, a.fogmwd_fmu, plan, a.method, a.seed, a.step, a.compare_builtin)
+    method = int(a.method) if a.method.isdigit() else a.method
+    result = run(a.drill_fmu, a.fogmwd_fmu, plan, method, a.seed, a.step, a.compare_builtin,
+                 a.order)
     write(result, a.out)
     json.dump(result["summary"], sys.stdout, indent=2)
     print()

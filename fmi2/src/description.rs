@@ -15,6 +15,65 @@ pub struct Unit {
     pub factor: f64,
 }
 
+/// One item of an enumeration type (FMI 2.0 §2.2.3 `SimpleType`/`Enumeration`/`Item`); its
+/// value is its position in [`Enumeration::items`].
+#[derive(Debug, Clone, Copy)]
+pub struct EnumItem {
+    pub name: &'static str,
+    pub description: &'static str,
+}
+
+/// An enumeration type and the Integer variable declared with it: the variable is written as
+/// `<Enumeration declaredType=…>` and read and set with fmi2GetInteger/fmi2SetInteger (§2.2.7);
+/// its min and max must be the first and last item's values.
+#[derive(Debug, Clone, Copy)]
+pub struct Enumeration {
+    pub type_name: &'static str,
+    pub description: &'static str,
+    pub variable: &'static str,
+    pub items: &'static [EnumItem],
+}
+
+/// Units the FMUs share (FMI 2.0 §2.2.2), by name: an FMU lists the ones its table uses.
+pub mod units {
+    use super::Unit;
+    const RAD_PER_DEG: f64 = std::f64::consts::PI / 180.0;
+    const fn unit(name: &'static str, m: i32, s: i32, rad: i32, factor: f64) -> Unit {
+        Unit {
+            name,
+            kg: 0,
+            m,
+            s,
+            rad,
+            factor,
+        }
+    }
+    pub const ONE: Unit = unit("1", 0, 0, 0, 1.0);
+    pub const HZ: Unit = unit("Hz", 0, -1, 0, 1.0);
+    pub const S: Unit = unit("s", 0, 1, 0, 1.0);
+    pub const M: Unit = unit("m", 1, 0, 0, 1.0);
+    pub const M_PER_S: Unit = unit("m/s", 1, -1, 0, 1.0);
+    pub const M_PER_MIN: Unit = unit("m/min", 1, -1, 0, 1.0 / 60.0);
+    pub const M_PER_S2: Unit = unit("m/s2", 1, -2, 0, 1.0);
+    pub const RAD_PER_S: Unit = unit("rad/s", 0, -1, 1, 1.0);
+    pub const DEG: Unit = unit("deg", 0, 0, 1, RAD_PER_DEG);
+    pub const DEG_PER_S: Unit = unit("deg/s", 0, -1, 1, RAD_PER_DEG);
+    pub const DEG_PER_H: Unit = unit("deg/h", 0, -1, 1, RAD_PER_DEG / 3600.0);
+    pub const DEG_PER_30M: Unit = unit("deg/30m", -1, 0, 1, RAD_PER_DEG / 30.0);
+}
+
+/// The log categories (FMI 2.0 §2.2.4) of the reference FMUs, `logEvents` described by the FMU.
+pub const fn log_categories(events: &'static str) -> [(&'static str, &'static str); 6] {
+    [
+        ("logEvents", events),
+        ("logStatusWarning", "Calls that return fmi2Warning"),
+        ("logStatusDiscard", "Calls that return fmi2Discard"),
+        ("logStatusError", "Calls that return fmi2Error"),
+        ("logStatusFatal", "Calls that return fmi2Fatal"),
+        ("logAll", "Every message"),
+    ]
+}
+
 /// The FMUs' `version` attribute: the workspace version, which `fogmwd --version` prints too.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The FMUs' `generationTool` attribute.
@@ -36,6 +95,10 @@ pub struct Description {
     /// `DefaultExperiment`: start, stop and step (s).
     pub default_experiment: (f64, f64, f64),
     pub variables: &'static [Var],
+    /// Integer variables declared with an enumeration type.
+    pub enumerations: &'static [Enumeration],
+    /// The checked-in copy of the description, relative to the crate's manifest directory.
+    pub checked_in: &'static str,
 }
 
 fn xml_escape(s: &str) -> String {
@@ -57,8 +120,36 @@ fn fmt_bound(ty: Ty, x: f64) -> String {
     }
 }
 
-/// The `<ModelVariables>` … `<ModelStructure>` part: everything the GUID is a hash of.
-pub fn variables_xml(table: &[Var]) -> String {
+/// The `<TypeDefinitions>` of the enumerations (empty without any).
+fn type_definitions_xml(enums: &[Enumeration]) -> String {
+    if enums.is_empty() {
+        return String::new();
+    }
+    let mut out = String::from("  <TypeDefinitions>\n");
+    for e in enums {
+        let _ = writeln!(
+            out,
+            "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>",
+            xml_escape(e.type_name),
+            xml_escape(e.description)
+        );
+        for (value, item) in e.items.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "        <Item name=\"{}\" value=\"{value}\" description=\"{}\"/>",
+                xml_escape(item.name),
+                xml_escape(item.description)
+            );
+        }
+        out.push_str("      </Enumeration>\n    </SimpleType>\n");
+    }
+    out.push_str("  </TypeDefinitions>\n");
+    out
+}
+
+/// The `<TypeDefinitions>`, `<ModelVariables>` and `<ModelStructure>` parts: everything the
+/// GUID is a hash of.
+pub fn variables_xml(table: &[Var], enums: &[Enumeration]) -> String {
     let mut out = String::from("  <ModelVariables>\n");
     for (i, v) in table.iter().enumerate() {
         let causality = match v.causality {
@@ -104,7 +195,16 @@ pub fn variables_xml(table: &[Var]) -> String {
                 }
             }
             (Ty::Integer, start) => {
-                elem.push_str("      <Integer");
+                match enums.iter().find(|e| e.variable == v.name) {
+                    Some(e) => {
+                        let _ = write!(
+                            elem,
+                            "      <Enumeration declaredType=\"{}\"",
+                            xml_escape(e.type_name)
+                        );
+                    }
+                    None => elem.push_str("      <Integer"),
+                }
                 bounds(&mut elem);
                 if let Start::Integer(s) = start {
                     let _ = write!(elem, " start=\"{s}\"");
@@ -145,6 +245,10 @@ pub fn variables_xml(table: &[Var]) -> String {
     out
 }
 
+fn hashed_xml(d: &Description) -> String {
+    type_definitions_xml(d.enumerations) + &variables_xml(d.variables, d.enumerations)
+}
+
 /// 128-bit FNV-1a (two 64-bit lanes with distinct offset bases) of the text.
 fn fnv1a_128(text: &str) -> [u64; 2] {
     const PRIME: u64 = 0x0000_0100_0000_01b3;
@@ -158,10 +262,10 @@ fn fnv1a_128(text: &str) -> [u64; 2] {
     lanes
 }
 
-/// The GUID: a hash of the variable table's XML, so it changes whenever the table does
-/// (FMI 2.0 §2.2.1: the guid identifies the modelDescription the binary was built for).
-pub fn guid(table: &[Var]) -> String {
-    let [a, b] = fnv1a_128(&variables_xml(table));
+/// The GUID: a hash of the variable table's and type definitions' XML, so it changes whenever
+/// they do (FMI 2.0 §2.2.1: the guid identifies the modelDescription the binary was built for).
+pub fn guid(d: &Description) -> String {
+    let [a, b] = fnv1a_128(&hashed_xml(d));
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
         a >> 32,
@@ -187,7 +291,7 @@ pub fn model_description(d: &Description) -> String {
          description=\"{}\" version=\"{}\" \
          generationTool=\"{}\" variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">",
         d.model_identifier,
-        guid(d.variables),
+        guid(d),
         xml_escape(d.description),
         VERSION,
         GENERATION_TOOL
@@ -223,7 +327,9 @@ pub fn model_description(d: &Description) -> String {
     for name in d.units_without_base {
         let _ = writeln!(out, "    <Unit name=\"{name}\"/>");
     }
-    out.push_str("  </UnitDefinitions>\n  <LogCategories>\n");
+    out.push_str("  </UnitDefinitions>\n");
+    out.push_str(&type_definitions_xml(d.enumerations));
+    out.push_str("  <LogCategories>\n");
     for (name, desc) in d.log_categories {
         let _ = writeln!(
             out,
@@ -240,15 +346,39 @@ pub fn model_description(d: &Description) -> String {
         real(stop),
         real(step)
     );
-    out.push_str(&variables_xml(d.variables));
+    out.push_str(&variables_xml(d.variables, d.enumerations));
     out.push_str("</fmiModelDescription>\n");
     out
 }
 
-/// Checks a table against its description: value references are positions, names unique,
-/// every row described, every Real's unit defined, start values exactly on the non-outputs.
-/// Each FMU's tests call it on its own table.
+/// Checks a table against its description: value references are positions, names unique and
+/// never both a leaf and the parent of another name in the structured naming (`a` and `a.b`),
+/// every row described, every Real's unit defined, start values exactly on the non-outputs,
+/// every enumeration on an Integer whose range is its items'. Each FMU's tests call it.
 pub fn check_table(d: &Description) -> Result<(), String> {
+    for e in d.enumerations {
+        let v = d
+            .variables
+            .iter()
+            .find(|v| v.name == e.variable)
+            .ok_or_else(|| format!("enumeration {} on no variable {}", e.type_name, e.variable))?;
+        let last = e.items.len() as f64 - 1.0;
+        if v.ty != Ty::Integer || v.min != 0.0 || v.max != last || e.items.is_empty() {
+            return Err(format!(
+                "{}: an enumeration variable is an Integer with range 0 to {last} (its items)",
+                v.name
+            ));
+        }
+    }
+    for v in d.variables {
+        let parent = format!("{}.", v.name);
+        if let Some(child) = d.variables.iter().find(|w| w.name.starts_with(&parent)) {
+            return Err(format!(
+                "{} is a variable and the parent of {} (structured naming, FMI 2.0 §2.2.9)",
+                v.name, child.name
+            ));
+        }
+    }
     let mut names = std::collections::HashSet::new();
     for (i, v) in d.variables.iter().enumerate() {
         if v.vr as usize != i {
@@ -281,28 +411,153 @@ pub fn check_table(d: &Description) -> Result<(), String> {
     Ok(())
 }
 
+/// The checked-in `modelDescription.xml` is the generated one: with the environment variable
+/// `FOGMWD_WRITE_MODEL_DESCRIPTION` set, a stale copy is rewritten instead. `manifest_dir` is the
+/// FMU crate's `CARGO_MANIFEST_DIR`; the error says how to regenerate.
+pub fn check_checked_in(d: &Description, manifest_dir: &str) -> Result<(), String> {
+    let path = std::path::Path::new(manifest_dir).join(d.checked_in);
+    let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
+    let generated = model_description(d);
+    if on_disk == generated {
+        return Ok(());
+    }
+    if std::env::var_os("FOGMWD_WRITE_MODEL_DESCRIPTION").is_some() {
+        return std::fs::write(&path, &generated).map_err(|e| format!("{}: {e}", path.display()));
+    }
+    Err(format!(
+        "{} is out of date with {}: regenerate it with \
+         FOGMWD_WRITE_MODEL_DESCRIPTION=1 cargo test --release -p <the FMU crate> checked_in",
+        path.display(),
+        d.generated_from
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn guid_changes_with_the_table() {
-        const T: &[Var] = &[Var {
-            name: "x",
-            vr: 0,
-            ty: Ty::Real,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
+    const fn var(name: &'static str, vr: u32, ty: Ty, caus: Causality, start: Start) -> Var {
+        Var {
+            name,
+            vr,
+            ty,
+            causality: caus,
+            variability: Variability::Fixed,
             unit: "m",
-            start: Start::None,
-            min: f64::NEG_INFINITY,
-            max: f64::INFINITY,
+            start,
+            min: 0.0,
+            max: 1.0,
             description: "x",
+        }
+    }
+
+    const ITEMS: &[EnumItem] = &[
+        EnumItem {
+            name: "A",
+            description: "first",
+        },
+        EnumItem {
+            name: "B",
+            description: "second",
+        },
+    ];
+
+    const fn description(
+        variables: &'static [Var],
+        enumerations: &'static [Enumeration],
+    ) -> Description {
+        Description {
+            model_identifier: "T",
+            description: "test",
+            generated_from: "here",
+            units: &[units::M],
+            units_without_base: &[],
+            log_categories: &[],
+            default_experiment: (0.0, 1.0, 1.0),
+            variables,
+            enumerations,
+            checked_in: "none.xml",
+        }
+    }
+
+    #[test]
+    fn guid_changes_with_the_table_and_the_types() {
+        const T: &[Var] = &[var(
+            "x",
+            0,
+            Ty::Integer,
+            Causality::Parameter,
+            Start::Integer(1),
+        )];
+        const E: &[Enumeration] = &[Enumeration {
+            type_name: "Choice",
+            description: "which",
+            variable: "x",
+            items: ITEMS,
         }];
-        let g = guid(T);
-        assert_eq!(g.len(), 38);
-        let [a, _] = fnv1a_128(&variables_xml(T));
-        let [b, _] = fnv1a_128(&(variables_xml(T) + " "));
+        let plain = guid(&description(T, &[]));
+        assert_eq!(plain.len(), 38);
+        let with_enum = description(T, E);
+        assert_ne!(guid(&with_enum), plain);
+        check_table(&with_enum).unwrap();
+        let xml = model_description(&with_enum);
+        assert!(
+            xml.contains("<Enumeration declaredType=\"Choice\" min=\"0\" max=\"1\" start=\"1\"/>"),
+            "{xml}"
+        );
+        assert!(
+            xml.contains("<Item name=\"B\" value=\"1\" description=\"second\"/>"),
+            "{xml}"
+        );
+        let [a, _] = fnv1a_128(&hashed_xml(&with_enum));
+        let [b, _] = fnv1a_128(&(hashed_xml(&with_enum) + " "));
         assert_ne!(a, b);
     }
+
+    #[test]
+    fn a_name_is_never_a_leaf_and_a_parent() {
+        const T: &[Var] = &[
+            var("a", 0, Ty::Real, Causality::Parameter, Start::Real(0.0)),
+            var("a.b", 1, Ty::Real, Causality::Parameter, Start::Real(0.0)),
+        ];
+        let e = check_table(&description(T, &[])).unwrap_err();
+        assert!(e.contains("a is a variable and the parent of a.b"), "{e}");
+    }
+
+    #[test]
+    fn an_enumeration_range_is_its_items() {
+        const T: &[Var] = &[Var {
+            max: 5.0,
+            ..var("x", 0, Ty::Integer, Causality::Parameter, Start::Integer(1))
+        }];
+        const E: &[Enumeration] = &[Enumeration {
+            type_name: "Choice",
+            description: "which",
+            variable: "x",
+            items: ITEMS,
+        }];
+        assert!(check_table(&description(T, E)).is_err());
+    }
+}
+
+/// The two tests every FMU's description gets: its table passes [`check_table`], and the
+/// checked-in `modelDescription.xml` is the generated one ([`check_checked_in`]). Invoke in the
+/// module that defines the `Description` constant, with its name.
+#[macro_export]
+macro_rules! description_tests {
+    ($d:ident) => {
+        #[cfg(test)]
+        mod description_tests {
+            #[test]
+            fn value_references_are_positions_and_names_are_unique() {
+                $crate::description::check_table(&super::$d).unwrap();
+            }
+
+            #[test]
+            fn checked_in_model_description_is_the_generated_one() {
+                $crate::description::check_checked_in(&super::$d, env!("CARGO_MANIFEST_DIR"))
+                    .unwrap();
+            }
+        }
+    };
 }

@@ -27,7 +27,7 @@ pub mod state;
 pub mod table;
 pub mod types;
 
-pub use description::{Description, Unit};
+pub use description::{Description, EnumItem, Enumeration, Unit};
 pub use table::{
     check_integer, check_real, lookup, Causality, Start, Ty, Values, Var, Variability,
 };
@@ -55,17 +55,22 @@ pub struct StepReport {
 pub trait Model: Clone + serde::Serialize + serde::de::DeserializeOwned + 'static {
     /// The FMU's name in messages ("not a FogMwd FMU state").
     const NAME: &'static str;
+    /// Everything `modelDescription.xml` says (the table, units, log categories, types).
+    const DESCRIPTION: Description;
     /// The variable table (`VARIABLES[vr].vr == vr`), made by [`variables!`].
-    const VARIABLES: &'static [Var];
+    const VARIABLES: &'static [Var] = Self::DESCRIPTION.variables;
     /// Log categories (FMI 2.0 §2.2.4); one of them must be "logAll".
-    const LOG_CATEGORIES: &'static [(&'static str, &'static str)];
+    const LOG_CATEGORIES: &'static [(&'static str, &'static str)] =
+        Self::DESCRIPTION.log_categories;
     /// The 16 bytes that start a serialized state of this FMU ([`state`]).
     const STATE_MAGIC: &'static [u8; 16];
     /// Bump when `Self` (or anything in it) changes shape.
     const STATE_VERSION: u32;
 
     /// The GUID of the modelDescription.xml this binary was built for.
-    fn guid() -> String;
+    fn guid() -> String {
+        description::guid(&Self::DESCRIPTION)
+    }
 
     /// Builds the simulation from the parameters at ExitInitializationMode (FMI 2.0 §4.2.4:
     /// fixed parameters are frozen then). The error names the parameter and its accepted range.

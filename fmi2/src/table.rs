@@ -62,11 +62,29 @@ pub struct Var {
 /// ```text
 /// ID = "structured.name", Real|Integer|Boolean|String, Parameter|Input|Output,
 ///     Fixed|Discrete|Continuous, "unit", start, [min, max], "description";
+/// ID = spec PATH, Parameter|Input, Fixed|Continuous;
 /// ```
+///
+/// The second form is a Real declared from a parameter spec (any constant with the fields
+/// `name`, `unit`, `min`, `max`, `default` and `description`, e.g. the core's
+/// `fogmwd::scenario::spec`), so the FMUs and the core share one name, unit, range and default.
+/// The rows are normalised one at a time: a long table needs a `recursion_limit` above its rows.
 #[macro_export]
 macro_rules! variables {
-    ($( $id:ident = $name:literal, $ty:ident, $caus:ident, $var:ident, $unit:literal,
-        $start:expr, [$min:expr, $max:expr], $desc:literal; )*) => {
+    (@rows [$($done:tt)*] $id:ident = spec $s:path, $caus:ident, $var:ident; $($rest:tt)*) => {
+        $crate::variables!(@rows [$($done)*
+            $id = ($s.name), Real, $caus, $var, ($s.unit), $crate::Start::Real($s.default),
+                [$s.min, $s.max], ($s.description);
+        ] $($rest)*);
+    };
+    (@rows [$($done:tt)*] $id:ident = $name:expr, $ty:ident, $caus:ident, $var:ident,
+        $unit:expr, $start:expr, [$min:expr, $max:expr], $desc:expr; $($rest:tt)*) => {
+        $crate::variables!(@rows [$($done)*
+            $id = $name, $ty, $caus, $var, $unit, $start, [$min, $max], $desc;
+        ] $($rest)*);
+    };
+    (@rows [$( $id:ident = $name:expr, $ty:ident, $caus:ident, $var:ident, $unit:expr,
+        $start:expr, [$min:expr, $max:expr], $desc:expr; )*]) => {
         /// Value references by name (the position in [`VARIABLES`]).
         #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
         #[derive(Clone, Copy)]
@@ -93,6 +111,9 @@ macro_rules! variables {
                 description: $desc,
             }),*
         ];
+    };
+    ($($rows:tt)*) => {
+        $crate::variables!(@rows [] $($rows)*);
     };
 }
 

@@ -7,6 +7,8 @@
 //! ([`state`]). The [`fmi2::Model`] implementation below is the whole seam.
 // The FMI standard names its types, constants and functions in C style; we keep its spelling.
 #![allow(non_snake_case)]
+// The variable table's rows are normalised one by one (fmi2::variables!): one level per row.
+#![recursion_limit = "512"]
 
 pub mod model;
 pub mod state;
@@ -24,14 +26,9 @@ pub type Saved = fmi2::Saved<Model>;
 
 impl fmi2::Model for Model {
     const NAME: &'static str = "FogMwd";
-    const VARIABLES: &'static [fmi2::Var] = VARIABLES;
-    const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = variables::LOG_CATEGORIES;
+    const DESCRIPTION: fmi2::Description = variables::DESCRIPTION;
     const STATE_MAGIC: &'static [u8; 16] = state::MAGIC;
     const STATE_VERSION: u32 = state::FORMAT_VERSION;
-
-    fn guid() -> String {
-        variables::guid()
-    }
 
     fn initialize(values: &Values, resources: Option<&Path>, t0: f64) -> Result<Self, String> {
         Model::new(values, resources, t0)
@@ -47,7 +44,7 @@ impl fmi2::Model for Model {
             events: report.events,
             ended: report.past_end.then(|| {
                 format!(
-                    "the built-in trajectory ends at {} s (trajectory.duration), before t + h = {t_end} s; the outputs are those at its end",
+                    "the built-in trajectory ends at {} s (plan.duration), before t + h = {t_end} s; the outputs are those at its end",
                     self.time()
                 )
             }),

@@ -130,16 +130,6 @@ pub struct StepReport {
     pub events: Vec<String>,
 }
 
-fn method_of(code: i32) -> Method {
-    match code {
-        0 => Method::Ins,
-        1 => Method::M1,
-        2 => Method::M2,
-        3 => Method::M3,
-        _ => Method::M4,
-    }
-}
-
 /// Resolves `sensor.noiseFile`: relative paths are in the FMU's resources folder.
 fn noise_path(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
     let p = Path::new(name);
@@ -160,7 +150,14 @@ impl Model {
     /// ExitInitializationMode). The error names the parameter and its accepted range.
     pub fn new(v: &Values, resources: Option<&Path>, t0: f64) -> Result<Model, String> {
         let rate = v.r(vr::SAMPLE_RATE);
-        let method = method_of(v.i(vr::METHOD));
+        // fmi2SetInteger has checked the code against the variable's range (the method table's).
+        let code = v.i(vr::METHOD);
+        let method = Method::from_code(code).ok_or_else(|| {
+            format!(
+                "invalid method: {code} (accepted: 0 to {})",
+                Method::ALL.len() - 1
+            )
+        })?;
         let gyro_bias_rad_s = (v.r(vr::GYRO_BIAS) / 3600.0).to_radians();
         let bias = FixedBias {
             gyro: Vector3::repeat(gyro_bias_rad_s),
@@ -234,9 +231,12 @@ impl Model {
                 sample_rate_hz: rate,
                 ..TrajectoryParams::default()
             };
-            let trajectory = Trajectory::new(params).map_err(|e| {
-                // The core names its own fields; say which FMU variable they come from.
-                format!("{e} [built-in trajectory; see the initial.*, trajectory.* and sampleRate parameters]")
+            let trajectory = Trajectory::new(params).map_err(|mut e| {
+                // The core names its own fields: name the FMU variable (the same spec) instead.
+                if let Some(s) = fogmwd::scenario::spec::by_field(&e.name) {
+                    e.name = s.name.to_string();
+                }
+                format!("{e} [built-in trajectory]")
             })?;
             // The engine runs on the trajectory's own clock (0 at its start); the FMI time is
             // `t0` plus that, so any startTime works.

@@ -7,8 +7,11 @@
 //! "structured"`): dots for hierarchy, `[i]` (1-based) for array elements. Angles cross the
 //! boundary in degrees, everything else in SI; the unit is on every Real.
 
-use fmi2::{variables, Unit};
+use fmi2::description::units;
+use fmi2::{variables, EnumItem, Enumeration, Unit};
 pub use fmi2::{Causality, Start, Ty, Var, Variability};
+use fogmwd::scenario::spec as P;
+use fogmwd::survey::Method;
 
 const INF: f64 = f64::INFINITY;
 
@@ -16,8 +19,8 @@ use Start::{Boolean as B, Integer as I, None as NO, Real as R, String as S};
 
 variables! {
     // ---- parameters (fixed: set before ExitInitializationMode) ----
-    METHOD = "method", Integer, Parameter, Fixed, "", I(3), [0.0, 4.0],
-        "Aiding method: 0 = free INS, 1 = M1 (ZUPT), 2 = M2 (pipe speed), 3 = M3 (NHC + MCM stations), 4 = M4 (ours: M3 + ZUPT in the stops + the axial speed from the tally)";
+    METHOD = "method", Integer, Parameter, Fixed, "", I(Method::M3.code()), [0.0, LAST_METHOD],
+        "Aiding method: an item of the Method type (its value the code, its name the method's in fogmwd simulate and the campaigns)";
     SOURCE = "source", Integer, Parameter, Fixed, "", I(1), [0.0, 2.0],
         "Where the motion comes from: 0 = external inputs, 1 = the built-in standard trajectory (truth, errors and maxima outputs), 2 = FPGA frames (one 58-byte frame per communication step in frame.word[1..15]; raw sensor readings, sensor model bypassed; timing checked)";
     SENSOR_ENABLED = "sensor.enabled", Boolean, Parameter, Fixed, "", B(true), [0.0, 1.0],
@@ -28,32 +31,22 @@ variables! {
         "Seed of the synthetic noise";
     SENSOR_NOISE_FILE = "sensor.noiseFile", String, Parameter, Fixed, "", S("noise_default.txt"), [-INF, INF],
         "Recorded-noise file (fogmwd recorded format); a relative path is taken in the FMU's resources/ folder";
-    SAMPLE_RATE = "sampleRate", Real, Parameter, Fixed, "Hz", R(100.0), [1.0, 10000.0],
-        "Sensor sample rate: the FMU sub-steps at this rate whatever the communication step";
-    INITIAL_LATITUDE = "initial.latitude", Real, Parameter, Fixed, "deg", R(35.0), [-89.0, 89.0],
-        "Latitude of the tie-in (start of the built-in trajectory)";
-    INITIAL_LONGITUDE = "initial.longitude", Real, Parameter, Fixed, "deg", R(116.0), [-180.0, 360.0],
-        "Longitude of the tie-in";
-    INITIAL_HEIGHT = "initial.height", Real, Parameter, Fixed, "m", R(-1000.0), [-12000.0, 9000.0],
-        "Height of the tie-in above the WGS-84 ellipsoid";
-    INITIAL_INCLINATION = "initial.inclination", Real, Parameter, Fixed, "deg", R(20.0), [0.0, 180.0],
-        "Inclination at the tie-in (0 = straight down)";
-    INITIAL_AZIMUTH = "initial.azimuth", Real, Parameter, Fixed, "deg", R(180.0), [0.0, 360.0],
-        "Azimuth at the tie-in (from true north, clockwise)";
-    INITIAL_TOOLFACE = "initial.toolface", Real, Parameter, Fixed, "deg", R(0.0), [-360.0, 360.0],
-        "Toolface at the tie-in (from the high side)";
-    INITIAL_MD = "initial.md", Real, Parameter, Fixed, "m", R(0.0), [0.0, 20000.0],
-        "Measured depth of the tie-in";
+    SAMPLE_RATE = spec P::SAMPLE_RATE, Parameter, Fixed;
+    INITIAL_LATITUDE = spec P::START_LATITUDE, Parameter, Fixed;
+    INITIAL_LONGITUDE = spec P::START_LONGITUDE, Parameter, Fixed;
+    INITIAL_HEIGHT = spec P::START_HEIGHT, Parameter, Fixed;
+    INITIAL_INCLINATION = spec P::START_INCLINATION, Parameter, Fixed;
+    INITIAL_AZIMUTH = spec P::START_AZIMUTH, Parameter, Fixed;
+    INITIAL_TOOLFACE = spec P::START_TOOLFACE, Parameter, Fixed;
+    INITIAL_MD = spec P::TIE_IN_MD, Parameter, Fixed;
     INITIAL_VEL_E = "initial.velocity[1]", Real, Parameter, Fixed, "m/s", R(0.0), [-10.0, 10.0],
         "External mode: velocity at the tie-in, east (the built-in trajectory starts with its own)";
     INITIAL_VEL_N = "initial.velocity[2]", Real, Parameter, Fixed, "m/s", R(0.0), [-10.0, 10.0],
         "External mode: velocity at the tie-in, north";
     INITIAL_VEL_U = "initial.velocity[3]", Real, Parameter, Fixed, "m/s", R(0.0), [-10.0, 10.0],
         "External mode: velocity at the tie-in, up";
-    PIPE_LENGTH = "trajectory.pipeLength", Real, Parameter, Fixed, "m", R(10.0), [1.0, 50.0],
-        "Built-in trajectory: length drilled between stops (one pipe connection per stop)";
-    DURATION = "trajectory.duration", Real, Parameter, Fixed, "s", R(5100.0), [1.0, 1.0e7],
-        "Built-in trajectory: length of the run (stepping past it returns fmi2Discard)";
+    PIPE_LENGTH = spec P::STAND_LENGTH, Parameter, Fixed;
+    DURATION = spec P::DURATION, Parameter, Fixed;
     GYRO_BIAS = "sensor.gyro.constantBias", Real, Parameter, Fixed, "deg/h", R(0.2), [-100.0, 100.0],
         "Fixed FOG bias on every axis (paper section 4.2: 0.2 deg/h)";
     ACCEL_BIAS = "sensor.accel.constantBias", Real, Parameter, Fixed, "m/s2", R(1.0e-3), [-1.0, 1.0],
@@ -110,8 +103,8 @@ variables! {
         "External mode: measured depth of the pipe tally; a change is a pipe connection (survey station) at the first sample of the step";
     ROP = "drilling.rop", Real, Input, Continuous, "m/s", R(0.0), [0.0, 1.0],
         "External mode: the rig's rate of penetration while drilling (0 = not known); M4 uses it until the pipe tally has given a stand's drilling speed";
-    DRILLING = "drilling", Boolean, Input, Discrete, "", B(false), [0.0, 1.0],
-        "External mode: true while drilling (string moving), false while stopped";
+    DRILLING = "drilling.active", Boolean, Input, Discrete, "", B(false), [0.0, 1.0],
+        "External mode: true while drilling (string moving), false while stopped (named drilling before version 0.2.0: a name may not be both a variable and the parent of drilling.rop)";
     FRAME_W1 = "frame.word[1]", Integer, Input, Discrete, "", I(0), [-2147483648.0, 2147483647.0],
         "Frames mode: bytes 0-3 of the frame of this step, little-endian";
     FRAME_W2 = "frame.word[2]", Integer, Input, Discrete, "", I(0), [-2147483648.0, 2147483647.0],
@@ -237,66 +230,69 @@ pub fn lookup(vr: u32, ty: Ty) -> Option<&'static Var> {
     fmi2::lookup(VARIABLES, vr, ty)
 }
 
-const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> Unit {
-    Unit {
-        name,
-        kg,
-        m,
-        s,
-        rad,
-        factor,
-    }
-}
+/// The last method code (the `method` variable's max).
+const LAST_METHOD: f64 = (Method::ALL.len() - 1) as f64;
 
-/// Units used by the table, with their SI base-unit exponents and factor (FMI 2.0 §2.2.2):
-/// (name, kg, m, s, rad, factor).
+/// The `Method` enumeration's items: the core's method table, in code order.
+const METHOD_ITEMS: [EnumItem; Method::ALL.len()] = {
+    let mut items = [EnumItem {
+        name: "",
+        description: "",
+    }; Method::ALL.len()];
+    let mut i = 0;
+    while i < items.len() {
+        items[i] = EnumItem {
+            name: Method::ALL[i].name(),
+            description: Method::ALL[i].summary(),
+        };
+        i += 1;
+    }
+    items
+};
+
+/// Units used by the table (FMI 2.0 §2.2.2).
 const UNITS: &[Unit] = &[
-    unit("1", 0, 0, 0, 0, 1.0),
-    unit("Hz", 0, 0, -1, 0, 1.0),
-    unit("s", 0, 0, 1, 0, 1.0),
-    unit("m", 0, 1, 0, 0, 1.0),
-    unit("m/s", 0, 1, -1, 0, 1.0),
-    unit("m/s2", 0, 1, -2, 0, 1.0),
-    unit("rad/s", 0, 0, -1, 1, 1.0),
-    unit("deg", 0, 0, 0, 1, std::f64::consts::PI / 180.0),
-    unit("deg/h", 0, 0, -1, 1, std::f64::consts::PI / 180.0 / 3600.0),
+    units::ONE,
+    units::HZ,
+    units::S,
+    units::M,
+    units::M_PER_S,
+    units::M_PER_S2,
+    units::RAD_PER_S,
+    units::DEG,
+    units::DEG_PER_H,
 ];
 
 /// Units with a half-integer power of time (random-walk densities): FMI 2.0 base units take
 /// integer exponents only (§2.2.2), so these are declared by name without a `BaseUnit`.
 const UNITS_WITHOUT_BASE: &[&str] = &["deg/h0.5", "m/s/s0.5"];
 
-/// Log categories (FMI 2.0 §2.2.4), the standard ones of the reference FMUs.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Pipe connections, rejected samples and filter updates",
-    ),
-    ("logStatusWarning", "Calls that return fmi2Warning"),
-    ("logStatusDiscard", "Calls that return fmi2Discard"),
-    ("logStatusError", "Calls that return fmi2Error"),
-    ("logStatusFatal", "Calls that return fmi2Fatal"),
-    ("logAll", "Every message"),
-];
-
 /// Everything of FogMwd's `modelDescription.xml` besides the variables.
-const DESCRIPTION: fmi2::Description = fmi2::Description {
+pub const DESCRIPTION: fmi2::Description = fmi2::Description {
     model_identifier: "FogMwd",
-    description: "FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (methods INS, M1, M2, M3, M4)",
+    description: "FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)",
     generated_from: "fmu/src/variables.rs",
     units: UNITS,
     units_without_base: UNITS_WITHOUT_BASE,
-    log_categories: LOG_CATEGORIES,
+    log_categories: &fmi2::description::log_categories(
+        "Pipe connections, rejected samples and filter updates",
+    ),
     // The standard run (paper §4.1): 5100 s; a 1 s communication step keeps a default run
     // small, and the running-maximum outputs make the result independent of it.
     default_experiment: (0.0, 5100.0, 1.0),
     variables: VARIABLES,
+    enumerations: &[Enumeration {
+        type_name: "Method",
+        description: "Which drilling features aid the INS (paper Table 4, and ours)",
+        variable: "method",
+        items: &METHOD_ITEMS,
+    }],
+    checked_in: "../modelDescription/modelDescription.xml",
 };
 
-/// The GUID: a hash of the variable table's XML, so it changes whenever the table does
-/// (FMI 2.0 §2.2.1: the guid identifies the modelDescription the binary was built for).
+/// The GUID (FMI 2.0 §2.2.1): a hash of the table and its types ([`fmi2::description::guid`]).
 pub fn guid() -> String {
-    fmi2::description::guid(VARIABLES)
+    fmi2::description::guid(&DESCRIPTION)
 }
 
 /// The complete `modelDescription.xml` (FMI 2.0 §2.2).
@@ -304,31 +300,4 @@ pub fn model_description() -> String {
     fmi2::description::model_description(&DESCRIPTION)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn value_references_are_positions_and_names_are_unique() {
-        fmi2::description::check_table(&DESCRIPTION).unwrap();
-    }
-
-    #[test]
-    fn checked_in_model_description_is_the_generated_one() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../modelDescription/modelDescription.xml"
-        );
-        let on_disk = std::fs::read_to_string(path).unwrap_or_default();
-        let generated = model_description();
-        if on_disk != generated && std::env::var_os("FOGMWD_WRITE_MODEL_DESCRIPTION").is_some() {
-            std::fs::write(path, &generated).unwrap();
-            return;
-        }
-        assert!(
-            on_disk == generated,
-            "modelDescription/modelDescription.xml is out of date with fmu/src/variables.rs: \
-             regenerate it with FOGMWD_WRITE_MODEL_DESCRIPTION=1 cargo test -p fogmwd-fmu"
-        );
-    }
-}
+fmi2::description_tests!(DESCRIPTION);

@@ -98,7 +98,7 @@ fn the_built_in_trajectory_still_ends_a_long_step_with_discard() {
     let fmu = Fmu::new();
     assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
     assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2OK);
-    assert_eq!(fmu.set_real("trajectory.duration", 2.0), fmi2OK);
+    assert_eq!(fmu.set_real("plan.duration", 2.0), fmi2OK);
     assert_eq!(fmi2ExitInitializationMode(fmu.c), fmi2OK);
     assert_eq!(fmi2DoStep(fmu.c, 0.0, 1e300, fmi2False), fmi2Discard);
     assert_eq!(fmu.get_integer("samples"), 200);

@@ -20,16 +20,59 @@ pub enum Method {
 }
 
 impl Method {
+    /// Every method, in the order of their codes (the FMU's `method` enumeration items).
     pub const ALL: [Method; 5] = [Method::Ins, Method::M1, Method::M2, Method::M3, Method::M4];
 
-    /// The key used in tables and JSON (`INS`, `M1`, …).
-    pub fn name(&self) -> &'static str {
+    /// The key used in tables and JSON (`INS`, `M1`, …); the FMU's enumeration item names.
+    pub const fn name(self) -> &'static str {
         match self {
             Method::Ins => "INS",
             Method::M1 => "M1",
             Method::M2 => "M2",
             Method::M3 => "M3",
             Method::M4 => "M4",
+        }
+    }
+
+    /// What aids the INS, in a few words (the FMU's enumeration item descriptions).
+    pub const fn summary(self) -> &'static str {
+        match self {
+            Method::Ins => "free INS, no aiding",
+            Method::M1 => "ZUPT in the stops (paper M1)",
+            Method::M2 => "pipe speed from the stand length (paper M2)",
+            Method::M3 => "NHC while drilling + minimum-curvature stations (paper M3)",
+            Method::M4 => {
+                "ours: M3 with along-hole stations + ZUPT in the stops + the axial speed from the tally"
+            }
+        }
+    }
+
+    /// The method's code: its position in [`Method::ALL`] (the FMU's `method` value).
+    pub const fn code(self) -> i32 {
+        self as i32
+    }
+
+    /// The method of a code, `None` outside `0 ..= ALL.len() - 1`.
+    pub fn from_code(code: i32) -> Option<Method> {
+        usize::try_from(code)
+            .ok()
+            .and_then(|i| Method::ALL.get(i).copied())
+    }
+
+    /// The accepted names, for messages: `INS, M1, M2, M3, M4`.
+    pub fn names() -> String {
+        Method::ALL.map(Method::name).join(", ")
+    }
+
+    /// A method that aids the INS (a survey needs aiding): any but `INS`.
+    pub fn parse_aided(s: &str) -> Result<Method, ParamError> {
+        let aided = || {
+            let names: Vec<_> = Method::ALL[1..].iter().map(|m| m.name()).collect();
+            format!("one of {}: a survey needs aiding", names.join(", "))
+        };
+        match s.parse::<Method>() {
+            Ok(Method::Ins) | Err(_) => Err(ParamError::new("method", s, aided())),
+            Ok(m) => Ok(m),
         }
     }
 }
@@ -46,7 +89,7 @@ impl FromStr for Method {
         Method::ALL
             .into_iter()
             .find(|m| m.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| ParamError::new("method", s, "one of INS, M1, M2, M3, M4"))
+            .ok_or_else(|| ParamError::new("method", s, format!("one of {}", Method::names())))
     }
 }
 
@@ -134,6 +177,19 @@ mod tests {
             assert_eq!(a.chain_state, a.connection == StationAid::AlongHole);
         }
         assert!("M9".parse::<Method>().is_err());
+        assert_eq!(Method::parse_aided("m4").unwrap(), Method::M4);
+        let e = Method::parse_aided("ins").unwrap_err();
+        assert!(e.accepted.contains("M1, M2, M3, M4"), "{e}");
+    }
+
+    #[test]
+    fn codes_are_positions_and_round_trip() {
+        for (i, m) in Method::ALL.into_iter().enumerate() {
+            assert_eq!(m.code(), i as i32);
+            assert_eq!(Method::from_code(m.code()), Some(m));
+        }
+        assert_eq!(Method::from_code(-1), None);
+        assert_eq!(Method::from_code(Method::ALL.len() as i32), None);
     }
 
     #[test]

@@ -18,10 +18,11 @@
 //! the same rule.
 
 pub mod profile;
+pub mod spec;
 pub mod turntable;
 pub mod vibration;
 
-use crate::error::{check_positive, check_range, ParamError};
+use crate::error::{check_range, ParamError};
 use crate::nav::angles::{wrap_2pi, wrap_pi, AngleTrig, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
@@ -64,25 +65,26 @@ pub struct TrajectoryParams {
 }
 
 impl Default for TrajectoryParams {
+    /// The defaults of the parameter specs ([`spec`]).
     fn default() -> Self {
         TrajectoryParams {
-            start_latitude_deg: 35.0,
-            start_longitude_deg: 116.0,
-            start_height_m: -1000.0,
-            start_inclination_deg: 20.0,
-            start_azimuth_deg: 180.0,
-            start_toolface_deg: 0.0,
-            build_rate_deg_per_30m: 30.0 / 142.0 * 30.0,
-            turn_rate_deg_per_30m: 0.0,
-            toolface_rate_deg_per_s: 0.0,
-            toolface_index_deg: 0.0,
-            toolface_index_duration_s: 20.0,
-            speed_m_per_min: 2.0,
-            pipe_length_m: 10.0,
-            stop_duration_s: 60.0,
-            ramp_duration_s: 2.0,
-            duration_s: 5100.0,
-            sample_rate_hz: 100.0,
+            start_latitude_deg: spec::START_LATITUDE.default,
+            start_longitude_deg: spec::START_LONGITUDE.default,
+            start_height_m: spec::START_HEIGHT.default,
+            start_inclination_deg: spec::START_INCLINATION.default,
+            start_azimuth_deg: spec::START_AZIMUTH.default,
+            start_toolface_deg: spec::START_TOOLFACE.default,
+            build_rate_deg_per_30m: spec::BUILD_RATE.default,
+            turn_rate_deg_per_30m: spec::TURN_RATE.default,
+            toolface_rate_deg_per_s: spec::STRING_ROTATION.default,
+            toolface_index_deg: spec::TOOLFACE_INDEX.default,
+            toolface_index_duration_s: spec::TOOLFACE_INDEX_DURATION.default,
+            speed_m_per_min: spec::RATE_OF_PENETRATION.default,
+            pipe_length_m: spec::STAND_LENGTH.default,
+            stop_duration_s: spec::CONNECTION_DURATION.default,
+            ramp_duration_s: spec::RAMP_DURATION.default,
+            duration_s: spec::DURATION.default,
+            sample_rate_hz: spec::SAMPLE_RATE.default,
         }
     }
 }
@@ -90,72 +92,23 @@ impl Default for TrajectoryParams {
 impl TrajectoryParams {
     /// Checks every parameter and the well it makes; the error names the first offender.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range(
-            "start_latitude_deg",
-            self.start_latitude_deg,
-            -89.0,
-            89.0,
-            "deg",
-        )?;
-        check_range(
-            "start_longitude_deg",
-            self.start_longitude_deg,
-            -180.0,
-            360.0,
-            "deg",
-        )?;
-        check_range(
-            "start_height_m",
-            self.start_height_m,
-            -12_000.0,
-            9_000.0,
-            "m",
-        )?;
-        check_range(
-            "start_inclination_deg",
-            self.start_inclination_deg,
-            0.0,
-            180.0,
-            "deg",
-        )?;
-        check_range(
-            "start_azimuth_deg",
-            self.start_azimuth_deg,
-            0.0,
-            360.0,
-            "deg",
-        )?;
-        check_range(
-            "start_toolface_deg",
-            self.start_toolface_deg,
-            -360.0,
-            360.0,
-            "deg",
-        )?;
-        check_range(
-            "build_rate_deg_per_30m",
-            self.build_rate_deg_per_30m,
-            -30.0,
-            30.0,
-            "deg/30m",
-        )?;
-        check_range(
-            "turn_rate_deg_per_30m",
-            self.turn_rate_deg_per_30m,
-            -30.0,
-            30.0,
-            "deg/30m",
-        )?;
-        check_range(
-            "toolface_rate_deg_per_s",
-            self.toolface_rate_deg_per_s,
-            -720.0,
-            720.0,
-            "deg/s",
-        )?;
-        check_positive("speed_m_per_min", self.speed_m_per_min, 10.0, "m/min")?;
-        check_range("pipe_length_m", self.pipe_length_m, 1.0, 50.0, "m")?;
-        check_positive("sample_rate_hz", self.sample_rate_hz, 10_000.0, "Hz")?;
+        // The static ranges are the specs' (the FMUs declare the same).
+        for (spec, value) in [
+            (spec::START_LATITUDE, self.start_latitude_deg),
+            (spec::START_LONGITUDE, self.start_longitude_deg),
+            (spec::START_HEIGHT, self.start_height_m),
+            (spec::START_INCLINATION, self.start_inclination_deg),
+            (spec::START_AZIMUTH, self.start_azimuth_deg),
+            (spec::START_TOOLFACE, self.start_toolface_deg),
+            (spec::BUILD_RATE, self.build_rate_deg_per_30m),
+            (spec::TURN_RATE, self.turn_rate_deg_per_30m),
+            (spec::STRING_ROTATION, self.toolface_rate_deg_per_s),
+            (spec::RATE_OF_PENETRATION, self.speed_m_per_min),
+            (spec::STAND_LENGTH, self.pipe_length_m),
+            (spec::SAMPLE_RATE, self.sample_rate_hz),
+        ] {
+            spec.check(value)?;
+        }
         let period = 1.0 / self.sample_rate_hz;
         let move_s = self.pipe_length_m / (self.speed_m_per_min / 60.0);
         let ramp_min = 2.0 * period;
@@ -177,16 +130,10 @@ impl TrajectoryParams {
             "stop_duration_s",
             self.stop_duration_s,
             ramp_min,
-            86_400.0,
+            spec::CONNECTION_DURATION.max,
             "s",
         )?;
-        check_range(
-            "toolface_index_deg",
-            self.toolface_index_deg,
-            -360.0,
-            360.0,
-            "deg",
-        )?;
+        spec::TOOLFACE_INDEX.check(self.toolface_index_deg)?;
         if self.toolface_index_deg != 0.0 {
             // The turn must happen while the tool is at rest: inside the zero-speed part of the stop.
             check_range(
@@ -197,7 +144,7 @@ impl TrajectoryParams {
                 "s (within the zero-speed part of a stop: stop_duration_s - ramp_duration_s)",
             )?;
         }
-        check_positive("duration_s", self.duration_s, 1.0e7, "s")?;
+        spec::DURATION.check(self.duration_s)?;
         if self.duration_s < 2.0 * period {
             return Err(ParamError::new(
                 "duration_s",

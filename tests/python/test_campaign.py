@@ -204,7 +204,7 @@ step = 10.0
 "sensor.noise" = 3
 "sensor.noiseFile" = "no_such_noise.txt"
 [profiles.short]
-"trajectory.duration" = 60.0
+"plan.duration" = 60.0
 """
 
 
@@ -232,8 +232,9 @@ def test_a_run_the_fmu_refuses_is_stored_with_its_error_and_resumed(tmp_path, fm
 def test_a_value_outside_the_fmus_range_is_refused_by_the_fmu_and_stored(fmu_path):
     # The grid checks ranges before any run; a run spec that bypasses it (e.g. built by a
     # script) still gives an error row carrying the FMU's own message, not an exception.
-    spec = {"run_key": "x", "grade": "g", "profile": "p", "method": 3, "seed": 1, "step": 10.0,
-            "parameters": {"sensor.gyro.arw[1]": -1.0, "trajectory.duration": 30.0},
+    spec = {"run_key": "x", "grade": "g", "profile": "p", "method": 3, "method_name": "M3",
+            "seed": 1, "step": 10.0,
+            "parameters": {"sensor.gyro.arw[1]": -1.0, "plan.duration": 30.0},
             "parameters_json": "{}"}
     row = run_one(spec, fmu_path)
     assert row["status"] == "error"
@@ -242,18 +243,64 @@ def test_a_value_outside_the_fmus_range_is_refused_by_the_fmu_and_stored(fmu_pat
     assert run_one(spec, fmu_path)["status"] == "ok"
 
 
+M3_M4 = """
+seeds = [1, 2]
+methods = ["M3", "M4"]
+step = 10.0
+[profiles.two_stands]
+"plan.duration" = 700.0
+"""
+
+
+def test_every_method_of_the_fmu_runs_in_a_campaign_m4_included(tmp_path, fmu_path,
+                                                               model_description, run_fogmwd):
+    # The methods are the FMU's `method` enumeration items (from the core's method table).
+    from campaign.worker import methods
+
+    assert list(methods(model_description)) == ["INS", "M1", "M2", "M3", "M4"]
+    grid = write_grid(tmp_path / "grid.toml", M3_M4)
+    out = tmp_path / "out"
+    proc = campaign("run", grid, "--out", out, "--workers", 1, "--fmu", fmu_path)
+    assert proc.returncode == 0, proc.stderr
+    rows = Store(out).read().to_pylist()
+    assert sorted((r["method_name"], r["method"], r["seed"]) for r in rows) == [
+        ("M3", 3, 1), ("M3", 3, 2), ("M4", 4, 1), ("M4", 4, 2)]
+    assert all(r["status"] == "ok" and r["samples"] == 70000 for r in rows), rows
+    # Two pipe connections in 700 s (five minutes of drilling, one of stop per stand).
+    assert all(len(r["station_md_m"]) == 2 for r in rows)
+    # The campaign's M4 is `fogmwd simulate`'s M4, bit for bit (as M3's in the 200-run test).
+    for name in ("M3", "M4"):
+        ref = json.loads(run_fogmwd("simulate", "--runs", 2, "--seed", 1, "--method", name,
+                                    "--duration-s", 700, "--json").stdout)["methods"][name]
+        by_seed = {r["seed"]: r for r in rows if r["method_name"] == name}
+        for p in ref["per_run"]:
+            for key in MAXIMA:
+                assert by_seed[p["seed"]][f"max_{key}"] == p["maxima"][key], (name, key)
+    # Sane: M3 navigates free-inertially until the first station (300 s: metres, the paper's
+    # pattern) and the station fix pulls it back; M4's ZUPT in the stops and axial speed keep it
+    # to centimetres throughout (docs/results.md), below M3 for every seed.
+    by = {(r["method_name"], r["seed"]): r for r in rows}
+    for seed in (1, 2):
+        m3, m4 = by[("M3", seed)], by[("M4", seed)]
+        assert m3["max_after_horizontal_m"] < m3["max_horizontal_m"], seed
+        assert m4["max_horizontal_m"] < 0.1 and m4["max_vertical_m"] < 0.1, seed
+        assert m4["max_horizontal_m"] < m3["max_horizontal_m"], seed
+
+
 @pytest.mark.parametrize("text, message", [
     ("sedes = [1]\n", "unknown grid key(s) 'sedes' (accepted: grades, methods, parameters,"),
-    ("seeds = [1]\n[profiles.deep]\n\"trajectory.pipeLength\" = 500.0\n",
-     "[profiles.deep]: `trajectory.pipeLength` = 500.0 is out of range (accepted: 1 to 50)"),
+    ("seeds = [1]\n[profiles.deep]\n\"plan.standLength\" = 500.0\n",
+     "[profiles.deep]: `plan.standLength` = 500.0 is out of range (accepted: 1 to 50)"),
     ("seeds = [1]\n[grades.g]\nsensor.gyro.noiseScale = -2.0\n",
      "`sensor.gyro.noiseScale` = -2.0 is out of range (accepted: 0 to 1000)"),
     ("seeds = [1]\n[grades.g]\n\"sensor.gyro.arw[4]\" = 0.1\n",
      "unknown FMU parameter `sensor.gyro.arw[4]`"),
     ("seeds = [1]\n[profiles.p]\n\"sensor.gyro.noiseScale\" = 2.0\n",
-     "`sensor.gyro.noiseScale` does not belong here (accepted: initial.* or trajectory.*"),
+     "`sensor.gyro.noiseScale` does not belong here (accepted: initial.* or plan.*"),
     ("seeds = [1]\n[parameters]\n\"sensor.seed\" = 4\n", "`sensor.seed` is set by the grid's `seeds`"),
-    ("seeds = [1]\nmethods = [\"M5\"]\n", "`methods`: 'M5' is not a method"),
+    ("seeds = [1]\nmethods = [\"M5\"]\n",
+     "`methods`: 'M5' is not a method of the FMU (accepted: INS, M1, M2, M3, M4, their codes 0 to 4"),
+    ("seeds = [1]\nmethods = [5]\n", "`methods`: 5 is not a method of the FMU"),
     ("seeds = { first = 1 }\n", "`seeds`: a table needs exactly `first` and `count`"),
 ])
 def test_bad_grids_are_refused_by_name_without_a_traceback(tmp_path, fmu_path, text, message):
@@ -301,10 +348,10 @@ step = 20.0
 [grades.noisy]
 "sensor.gyro.noiseScale" = 5.0
 [profiles.short]
-"trajectory.duration" = 200.0
+"plan.duration" = 200.0
 [profiles.short_pipes]
-"trajectory.duration" = 200.0
-"trajectory.pipeLength" = 2.0
+"plan.duration" = 200.0
+"plan.standLength" = 2.0
 """)
         out = tmp_path / "out"
         proc = campaign("run", grid, "--out", out, "--scheduler", address, "--fmu", fmu_path)
@@ -336,7 +383,7 @@ def test_pending_and_percentile_follow_the_store_and_the_cli_formula(tmp_path, m
     runs = grid_mod.expand(grid)
     store = Store(tmp_path)
     assert pending(runs, store) == runs
-    row = run_one({**runs[0], "parameters": {"trajectory.duration": 1.0}}, str(FMU))
+    row = run_one({**runs[0], "parameters": {"plan.duration": 1.0}}, str(FMU))
     store.write([row])
     assert pending(runs, store) == runs[1:]
     # Keys are stable: the same grid gives the same keys, a changed parameter another.

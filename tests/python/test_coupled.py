@@ -49,9 +49,16 @@ def master():
     return load_master()
 
 
+@pytest.fixture(scope="module", params=["gauss-seidel", "jacobi"])
+def short_run(fmus, master, request):
+    """The short plan in each stepping order (the tests that take it run for both)."""
+    return master.run(*fmus, plan=SHORT, method="M3", seed=1, order=request.param)
+
+
 @pytest.fixture(scope="module")
-def short_run(fmus, master):
-    return master.run(*fmus, plan=SHORT, method=3, seed=1)
+def both_orders(fmus, master):
+    return {order: master.run(*fmus, plan=SHORT, method="M3", seed=1, order=order)
+            for order in ("gauss-seidel", "jacobi")}
 
 
 def test_drill_model_fmu_validates_and_exports_only_the_34_functions(fmus):
@@ -120,11 +127,69 @@ def test_errors_are_finite_and_bounded(short_run):
 
 
 def test_the_coupled_run_is_deterministic(fmus, master, short_run):
-    again = master.run(*fmus, plan=SHORT, method=3, seed=1)
+    order = short_run["summary"]["order"]
+    again = master.run(*fmus, plan=SHORT, method=3, seed=1, order=order)
     for key in ("max", "max_after_first_connection", "final"):
         assert again["summary"][key] == short_run["summary"][key]
-    other = master.run(*fmus, plan=SHORT, method=3, seed=2)
+    other = master.run(*fmus, plan=SHORT, method=3, seed=2, order=order)
     assert other["summary"]["max"] != short_run["summary"]["max"]
+
+
+def test_every_parameter_both_fmus_have_is_the_same_row_in_both(fmus):
+    # One spec per shared quantity (fogmwd::scenario::spec): same name, unit, range, start and
+    # description in DrillModel and FogMwd, so a master sets one plan on both.
+    drill, fog = ({v.name: v for v in read_model_description(p).modelVariables
+                   if v.causality == "parameter"} for p in fmus)
+    shared = sorted(set(drill) & set(fog))
+    assert shared == sorted(["sampleRate", "initial.latitude", "initial.longitude",
+                             "initial.height", "initial.inclination", "initial.azimuth",
+                             "initial.toolface", "initial.md", "plan.standLength",
+                             "plan.duration"])
+    for name in shared:
+        a, b = drill[name], fog[name]
+        assert (a.type, a.unit, a.min, a.max, a.start, a.description) == (
+            b.type, b.unit, b.min, b.max, b.start, b.description), name
+    # No name is both a variable and the parent of another (structured naming).
+    for path in fmus:
+        names = {v.name for v in read_model_description(path).modelVariables}
+        assert not [n for n in names if any(m.startswith(n + ".") for m in names)], path
+
+
+def _height_at(run, t, step=0.01):
+    return run["estimate"]["height"][int(round(t / step)) - 1]
+
+
+def test_jacobi_and_gauss_seidel_orders_agree_from_the_first_step(both_orders):
+    # DrillModel's outputs at t = 0 are its first sample, so a Jacobi master (FogMwd's step
+    # (t, t+h] fed the outputs at t) no longer integrates free fall in the first step (it did:
+    # -0.097 m of height at 1 s, -0.92 m at 10 s). What remains is inherent to the order: the
+    # outputs at t are the mean over the step before t, so every later sample reaches FogMwd
+    # one step (10 ms) late, and the difference grows with the free-inertial drift
+    # (docs/coupled.md gives the figures).
+    gs, ja = both_orders["gauss-seidel"], both_orders["jacobi"]
+    assert abs(_height_at(ja, 1.0) - _height_at(gs, 1.0)) < 1e-5
+    assert abs(_height_at(ja, 10.0) - _height_at(gs, 10.0)) < 1e-3
+    # Over the run the maxima and the final errors agree to millimetres (measured 3.6 mm and
+    # 0.35 mm); the two runs differ more only at a station's step, which Jacobi takes one step
+    # after the connection.
+    for key in ("east_m", "north_m", "vertical_m", "horizontal_m"):
+        for what in ("max", "max_after_first_connection", "final"):
+            assert abs(ja["summary"][what][key] - gs["summary"][what][key]) < 0.01, (what, key)
+    for key in ("inclination_deg", "azimuth_deg", "toolface_deg"):
+        assert abs(ja["summary"]["max"][key] - gs["summary"]["max"][key]) < 1e-3, key
+    # Same stations, same truth.
+    assert [s["md_m"] for s in ja["stations"]] == [s["md_m"] for s in gs["stations"]]
+
+
+def test_zero_start_inputs_integrate_free_fall_in_the_first_step(fmus, master, both_orders):
+    # The coupling trap the t = 0 outputs remove, as an importer that starts its connectors at 0
+    # has it (fmpy's SSP simulator does): 10 ms of zero specific force leave a vertical speed
+    # error of g·h ≈ 0.098 m/s, so the height is off by g·h·t at t.
+    zero = master.run(*fmus, plan={**SHORT, "plan.duration": 2.0}, method="M3", seed=1,
+                      order="jacobi", start_inputs="zeros")
+    gs = both_orders["gauss-seidel"]
+    g_h = 9.79 * 0.01
+    assert _height_at(zero, 1.0) - _height_at(gs, 1.0) == pytest.approx(-g_h * 1.0, rel=0.03)
 
 
 @pytest.mark.parametrize("method", [3, 4])
@@ -192,8 +257,50 @@ def test_a_bad_plan_is_refused_by_name_and_range(fmus):
 def test_a_long_communication_step_holds_the_mean_and_stays_close(fmus, master, short_run):
     # 0.1 s steps (ten samples each): FogMwd holds the step's mean sample, so the solution is
     # no longer the one-sample run's, but it stays near it (the errors are of the same size).
-    r = master.run(*fmus, plan=SHORT, method=3, seed=1, step=0.1)
+    r = master.run(*fmus, plan=SHORT, method=3, seed=1, step=0.1,
+                   order=short_run["summary"]["order"])
     assert [s["md_m"] for s in r["stations"]] == pytest.approx([2.0, 4.0, 6.0], abs=1e-9)
     assert r["summary"]["max"] != short_run["summary"]["max"]
     for key in ("east_m", "north_m", "vertical_m", "inclination_deg"):
         assert r["summary"]["max"][key] < 3 * short_run["summary"]["max"][key] + 0.05, key
+
+
+def load_ssp():
+    spec = importlib.util.spec_from_file_location("ssp", REPO / "examples/coupled/ssp.py")
+    ssp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ssp)
+    return ssp
+
+
+def test_the_ssp_sources_are_generated_from_the_master(fmus):
+    ssp = load_ssp()
+    assert ssp.SSD.read_text() == ssp.ssd_text(), "regenerate: examples/coupled/ssp.py --write-sources"
+    assert ssp.SSV.read_text() == ssp.ssv_text(ssp.initial_velocity(fmus[0]))
+
+
+def test_the_ssp_file_simulated_by_fmpy_is_the_masters_jacobi_run(fmus, master, tmp_path):
+    # fmpy's SSP simulator (fmpy.ssp.simulation.simulate_ssp) steps every component from the
+    # connector values (Jacobi order) and starts the connectors at 0: master.py's Jacobi run
+    # with zero start inputs. 60 s of the short plan (6000 steps; the plan runs longer, so the
+    # last step never ends it).
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssd, read_ssv
+
+    ssp = load_ssp()
+    path = ssp.pack(tmp_path / "DrillingSystem.ssp", *fmus)
+    ssd = read_ssd(str(path))  # validates against the SSP 1.0 schema
+    assert [c.name for c in ssd.system.elements] == ["drill", "fogmwd"]
+    params = read_ssv(str(path), resource=ssp.SSV_RESOURCE)
+    # fmpy adds the step to its time at each step: stop half a step early for exactly 6000.
+    n, step = 6000, 0.01
+    result = simulate_ssp(str(path), stop_time=(n - 0.5) * step, step_size=step,
+                          parameter_set=params)
+    assert len(result) == n
+    ref = master.run(*fmus, plan=ssp.PLAN, method="M3", seed=1, order="jacobi",
+                     start_inputs="zeros")
+    for name in ssp.FOGMWD_OUTPUTS:
+        got = result[f"fogmwd.{name}"]
+        want = ref["estimate"][name][:n]
+        assert np.array_equal(got, want), (name, float(np.max(np.abs(got - want))))
+    for name in ssp.DRILL_OUTPUTS:
+        assert np.array_equal(result[f"drill.{name}"], ref["truth"][name][:n]), name

@@ -214,13 +214,13 @@ def test_external_inputs_from_the_trajectory_csv_reproduce_the_builtin_run(fmu_p
     signals = np.zeros(n, dtype=[("time", "f8")]
                        + [(f"imu.angularRate[{k}]", "f8") for k in (1, 2, 3)]
                        + [(f"imu.specificForce[{k}]", "f8") for k in (1, 2, 3)]
-                       + [("tally.md", "f8"), ("drilling", "bool")])
+                       + [("tally.md", "f8"), ("drilling.active", "bool")])
     signals["time"] = np.arange(n) * 0.01
     for k, axis in zip((1, 2, 3), "xyz"):
         signals[f"imu.angularRate[{k}]"] = rows[f"gyro_{axis}_rad_s"]
         signals[f"imu.specificForce[{k}]"] = rows[f"accel_{axis}_m_s2"]
     signals["tally.md"] = tally
-    signals["drilling"] = rows["moving"] > 0
+    signals["drilling.active"] = rows["moving"] > 0
     external = fmpy.simulate_fmu(
         fmu_path, stop_time=duration, step_size=0.01, output_interval=0.01, output=SOLUTION,
         input=signals, validate=False,
@@ -230,7 +230,7 @@ def test_external_inputs_from_the_trajectory_csv_reproduce_the_builtin_run(fmu_p
     )
     builtin = fmpy.simulate_fmu(
         fmu_path, stop_time=duration, step_size=1.0, output_interval=1.0, output=SOLUTION,
-        validate=False, start_values={"trajectory.duration": duration},
+        validate=False, start_values={"plan.duration": duration},
     )
     ext = external[::100]
     assert len(ext) == len(builtin)
@@ -245,7 +245,7 @@ def test_builtin_trajectory_starts_at_any_start_time(fmu_path):
     result = fmpy.simulate_fmu(
         fmu_path, start_time=100.0, stop_time=110.0, step_size=0.5, validate=False,
         output=["samples", "events.samplesRejected", "truth.md"],
-        start_values={"trajectory.duration": 20.0},
+        start_values={"plan.duration": 20.0},
     )
     assert result[-1]["samples"] == 1000
     assert result[-1]["events.samplesRejected"] == 0
@@ -255,14 +255,14 @@ def test_builtin_trajectory_starts_at_any_start_time(fmu_path):
 def test_recorded_noise_from_resources_and_from_a_users_file(fmu_path, run_fogmwd, tmp_path):
     common = dict(stop_time=60.0, step_size=1.0, validate=False, output=["reading.angularRate[1]", "latitude"])
     # The default: the FMU's own resources/noise_default.txt (made by `fogmwd fmu`).
-    own = fmpy.simulate_fmu(fmu_path, start_values={"sensor.noise": 3, "trajectory.duration": 60.0},
+    own = fmpy.simulate_fmu(fmu_path, start_values={"sensor.noise": 3, "plan.duration": 60.0},
                             **common)
     assert np.all(np.isfinite(own["latitude"]))
     # A user's recording, named by an absolute path: the repository's vehicle log, converted.
     log = REPO / "data" / "recorded-imu" / "lasergyro.imu"
     rec = tmp_path / "lasergyro.csv"
     run_fogmwd("convert-psins", "--input", log, "--out", rec)
-    start = {"sensor.noise": 3, "sensor.noiseFile": str(rec.resolve()), "trajectory.duration": 60.0}
+    start = {"sensor.noise": 3, "sensor.noiseFile": str(rec.resolve()), "plan.duration": 60.0}
     theirs = fmpy.simulate_fmu(fmu_path, start_values=start, **common)
     again = fmpy.simulate_fmu(fmu_path, start_values=start, **common)
     assert np.all(np.isfinite(theirs["latitude"]))
@@ -381,7 +381,7 @@ def test_stepping_past_the_builtin_trajectory_is_discarded(model):
     fmu, log = slave(model)
     _, _, vrs = model
     try:
-        initialize(fmu, vrs, reals={"trajectory.duration": 10.0})
+        initialize(fmu, vrs, reals={"plan.duration": 10.0})
         status = raw(fmu, "fmi2DoStep", fmu.component, 0.0, 20.0, 1)
         assert status == 2, status
         assert "ends at 10" in log.last()
@@ -412,7 +412,7 @@ def test_saved_state_restores_bit_identical_outputs(model):
     fmu, _ = slave(model)
     _, _, vrs = model
     try:
-        initialize(fmu, vrs, reals={"trajectory.duration": 1600.0})
+        initialize(fmu, vrs, reals={"plan.duration": 1600.0})
         t, _ = run_to(fmu, vrs, 0.0, 1000.0, step=10.0)
         state = fmu.getFMUstate()
         _, first = run_to(fmu, vrs, t, 1600.0)
@@ -429,7 +429,7 @@ def test_serialized_state_restores_in_a_fresh_instance_and_refuses_corrupted_byt
     fmu, _ = slave(model, name="a")
     _, _, vrs = model
     try:
-        initialize(fmu, vrs, reals={"trajectory.duration": 1600.0})
+        initialize(fmu, vrs, reals={"plan.duration": 1600.0})
         t, _ = run_to(fmu, vrs, 0.0, 1000.0, step=10.0)
         state = fmu.getFMUstate()
         blob = fmu.serializeFMUstate(state)
@@ -461,10 +461,10 @@ def test_reset_returns_to_the_instantiated_state(model):
     fmu, _ = slave(model)
     _, _, vrs = model
     try:
-        initialize(fmu, vrs, reals={"trajectory.duration": 100.0})
+        initialize(fmu, vrs, reals={"plan.duration": 100.0})
         _, first = run_to(fmu, vrs, 0.0, 50.0)
         fmu.reset()
-        initialize(fmu, vrs, reals={"trajectory.duration": 100.0})
+        initialize(fmu, vrs, reals={"plan.duration": 100.0})
         _, second = run_to(fmu, vrs, 0.0, 50.0)
         assert np.array_equal(first, second)
     finally:
@@ -479,7 +479,7 @@ def short_run(model, seed, results, key):
     fmu, _ = slave(model, name=f"run{key}")
     _, _, vrs = model
     try:
-        initialize(fmu, vrs, reals={"trajectory.duration": 700.0}, integers={"sensor.seed": seed})
+        initialize(fmu, vrs, reals={"plan.duration": 700.0}, integers={"sensor.seed": seed})
         _, rows = run_to(fmu, vrs, 0.0, 700.0, step=0.5)
         results[key] = rows
     finally:
@@ -539,7 +539,7 @@ def test_per_axis_sensor_parameters_change_the_run_and_bad_ones_are_refused(fmu_
     common = dict(stop_time=400.0, output_interval=100.0, validate=False,
                   output=["maxError.horizontal", "sigma.position[1]", "sigma.position[2]",
                           "sigma.position[3]"])
-    base = {"trajectory.duration": 400.0, "method": 3}
+    base = {"plan.duration": 400.0, "method": 3}
     ref = fmpy.simulate_fmu(fmu_path, start_values=base, **common)[-1]
     noisy = fmpy.simulate_fmu(fmu_path, start_values={**base, "sensor.accel.vrw[2]": 1e-3}, **common)[-1]
     # A noisier tool-axis (y) accelerometer: the filter is retuned to it, axis by axis. On this

@@ -33,7 +33,7 @@ def stream(model, frames, inputs, mutate=lambda k, f: [f]):
         for g in mutate(k, f):
             fmu.setInteger(w, words(g))
             fmu.setReal([vrs["tally.md"]], [inputs["tally_md_m"][k]])
-            fmu.setBoolean([vrs["drilling"]], [bool(inputs["drilling"][k])])
+            fmu.setBoolean([vrs["drilling.active"]], [bool(inputs["drilling"][k])])
             fmu.doStep(t, 0.01)
             t += 0.01
     names = ["frames.received", "frames.accepted", "frames.repaired", "frames.rejected",

@@ -29,7 +29,7 @@ def test_builtin_m4_maxima_equal_the_cli(run_fogmwd):
         step_size=1.0,
         output_interval=1.0,
         output=[f"maxError.{v}" for v in KEYS.values()],
-        start_values={"method": 4, "sensor.seed": 3, "trajectory.duration": 800.0},
+        start_values={"method": 4, "sensor.seed": 3, "plan.duration": 800.0},
         validate=False,
     )
     last = result[-1]

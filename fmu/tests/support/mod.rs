@@ -456,7 +456,7 @@ pub fn call_sequence(data: &[u8]) {
                         "imu.angularRate[1]",
                         [0.1, 25.0, f64::NAN][b.u8() as usize % 3],
                     ),
-                    _ => ("trajectory.duration", [1.0, 2.0, 1e7][b.u8() as usize % 3]),
+                    _ => ("plan.duration", [1.0, 2.0, 1e7][b.u8() as usize % 3]),
                 };
                 ("fmi2SetReal", fmu.set_real(name, x))
             }

@@ -293,16 +293,7 @@ fn budget(args: &CanArgs) -> Result<(), String> {
             )),
         })
         .collect::<Result<_, _>>()?;
-    let method: Method = args
-        .method
-        .parse()
-        .map_err(|e: fogmwd::ParamError| format!("{e} [flag --method]"))?;
-    if method == Method::Ins {
-        return Err(
-            "invalid method: INS (accepted: m1, m2, m3, m4: a survey needs aiding) [flag --method]"
-                .into(),
-        );
-    }
+    let method = Method::parse_aided(&args.method).map_err(|e| format!("{e} [flag --method]"))?;
     let trajectory = args.well.trajectory(args.seed)?;
     let recording = match &args.noise {
         Noise::Recorded(p) => Some(fogmwd::sensor::RecordedNoise::load(p)?),
