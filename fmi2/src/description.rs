@@ -432,6 +432,28 @@ pub fn check_checked_in(d: &Description, manifest_dir: &str) -> Result<(), Strin
     ))
 }
 
+/// The two tests every FMU's description gets: its table passes [`check_table`], and the
+/// checked-in `modelDescription.xml` is the generated one ([`check_checked_in`]). Invoke in the
+/// module that defines the `Description` constant, with its name.
+#[macro_export]
+macro_rules! description_tests {
+    ($d:ident) => {
+        #[cfg(test)]
+        mod description_tests {
+            #[test]
+            fn value_references_are_positions_and_names_are_unique() {
+                $crate::description::check_table(&super::$d).unwrap();
+            }
+
+            #[test]
+            fn checked_in_model_description_is_the_generated_one() {
+                $crate::description::check_checked_in(&super::$d, env!("CARGO_MANIFEST_DIR"))
+                    .unwrap();
+            }
+        }
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -538,26 +560,4 @@ mod tests {
         }];
         assert!(check_table(&description(T, E)).is_err());
     }
-}
-
-/// The two tests every FMU's description gets: its table passes [`check_table`], and the
-/// checked-in `modelDescription.xml` is the generated one ([`check_checked_in`]). Invoke in the
-/// module that defines the `Description` constant, with its name.
-#[macro_export]
-macro_rules! description_tests {
-    ($d:ident) => {
-        #[cfg(test)]
-        mod description_tests {
-            #[test]
-            fn value_references_are_positions_and_names_are_unique() {
-                $crate::description::check_table(&super::$d).unwrap();
-            }
-
-            #[test]
-            fn checked_in_model_description_is_the_generated_one() {
-                $crate::description::check_checked_in(&super::$d, env!("CARGO_MANIFEST_DIR"))
-                    .unwrap();
-            }
-        }
-    };
 }

@@ -9,7 +9,7 @@ fn d() -> TrajectoryParams {
 /// Flags that shape the generated well; each maps to the `TrajectoryParams` field of the same name.
 #[derive(clap::Args, Debug, Clone)]
 pub struct WellArgs {
-    /// Start latitude (deg, −89 to 89)
+    /// Start latitude (deg; every well flag is checked against its spec, src/scenario/spec.rs)
     #[arg(long, default_value_t = d().start_latitude_deg, allow_hyphen_values = true)]
     pub start_latitude_deg: f64,
     /// Start longitude (deg)
