@@ -70,6 +70,19 @@ def _count(name: str, hi: int = 10**9):
     return parse
 
 
+def _method_code(md, text: str) -> int:
+    """The code of a method of the FMU's `method` enumeration, by name or code."""
+    items = {i.name.upper(): int(i.value)
+             for i in next(v for v in md.modelVariables if v.name == "method").declaredType.items}
+    key = text.strip().upper()
+    if key in items:
+        return items[key]
+    if key.isdigit() and int(key) in items.values():
+        return int(key)
+    raise BenchError(f"--method {text}: accepted: {', '.join(items)} or their codes "
+                     f"{min(items.values())} to {max(items.values())}")
+
+
 def _saturation(text: str):
     parts = text.split(":")
     if len(parts) != 3 or parts[0] not in ("x", "y", "z"):
@@ -106,8 +119,9 @@ def parser() -> argparse.ArgumentParser:
                    help="the fogmwd binary (default: $FOGMWD_BIN or target/release/fogmwd)")
     g.add_argument("--fmu", default=str(REPO / "target" / "fmu" / "FogMwd.fmu"),
                    help="the FMU (default target/fmu/FogMwd.fmu, built by `fogmwd fmu`)")
-    g.add_argument("--method", type=_count("--method", 3), default=3,
-                   help="the FMU's estimator: 0 INS, 1 M1, 2 M2, 3 M3 (default 3)")
+    g.add_argument("--method", default="M3",
+                   help="the FMU's estimator: a method of its `method` enumeration (INS, M1, …, M4) "
+                        "or its code (default M3)")
     g.add_argument("--workdir", help="keep the generated and delivered frames here (default: a temporary folder, removed)")
 
     g = p.add_argument_group("program (passed to `fogmwd turntable --out`)")
@@ -374,6 +388,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]], st
         raise BenchError(f"--fmu {args.fmu}: no such file (build it with `fogmwd fmu`)")
     md = read_model_description(args.fmu)
     vrs = {v.name: v.valueReference for v in md.modelVariables}
+    method = _method_code(md, args.method)
     unzip = tempfile.mkdtemp(prefix="fogmwd_bench_fmu_")
     try:
         fmpy.extract(args.fmu, unzip)
@@ -382,7 +397,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]], st
         fmu.instantiate()
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
-        fmu.setInteger([vrs["source"], vrs["method"]], [2, args.method])
+        fmu.setInteger([vrs["source"], vrs["method"]], [2, method])
         fmu.exitInitializationMode()
         nwords = (layout.len + 3) // 4
         pad = b"\0" * (4 * nwords - layout.len)
@@ -416,7 +431,7 @@ def stream_into_fmu(args, layout: Layout, delivered: list[tuple[int, bytes]], st
             temps = [struct.unpack_from("<h", last_frame, layout._off("temperature", k))[0]
                      * layout.fields["temperature"]["scale"] for k in range(6)]
             report = {"station": len(stations), "inclination_deg": survey[0], "azimuth_deg": survey[1],
-                      "toolface_deg": survey[2], "misalignment_sigma_deg": survey[3:6], "method": args.method,
+                      "toolface_deg": survey[2], "misalignment_sigma_deg": survey[3:6], "method": method,
                       "temperatures_c": temps, "frame_status": station_status,
                       "saturated_frames": saturated_seen, "samples_rejected": rejected_samples, "frames": c,
                       "bus": bus.bus_counters() if bus else [0, 0, 0, 0]}
