@@ -15,7 +15,7 @@ mod checks;
 
 use crate::variables::vr;
 use fogmwd::evaluate::{NavError, RunMaxima};
-use fogmwd::frame::{status, FrameScales, FrameStream, TimingLimits, Verdict};
+use fogmwd::frame::{AccelHold, FrameScales, FrameStream, TimingLimits, Verdict};
 use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::nav::NavState;
@@ -63,12 +63,10 @@ enum Source {
         origin_us: Option<u64>,
         last_verdict: i32,
         last_status: u16,
-        /// Usable frames whose status flags a saturated accelerometer or an A/D fault, and the
-        /// accelerometer reading of the last frame without such a flag (held over flagged ones).
-        #[serde(default)]
-        flagged: u64,
-        #[serde(default)]
-        last_good_accel: Option<Vector3<f64>>,
+        /// The decoding policy for flagged accelerometer words (its count and held reading);
+        /// flattened, so a saved state keeps the field names `flagged` and `last_good_accel`.
+        #[serde(flatten)]
+        accel_hold: AccelHold,
     },
 }
 
@@ -275,8 +273,7 @@ impl Model {
                     origin_us: None,
                     last_verdict: 0,
                     last_status: 0,
-                    flagged: 0,
-                    last_good_accel: None,
+                    accel_hold: AccelHold::default(),
                 }
             } else {
                 Source::External
@@ -405,8 +402,7 @@ impl Model {
             origin_us,
             last_verdict,
             last_status,
-            flagged,
-            last_good_accel,
+            accel_hold,
         } = &mut self.source
         else {
             return;
@@ -428,22 +424,8 @@ impl Model {
         *last_status = fs.status;
         let ts_us = (fs.sample.time * 1e6).round() as u64;
         let origin = *origin_us.get_or_insert(ts_us);
-        let mut reading = fs.sample;
+        let mut reading = accel_hold.apply(&fs);
         reading.time = self.t0 + self.dt + (ts_us - origin) as f64 * 1e-6;
-        // A clipped or faulted accelerometer word is not a measurement: hold the last good
-        // accelerometer reading over it (the FOG words come through their own chain).
-        let bad = status::ACCEL_SATURATED_X
-            | status::ACCEL_SATURATED_Y
-            | status::ACCEL_SATURATED_Z
-            | status::ADC_FAULT;
-        if fs.status & bad != 0 {
-            *flagged += 1;
-            if let Some(a) = last_good_accel {
-                reading.accel = *a;
-            }
-        } else {
-            *last_good_accel = Some(reading.accel);
-        }
         self.step_with_inputs(&reading, v, true);
         self.samples += 1;
     }
@@ -513,7 +495,7 @@ impl Model {
             stream,
             last_verdict,
             last_status,
-            flagged,
+            accel_hold,
             ..
         } = &self.source
         {
@@ -532,7 +514,7 @@ impl Model {
                 (vr::FRAMES_TIMESTAMP, c.timestamp_faults),
                 (vr::FRAMES_MUX, c.mux_skew),
                 (vr::FRAMES_GAPS, c.gaps_too_long),
-                (vr::FRAMES_FLAGGED, *flagged),
+                (vr::FRAMES_FLAGGED, accel_hold.flagged),
             ] {
                 v.integer[r as usize] = clip(x);
             }

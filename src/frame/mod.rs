@@ -18,6 +18,7 @@
 //! | 54 | 2 | status bits ([`status`]) |
 //! | 56 | 2 | CRC-16/CCITT-FALSE of bytes 0–55 |
 
+pub mod decode;
 pub mod stream;
 pub mod timing;
 
@@ -26,6 +27,7 @@ use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 use std::fmt;
 
+pub use decode::{AccelHold, ACCEL_UNUSABLE};
 pub use stream::{FrameEncoder, FrameSample, FrameStream};
 pub use timing::{JitterStats, Rejection, TimingChecker, TimingCounts, TimingLimits, Verdict};
 
