@@ -15,6 +15,7 @@ pub mod frame;
 pub mod listing;
 pub mod montecarlo;
 pub mod nav;
+pub mod recorded;
 pub mod scenario;
 pub mod sensor;
 pub mod simulation;

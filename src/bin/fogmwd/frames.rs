@@ -27,7 +27,39 @@ pub struct FramesArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     #[command(flatten)]
+    pub depth: DepthLogArgs,
+    #[command(flatten)]
     pub well: WellArgs,
+}
+
+/// The rig's depth log of the same run (docs/process.md), on the rig's clock, with its faults.
+#[derive(clap::Args)]
+pub struct DepthLogArgs {
+    /// Write the rig's depth log (CSV: rig_time_s,bit_depth_m,hole_depth_m,in_slips) here
+    #[arg(long)]
+    pub depth_log: Option<PathBuf>,
+    /// The rig clock runs this far ahead of the tool's at tool time 0 (s, ±1e6)
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub clock_offset_s: f64,
+    /// The rig clock runs this fast against the tool's (ppm, ±1000)
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub clock_drift_ppm: f64,
+    /// Rig sample period of the depth log (s, 0.01 to 60)
+    #[arg(long, default_value_t = 1.0)]
+    pub depth_log_period_s: f64,
+    /// Fault: this many single-row depth spikes (+7.5 m), spread evenly over the log
+    #[arg(long, default_value_t = 0)]
+    pub depth_spikes: usize,
+    /// Fault: this many depth rollbacks (the depth reads 0.5 m shallower for 5 s), in the middle
+    /// of the second stand on
+    #[arg(long, default_value_t = 0)]
+    pub depth_rollbacks: usize,
+    /// Fault: the log misses stop number N (its rows from 15 s before to 15 s after; 0 = none)
+    #[arg(long, default_value_t = 0)]
+    pub depth_missing_connection: usize,
+    /// Fault: the log starts half-way through the first stand
+    #[arg(long)]
+    pub depth_start_mid_stand: bool,
 }
 
 pub fn run(args: &FramesArgs) -> Result<(), String> {
@@ -87,5 +119,110 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
         out.display(),
         inputs.display()
     );
+    if let Some(path) = &args.depth.depth_log {
+        write_depth_log(path, &args.depth, &trajectory)?;
+    }
+    Ok(())
+}
+
+fn write_depth_log(
+    path: &PathBuf,
+    a: &DepthLogArgs,
+    trajectory: &fogmwd::scenario::Trajectory,
+) -> Result<(), String> {
+    let check = |name: &str, flag: &str, v: f64, lo: f64, hi: f64| {
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(())
+        } else {
+            Err(format!(
+                "invalid {name}: {v} (accepted: {lo} to {hi}) [flag --{flag}]"
+            ))
+        }
+    };
+    check(
+        "clock_offset_s",
+        "clock-offset-s",
+        a.clock_offset_s,
+        -1e6,
+        1e6,
+    )?;
+    check(
+        "clock_drift_ppm",
+        "clock-drift-ppm",
+        a.clock_drift_ppm,
+        -1000.0,
+        1000.0,
+    )?;
+    check(
+        "depth_log_period_s",
+        "depth-log-period-s",
+        a.depth_log_period_s,
+        0.01,
+        60.0,
+    )?;
+    let profile = *trajectory.profile();
+    let stops = trajectory.connections().len();
+    if a.depth_missing_connection > stops {
+        return Err(format!(
+            "invalid depth_missing_connection: {} (accepted: 0 to {stops}, the run's stops) [flag --depth-missing-connection]",
+            a.depth_missing_connection
+        ));
+    }
+    let md0 = trajectory.initial().md;
+    let duration = trajectory.params().duration_s;
+    let scale = 1.0 + a.clock_drift_ppm * 1e-6;
+    let to_tool = |rig: f64| (rig - a.clock_offset_s) / scale;
+    let period = a.depth_log_period_s;
+    let first = (a.clock_offset_s / period).ceil() as i64;
+    let mut rows = Vec::new();
+    for k in first.. {
+        let rig = k as f64 * period;
+        let t = to_tool(rig);
+        if t > duration {
+            break;
+        }
+        if a.depth_start_mid_stand && t < 0.5 * profile.move_duration() {
+            continue;
+        }
+        if a.depth_missing_connection > 0 {
+            let (s0, s1) = profile.stop_window(a.depth_missing_connection);
+            if t > s0 - 15.0 && t < s1 + 15.0 {
+                continue;
+            }
+        }
+        let st = profile.at(t);
+        let mut depth = md0 + st.md;
+        for r in 0..a.depth_rollbacks {
+            let mid = (r + 1) as f64 * profile.cycle() + 0.5 * profile.move_duration();
+            if t >= mid && t < mid + 5.0 {
+                depth -= 0.5;
+            }
+        }
+        rows.push(fogmwd::recorded::depth::DepthRow {
+            rig_time_s: rig,
+            bit_depth_m: depth,
+            hole_depth_m: md0 + st.md,
+            in_slips: st.speed == 0.0,
+        });
+    }
+    let n = rows.len();
+    for s in 0..a.depth_spikes {
+        let i = ((s as f64 + 0.5) / a.depth_spikes as f64 * n as f64) as usize;
+        if let Some(r) = rows.get_mut(i) {
+            r.bit_depth_m += 7.5;
+        }
+    }
+    let mut text = format!(
+        "# fogmwd depth log: rig clock {} s ahead of the tool's, {} ppm fast\n{}\n",
+        a.clock_offset_s,
+        a.clock_drift_ppm,
+        fogmwd::recorded::depth::HEADER
+    );
+    for r in &rows {
+        text.push_str(&fogmwd::recorded::depth::format_row(r));
+        text.push('\n');
+    }
+    std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))?;
+    eprintln!("fogmwd: wrote {n} depth-log rows to {}", path.display());
     Ok(())
 }

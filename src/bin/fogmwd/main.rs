@@ -6,6 +6,7 @@ mod fmu;
 mod frames;
 mod noise;
 mod plot;
+mod process;
 mod psins;
 mod simulate;
 mod survey;
@@ -38,6 +39,9 @@ enum Command {
     Survey(survey::SurveyArgs),
     /// Encode a generated well, through the sensor model, as FPGA frames (the bench's FPGA side).
     Frames(frames::FramesArgs),
+    /// Process a recorded run: the tool's frame log and the rig's depth log to the station
+    /// listing (clock alignment, QC, table, CSV, JSON, LAS 2.0, plots; docs/process.md).
+    Process(process::ProcessArgs),
     /// Turntable programs as FPGA frames, and the static analysis of a frame log (HIL bench).
     Turntable(turntable::TurntableArgs),
     /// Write a generated trajectory (truth and error-free 100 Hz sensor samples) as CSV.
@@ -64,6 +68,7 @@ fn main() -> ExitCode {
         Command::Survey(args) => survey::run(&args),
         Command::Trajectory(args) => trajectory::run(&args),
         Command::Frames(args) => frames::run(&args),
+        Command::Process(args) => process::run(&args),
         Command::Turntable(args) => turntable::run(&args),
         Command::Wellpath(args) => wellpath::run(&args),
         Command::Allan(args) => allan::run(&args),

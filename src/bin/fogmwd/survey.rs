@@ -263,7 +263,12 @@ fn csv(rows: &[Row]) -> String {
 }
 
 /// Points of the ellipse `xᵀ C⁻¹ x = k²` around `centre`, magnified by `scale`.
-fn ellipse(centre: Vector2<f64>, c: &Matrix2<f64>, k: f64, scale: f64) -> (Vec<f64>, Vec<f64>) {
+pub(crate) fn ellipse(
+    centre: Vector2<f64>,
+    c: &Matrix2<f64>,
+    k: f64,
+    scale: f64,
+) -> (Vec<f64>, Vec<f64>) {
     let eig = c.symmetric_eigen();
     let (mut xs, mut ys) = (Vec::new(), Vec::new());
     for i in 0..=72 {
