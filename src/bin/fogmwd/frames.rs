@@ -70,6 +70,7 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
         );
         return Ok(());
     };
+    validate_depth_args(&args.depth)?;
     let trajectory = args.well.trajectory(args.seed)?;
     let recording = match &args.noise {
         Noise::Recorded(path) => Some(fogmwd::sensor::RecordedNoise::load(path)?),
@@ -125,11 +126,8 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn write_depth_log(
-    path: &PathBuf,
-    a: &DepthLogArgs,
-    trajectory: &fogmwd::scenario::Trajectory,
-) -> Result<(), String> {
+/// The depth log's flags, checked before any file is written.
+fn validate_depth_args(a: &DepthLogArgs) -> Result<(), String> {
     let check = |name: &str, flag: &str, v: f64, lo: f64, hi: f64| {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(())
@@ -160,6 +158,14 @@ fn write_depth_log(
         0.01,
         60.0,
     )?;
+    Ok(())
+}
+
+fn write_depth_log(
+    path: &PathBuf,
+    a: &DepthLogArgs,
+    trajectory: &fogmwd::scenario::Trajectory,
+) -> Result<(), String> {
     let profile = *trajectory.profile();
     let stops = trajectory.connections().len();
     if a.depth_missing_connection > stops {

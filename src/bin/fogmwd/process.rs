@@ -442,18 +442,18 @@ fn write_plots(
         rest.y.extend([0.0, 1.0, 1.0, 0.0]);
     }
     let mut series = vec![rest];
+    // One two-point series per tick (a line series has no breaks), the label on the first.
     let ticks = |label: &str, level: f64, times: &[f64], series: &mut Vec<Series>| {
-        let mut s = Series {
-            label: format!("{label} ({})", times.len()),
-            x: vec![],
-            y: vec![],
-        };
-        for t in times {
-            s.x.extend([*t, *t, f64::NAN]);
-            s.y.extend([level - 0.3, level + 0.3, f64::NAN]);
-        }
-        if !times.is_empty() {
-            series.push(s);
+        for (k, t) in times.iter().enumerate() {
+            series.push(Series {
+                label: if k == 0 {
+                    format!("{label} ({})", times.len())
+                } else {
+                    String::new()
+                },
+                x: vec![*t, *t],
+                y: vec![level - 0.3, level + 0.3],
+            });
         }
     };
     let conns: Vec<f64> = p

@@ -1,0 +1,133 @@
+//! `fogmwd frames --depth-log` then `fogmwd process`, end to end through the binary, and the
+//! library's refusals: a short well (four stops) on a rig clock 37.3 s ahead and 20 ppm fast.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn fogmwd(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_fogmwd"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fogmwd-process-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn generate(d: &Path, name: &str, clock: &[&str]) -> (String, String) {
+    let (bin, csv) = (
+        d.join(format!("{name}.bin")).display().to_string(),
+        d.join(format!("{name}.csv")).display().to_string(),
+    );
+    let mut args = vec![
+        "frames",
+        "--out",
+        &bin,
+        "--depth-log",
+        &csv,
+        "--duration-s",
+        "1500",
+    ];
+    args.extend_from_slice(clock);
+    let out = fogmwd(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (bin, csv)
+}
+
+fn process(bin: &str, csv: &str, json: &Path) -> serde_json::Value {
+    let j = json.display().to_string();
+    let out = fogmwd(&["process", "--frames", bin, "--depth", csv, "--json", &j]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap()
+}
+
+#[test]
+fn the_rig_clock_is_recovered_and_the_stations_do_not_depend_on_it() {
+    let d = dir("clock");
+    let (b0, c0) = generate(&d, "aligned", &[]);
+    let (b1, c1) = generate(
+        &d,
+        "offset",
+        &["--clock-offset-s", "37.3", "--clock-drift-ppm", "20"],
+    );
+    let p0 = process(&b0, &c0, &d.join("aligned.json"));
+    let p1 = process(&b1, &c1, &d.join("offset.json"));
+    let c = &p1["clock"];
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    assert!((f(&c["offset_s"]) - 37.3).abs() < 0.02, "{c}");
+    // Four stops over 1500 s resolve the drift less well than the full run's fourteen.
+    assert!(
+        (f(&c["drift_ppm"]) - 20.0).abs() < 4.0 * f(&c["drift_sigma_ppm"]).max(1.0),
+        "{c}"
+    );
+    let (s0, s1) = (
+        p0["stations"].as_array().unwrap(),
+        p1["stations"].as_array().unwrap(),
+    );
+    assert_eq!(s0.len(), 5);
+    assert_eq!(s0.len(), s1.len());
+    for (a, b) in s0.iter().zip(s1) {
+        let (a, b) = (&a["station"], &b["station"]);
+        let dist = ["north_m", "east_m", "tvd_m"]
+            .iter()
+            .map(|k| (f(&a[k]) - f(&b[k])).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(dist < 0.05, "{a} {b}");
+        assert!((f(&a["md_m"]) - f(&b["md_m"])).abs() < 1e-3);
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn bad_input_is_refused_by_name_with_a_non_zero_exit() {
+    let d = dir("bad");
+    let (bin, csv) = generate(&d, "run", &[]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines[30] = "29.000,1.0,1.0,2";
+    let bad = d.join("bad.csv");
+    std::fs::write(&bad, lines.join("\n")).unwrap();
+    let out = fogmwd(&[
+        "process",
+        "--frames",
+        &bin,
+        "--depth",
+        &bad.display().to_string(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("line 31, field in_slips"), "{err}");
+    let out = fogmwd(&[
+        "process",
+        "--frames",
+        "/nonexistent/run.bin",
+        "--depth",
+        &csv,
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--frames"));
+    let out = fogmwd(&[
+        "frames",
+        "--out",
+        &bin,
+        "--depth-log",
+        &csv,
+        "--clock-drift-ppm",
+        "5000",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("clock_drift_ppm"));
+    let _ = std::fs::remove_dir_all(&d);
+}
