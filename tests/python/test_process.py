@@ -35,7 +35,7 @@ def test_without_a_clock_offset_the_stations_are_the_surveys_to_the_frame_quanti
     processed = [s["station"] for s in runs["aligned"]["stations"]]
     assert len(processed) == len(survey) == 15
     worst = max(distance(a, b) for a, b in zip(survey, processed))
-    # Measured 2.1 mm (frames' FOG and accelerometer counts, the depth log's millimetres).
+    # Measured 2.3 mm (frames' FOG and accelerometer counts, the depth log's millimetres).
     assert worst < 0.005, worst
     for a, b in zip(survey, processed):
         assert a["md_m"] == pytest.approx(b["md_m"], abs=1e-3)
@@ -125,6 +125,23 @@ def test_gyrocompassing_at_the_first_stop_ties_in_there(run_fogmwd, runs, tmp_pa
     # The heading error stays within 3σ of what the alignment reports.
     assert abs(g["azimuth_deg"] - 180.0) < 3 * g["heading_sigma_deg"] + 1e-3, g
     assert len(p["stations"]) == 14
+
+
+def test_a_tally_gives_the_connection_depths(run_fogmwd, runs, tmp_path):
+    d = runs["dir"]
+    lengths = [10.0] * 14
+    lengths[2] = 10.05  # the third stand measured 5 cm longer
+    tally = tmp_path / "tally.csv"
+    tally.write_text("stand,length_m\n" + "".join(f"{k + 1},{x}\n" for k, x in enumerate(lengths)))
+    run_fogmwd("process", "--frames", d / "aligned.bin", "--depth", d / "aligned.csv",
+               "--tally", tally, "--real-time", "--json", tmp_path / "t.json")
+    mds = [s["station"]["md_m"] for s in json.loads((tmp_path / "t.json").read_text())["stations"]]
+    expect = [0.0] + [sum(lengths[:k + 1]) for k in range(14)]
+    assert mds == pytest.approx(expect, abs=1e-9)
+    tally.write_text("stand,length_m\n1,10\n3,10\n")
+    proc = run_fogmwd("process", "--frames", d / "aligned.bin", "--depth", d / "aligned.csv",
+                      "--tally", tally, check=False)
+    assert proc.returncode == 2 and "line 3, field stand" in proc.stderr, proc.stderr
 
 
 @pytest.mark.parametrize("case", ["missing", "malformed", "non_monotonic", "one_stop"])
