@@ -6,6 +6,7 @@
 
 pub mod clock;
 pub mod depth;
+pub mod inout;
 
 use crate::engine::{DrillingInput, Engine, FilterTuning, Method};
 use crate::frame::FRAME_LEN;

@@ -144,6 +144,26 @@ def test_a_tally_gives_the_connection_depths(run_fogmwd, runs, tmp_path):
     assert proc.returncode == 2 and "line 3, field stand" in proc.stderr, proc.stderr
 
 
+def test_a_repeat_run_passes_the_in_run_out_run_tolerances_and_a_misaligned_one_fails(
+        run_fogmwd, runs, tmp_path):
+    # A second run over the same stations (seed 2, its own rig clock) stands in for the out-run:
+    # the generator does not make the reversed path.
+    run_fogmwd("frames", "--out", tmp_path / "r.bin", "--depth-log", tmp_path / "r.csv",
+               "--seed", 2, "--clock-offset-s", -12)
+    first = runs["dir"] / "offset.json"
+    run_fogmwd("process", "--frames", tmp_path / "r.bin", "--depth", tmp_path / "r.csv",
+               "--compare-with", first, "--json", tmp_path / "r.json")
+    c = json.loads((tmp_path / "r.json").read_text())["in_out_run"]
+    assert c["pass"] and c["failed"] == 0 and len(c["stations"]) == 15, c
+    assert max(abs(s["azimuth_difference_deg"]) for s in c["stations"]) < 0.5
+    # A tie-in azimuth 1.5° off turns every station, the tie-in too, past the 1° tolerance.
+    run_fogmwd("process", "--frames", tmp_path / "r.bin", "--depth", tmp_path / "r.csv",
+               "--compare-with", first, "--start-azimuth-deg", 181.5, "--json", tmp_path / "m.json")
+    c = json.loads((tmp_path / "m.json").read_text())["in_out_run"]
+    assert not c["pass"] and c["failed"] == 15, c
+    assert all(1.0 < s["azimuth_difference_deg"] < 2.0 for s in c["stations"])
+
+
 @pytest.mark.parametrize("case", ["missing", "malformed", "non_monotonic", "one_stop"])
 def test_bad_input_is_refused_with_a_clear_message(run_fogmwd, runs, tmp_path, case):
     d = runs["dir"]

@@ -6,6 +6,7 @@ use crate::plot::{self, Figure, Series};
 use fogmwd::listing::{covariance_nev, station_listing, ListedStation};
 use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
+use fogmwd::recorded::inout::{self, Angles};
 use fogmwd::recorded::{self, depth, Options, Processed, TieIn};
 use fogmwd::scenario::TrajectoryParams;
 use fogmwd::survey::{FilterTuning, Method};
@@ -69,6 +70,10 @@ pub struct ProcessArgs {
     /// σ enter P₀) instead of the reference survey; the tie-in position is then the first stop's
     #[arg(long)]
     pub gyrocompass_at_first_stop: bool,
+    /// In-run/out-run QC: compare the stations with those of another run over the same stations
+    /// (the `--json` of its `fogmwd process` or `fogmwd survey`), station by station
+    #[arg(long)]
+    pub compare_with: Option<PathBuf>,
     /// The rig-minus-tool clock offset the clocks were nominally set to (s): picks between
     /// offsets a stand cycle apart when the stops' pattern repeats
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -159,11 +164,24 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         "definitive (smoothed)"
     };
     print_table(&listed, &p, method, kind);
+    let comparison = match &args.compare_with {
+        Some(path) => {
+            let other = read_listing(path)?;
+            let ours: Vec<Angles> = listed.iter().map(angles_of).collect();
+            let c = inout::compare(&ours, &other);
+            print_comparison(&c, path);
+            Some(c)
+        }
+        None => None,
+    };
     if let Some(path) = &args.csv {
         write(path, &csv(&listed))?;
     }
     if let Some(path) = &args.json {
-        write(path, &json_text(&listed, &p, method, kind))?;
+        write(
+            path,
+            &json_text(&listed, &p, method, kind, comparison.as_ref()),
+        )?;
     }
     if let Some(path) = &args.las {
         write(path, &las(&listed, method, kind))?;
@@ -260,7 +278,86 @@ fn csv(rows: &[ListedStation]) -> String {
     out
 }
 
-fn json_text(rows: &[ListedStation], p: &Processed, method: Method, kind: &str) -> String {
+fn angles_of(s: &ListedStation) -> Angles {
+    Angles {
+        md_m: s.md_m,
+        inclination_deg: s.inclination_deg,
+        azimuth_deg: s.azimuth_deg,
+    }
+}
+
+/// The stations of another run's JSON listing (`stations[].station`).
+fn read_listing(path: &Path) -> Result<Vec<Angles>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e} [flag --compare-with]", path.display()))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| format!("{}: not JSON: {e} [flag --compare-with]", path.display()))?;
+    let stations = v["stations"].as_array().ok_or_else(|| {
+        format!(
+            "{}: no \"stations\" array [flag --compare-with]",
+            path.display()
+        )
+    })?;
+    stations
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let f = |key: &str| {
+                s["station"][key].as_f64().ok_or_else(|| {
+                    format!(
+                        "{}: stations[{k}].station.{key} missing or not a number [flag --compare-with]",
+                        path.display()
+                    )
+                })
+            };
+            Ok(Angles {
+                md_m: f("md_m")?,
+                inclination_deg: f("inclination_deg")?,
+                azimuth_deg: f("azimuth_deg")?,
+            })
+        })
+        .collect()
+}
+
+fn print_comparison(c: &inout::Comparison, other: &Path) {
+    let mut o = std::io::stdout().lock();
+    let _ = writeln!(
+        o,
+        "In-run/out-run against {}: tolerances ΔI {}°, ΔA {}° (I ≥ {}°) / {}° below, ≥ {} stations",
+        other.display(),
+        inout::INCLINATION_TOLERANCE_DEG,
+        inout::AZIMUTH_TOLERANCE_DEG,
+        inout::NEAR_VERTICAL_DEG,
+        inout::AZIMUTH_TOLERANCE_NEAR_VERTICAL_DEG,
+        inout::MIN_STATIONS
+    );
+    for s in &c.stations {
+        let _ = writeln!(
+            o,
+            "{:>8.2} ΔI {:>+8.4}° ΔA {:>+8.4}° {}",
+            s.md_m,
+            s.inclination_difference_deg,
+            s.azimuth_difference_deg,
+            if s.pass { "pass" } else { "FAIL" }
+        );
+    }
+    let _ = writeln!(
+        o,
+        "{}: {} compared, {} failed, {} unpaired",
+        if c.pass { "PASS" } else { "FAIL" },
+        c.stations.len(),
+        c.failed,
+        c.unpaired
+    );
+}
+
+fn json_text(
+    rows: &[ListedStation],
+    p: &Processed,
+    method: Method,
+    kind: &str,
+    comparison: Option<&inout::Comparison>,
+) -> String {
     let tie = &p.stations[0].position;
     let c = &p.clock;
     let out = json!({
@@ -286,6 +383,7 @@ fn json_text(rows: &[ListedStation], p: &Processed, method: Method, kind: &str) 
                   "equally_good_offsets": c.equally_good_offsets},
         "qc": p.qc,
         "stops": p.stops,
+        "in_out_run": comparison,
     });
     serde_json::to_string_pretty(&out).expect("plain numbers")
 }
