@@ -19,7 +19,10 @@ pub mod scenario;
 pub mod sensor;
 pub mod simulation;
 pub mod smoother;
+pub mod source;
 pub mod survey;
+pub mod turntable;
+pub mod units;
 pub mod wellpath;
 
 pub use error::ParamError;

@@ -52,6 +52,10 @@ pub mod status {
     pub const ACCEL_SATURATED_Y: u16 = 1 << 1;
     pub const ACCEL_SATURATED_Z: u16 = 1 << 2;
     pub const ADC_FAULT: u16 = 1 << 3;
+    /// The bits that make a frame's accelerometer words unusable as specific force (a clipped
+    /// or faulted word is not a measurement; the FOG words come through their own chain).
+    pub const ACCEL_UNUSABLE: u16 =
+        ACCEL_SATURATED_X | ACCEL_SATURATED_Y | ACCEL_SATURATED_Z | ADC_FAULT;
 }
 
 /// Scale factors between frame words and physical values.
@@ -76,7 +80,7 @@ impl FrameScales {
         let amps_per_count = volts_per_count / (acq.amplifier_gain * acq.sampling_resistor_ohm);
         let g_per_count = amps_per_count / (scale_factor_ma_per_g * 1e-3);
         FrameScales {
-            fog_lsb_rad: (1e-4f64 / 3600.0).to_radians(),
+            fog_lsb_rad: crate::units::arcsec_to_rad(1e-4),
             accel_lsb_m_s2: g_per_count * STANDARD_GRAVITY_M_S2,
             adc_max_word: (1i64 << (acq.adc_bits - 1)) as i32 - 1,
             temperature_lsb_c: 1.0 / 256.0,

@@ -5,11 +5,11 @@
 //! CAN frames on text lines are candump's compact form: `ID#HEX` for a classic frame,
 //! `ID##0HEX` for a CAN FD one (the flags nibble 0), the identifier in hex.
 
-use crate::simulate::{parse_noise, sensor_for, Noise};
+use crate::sensor_args::{self, SensorArgs};
 use crate::well_args::WellArgs;
 use fogmwd::can::{self, telemetry, BitBudget, Reassembler, SurveyReport};
 use fogmwd::frame::FRAME_LEN;
-use fogmwd::survey::{FilterTuning, Method};
+use fogmwd::survey::Method;
 use serde_json::json;
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
@@ -49,9 +49,9 @@ pub struct CanArgs {
     /// With --budget: noise seed
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// With --budget: sensor errors: none | bias | synthetic | recorded:FILE
-    #[arg(long, default_value = "synthetic", value_parser = parse_noise)]
-    pub noise: Noise,
+    /// With --budget: the sensor errors
+    #[command(flatten)]
+    pub sensor: SensorArgs,
     /// With --budget: write the table's figures as JSON here too
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -304,23 +304,18 @@ fn budget(args: &CanArgs) -> Result<(), String> {
         );
     }
     let trajectory = args.well.trajectory(args.seed)?;
-    let recording = match &args.noise {
-        Noise::Recorded(p) => Some(fogmwd::sensor::RecordedNoise::load(p)?),
-        _ => None,
-    };
-    let sensor = sensor_for(
-        &args.noise,
-        recording.as_ref(),
-        trajectory.params().sample_rate_hz,
-        args.seed,
-    )?;
+    let source = args.sensor.source()?;
+    // The filter assumes the noise it is fed (a record's own, as `simulate` and `survey`).
+    let tuning = sensor_args::tuning(&source, &trajectory, false)?;
+    let rate = trajectory.params().sample_rate_hz;
+    let mut sensor = args.sensor.sensor(&source, rate, args.seed)?;
     eprintln!(
         "fogmwd: {} s of drilling with {method}, seed {}…",
         trajectory.params().duration_s,
         args.seed
     );
     let run =
-        fogmwd::simulation::run_method(&trajectory, method, &FilterTuning::default(), sensor, None)
+        fogmwd::simulation::run_method(&trajectory, method, &tuning, |s| sensor.apply(s), None)
             .map_err(|e| e.to_string())?;
     // The real-time stations (what is sent at each connection), their angles and 1σ.
     let stations: Vec<([f64; 3], [f64; 3])> = run

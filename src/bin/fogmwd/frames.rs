@@ -1,7 +1,7 @@
 //! `fogmwd frames`: the FPGA side of the bench — a generated well, through the sensor model,
 //! encoded as 58-byte frames (src/frame), with a CSV of the drilling inputs and the truth.
 
-use crate::simulate::{parse_noise, sensor_for, Noise};
+use crate::sensor_args::SensorArgs;
 use crate::well_args::WellArgs;
 use fogmwd::frame::{FrameEncoder, FrameScales, TimingLimits};
 use std::fs::File;
@@ -20,9 +20,8 @@ pub struct FramesArgs {
     /// CSV of the drilling inputs and the truth per frame (default: OUT with .csv appended)
     #[arg(long)]
     pub inputs: Option<PathBuf>,
-    /// Sensor errors: none | bias | synthetic | recorded:FILE
-    #[arg(long, default_value = "synthetic", value_parser = parse_noise)]
-    pub noise: Noise,
+    #[command(flatten)]
+    pub sensor: SensorArgs,
     /// Seed of the synthetic noise
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -39,12 +38,9 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
         return Ok(());
     };
     let trajectory = args.well.trajectory(args.seed)?;
-    let recording = match &args.noise {
-        Noise::Recorded(path) => Some(fogmwd::sensor::RecordedNoise::load(path)?),
-        _ => None,
-    };
+    let source = args.sensor.source()?;
     let rate = trajectory.params().sample_rate_hz;
-    let mut sensor = sensor_for(&args.noise, recording.as_ref(), rate, args.seed)?;
+    let mut sensor = args.sensor.sensor(&source, rate, args.seed)?;
     let mut enc = FrameEncoder::new(FrameScales::prototype(), &TimingLimits::default());
     let inputs = args
         .inputs
@@ -66,7 +62,7 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
         if t.connection {
             tally = t.md;
         }
-        bin.write_all(&enc.encode(&sensor(&epoch.imu), &[25.0; 6]))
+        bin.write_all(&enc.encode(&sensor.apply(&epoch.imu), &[25.0; 6]))
             .map_err(io)?;
         let [i, a, f] = t.angles.to_degrees();
         writeln!(

@@ -7,6 +7,7 @@ mod frames;
 mod noise;
 mod plot;
 mod psins;
+mod sensor_args;
 mod simulate;
 mod survey;
 mod trajectory;
@@ -59,21 +60,24 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let done = |r: Result<(), String>| r.map(|()| ExitCode::SUCCESS);
+    // A subcommand's own exit code (`turntable --analyse`: 1 when a limit is exceeded) comes
+    // back through here; an error is exit code 2.
     let result = match cli.command {
-        Command::Simulate(args) => simulate::run(&args),
-        Command::Survey(args) => survey::run(&args),
-        Command::Trajectory(args) => trajectory::run(&args),
-        Command::Frames(args) => frames::run(&args),
         Command::Turntable(args) => turntable::run(&args),
-        Command::Wellpath(args) => wellpath::run(&args),
-        Command::Allan(args) => allan::run(&args),
-        Command::Noise(args) => noise::run(&args),
-        Command::ConvertPsins(args) => psins::run(&args),
-        Command::Fmu(args) => fmu::run(&args),
-        Command::Can(args) => can::run(&args),
+        Command::Simulate(args) => done(simulate::run(&args)),
+        Command::Survey(args) => done(survey::run(&args)),
+        Command::Trajectory(args) => done(trajectory::run(&args)),
+        Command::Frames(args) => done(frames::run(&args)),
+        Command::Wellpath(args) => done(wellpath::run(&args)),
+        Command::Allan(args) => done(allan::run(&args)),
+        Command::Noise(args) => done(noise::run(&args)),
+        Command::ConvertPsins(args) => done(psins::run(&args)),
+        Command::Fmu(args) => done(fmu::run(&args)),
+        Command::Can(args) => done(can::run(&args)),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(message) => {
             eprintln!("fogmwd: error: {message}");
             ExitCode::from(2)

@@ -3,43 +3,17 @@
 //! Monte Carlo of many; the paper's figures stand beside the methods it has (INS to M3).
 
 use crate::plot::{self, Figure, Series};
+use crate::sensor_args::{self, Noise, SensorArgs};
 use crate::well_args::{flag_error, WellArgs};
 use fogmwd::evaluate::{MaxErrors, NavError};
 use fogmwd::montecarlo::{maxima_percentile, monte_carlo, smoothed_runs, station_nees, RunOptions};
 use fogmwd::scenario::Trajectory;
-use fogmwd::sensor::{FixedBias, ImuSample, RecordedNoise, SensorErrorParams, SensorModel};
+use fogmwd::sensor::ImuSample;
 use fogmwd::simulation::{MethodRun, Perturbations, RunError};
 use fogmwd::survey::{FilterTuning, Method};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
-
-/// Where the sensor errors come from.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Noise {
-    /// Error-free samples.
-    None,
-    /// The paper's fixed biases only (FOG 0.2 °/h, accelerometer 1e-3 m/s²).
-    Bias,
-    /// The prototype's synthetic noise (Table 3) plus the fixed biases, from `--seed`.
-    Synthetic,
-    /// A recorded-noise file, mean removed, plus the fixed biases.
-    Recorded(PathBuf),
-}
-
-pub(crate) fn parse_noise(s: &str) -> Result<Noise, String> {
-    match s {
-        "none" => Ok(Noise::None),
-        "bias" => Ok(Noise::Bias),
-        "synthetic" => Ok(Noise::Synthetic),
-        _ => match s.strip_prefix("recorded:") {
-            Some(path) if !path.is_empty() => Ok(Noise::Recorded(PathBuf::from(path))),
-            _ => Err(format!(
-                "`{s}`: accepted values are none, bias, synthetic, recorded:FILE"
-            )),
-        },
-    }
-}
 
 #[derive(clap::Args)]
 pub struct SimulateArgs {
@@ -52,15 +26,8 @@ pub struct SimulateArgs {
     /// Monte Carlo runs (seeds seed … seed+runs−1), in parallel across cores
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub runs: u64,
-    /// Sensor errors: none | bias | synthetic | recorded:FILE
-    #[arg(long, default_value = "synthetic", value_parser = parse_noise)]
-    pub noise: Noise,
-    /// With recorded noise: replay only the record from this time on (s, from its first row)
-    #[arg(long)]
-    pub record_from_s: Option<f64>,
-    /// With recorded noise: replay only the record up to this time (s, from its first row)
-    #[arg(long)]
-    pub record_to_s: Option<f64>,
+    #[command(flatten)]
+    pub sensor: SensorArgs,
     /// Also smooth each aided method's run (the definitive survey: RTS over the filter history);
     /// reported as rows `M4+smoother` etc., evaluated at the filter epochs
     #[arg(long)]
@@ -123,96 +90,24 @@ fn parse_methods(s: &str) -> Result<Vec<Method>, String> {
     Ok(out)
 }
 
-pub(crate) type Corruptor = Box<dyn FnMut(&ImuSample) -> ImuSample + Send>;
-
-/// The prototype's synthetic noise with this seed's own constant biases (the consistency set-up).
-fn consistency_sensor(rate_hz: f64, seed: u64) -> Result<Corruptor, String> {
-    let mut params = SensorErrorParams::paper().with_random_constant_biases(seed);
-    params.sample_rate_hz = rate_hz;
-    let mut model = SensorModel::new(params, seed).map_err(|e| e.to_string())?;
-    Ok(Box::new(move |s: &ImuSample| model.apply(s)))
-}
-
-/// Builds one realisation's sensor. A recording is loaded once and shared by the realisations
-/// (they all replay it from its first row: the seed does not change a recording).
-pub(crate) fn sensor_for(
-    noise: &Noise,
-    recording: Option<&RecordedNoise>,
-    rate_hz: f64,
-    seed: u64,
-) -> Result<Corruptor, String> {
-    match noise {
-        Noise::None => Ok(Box::new(|s: &ImuSample| *s)),
-        Noise::Bias => {
-            let b = FixedBias::paper();
-            Ok(Box::new(move |s: &ImuSample| b.apply(s)))
-        }
-        Noise::Synthetic => {
-            let mut params = SensorErrorParams::paper();
-            params.sample_rate_hz = rate_hz;
-            let mut model = SensorModel::new(params, seed).map_err(|e| e.to_string())?;
-            Ok(Box::new(move |s: &ImuSample| model.apply(s)))
-        }
-        Noise::Recorded(path) => {
-            let rec =
-                recording.ok_or_else(|| format!("recording {} not loaded", path.display()))?;
-            let mut model = SensorModel::recorded(rec, FixedBias::paper(), rate_hz)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
-            Ok(Box::new(move |s: &ImuSample| model.apply(s)))
-        }
-    }
-}
-
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let trajectory = args.well.trajectory(args.seed)?;
     let methods = parse_methods(&args.method)?;
-    let recording = match &args.noise {
-        Noise::Recorded(path) => {
-            let rec = RecordedNoise::load(path)?;
-            if args.record_from_s.is_some() || args.record_to_s.is_some() {
-                let from = args.record_from_s.unwrap_or(0.0);
-                let to = args.record_to_s.unwrap_or(rec.duration_s());
-                Some(
-                    rec.window(from, to)
-                        .map_err(|e| format!("{e} [flags --record-from-s/--record-to-s]"))?,
-                )
-            } else {
-                Some(rec)
-            }
-        }
-        _ => {
-            if args.record_from_s.is_some() || args.record_to_s.is_some() {
-                return Err("--record-from-s/--record-to-s need --noise recorded:FILE".into());
-            }
-            None
-        }
-    };
+    let source = args.sensor.source()?;
     // The filter assumes the noise it is fed: the prototype's, or the recording's own.
-    let tuning = match &recording {
-        Some(_) if args.tune_to_tool => {
-            return Err(
-                "--tune-to-tool needs synthetic noise (the recording sets the tuning)".into(),
-            )
-        }
-        Some(rec) => FilterTuning::for_recording(rec, &FixedBias::paper()),
-        None if args.tune_to_tool => FilterTuning::for_tool(
-            &SensorErrorParams::paper(),
-            &trajectory.vibration().copied().unwrap_or_default(),
-        ),
-        None => FilterTuning::default(),
-    };
-    if args.consistency && !matches!(args.noise, Noise::Synthetic) {
+    let tuning = sensor_args::tuning(&source, &trajectory, args.tune_to_tool)?;
+    if args.consistency && !matches!(args.sensor.noise, Noise::Synthetic) {
         return Err("--consistency needs --noise synthetic (it draws the sensor's biases)".into());
     }
+    let source = if args.consistency {
+        sensor_args::consistency_source()
+    } else {
+        source
+    };
     let seeds = args_seeds(args);
     let rate = trajectory.params().sample_rate_hz;
     // Fail early (and once) on a noise source that cannot be built.
-    drop(sensor_for(
-        &args.noise,
-        recording.as_ref(),
-        rate,
-        args.seed,
-    )?);
+    drop(args.sensor.sensor(&source, rate, args.seed)?);
 
     let total = (methods.len() * seeds.len()) as u64;
     let bar = ProgressBar::new(total);
@@ -225,22 +120,15 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     );
     bar.set_message("simulating");
     let history_every = args.plot.as_ref().map(|_| 100);
-    let noise = args.noise.clone();
     let pipes = trajectory.connections().len();
-    if args.consistency {
-        drop(consistency_sensor(rate, args.seed)?);
-    }
     let results = monte_carlo(
         &trajectory,
         &methods,
         &tuning,
         &seeds,
         |seed| {
-            if args.consistency {
-                consistency_sensor(rate, seed).expect("checked above")
-            } else {
-                sensor_for(&noise, recording.as_ref(), rate, seed).expect("checked above")
-            }
+            let mut sensor = source.sensor(rate, seed).expect("checked above");
+            move |s: &ImuSample| sensor.apply(s)
         },
         |seed| {
             if args.consistency {
@@ -306,22 +194,6 @@ fn args_seeds(args: &SimulateArgs) -> Vec<u64> {
     (0..args.runs).map(|i| args.seed.wrapping_add(i)).collect()
 }
 
-fn noise_text(n: &Noise) -> String {
-    match n {
-        Noise::None => "none (error-free samples)".into(),
-        Noise::Bias => {
-            "the paper's fixed biases only (FOG 0.2 deg/h, accelerometer 1.0e-3 m/s^2)".into()
-        }
-        Noise::Synthetic => {
-            "synthetic prototype noise (paper Table 3) + the paper's fixed biases".into()
-        }
-        Noise::Recorded(p) => format!(
-            "recorded noise from {} (mean removed) + the paper's fixed biases",
-            p.display()
-        ),
-    }
-}
-
 fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTuning, rows: &[Row]) {
     let mut per_method = Map::new();
     for Row {
@@ -371,7 +243,7 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
         "methods": per_method,
         "statistic": if args.runs > 1 { "median over runs (p95 beside)" } else { "single run" },
         "seeds": {"first": args.seed, "runs": args.runs},
-        "noise": noise_text(&args.noise),
+        "noise": args.sensor.describe(),
         "consistency_setup": args.consistency,
         "trajectory": trajectory.params(),
         "tuning": tuning,
@@ -423,7 +295,7 @@ fn print_tables(args: &SimulateArgs, trajectory: &Trajectory, rows: &[Row]) {
         trajectory.connections().len(),
         p.sample_rate_hz
     );
-    println!("sensor errors: {}", noise_text(&args.noise));
+    println!("sensor errors: {}", args.sensor.describe());
     let stat = if args.runs > 1 {
         format!(
             "median (and 95th percentile) over {} seeds from {}",

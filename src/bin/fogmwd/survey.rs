@@ -5,12 +5,12 @@
 //! section-view plots with uncertainty ellipses.
 
 use crate::plot::{self, Figure, Series};
-use crate::simulate::{parse_noise, sensor_for, Noise};
-use crate::well_args::WellArgs;
+use crate::sensor_args::{self, SensorArgs};
+use crate::well_args::{flag_error, WellArgs};
+use fogmwd::error::check_positive;
 use fogmwd::listing::{covariance_nev, station_listing, ListedStation, StationEstimate};
-use fogmwd::sensor::{FixedBias, RecordedNoise};
 use fogmwd::simulation::{run_method_smoothed_on, Perturbations, StationCheck};
-use fogmwd::survey::{FilterTuning, Method};
+use fogmwd::survey::Method;
 use nalgebra::{Matrix2, Matrix2x3, Vector2};
 use serde_json::json;
 use std::io::Write;
@@ -23,9 +23,12 @@ pub struct SurveyArgs {
     pub method: String,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Sensor errors: none | bias | synthetic | recorded:FILE
-    #[arg(long, default_value = "synthetic", value_parser = parse_noise)]
-    pub noise: Noise,
+    #[command(flatten)]
+    pub sensor: SensorArgs,
+    /// Tune the filter's ZUPT and NHC noise to the simulated tool's vibration (as `simulate
+    /// --tune-to-tool`)
+    #[arg(long)]
+    pub tune_to_tool: bool,
     /// List the filter's real-time survey instead of the smoothed (definitive) one
     #[arg(long)]
     pub real_time: bool,
@@ -65,30 +68,15 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
                 .into(),
         );
     }
-    if !(args.ellipse_sigma.is_finite() && args.ellipse_sigma > 0.0 && args.ellipse_sigma <= 10.0) {
-        return Err(format!(
-            "invalid ellipse_sigma: {} (accepted: 0 < value <= 10) [flag --ellipse-sigma]",
-            args.ellipse_sigma
-        ));
-    }
+    check_positive("ellipse_sigma", args.ellipse_sigma, 10.0, "").map_err(flag_error)?;
     if let Some(s) = args.ellipse_scale {
-        if !(s.is_finite() && s > 0.0 && s <= 1e6) {
-            return Err(format!(
-                "invalid ellipse_scale: {s} (accepted: 0 < value <= 1e6) [flag --ellipse-scale]"
-            ));
-        }
+        check_positive("ellipse_scale", s, 1e6, "").map_err(flag_error)?;
     }
     let trajectory = args.well.trajectory(args.seed)?;
-    let recording = match &args.noise {
-        Noise::Recorded(p) => Some(RecordedNoise::load(p)?),
-        _ => None,
-    };
-    let tuning = match &recording {
-        Some(rec) => FilterTuning::for_recording(rec, &FixedBias::paper()),
-        None => FilterTuning::default(),
-    };
+    let source = args.sensor.source()?;
+    let tuning = sensor_args::tuning(&source, &trajectory, args.tune_to_tool)?;
     let rate = trajectory.params().sample_rate_hz;
-    let sensor = sensor_for(&args.noise, recording.as_ref(), rate, args.seed)?;
+    let mut sensor = args.sensor.sensor(&source, rate, args.seed)?;
     eprintln!(
         "fogmwd: surveying {} s of drilling with {method}, seed {}{}…",
         trajectory.params().duration_s,
@@ -100,7 +88,7 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
         trajectory.epochs(),
         method,
         &tuning,
-        sensor,
+        |s: &fogmwd::sensor::ImuSample| sensor.apply(s),
         &Perturbations::none(),
         None,
         !args.real_time,
@@ -164,7 +152,7 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
             "method": method.name(),
             "survey": kind,
             "seed": args.seed,
-            "noise": format!("{:?}", args.noise),
+            "noise": format!("{:?}", args.sensor.noise),
             "tie_in": {"latitude_deg": init.position.latitude.to_degrees(),
                        "longitude_deg": init.position.longitude.to_degrees(),
                        "height_m": init.position.height},
