@@ -4,11 +4,14 @@
 //! against the gyrocompass's physical limit `ε_h/(Ω cos L)`, the rate steps' scale factor, the
 //! multi-position calibration, and each limit exceeded as a [`Violation`].
 
-use super::{Description, Injected, LogRow, AXES};
-use crate::error::{check_range, ParamError};
-use crate::frame::{
-    status, FrameScales, FrameStream, JitterStats, TimingCounts, TimingLimits, Verdict, FRAME_LEN,
+pub use super::report::{AnalysisReport, Violation};
+use super::report::{
+    Angle, BiasSource, Calibrated, CalibrationErrors, CalibrationReport, PositionReport,
+    RateReport, SaturationReport, StepKind,
 };
+use super::{Description, Injected, LogRow};
+use crate::error::{check_range, ParamError};
+use crate::frame::{status, FrameScales, FrameStream, TimingLimits, Verdict, FRAME_LEN};
 use crate::nav::alignment::static_survey;
 use crate::nav::angles::{angle_difference, SurveyAngles};
 use crate::nav::earth::{self, Position};
@@ -16,8 +19,6 @@ use crate::scenario::turntable::axis_rate_rad_s;
 use crate::sensor::calibration::{multi_position, Calibration, PositionMeans};
 use crate::units::{deg_h_to_rad_s, m_s2_to_ug, rad_s_to_deg_h, ratio_to_ppm};
 use nalgebra::Vector3;
-use serde::{Serialize, Serializer};
-use std::fmt;
 
 /// The limits of an analysis. Each is named as the `fogmwd turntable` flag that sets it; `None`
 /// is reported, not checked.
@@ -116,309 +117,6 @@ impl Limits {
         }
         Ok(())
     }
-}
-
-/// What a step is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum StepKind {
-    Static,
-    Rate,
-}
-
-/// Where the gyro bias of the gyrocompass limit comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum BiasSource {
-    /// The description's injected bias (a program of this project).
-    Injected,
-    /// The log's own multi-position calibration (a real turntable's log).
-    Calibration,
-    None,
-}
-
-/// A static step: levelling and gyrocompassing against the commanded angles.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PositionReport {
-    pub step: usize,
-    pub kind: StepKind,
-    /// Frames averaged, and frames excluded (saturated or A/D fault).
-    pub frames: usize,
-    pub excluded_frames: usize,
-    /// Inclination, azimuth, toolface (deg).
-    pub commanded_deg: [f64; 3],
-    pub estimated_deg: [f64; 3],
-    pub inclination_error_deg: f64,
-    pub toolface_error_deg: f64,
-    pub azimuth_error_deg: f64,
-    /// The gyrocompass limit `ε_h/(Ω cos L)`: the horizontal part of the gyro bias at this
-    /// attitude over the horizontal Earth rate (deg).
-    pub azimuth_limit_deg: Option<f64>,
-    pub azimuth_limit_source: BiasSource,
-    /// The noise term: the east component of the dwell-averaged gyro noise, 1σ, over the
-    /// horizontal Earth rate (deg).
-    pub azimuth_noise_deg: Option<f64>,
-    /// Whether the inclination and toolface limits apply (inclination 5° to 175°).
-    pub checked: bool,
-    pub pass: bool,
-}
-
-/// A rate step: the mean rate about the turning axis against the commanded one.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RateReport {
-    pub step: usize,
-    pub kind: StepKind,
-    /// The turning body axis (0 x, 1 y, 2 z).
-    #[serde(serialize_with = "axis_name")]
-    pub axis: usize,
-    pub frames: usize,
-    pub excluded_frames: usize,
-    pub table_rate_deg_s: f64,
-    pub commanded_axis_rate_deg_s: f64,
-    pub measured_axis_rate_deg_s: f64,
-    /// The calibration's bias taken off the measured rate (0 without a calibration).
-    pub bias_removed_deg_h: f64,
-    pub scale_factor_ppm: f64,
-    pub injected_scale_factor_ppm: Option<f64>,
-    pub scale_factor_error_ppm: Option<f64>,
-}
-
-fn axis_name<S: Serializer>(axis: &usize, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(AXES[*axis])
-}
-
-/// The calibration errors against the injected values (µg, ppm, °/h).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct CalibrationErrors {
-    pub accel_bias_ug: [f64; 3],
-    pub accel_scale_factor_ppm: [f64; 3],
-    pub gyro_bias_deg_h: [f64; 3],
-}
-
-/// The multi-position calibration of the static steps.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct CalibrationReport {
-    pub accel_bias_m_s2: [f64; 3],
-    pub accel_bias_ug: [f64; 3],
-    pub accel_scale_factor_ppm: [f64; 3],
-    pub gyro_bias_deg_h: [f64; 3],
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub injected: Option<Injected>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub errors: Option<CalibrationErrors>,
-}
-
-/// Frames flagged saturated per accelerometer axis, with an A/D fault, and all excluded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub struct SaturationReport {
-    pub x: u64,
-    pub y: u64,
-    pub z: u64,
-    pub adc_fault: u64,
-    pub excluded: u64,
-}
-
-/// The calibrated quantities a limit applies to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Calibrated {
-    AccelBias,
-    AccelScaleFactor,
-    GyroBias,
-}
-
-/// A limit exceeded. Its text (and its JSON form) names the value, the flag of the limit and
-/// the limit.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Violation {
-    /// A static step's inclination (`Inclination`), toolface or azimuth error.
-    Accuracy {
-        step: usize,
-        inclination_deg: f64,
-        angle: Angle,
-        error_deg: f64,
-        limit_deg: f64,
-    },
-    /// A rate step's gyro scale factor, off the injected one.
-    GyroScaleFactor {
-        step: usize,
-        axis: usize,
-        scale_factor_ppm: f64,
-        error_ppm: f64,
-        limit_ppm: f64,
-    },
-    /// A calibration error against the injected value.
-    Calibration {
-        quantity: Calibrated,
-        axis: usize,
-        error: f64,
-        limit: f64,
-    },
-    Rejected {
-        counts: TimingCounts,
-        limit: u64,
-    },
-    Repaired {
-        repaired: u64,
-        missing: u64,
-        limit: u64,
-    },
-    Jitter {
-        max_abs_us: f64,
-        limit_us: f64,
-    },
-    Saturated {
-        saturation: SaturationReport,
-        limit: u64,
-    },
-}
-
-/// The angle of an accuracy violation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Angle {
-    Inclination,
-    Toolface,
-    Azimuth,
-}
-
-impl fmt::Display for Violation {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Violation::Accuracy {
-                step,
-                inclination_deg: inc,
-                angle,
-                error_deg: e,
-                limit_deg: m,
-            } => {
-                let at = format!("accuracy: step {step} (I {inc:.2} deg)");
-                match angle {
-                    Angle::Inclination => write!(
-                        f,
-                        "{at}: inclination error {e:.4} deg beyond --max-inclination-error-deg {m}"
-                    ),
-                    Angle::Toolface => write!(
-                        f,
-                        "{at}: toolface error {e:.4} deg beyond --max-toolface-error-deg {m}"
-                    ),
-                    Angle::Azimuth => write!(
-                        f,
-                        "{at}: azimuth error {e:.3} deg beyond --max-azimuth-error-deg {m}"
-                    ),
-                }
-            }
-            Violation::GyroScaleFactor {
-                step,
-                axis,
-                scale_factor_ppm: sf,
-                error_ppm: e,
-                limit_ppm: m,
-            } => write!(
-                f,
-                "calibration: step {step} gyro {} scale factor {sf:.1} ppm, {e:.1} ppm from the injected value, beyond --max-gyro-scale-factor-error-ppm {m}",
-                AXES[*axis]
-            ),
-            Violation::Calibration {
-                quantity,
-                axis,
-                error,
-                limit,
-            } => {
-                let (what, flag, unit) = match quantity {
-                    Calibrated::AccelBias => {
-                        ("accelerometer bias", "max-accel-bias-error-ug", "ug")
-                    }
-                    Calibrated::AccelScaleFactor => (
-                        "accelerometer scale factor",
-                        "max-accel-scale-factor-error-ppm",
-                        "ppm",
-                    ),
-                    Calibrated::GyroBias => ("gyro bias", "max-gyro-bias-error-deg-h", "deg/h"),
-                };
-                write!(
-                    f,
-                    "calibration: {what} {} error {error:.4} {unit} beyond --{flag} {limit}",
-                    AXES[*axis]
-                )
-            }
-            Violation::Rejected { counts: c, limit } => {
-                let parts: Vec<String> = [
-                    ("crc", c.crc_failures),
-                    ("malformed", c.malformed),
-                    ("duplicate", c.duplicates),
-                    ("reordered", c.reordered),
-                    ("timestamp", c.timestamp_faults),
-                    ("mux skew", c.mux_skew),
-                    ("gap too long", c.gaps_too_long),
-                ]
-                .iter()
-                .filter(|p| p.1 > 0)
-                .map(|p| format!("{} {}", p.0, p.1))
-                .collect();
-                write!(
-                    f,
-                    "timing: {} frames rejected ({}) beyond --max-rejected-frames {limit}",
-                    c.rejected,
-                    parts.join(", ")
-                )
-            }
-            Violation::Repaired {
-                repaired,
-                missing,
-                limit,
-            } => write!(
-                f,
-                "timing: repaired {repaired} frames (gaps: {missing} frames missing) beyond --max-repaired-frames {limit}"
-            ),
-            Violation::Jitter {
-                max_abs_us,
-                limit_us,
-            } => write!(
-                f,
-                "timing: jitter {max_abs_us} us beyond --max-jitter-us {limit_us}"
-            ),
-            Violation::Saturated { saturation: s, limit } => {
-                let axes: Vec<String> = [s.x, s.y, s.z]
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, n)| **n > 0)
-                    .map(|(k, n)| format!("{} {n}", AXES[k]))
-                    .collect();
-                let adc = if s.adc_fault > 0 {
-                    format!(", A/D fault {}", s.adc_fault)
-                } else {
-                    String::new()
-                };
-                write!(
-                    f,
-                    "saturation: accelerometer saturated in {} frames ({}{adc}; excluded from the means) beyond --max-saturated-frames {limit}",
-                    s.excluded,
-                    axes.join(", ")
-                )
-            }
-        }
-    }
-}
-
-/// In JSON a violation is its text.
-impl Serialize for Violation {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(self)
-    }
-}
-
-/// The whole analysis.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct AnalysisReport {
-    pub positions: Vec<PositionReport>,
-    pub rates: Vec<RateReport>,
-    pub calibration: Option<CalibrationReport>,
-    pub timing: TimingCounts,
-    pub jitter: JitterStats,
-    pub saturated_frames: SaturationReport,
-    pub description: Option<Description>,
-    pub latitude_deg: f64,
-    pub violations: Vec<Violation>,
-    pub pass: bool,
 }
 
 /// What one step of the log averaged to.
@@ -740,5 +438,230 @@ fn calibration_report(
         gyro_bias_deg_h: gyro_deg_h,
         injected: injected.copied(),
         errors,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::FrameEncoder;
+    use crate::scenario::turntable::{TurntableProgram, SIX_POSITIONS_DEG};
+    use crate::turntable::{
+        parse_inputs, program_steps, run_program, Lab, ProgramNoise, ProgramSetup, RATE_HZ,
+    };
+
+    const LAB: Lab = Lab {
+        latitude_deg: 34.246,
+        longitude_deg: 108.91,
+        height_m: 380.0,
+    };
+
+    /// A six-position program (and one rate step about y) with biases and scale factors
+    /// injected and no noise, as frames, rows and description.
+    fn program(injected: Injected, dwell_s: f64) -> (Vec<u8>, Vec<LogRow>, Description) {
+        let steps = program_steps(&SIX_POSITIONS_DEG, dwell_s, Some("y,10,5")).unwrap();
+        let program = TurntableProgram::new(LAB.position(), steps, RATE_HZ).unwrap();
+        let setup = ProgramSetup {
+            lab: LAB,
+            injected,
+            noise: &ProgramNoise::None,
+            noise_label: "bias".into(),
+            record_window_s: None,
+            dwell_s,
+            seed: 1,
+        };
+        let run = run_program(&program, &setup).unwrap();
+        let rows = parse_inputs(&run.inputs_csv, "test.csv").unwrap();
+        (run.frames, rows, run.description)
+    }
+
+    fn injected() -> Injected {
+        Injected {
+            accel_bias_m_s2: [1e-3, -2e-3, 5e-4],
+            accel_scale_factor_ppm: [0.0; 3],
+            gyro_bias_deg_h: [0.2, -0.3, 0.1],
+            gyro_scale_factor_ppm: [0.0, 150.0, 0.0],
+        }
+    }
+
+    fn run(frames: &[u8], rows: &[LogRow], d: Option<&Description>, l: &Limits) -> AnalysisReport {
+        analyse(&LAB.position(), LAB.latitude_deg, frames, rows, d, l).unwrap()
+    }
+
+    #[test]
+    fn a_noise_free_program_calibrates_to_its_injected_errors_and_passes() {
+        let (frames, rows, d) = program(injected(), 20.0);
+        let r = run(&frames, &rows, Some(&d), &Limits::default());
+        assert!(r.pass, "{:?}", r.violations);
+        assert_eq!(r.positions.len(), 6);
+        assert_eq!(r.timing.accepted as usize, rows.len());
+        let c = r.calibration.expect("six positions calibrate");
+        let e = c.errors.expect("the description gives the injected values");
+        // The gyro y scale factor times the Earth rate along y (at most 15.04 °/h) is what the
+        // bias-only gyro calibration takes for bias; the frame's quantisation is the rest.
+        let leak_deg_h = 150e-6 * 15.041;
+        for k in 0..3 {
+            assert!(e.accel_bias_ug[k].abs() < 1.0, "{e:?}");
+            assert!(e.gyro_bias_deg_h[k].abs() < 1.5 * leak_deg_h, "{e:?}");
+        }
+        // The rate step's scale factor is the injected 150 ppm (the calibrated bias removed).
+        let rate = &r.rates[0];
+        assert_eq!((rate.step, rate.axis, rate.kind), (6, 1, StepKind::Rate));
+        assert!(rate.scale_factor_error_ppm.unwrap().abs() < 0.5, "{rate:?}");
+        // Gyrocompassing with only a bias: the azimuth error stays within its physical limit
+        // ε_h/(Ω cos L), and reaches a good part of it (the limit is not vacuous).
+        let mut largest = 0.0f64;
+        for p in &r.positions {
+            let limit = p.azimuth_limit_deg.unwrap();
+            assert_eq!(p.azimuth_limit_source, BiasSource::Injected);
+            if p.commanded_deg[0] > 175.0 {
+                continue; // the up-pointing tool has no toolface, hence no azimuth to judge
+            }
+            assert!(p.azimuth_error_deg.abs() <= 1.01 * limit, "{p:?}");
+            largest = largest.max(p.azimuth_error_deg.abs() / limit);
+        }
+        assert!(largest > 0.5, "{largest}");
+    }
+
+    #[test]
+    fn the_limit_is_independent_of_the_description_for_a_real_log() {
+        // Without a description the limit comes from the log's own calibration, which recovers
+        // the injected bias (to the scale factor's leak, see above): the two limits agree to 2 %.
+        let (frames, rows, d) = program(injected(), 20.0);
+        let with = run(&frames, &rows, Some(&d), &Limits::default());
+        let without = run(&frames, &rows, None, &Limits::default());
+        for (a, b) in with.positions.iter().zip(&without.positions) {
+            assert_eq!(b.azimuth_limit_source, BiasSource::Calibration);
+            let (la, lb) = (a.azimuth_limit_deg.unwrap(), b.azimuth_limit_deg.unwrap());
+            assert!((la - lb).abs() < 0.02 * la, "{la} {lb}");
+        }
+        assert!(without.calibration.unwrap().errors.is_none());
+    }
+
+    #[test]
+    fn limits_exceeded_are_typed_named_and_fail_the_report() {
+        let (frames, rows, d) = program(injected(), 5.0);
+        let tight = Limits {
+            max_inclination_error_deg: 1e-9,
+            max_gyro_scale_factor_error_ppm: Some(1e-6),
+            max_accel_bias_error_ug: Some(1e-9),
+            ..Limits::default()
+        };
+        let r = run(&frames, &rows, Some(&d), &tight);
+        assert!(!r.pass);
+        let inclination = r
+            .violations
+            .iter()
+            .filter(|v| {
+                matches!(
+                    v,
+                    Violation::Accuracy {
+                        angle: Angle::Inclination,
+                        ..
+                    }
+                )
+            })
+            .count();
+        assert_eq!(
+            inclination,
+            r.positions.iter().filter(|p| p.checked).count()
+        );
+        assert!(r
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::GyroScaleFactor { axis: 1, .. })));
+        assert!(r.violations.iter().any(|v| matches!(
+            v,
+            Violation::Calibration {
+                quantity: Calibrated::AccelBias,
+                ..
+            }
+        )));
+        let text = r.violations[0].to_string();
+        assert!(
+            text.contains("inclination error")
+                && text.contains("--max-inclination-error-deg 0.000000001"),
+            "{text}"
+        );
+        // In JSON each violation is its text.
+        let json = r.to_json();
+        assert_eq!(json["violations"][0], serde_json::Value::String(text));
+        assert_eq!(json["pass"], false);
+        assert!(r.positions.iter().any(|p| !p.pass));
+    }
+
+    #[test]
+    fn saturated_frames_are_excluded_from_the_means_and_counted() {
+        let steps = program_steps(&[(60.0, 30.0, 20.0)], 10.0, None).unwrap();
+        let program = TurntableProgram::new(LAB.position(), steps, RATE_HZ).unwrap();
+        let mut enc = FrameEncoder::new(FrameScales::prototype(), &TimingLimits::default());
+        let (mut frames, mut rows) = (Vec::new(), Vec::new());
+        for (k, s) in program.samples().iter().enumerate() {
+            let mut imu = s.imu;
+            if k % 100 == 7 {
+                imu.accel.x = 1e9; // far beyond the A/D range: clipped, flagged
+            }
+            frames.extend_from_slice(&enc.encode(&imu, &[25.0; 6]));
+            rows.push(LogRow {
+                step: 0,
+                angles: s.angles,
+                rate: None,
+            });
+        }
+        let limits = Limits {
+            max_saturated_frames: 5,
+            ..Limits::default()
+        };
+        let r = run(&frames, &rows, None, &limits);
+        assert_eq!(r.saturated_frames.x, 10);
+        assert_eq!((r.saturated_frames.y, r.saturated_frames.excluded), (0, 10));
+        assert_eq!(r.positions[0].excluded_frames, 10);
+        assert_eq!(r.positions[0].frames, rows.len() - 10);
+        // The means are the clean frames': the levelling is exact to the quantisation.
+        assert!(
+            r.positions[0].inclination_error_deg.abs() < 1e-4,
+            "{:?}",
+            r.positions[0]
+        );
+        let v = r.violations.last().unwrap();
+        assert!(matches!(v, Violation::Saturated { limit: 5, .. }));
+        let text = v.to_string();
+        assert!(text.contains("saturated in 10 frames (x 10;"), "{text}");
+    }
+
+    #[test]
+    fn a_corrupted_frame_is_rejected_and_bad_limits_are_refused() {
+        let (mut frames, rows, d) = program(injected(), 2.0);
+        frames[58 * 50 + 10] ^= 0xff;
+        let r = run(&frames, &rows, Some(&d), &Limits::default());
+        assert_eq!(r.timing.crc_failures, 1);
+        let text = r.violations[0].to_string();
+        assert!(
+            text.starts_with("timing: 1 frames rejected (crc 1)"),
+            "{text}"
+        );
+        let bad = Limits {
+            max_jitter_us: f64::NAN,
+            ..Limits::default()
+        };
+        let e = analyse(
+            &LAB.position(),
+            LAB.latitude_deg,
+            &frames,
+            &rows,
+            None,
+            &bad,
+        )
+        .unwrap_err();
+        assert_eq!(e.name, "max_jitter_us");
+        let short = analyse(
+            &LAB.position(),
+            LAB.latitude_deg,
+            &frames[..58 * 3],
+            &rows,
+            None,
+            &Limits::default(),
+        );
+        assert!(short.is_err());
     }
 }

@@ -8,8 +8,12 @@
 //! Files are the caller's: this module reads and writes text and bytes only.
 
 pub mod analysis;
+pub mod report;
+pub mod spec;
 
-pub use analysis::{analyse, AnalysisReport, Limits, Violation};
+pub use analysis::{analyse, Limits};
+pub use report::{AnalysisReport, Violation};
+pub use spec::{commanded_angles, parse_positions, parse_rate_steps, program_steps};
 
 use crate::error::{check_range, ParamError};
 use crate::frame::{FrameEncoder, FrameScales, TimingLimits};
@@ -52,18 +56,6 @@ impl Lab {
 
     pub fn position(&self) -> Position {
         Position::from_degrees(self.latitude_deg, self.longitude_deg, self.height_m)
-    }
-}
-
-/// Commanded angles (degrees) checked: inclination 0 to 180°, azimuth and toolface finite.
-pub fn commanded_angles(what: &str, v: &[f64]) -> Result<(f64, f64, f64), String> {
-    match v {
-        [i, a, t] if (0.0..=180.0).contains(i) && a.is_finite() && t.is_finite() => {
-            Ok((*i, *a, *t))
-        }
-        _ => Err(format!(
-            "{what}: accepted: I,A,T in degrees with I from 0 to 180 and finite A, T"
-        )),
     }
 }
 

@@ -23,7 +23,7 @@ def test_six_position_program_passes_and_a_tighter_limit_fails_by_name(run_fogmw
     assert proc.returncode == 1 and "inclination error" in proc.stderr
     assert "--max-inclination-error-deg 0.000001" in proc.stderr
     proc = run_fogmwd("turntable", "--analyse", log, "--max-jitter-us", "nan", check=False)
-    assert proc.returncode == 2 and "--max-jitter-us NaN" in proc.stderr
+    assert proc.returncode == 2 and "invalid max_jitter_us: NaN" in proc.stderr and "[flag --max-jitter-us]" in proc.stderr
 
 
 def test_a_truncated_log_is_refused_with_the_expected_size(run_fogmwd, tmp_path):

@@ -15,14 +15,12 @@ use crate::sensor_args::{Noise, SensorArgs};
 use crate::well_args::flag_error;
 use fogmwd::error::check_range;
 use fogmwd::frame::FRAME_LEN;
-use fogmwd::nav::angles::SurveyAngles;
-use fogmwd::scenario::turntable::{TurntableProgram, TurntableStep, SIX_POSITIONS_DEG};
+use fogmwd::scenario::turntable::TurntableProgram;
 use fogmwd::sensor::RecordedNoise;
 use fogmwd::turntable::{
-    analyse, commanded_angles, parse_inputs, run_program, AnalysisReport, Description, Injected,
-    Lab, Limits, ProgramNoise, ProgramSetup, RATE_HZ,
+    analyse, parse_inputs, parse_positions, program_steps, run_program, Description, Injected, Lab,
+    Limits, ProgramNoise, ProgramSetup, RATE_HZ,
 };
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -173,61 +171,6 @@ fn triple(flag: &str, spec: &str, range: (f64, f64), unit: &str) -> Result<[f64;
     Ok([x, y, z])
 }
 
-fn numbers(flag: &str, p: &str) -> Result<Vec<f64>, String> {
-    p.split(',')
-        .map(|x| x.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|e| format!("--{flag} `{p}`: {e}"))
-}
-
-fn positions(spec: &str) -> Result<Vec<(f64, f64, f64)>, String> {
-    match spec {
-        "six-position" => Ok(SIX_POSITIONS_DEG.to_vec()),
-        "none" => Ok(Vec::new()),
-        _ => spec
-            .split(';')
-            .map(|p| commanded_angles(&format!("--positions `{p}`"), &numbers("positions", p)?))
-            .collect(),
-    }
-}
-
-/// `AXIS,RATE_DEG_S,DURATION_S[,I,A,T]` entries.
-fn rate_steps(spec: &str) -> Result<Vec<TurntableStep>, String> {
-    spec.split(';')
-        .map(|p| {
-            let fields: Vec<&str> = p.split(',').map(str::trim).collect();
-            let Some(axis) = fields
-                .first()
-                .and_then(|a| ["x", "y", "z"].iter().position(|x| x == a))
-            else {
-                return Err(format!(
-                    "--rates `{p}`: axis accepted: x, y or z, then RATE_DEG_S,DURATION_S[,I,A,T]"
-                ));
-            };
-            let v = numbers("rates", &fields[1..].join(","))?;
-            let (rate, duration, start) = match v[..] {
-                [r, d] => (r, d, (90.0, 0.0, 0.0)),
-                [r, d, i, a, t] => (
-                    r,
-                    d,
-                    commanded_angles(&format!("--rates `{p}`"), &[i, a, t])?,
-                ),
-                _ => {
-                    return Err(format!(
-                        "--rates `{p}`: accepted: AXIS,RATE_DEG_S,DURATION_S[,I,A,T]"
-                    ))
-                }
-            };
-            Ok(TurntableStep::Rate {
-                start: SurveyAngles::from_degrees(start.0, start.1, start.2),
-                axis,
-                rate_deg_s: rate,
-                duration_s: duration,
-            })
-        })
-        .collect()
-}
-
 /// The injected errors of the flags (the paper's biases by default; nothing with `--noise none`).
 fn injected(args: &TurntableArgs) -> Result<Injected, String> {
     let flags = [
@@ -302,17 +245,8 @@ pub fn run(args: &TurntableArgs) -> Result<ExitCode, String> {
 }
 
 fn write_program(args: &TurntableArgs, lab: Lab, out: &Path) -> Result<(), String> {
-    let set = positions(&args.positions)?;
-    let mut steps: Vec<TurntableStep> = set
-        .iter()
-        .map(|&(i, a, t)| TurntableStep::Static {
-            angles: SurveyAngles::from_degrees(i, a, t),
-            dwell_s: args.dwell_s,
-        })
-        .collect();
-    if let Some(spec) = &args.rates {
-        steps.extend(rate_steps(spec)?);
-    }
+    let set = parse_positions(&args.positions)?;
+    let steps = program_steps(&set, args.dwell_s, args.rates.as_deref())?;
     let program = TurntableProgram::new(lab.position(), steps, RATE_HZ)
         .map_err(|e| format!("{e} [see --positions, --dwell-s, --rates, --latitude-deg]"))?;
     let injected = injected(args)?;
@@ -439,12 +373,10 @@ fn analyse_log(
     )
     .map_err(flag_error)?;
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json(&report)).expect("plain numbers")
-        );
+        let text = serde_json::to_string_pretty(&report.to_json()).expect("plain numbers");
+        println!("{text}");
     } else {
-        print_tables(&report);
+        print!("{}", report.table());
     }
     if report.pass {
         return Ok(ExitCode::SUCCESS);
@@ -454,45 +386,4 @@ fn analyse_log(
     }
     // Exit code 1: the log was read and a limit is exceeded (2 is kept for bad input).
     Ok(ExitCode::from(1))
-}
-
-/// The report as a JSON value (its maps sorted by key, as the output has always been).
-fn json<T: serde::Serialize>(x: &T) -> serde_json::Value {
-    serde_json::to_value(x).expect("plain numbers")
-}
-
-fn print_tables(r: &AnalysisReport) {
-    let o = |x: Option<f64>| x.unwrap_or(f64::NAN);
-    let mut out = std::io::stdout().lock();
-    let _ = writeln!(
-        out,
-        "step   I cmd   A cmd   T cmd   I est   T est   A est     dI deg     dT deg     dA deg  limit deg  noise deg  pass"
-    );
-    for p in &r.positions {
-        let (c, e) = (&p.commanded_deg, &p.estimated_deg);
-        let _ = writeln!(
-            out,
-            "{} {:>7.1} {:>7.1} {:>7.1} {:>7.3} {:>7.3} {:>7.2} {:>10.4} {:>10.4} {:>10.3} {:>10.3} {:>10.3}  {}",
-            p.step,
-            c[0], c[1], c[2], e[0], e[2], e[1],
-            p.inclination_error_deg,
-            p.toolface_error_deg,
-            p.azimuth_error_deg,
-            o(p.azimuth_limit_deg),
-            o(p.azimuth_noise_deg),
-            if p.checked { p.pass.to_string() } else { "-".into() }
-        );
-    }
-    for s in &r.rates {
-        let _ = writeln!(
-            out,
-            "rate step {} about {}: commanded {:.6} deg/s, measured {:.6} deg/s, scale factor {:.1} ppm (injected {})",
-            s.step, fogmwd::turntable::AXES[s.axis],
-            s.commanded_axis_rate_deg_s, s.measured_axis_rate_deg_s,
-            s.scale_factor_ppm, json(&s.injected_scale_factor_ppm)
-        );
-    }
-    let _ = writeln!(out, "timing: {}", json(&r.timing));
-    let _ = writeln!(out, "jitter: {}", json(&r.jitter));
-    let _ = writeln!(out, "calibration: {}", json(&r.calibration));
 }
