@@ -1,6 +1,7 @@
 //! What one FMU instance simulates: the parameters turned into an [`Engine`], a motion source
 //! (the built-in trajectory or the held inputs), a sensor model, and the outputs written back
-//! into the variable values. Nothing numerical lives here: every number comes from the core.
+//! into the variable values. Nothing numerical lives here: every number comes from the core
+//! (the sensor and its matching tuning from [`fogmwd::source`]).
 //!
 //! Time (FMI 2.0 §4.2.2, `fmi2DoStep`): the FMU integrates whole sensor samples only. A step
 //! `doStep(t, h)` integrates every sample whose end time `t₀ + k/rate` is at or before `t + h`
@@ -20,33 +21,16 @@ use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::nav::NavState;
 use fogmwd::scenario::{EpochCursor, Trajectory, TrajectoryParams, TruthSample};
-use fogmwd::sensor::{FixedBias, ImuSample, RecordedNoise, SensorErrorParams, SensorModel};
+use fogmwd::sensor::{FixedBias, ImuSample, RecordedNoise, SensorErrorParams};
 use fogmwd::simulation::initial_state;
+use fogmwd::source::{Sensor, SensorSource};
 use fogmwd::survey::{DrillingInput, Engine, FilterTuning, Method, Solution};
+use fogmwd::units::{deg_h_to_rad_s, m_per_min_to_m_s, rad_s_to_deg_h};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
 /// The variable values of an instance (the workspace's one definition, in `fmi2`).
 pub use fmi2::Values;
-
-/// How a reading is made from the motion.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-enum Sensor {
-    /// Readings are the inputs (sensor model off, or no errors).
-    Ideal,
-    Bias(FixedBias),
-    Model(Box<SensorModel>),
-}
-
-impl Sensor {
-    fn apply(&mut self, s: &ImuSample) -> ImuSample {
-        match self {
-            Sensor::Ideal => *s,
-            Sensor::Bias(b) => b.apply(s),
-            Sensor::Model(m) => m.apply(s),
-        }
-    }
-}
 
 // One `Source` per FMU instance: the variants' size difference costs nothing worth a box.
 #[allow(clippy::large_enum_variant)]
@@ -155,62 +139,73 @@ fn noise_path(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
     }
 }
 
+/// The sensor of the `sensor.*` parameters: off, the fixed biases, the synthetic model with
+/// the parameters' figures, or a recording (`sensor.noiseFile`, its path beside) plus the fixed
+/// biases.
+fn sensor_source(
+    v: &Values,
+    resources: Option<&Path>,
+    rate: f64,
+) -> Result<(SensorSource, Option<PathBuf>), String> {
+    let bias = FixedBias {
+        gyro: Vector3::repeat(deg_h_to_rad_s(v.r(vr::GYRO_BIAS))),
+        accel: Vector3::repeat(v.r(vr::ACCEL_BIAS)),
+    };
+    if !v.b(vr::SENSOR_ENABLED) {
+        return Ok((SensorSource::Ideal, None));
+    }
+    let source = match v.i(vr::SENSOR_NOISE) {
+        0 => SensorSource::Ideal,
+        1 => SensorSource::Bias(bias),
+        2 => {
+            let mut params = SensorErrorParams::paper();
+            params.sample_rate_hz = rate;
+            let (gs, as_) = (v.r(vr::GYRO_NOISE_SCALE), v.r(vr::ACCEL_NOISE_SCALE));
+            let arw = [vr::GYRO_ARW_X, vr::GYRO_ARW_Y, vr::GYRO_ARW_Z];
+            let bi = [vr::GYRO_BI_X, vr::GYRO_BI_Y, vr::GYRO_BI_Z];
+            let vrw = [vr::ACCEL_VRW_X, vr::ACCEL_VRW_Y, vr::ACCEL_VRW_Z];
+            for k in 0..3 {
+                let g = &mut params.gyro[k];
+                g.constant_bias_deg_per_h = v.r(vr::GYRO_BIAS);
+                g.arw_deg_per_sqrt_h = v.r(arw[k]) * gs;
+                g.bias_instability_sigma_deg_per_h = v.r(bi[k]) * gs;
+                g.bias_correlation_time_s = v.r(vr::GYRO_BI_TIME);
+                let a = &mut params.accel[k];
+                a.constant_bias_m_s2 = v.r(vr::ACCEL_BIAS);
+                a.vrw_m_per_s_per_sqrt_s = v.r(vrw[k]) * as_;
+                a.bias_instability_sigma_m_s2 *= as_;
+            }
+            SensorSource::Synthetic {
+                params,
+                random_constant_biases: false,
+            }
+        }
+        _ => {
+            let path = noise_path(&v.string[vr::SENSOR_NOISE_FILE as usize], resources)?;
+            let record = RecordedNoise::load(&path)
+                .map_err(|e| format!("sensor.noiseFile {}: {e}", path.display()))?;
+            return Ok((SensorSource::Recorded { record, bias }, Some(path)));
+        }
+    };
+    Ok((source, None))
+}
+
 impl Model {
     /// Builds the simulation from the parameters (FMI 2.0 §4.2.4: fixed parameters are frozen at
     /// ExitInitializationMode). The error names the parameter and its accepted range.
     pub fn new(v: &Values, resources: Option<&Path>, t0: f64) -> Result<Model, String> {
         let rate = v.r(vr::SAMPLE_RATE);
         let method = method_of(v.i(vr::METHOD));
-        let gyro_bias_rad_s = (v.r(vr::GYRO_BIAS) / 3600.0).to_radians();
-        let bias = FixedBias {
-            gyro: Vector3::repeat(gyro_bias_rad_s),
-            accel: Vector3::repeat(v.r(vr::ACCEL_BIAS)),
-        };
-        // The filter assumes the noise it is fed (as `fogmwd simulate`): a recording's own.
-        let mut base_tuning = FilterTuning::default();
-        let sensor = if !v.b(vr::SENSOR_ENABLED) {
-            Sensor::Ideal
-        } else {
-            match v.i(vr::SENSOR_NOISE) {
-                0 => Sensor::Ideal,
-                1 => Sensor::Bias(bias),
-                2 => {
-                    let mut params = SensorErrorParams::paper();
-                    params.sample_rate_hz = rate;
-                    let (gs, as_) = (v.r(vr::GYRO_NOISE_SCALE), v.r(vr::ACCEL_NOISE_SCALE));
-                    let arw = [vr::GYRO_ARW_X, vr::GYRO_ARW_Y, vr::GYRO_ARW_Z];
-                    let bi = [vr::GYRO_BI_X, vr::GYRO_BI_Y, vr::GYRO_BI_Z];
-                    let vrw = [vr::ACCEL_VRW_X, vr::ACCEL_VRW_Y, vr::ACCEL_VRW_Z];
-                    for k in 0..3 {
-                        let g = &mut params.gyro[k];
-                        g.constant_bias_deg_per_h = v.r(vr::GYRO_BIAS);
-                        g.arw_deg_per_sqrt_h = v.r(arw[k]) * gs;
-                        g.bias_instability_sigma_deg_per_h = v.r(bi[k]) * gs;
-                        g.bias_correlation_time_s = v.r(vr::GYRO_BI_TIME);
-                        let a = &mut params.accel[k];
-                        a.constant_bias_m_s2 = v.r(vr::ACCEL_BIAS);
-                        a.vrw_m_per_s_per_sqrt_s = v.r(vrw[k]) * as_;
-                        a.bias_instability_sigma_m_s2 *= as_;
-                    }
-                    // The filter assumes the noise it is fed (FilterTuning::for_sensor).
-                    base_tuning = FilterTuning::for_sensor(&params);
-                    let seed = v.i(vr::SENSOR_SEED) as u64;
-                    Sensor::Model(Box::new(
-                        SensorModel::new(params, seed).map_err(|e| e.to_string())?,
-                    ))
-                }
-                _ => {
-                    let path = noise_path(&v.string[vr::SENSOR_NOISE_FILE as usize], resources)?;
-                    let rec = RecordedNoise::load(&path)
-                        .map_err(|e| format!("sensor.noiseFile {}: {e}", path.display()))?;
-                    base_tuning = FilterTuning::for_recording(&rec, &bias);
-                    Sensor::Model(Box::new(
-                        SensorModel::recorded(&rec, bias, rate)
-                            .map_err(|e| format!("sensor.noiseFile {}: {e}", path.display()))?,
-                    ))
-                }
-            }
-        };
+        let (sensor_source, noise_file) = sensor_source(v, resources, rate)?;
+        // The filter assumes the noise it is fed (as `fogmwd simulate`): the model's, a
+        // recording's own.
+        let base_tuning = sensor_source.tuning(None).map_err(|e| e.to_string())?;
+        let sensor = sensor_source
+            .sensor(rate, v.i(vr::SENSOR_SEED) as u64)
+            .map_err(|e| match noise_file {
+                Some(path) => format!("sensor.noiseFile {}: {e}", path.display()),
+                None => e,
+            })?;
         let tuning = FilterTuning {
             filter_rate_hz: v.r(vr::FILTER_RATE),
             zupt_sigma_m_s: v.r(vr::FILTER_ZUPT_SIGMA),
@@ -357,7 +352,7 @@ impl Model {
                         let input = DrillingInput {
                             drilling: t.moving,
                             connection_md: t.connection.then_some(self.tie_in_md + t.md),
-                            rop_m_s: Some(trajectory.params().speed_m_per_min / 60.0),
+                            rop_m_s: Some(m_per_min_to_m_s(trajectory.params().speed_m_per_min)),
                         };
                         let sol = self.engine.step(&reading, &input);
                         let error = NavError::with_angles(&sol.nav, &sol.angles, &t);
@@ -432,11 +427,7 @@ impl Model {
         reading.time = self.t0 + self.dt + (ts_us - origin) as f64 * 1e-6;
         // A clipped or faulted accelerometer word is not a measurement: hold the last good
         // accelerometer reading over it (the FOG words come through their own chain).
-        let bad = status::ACCEL_SATURATED_X
-            | status::ACCEL_SATURATED_Y
-            | status::ACCEL_SATURATED_Z
-            | status::ADC_FAULT;
-        if fs.status & bad != 0 {
+        if fs.status & status::ACCEL_UNUSABLE != 0 {
             *flagged += 1;
             if let Some(a) = last_good_accel {
                 reading.accel = *a;
@@ -488,9 +479,8 @@ impl Model {
         v.set(vr::OFFSET_E, off.x);
         v.set(vr::OFFSET_N, off.y);
         v.set(vr::OFFSET_TVD, -off.z);
-        let per_h = |x: f64| x.to_degrees() * 3600.0;
         let triples: [(u32, Vector3<f64>); 6] = [
-            (vr::GYRO_BIAS_X, s.gyro_bias.map(per_h)),
+            (vr::GYRO_BIAS_X, s.gyro_bias.map(rad_s_to_deg_h)),
             (vr::ACCEL_BIAS_X, s.accel_bias),
             (vr::SIGMA_POS_E, s.position_sigma_m),
             (vr::SIGMA_ATT_E, s.attitude_sigma_rad.map(f64::to_degrees)),
@@ -612,7 +602,7 @@ mod tests {
             assert_eq!(v.r(vrw[k]), s.accel[k].vrw_m_per_s_per_sqrt_s);
             assert_eq!(v.r(vr::GYRO_BIAS), s.gyro[k].constant_bias_deg_per_h);
             assert_eq!(v.r(vr::ACCEL_BIAS), s.accel[k].constant_bias_m_s2);
-            assert_eq!((v.r(vr::GYRO_BIAS) / 3600.0).to_radians(), b.gyro[k]);
+            assert_eq!(deg_h_to_rad_s(v.r(vr::GYRO_BIAS)), b.gyro[k]);
             assert_eq!(v.r(vr::ACCEL_BIAS), b.accel[k]);
         }
     }

@@ -157,7 +157,7 @@ impl TrajectoryParams {
         check_range("pipe_length_m", self.pipe_length_m, 1.0, 50.0, "m")?;
         check_positive("sample_rate_hz", self.sample_rate_hz, 10_000.0, "Hz")?;
         let period = 1.0 / self.sample_rate_hz;
-        let move_s = self.pipe_length_m / (self.speed_m_per_min / 60.0);
+        let move_s = self.pipe_length_m / crate::units::m_per_min_to_m_s(self.speed_m_per_min);
         let ramp_min = 2.0 * period;
         let ramp_max = move_s.min(self.stop_duration_s.max(0.0));
         if !(self.ramp_duration_s.is_finite()
@@ -307,7 +307,7 @@ impl Trajectory {
         Trajectory {
             params: p,
             profile: SpeedProfile {
-                speed: p.speed_m_per_min / 60.0,
+                speed: crate::units::m_per_min_to_m_s(p.speed_m_per_min),
                 pipe_length: p.pipe_length_m,
                 stop: p.stop_duration_s,
                 ramp: p.ramp_duration_s,

@@ -73,7 +73,7 @@ pub struct FixedBias {
 impl FixedBias {
     /// FOG 0.2 °/h and accelerometer 1.0e-3 m/s² on every axis (paper §4.2).
     pub fn paper() -> Self {
-        let gyro = (0.2f64 / 3600.0).to_radians();
+        let gyro = crate::units::deg_h_to_rad_s(0.2);
         FixedBias {
             gyro: Vector3::repeat(gyro),
             accel: Vector3::repeat(1.0e-3),

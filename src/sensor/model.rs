@@ -23,14 +23,13 @@
 
 use super::params::{SensorErrorParams, STANDARD_GRAVITY_M_S2};
 use super::process::{GaussMarkov, NormalStream, RandomWalk, WhiteNoise};
-use super::recorded::{RecordedNoise, RAD_S_PER_DEG_H};
+use super::recorded::RecordedNoise;
 use super::temperature::TemperatureField;
 use super::{FixedBias, ImuSample};
 use crate::error::{check_positive, ParamError};
+use crate::units::{arcsec_to_rad, deg_h_to_rad_s};
 use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
-
-const ARCSEC_RAD: f64 = std::f64::consts::PI / 180.0 / 3600.0;
 
 // Stream ids: one per process, fixed forever so that adding a process never shifts another.
 const STREAM_GYRO_WHITE: u64 = 0x10;
@@ -136,7 +135,7 @@ impl SensorModel {
         let gyro_gm = [0, 1, 2].map(|k| {
             gm(
                 k,
-                p.gyro[k].bias_instability_sigma_deg_per_h * RAD_S_PER_DEG_H,
+                deg_h_to_rad_s(p.gyro[k].bias_instability_sigma_deg_per_h),
                 p.gyro[k].bias_correlation_time_s,
                 STREAM_GYRO_GM,
             )
@@ -152,7 +151,7 @@ impl SensorModel {
         // °/h/√h → rad/s/√s: 1 √h = 60 √s; m/s² per √h likewise.
         let gyro_random_walk = [0, 1, 2].map(|k| {
             RandomWalk::new(
-                p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h * RAD_S_PER_DEG_H / 60.0,
+                deg_h_to_rad_s(p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h) / 60.0,
                 NormalStream::new(seed, STREAM_GYRO_RANDOM_WALK + k as u64),
             )
         });
@@ -169,7 +168,7 @@ impl SensorModel {
             p.accel[k].constant_bias_m_s2 + p.accel[k].turn_on_bias_sigma_m_s2 * z
         });
         let gyro_fixed_bias =
-            Vector3::from_fn(|k, _| p.gyro[k].constant_bias_deg_per_h * RAD_S_PER_DEG_H);
+            Vector3::from_fn(|k, _| deg_h_to_rad_s(p.gyro[k].constant_bias_deg_per_h));
         let off_diagonal = |m: &Matrix3<f64>| {
             let mut m = *m;
             m.fill_diagonal(0.0);
@@ -420,7 +419,7 @@ impl Synthetic {
         for k in 0..3 {
             let g = &p.gyro[k];
             gyro_bias[k] +=
-                g.bias_temperature_coefficient_deg_per_h_per_c * gyro_dt_c[k] * RAD_S_PER_DEG_H
+                deg_h_to_rad_s(g.bias_temperature_coefficient_deg_per_h_per_c * gyro_dt_c[k])
                     + self.gyro_gm[k].step(dt)
                     + self.gyro_random_walk[k].step(sqrt_dt);
             self.gyro_scale_factor_error[k] = 1e-6
@@ -440,7 +439,7 @@ impl Synthetic {
         if p.gyro_angle_quantum_arcsec > 0.0 {
             // Integrating read-out: the quantum is taken off the accumulated angle, the rest
             // carried to the next sample.
-            let q = p.gyro_angle_quantum_arcsec * ARCSEC_RAD;
+            let q = arcsec_to_rad(p.gyro_angle_quantum_arcsec);
             for k in 0..3 {
                 let angle = self.gyro_residual_rad[k] + gyro[k] * dt;
                 let counts = (angle / q).round();

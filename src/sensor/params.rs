@@ -282,7 +282,7 @@ impl SensorErrorParams {
             p.accel[k].acceleration_random_walk_m_s2_per_sqrt_h = 2.0e-5;
         }
         // Assumed: 10–20 arcsec non-orthogonality of the mounting.
-        let arcsec = (1.0f64 / 3600.0).to_radians();
+        let arcsec = crate::units::RAD_PER_ARCSEC;
         p.gyro_misalignment_rad =
             Matrix3::new(0.0, 12.0, -8.0, 10.0, 0.0, 15.0, -9.0, 11.0, 0.0) * arcsec;
         p.accel_misalignment_rad =

@@ -26,8 +26,8 @@ pub const MAGIC: &str = "# fogmwd recorded-noise v1";
 pub const COLUMNS: &str =
     "time_s,gyro_x_deg_h,gyro_y_deg_h,gyro_z_deg_h,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2";
 
-/// rad/s per °/h.
-pub const RAD_S_PER_DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
+/// rad/s per °/h (owned by [`crate::units`]).
+pub use crate::units::RAD_S_PER_DEG_H;
 
 /// The largest gyro reading a record may hold (rad/s; about 57,000 °/s): every physical FOG
 /// reads far less, and a bound keeps every figure computed from a record (means, Allan

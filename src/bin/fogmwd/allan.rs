@@ -7,11 +7,11 @@ use fogmwd::sensor::allan::{
     log_spaced_factors, noise_figures, overlapping_adev, std_of_averages, AllanPoint,
 };
 use fogmwd::sensor::params::{
-    BIAS_STABILITY_AVERAGING_S, STANDARD_GRAVITY_M_S2, TABLE3_ACCEL_NOISE_1SIGMA_M_S2,
-    TABLE3_ARW_DEG_PER_SQRT_H, TABLE3_GYRO_BIAS_STABILITY_DEG_PER_H,
+    BIAS_STABILITY_AVERAGING_S, TABLE3_ACCEL_NOISE_1SIGMA_M_S2, TABLE3_ARW_DEG_PER_SQRT_H,
+    TABLE3_GYRO_BIAS_STABILITY_DEG_PER_H,
 };
-use fogmwd::sensor::recorded::RAD_S_PER_DEG_H;
 use fogmwd::sensor::RecordedNoise;
+use fogmwd::units::{m_s2_to_ug, rad_s_to_deg_h};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -78,7 +78,7 @@ pub fn run(args: &AllanArgs) -> Result<(), String> {
         .map(|k| {
             let c = noise.column(k);
             if k < 3 {
-                c.iter().map(|v| v / RAD_S_PER_DEG_H).collect()
+                c.iter().map(|&v| rad_s_to_deg_h(v)).collect()
             } else {
                 c
             }
@@ -119,7 +119,7 @@ pub fn run(args: &AllanArgs) -> Result<(), String> {
             json!({
                 // σ(1 s) in m/s² = VRW in m/s/√s; × 60 → m/s/√h; / g · 1e6 → µg/√Hz.
                 "vrw_m_per_s_per_sqrt_h": f.white_density.map(|v| v * 60.0),
-                "vrw_ug_per_sqrt_hz": f.white_density.map(|v| v / STANDARD_GRAVITY_M_S2 * 1e6),
+                "vrw_ug_per_sqrt_hz": f.white_density.map(m_s2_to_ug),
                 "bias_instability_m_s2": f.bias_instability.map(|b| b.0),
                 "bias_instability_tau_s": f.bias_instability.map(|b| b.1),
                 "acceleration_random_walk_m_s2_per_sqrt_s": f.random_walk.map(|r| r.0),

@@ -8,6 +8,7 @@
 //! `rate = count · gf · (π/180/3600) / Δt`, `f = count · af · 1e-6 · g / Δt`.
 
 use fogmwd::sensor::RecordedNoise;
+use fogmwd::units::arcsec_to_rad;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -88,7 +89,7 @@ pub fn parse(text: &str, source: &str) -> Result<RecordedNoise, String> {
     }
     let dt = interval_ms * 1e-3;
     // arcsec per count → rad/s; µg·s per count → m/s².
-    let gyro_scale = [0, 1, 2].map(|k| scale[k] * std::f64::consts::PI / 180.0 / 3600.0 / dt);
+    let gyro_scale = [0, 1, 2].map(|k| arcsec_to_rad(scale[k]) / dt);
     let accel_scale = [3, 4, 5].map(|k| scale[k] * 1e-6 * g / dt);
     let mut gyro = Vec::new();
     let mut accel = Vec::new();
