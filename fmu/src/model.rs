@@ -20,7 +20,9 @@ use fogmwd::frame::{status, FrameScales, FrameStream, TimingLimits, Verdict};
 use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::nav::NavState;
-use fogmwd::scenario::{EpochCursor, Trajectory, TrajectoryParams, TruthSample};
+use fogmwd::scenario::{
+    connection_md, EpochCursor, TallyReader, Trajectory, TrajectoryParams, TruthSample,
+};
 use fogmwd::sensor::{FixedBias, ImuSample, RecordedNoise, SensorErrorParams};
 use fogmwd::simulation::initial_state;
 use fogmwd::source::{Sensor, SensorSource};
@@ -77,7 +79,7 @@ pub struct Model {
     t0: f64,
     dt: f64,
     samples: u64,
-    last_tally_md: f64,
+    tally: TallyReader,
     solution: Solution,
     reading: ImuSample,
     truth: Option<Truth>,
@@ -307,7 +309,7 @@ impl Model {
             t0,
             dt: 1.0 / rate,
             samples: 0,
-            last_tally_md: v.r(vr::TALLY_MD),
+            tally: TallyReader::new(v.r(vr::TALLY_MD)),
             solution,
             reading: ImuSample {
                 time: t0,
@@ -351,7 +353,7 @@ impl Model {
                         let reading = self.sensor.apply(&epoch.imu);
                         let input = DrillingInput {
                             drilling: t.moving,
-                            connection_md: t.connection.then_some(self.tie_in_md + t.md),
+                            connection_md: connection_md(self.tie_in_md, &t),
                             rop_m_s: Some(m_per_min_to_m_s(trajectory.params().speed_m_per_min)),
                         };
                         let sol = self.engine.step(&reading, &input);
@@ -442,11 +444,7 @@ impl Model {
     /// One engine step on a reading with the held drilling inputs. A change of `tally.md` is a
     /// pipe connection, taken at the first sample of the communication step (`first`).
     fn step_with_inputs(&mut self, reading: &ImuSample, v: &Values, first: bool) {
-        let md = v.r(vr::TALLY_MD);
-        let connection_md = (first && md != self.last_tally_md).then_some(md);
-        if connection_md.is_some() {
-            self.last_tally_md = md;
-        }
+        let connection_md = first.then(|| self.tally.read(v.r(vr::TALLY_MD))).flatten();
         let input = DrillingInput {
             drilling: v.b(vr::DRILLING),
             connection_md,

@@ -18,6 +18,7 @@
 //! the same rule.
 
 pub mod profile;
+pub mod tally;
 pub mod turntable;
 pub mod vibration;
 
@@ -27,6 +28,7 @@ use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
+pub use tally::{connection_md, PipeTally, TallyReader};
 pub use vibration::VibrationParams;
 use vibration::{HoleFrame, Vibration};
 

@@ -4,6 +4,7 @@
 use crate::sensor_args::SensorArgs;
 use crate::well_args::WellArgs;
 use fogmwd::frame::{FrameEncoder, FrameScales, TimingLimits};
+use fogmwd::scenario::PipeTally;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -56,12 +57,10 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
     writeln!(csv, "time_s,drilling,tally_md_m,connection,truth_inclination_deg,truth_azimuth_deg,truth_toolface_deg").map_err(io)?;
     let mut n = 0u64;
     // The tally: the measured depth of the last pipe connection (changes only at connections).
-    let mut tally = trajectory.initial().md;
+    let mut tally = PipeTally::new(0.0, trajectory.initial().md);
     for epoch in trajectory.epochs() {
         let t = &epoch.truth;
-        if t.connection {
-            tally = t.md;
-        }
+        tally.advance(t);
         bin.write_all(&enc.encode(&sensor.apply(&epoch.imu), &[25.0; 6]))
             .map_err(io)?;
         let [i, a, f] = t.angles.to_degrees();
@@ -70,7 +69,7 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
             "{},{},{},{},{i},{a},{f}",
             t.time,
             u8::from(t.moving),
-            tally,
+            tally.md(),
             u8::from(t.connection)
         )
         .map_err(io)?;
