@@ -75,7 +75,7 @@ mod tests {
     #[test]
     fn the_reader_finds_every_connection_the_tally_forms() {
         let params = TrajectoryParams {
-            duration_s: 400.0,
+            duration_s: 1200.0,
             ..TrajectoryParams::default()
         };
         let trajectory = Trajectory::new(params).unwrap();
