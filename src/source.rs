@@ -12,6 +12,9 @@ use crate::scenario::VibrationParams;
 use crate::sensor::{FixedBias, ImuSample, RecordedNoise, SensorErrorParams, SensorModel};
 
 /// The sensor errors put on the ideal samples.
+// One source per run (or per Monte Carlo): the variants' size difference costs nothing worth
+// a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum SensorSource {
     /// Error-free samples.
@@ -103,9 +106,9 @@ impl SensorSource {
                 random_constant_biases,
             } => {
                 let mut p = if *random_constant_biases {
-                    params.clone().with_random_constant_biases(seed)
+                    params.with_random_constant_biases(seed)
                 } else {
-                    params.clone()
+                    *params
                 };
                 p.sample_rate_hz = rate_hz;
                 Sensor::Model(Box::new(

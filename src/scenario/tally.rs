@@ -8,7 +8,7 @@ use super::TruthSample;
 /// The tally's measured depth at a connection in `truth` (none between connections): the
 /// tie-in's plus the depth drilled from it.
 pub fn connection_md(tie_in_md: f64, truth: &TruthSample) -> Option<f64> {
-    truth.connection.then(|| tie_in_md + truth.md)
+    truth.connection.then_some(tie_in_md + truth.md)
 }
 
 /// The tally as formed from the truth, sample by sample.
