@@ -312,7 +312,9 @@ pub fn run_method_smoothed_on(
             connection_md: t.connection.then(|| perturbations.tally(connections, t.md)),
             // The rig's rate of penetration: the plan's, which the generator holds exactly
             // between the speed ramps.
-            rop_m_s: Some(trajectory.params().speed_m_per_min / 60.0),
+            rop_m_s: Some(crate::units::m_per_min_to_m_s(
+                trajectory.params().speed_m_per_min,
+            )),
         };
         let sol = engine.step(&corrupt(&epoch.imu), &input);
         final_error = NavError::with_angles(&sol.nav, &sol.angles, t);

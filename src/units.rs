@@ -21,6 +21,21 @@ pub fn rad_s_to_deg_h(rad_s: f64) -> f64 {
     rad_s / RAD_S_PER_DEG_H
 }
 
+/// A density per √h → per √s (1 √h = 60 √s): m/s²/√h → m/s²/√s, m/s/√h → m/s/√s.
+pub fn per_sqrt_h_to_per_sqrt_s(x: f64) -> f64 {
+    x / 60.0
+}
+
+/// An angle random walk °/√h → rad/√s.
+pub fn deg_sqrt_h_to_rad_sqrt_s(deg_per_sqrt_h: f64) -> f64 {
+    per_sqrt_h_to_per_sqrt_s(deg_per_sqrt_h.to_radians())
+}
+
+/// A rate random walk °/h/√h → rad/s/√s.
+pub fn deg_h_sqrt_h_to_rad_s_sqrt_s(deg_h_per_sqrt_h: f64) -> f64 {
+    per_sqrt_h_to_per_sqrt_s(deg_h_to_rad_s(deg_h_per_sqrt_h))
+}
+
 /// Arc seconds → rad.
 pub fn arcsec_to_rad(arcsec: f64) -> f64 {
     arcsec * RAD_PER_ARCSEC

@@ -7,6 +7,7 @@ use crate::filter::ProcessNoise;
 use crate::nav::earth::{self, Position};
 use crate::scenario::VibrationParams;
 use crate::sensor::{FixedBias, RecordedNoise, SensorErrorParams};
+use crate::units;
 
 /// The aiding σ of [`FilterTuning`] (ZUPT, NHC, pipe speed) are those of measurements taken at
 /// this rate (Hz). The filter applies them at its own rate with the variance scaled by
@@ -56,7 +57,7 @@ pub struct FilterTuning {
 
 /// Gyro-bias random walk a vibrating tool's filter allows for (rad/s/√s; 0.05 °/h in an hour,
 /// see [`FilterTuning::for_tool`]).
-pub const VIBRATING_TOOL_GYRO_BIAS_RW: f64 = 0.05 * (std::f64::consts::PI / 180.0) / 3600.0 / 60.0;
+pub const VIBRATING_TOOL_GYRO_BIAS_RW: f64 = 0.05 * crate::units::RAD_S_PER_DEG_H / 60.0;
 /// Accelerometer-bias random walk a vibrating tool's filter allows for (m/s²/√s; 2e-5 m/s² in
 /// an hour).
 pub const VIBRATING_TOOL_ACCEL_BIAS_RW: f64 = 2.0e-5 / 60.0;
@@ -66,10 +67,14 @@ pub const VIBRATING_TOOL_ACCEL_BIAS_RW: f64 = 2.0e-5 / 60.0;
 fn sensor_bias_random_walks(sensor: &SensorErrorParams) -> (f64, f64) {
     // °/h/√h and m/s²/√h → per √s (1 √h = 60 √s).
     let gyro = sensor.gyro.iter().fold(0.0, |m: f64, g| {
-        m.max(g.rate_random_walk_deg_per_h_per_sqrt_h.to_radians() / 3600.0 / 60.0)
+        m.max(units::deg_h_sqrt_h_to_rad_s_sqrt_s(
+            g.rate_random_walk_deg_per_h_per_sqrt_h,
+        ))
     });
     let accel = sensor.accel.iter().fold(0.0, |m: f64, a| {
-        m.max(a.acceleration_random_walk_m_s2_per_sqrt_h / 60.0)
+        m.max(units::per_sqrt_h_to_per_sqrt_s(
+            a.acceleration_random_walk_m_s2_per_sqrt_h,
+        ))
     });
     (gyro, accel)
 }
@@ -107,10 +112,10 @@ impl FilterTuning {
         let (gyro_bias_rw, accel_bias_rw) = sensor_bias_random_walks(sensor);
         for k in 0..3 {
             let g = &sensor.gyro[k];
-            gyro_axes[k] = g.arw_deg_per_sqrt_h * deg / 60.0;
-            gyro_gm_sigma[k] = g.bias_instability_sigma_deg_per_h * deg / 3600.0;
+            gyro_axes[k] = units::deg_sqrt_h_to_rad_sqrt_s(g.arw_deg_per_sqrt_h);
+            gyro_gm_sigma[k] = units::deg_h_to_rad_s(g.bias_instability_sigma_deg_per_h);
             gyro_gm_time_s[k] = g.bias_correlation_time_s;
-            gyro_bias = gyro_bias.max(g.constant_bias_deg_per_h.abs() * deg / 3600.0);
+            gyro_bias = gyro_bias.max(units::deg_h_to_rad_s(g.constant_bias_deg_per_h.abs()));
             let a = &sensor.accel[k];
             let s = a.bias_instability_sigma_m_s2;
             accel_axes[k] =
@@ -148,7 +153,7 @@ impl FilterTuning {
                 tilt_rad: 0.005 * deg,
                 heading_rad: 0.02 * deg,
                 accel_bias_m_s2: accel_bias.max(1e-5),
-                gyro_bias_rad_s: gyro_bias.max(0.01 * deg / 3600.0),
+                gyro_bias_rad_s: gyro_bias.max(units::deg_h_to_rad_s(0.01)),
             },
             // A tool standing in the hole; mud pumps keep it from perfect rest.
             zupt_sigma_m_s: 1e-3,

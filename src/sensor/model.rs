@@ -27,7 +27,7 @@ use super::recorded::RecordedNoise;
 use super::temperature::TemperatureField;
 use super::{FixedBias, ImuSample};
 use crate::error::{check_positive, ParamError};
-use crate::units::{arcsec_to_rad, deg_h_to_rad_s};
+use crate::units::{self, arcsec_to_rad, deg_h_to_rad_s};
 use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
 
@@ -120,7 +120,7 @@ impl SensorModel {
         let arr = |f: &dyn Fn(usize) -> WhiteNoise| [f(0), f(1), f(2)];
         let gyro_white = arr(&|k| {
             // °/√h → rad/√s: 1 √h = 60 √s.
-            let n = p.gyro[k].arw_deg_per_sqrt_h.to_radians() / 60.0;
+            let n = units::deg_sqrt_h_to_rad_sqrt_s(p.gyro[k].arw_deg_per_sqrt_h);
             WhiteNoise::new(n, NormalStream::new(seed, STREAM_GYRO_WHITE + k as u64))
         });
         let accel_white = arr(&|k| {
@@ -151,13 +151,17 @@ impl SensorModel {
         // °/h/√h → rad/s/√s: 1 √h = 60 √s; m/s² per √h likewise.
         let gyro_random_walk = [0, 1, 2].map(|k| {
             RandomWalk::new(
-                deg_h_to_rad_s(p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h) / 60.0,
+                units::deg_h_sqrt_h_to_rad_s_sqrt_s(
+                    p.gyro[k].rate_random_walk_deg_per_h_per_sqrt_h,
+                ),
                 NormalStream::new(seed, STREAM_GYRO_RANDOM_WALK + k as u64),
             )
         });
         let accel_random_walk = [0, 1, 2].map(|k| {
             RandomWalk::new(
-                p.accel[k].acceleration_random_walk_m_s2_per_sqrt_h / 60.0,
+                units::per_sqrt_h_to_per_sqrt_s(
+                    p.accel[k].acceleration_random_walk_m_s2_per_sqrt_h,
+                ),
                 NormalStream::new(seed, STREAM_ACCEL_RANDOM_WALK + k as u64),
             )
         });
