@@ -2,19 +2,21 @@
 //! them: static positions `I,A,T;I,A,T;…` in degrees (or `six-position`, or `none`), and
 //! constant-rate steps `AXIS,RATE_DEG_S,DURATION_S[,I,A,T];…`.
 
+use crate::error::{check_range, ParamError};
 use crate::nav::angles::SurveyAngles;
 use crate::scenario::turntable::{TurntableStep, SIX_POSITIONS_DEG};
 
-/// Commanded angles (degrees) checked: inclination 0 to 180°, azimuth and toolface finite.
+/// Commanded angles (degrees) checked: inclination 0 to 180°, azimuth and toolface ±360°;
+/// `what` names the source in the error.
 pub fn commanded_angles(what: &str, v: &[f64]) -> Result<(f64, f64, f64), String> {
-    match v {
-        [i, a, t] if (0.0..=180.0).contains(i) && a.is_finite() && t.is_finite() => {
-            Ok((*i, *a, *t))
-        }
-        _ => Err(format!(
-            "{what}: accepted: I,A,T in degrees with I from 0 to 180 and finite A, T"
-        )),
-    }
+    let &[i, a, t] = v else {
+        return Err(format!("{what}: accepted: I,A,T in degrees"));
+    };
+    let named = |e: ParamError| format!("{what}: {e}");
+    check_range("inclination_deg", i, 0.0, 180.0, "deg").map_err(named)?;
+    check_range("azimuth_deg", a, -360.0, 360.0, "deg").map_err(named)?;
+    check_range("toolface_deg", t, -360.0, 360.0, "deg").map_err(named)?;
+    Ok((i, a, t))
 }
 
 /// The static positions first, each for `dwell_s`, then the rate steps.
