@@ -10,6 +10,8 @@
 pub mod analysis;
 pub mod report;
 pub mod spec;
+#[cfg(test)]
+mod tests;
 
 pub use analysis::{analyse, Limits};
 pub use report::{AnalysisReport, Violation};
