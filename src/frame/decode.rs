@@ -5,12 +5,6 @@ use super::{status, FrameSample};
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 
-/// Status bits after which a frame's accelerometer words are not a measurement.
-pub const ACCEL_UNUSABLE: u16 = status::ACCEL_SATURATED_X
-    | status::ACCEL_SATURATED_Y
-    | status::ACCEL_SATURATED_Z
-    | status::ADC_FAULT;
-
 /// Holds the last good accelerometer reading over frames whose status flags a saturated
 /// accelerometer or an A/D fault (the FOG words come through their own chain and are kept).
 /// Before the first good reading a flagged frame passes unchanged: there is nothing to hold.
@@ -27,7 +21,7 @@ impl AccelHold {
     /// The reading to integrate for a decoded frame.
     pub fn apply(&mut self, frame: &FrameSample) -> ImuSample {
         let mut reading = frame.sample;
-        if frame.status & ACCEL_UNUSABLE != 0 {
+        if frame.status & status::ACCEL_UNUSABLE != 0 {
             self.flagged += 1;
             if let Some(a) = self.last_good {
                 reading.accel = a;

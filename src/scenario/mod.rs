@@ -19,6 +19,7 @@
 
 pub mod profile;
 pub mod spec;
+pub mod tally;
 pub mod turntable;
 pub mod vibration;
 
@@ -28,6 +29,7 @@ use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
+pub use tally::{connection_md, PipeTally, TallyReader};
 pub use vibration::VibrationParams;
 use vibration::{HoleFrame, Vibration};
 
@@ -110,7 +112,7 @@ impl TrajectoryParams {
             spec.check(value)?;
         }
         let period = 1.0 / self.sample_rate_hz;
-        let move_s = self.pipe_length_m / (self.speed_m_per_min / 60.0);
+        let move_s = self.pipe_length_m / crate::units::m_per_min_to_m_s(self.speed_m_per_min);
         let ramp_min = 2.0 * period;
         let ramp_max = move_s.min(self.stop_duration_s.max(0.0));
         if !(self.ramp_duration_s.is_finite()
@@ -254,7 +256,7 @@ impl Trajectory {
         Trajectory {
             params: p,
             profile: SpeedProfile {
-                speed: p.speed_m_per_min / 60.0,
+                speed: crate::units::m_per_min_to_m_s(p.speed_m_per_min),
                 pipe_length: p.pipe_length_m,
                 stop: p.stop_duration_s,
                 ramp: p.ramp_duration_s,
