@@ -191,55 +191,67 @@ impl AngleTrig {
         Vector3::new(self.si * self.sa, self.si * self.ca, -self.ci)
     }
 
-    /// `ω_nb^b` ([`SurveyAngles::body_rate`]).
+    /// `ω_nb^b` ([`SurveyAngles::body_rate`]). With `x, y, z` the body axes in ENU (the rows of
+    /// `C_n^b`), `(ω×) = C_n^b Ċ_b^n` gives `ω = [z·ẏ, x·ż, y·ẋ]`; per angle rate, from the
+    /// module's rows: `İ` turns about `[cos T, 0, sin T]`, `Ȧ` about `[sin T sin I, cos I,
+    /// −cos T sin I]` (the vertical in body axes), `Ṫ` about the tool axis `[0, 1, 0]`.
     pub fn body_rate(
         &self,
         inclination_rate: f64,
         azimuth_rate: f64,
         toolface_rate: f64,
     ) -> Vector3<f64> {
-        let (si, ci, sa, ca, st, ct) = self.values();
-        let d_di = Matrix3::new(
-            st * sa * si,
-            st * ca * si,
-            -st * ci,
-            sa * ci,
-            ca * ci,
-            si,
-            -ct * sa * si,
-            -ct * ca * si,
-            ct * ci,
-        );
-        let d_da = Matrix3::new(
-            -ct * sa - st * ca * ci,
-            -ct * ca + st * sa * ci,
-            0.0,
-            ca * si,
-            -sa * si,
-            0.0,
-            -st * sa + ct * ca * ci,
-            -st * ca - ct * sa * ci,
-            0.0,
-        );
-        let d_dt = Matrix3::new(
-            -st * ca - ct * sa * ci,
-            st * sa - ct * ca * ci,
-            -ct * si,
-            0.0,
-            0.0,
-            0.0,
-            ct * ca - st * sa * ci,
-            -ct * sa - st * ca * ci,
-            -st * si,
-        );
-        let c_nb_dot = d_di * inclination_rate + d_da * azimuth_rate + d_dt * toolface_rate;
-        let w = self.c_nb() * c_nb_dot.transpose();
+        let (si, ci, _, _, st, ct) = self.values();
         Vector3::new(
-            0.5 * (w[(2, 1)] - w[(1, 2)]),
-            0.5 * (w[(0, 2)] - w[(2, 0)]),
-            0.5 * (w[(1, 0)] - w[(0, 1)]),
+            ct * inclination_rate + st * si * azimuth_rate,
+            ci * azimuth_rate + toolface_rate,
+            st * inclination_rate - ct * si * azimuth_rate,
         )
     }
+
+    /// The sines and cosines of `to` from these of `base` (`self`) when the angles differ by
+    /// little, as the trajectory's quadrature nodes do from their interval's end: angle addition
+    /// with the difference's sine and `cos − 1` by short series (within an ulp or two of
+    /// [`AngleTrig::of`]); a difference of [`NEAR_LIMIT_RAD`] or more is taken in full.
+    pub fn near(&self, base: &SurveyAngles, to: &SurveyAngles) -> AngleTrig {
+        let (si, ci) = sin_cos_near(self.si, self.ci, base.inclination, to.inclination);
+        let (sa, ca) = sin_cos_near(self.sa, self.ca, base.azimuth, to.azimuth);
+        let (st, ct) = sin_cos_near(self.st, self.ct, base.toolface, to.toolface);
+        AngleTrig {
+            si,
+            ci,
+            sa,
+            ca,
+            st,
+            ct,
+        }
+    }
+}
+
+/// Below this angle difference (rad) [`sin_cos_near`] uses its series: their first omitted terms
+/// are `δ⁹/9!` and `δ¹⁰/10!`, below 3e-24 here.
+pub const NEAR_LIMIT_RAD: f64 = 1e-2;
+
+/// `(sin b, cos b)` at the angle `b` from `(sin a, cos a)` at a nearby angle `a` (see
+/// [`AngleTrig::near`]); equal angles return the given values unchanged.
+pub fn sin_cos_near(sin_a: f64, cos_a: f64, a: f64, b: f64) -> (f64, f64) {
+    let d = b - a;
+    if d == 0.0 {
+        return (sin_a, cos_a);
+    }
+    if d.abs() >= NEAR_LIMIT_RAD {
+        return b.sin_cos();
+    }
+    let d2 = d * d;
+    let sin_d =
+        d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+    let cos_d_minus_1 = -0.5
+        * d2
+        * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+    (
+        sin_a + (sin_a * cos_d_minus_1 + cos_a * sin_d),
+        cos_a + (cos_a * cos_d_minus_1 - sin_a * sin_d),
+    )
 }
 
 /// The unit hole direction in ENU for inclination `i` and azimuth `a` (radians):
@@ -265,7 +277,15 @@ pub fn hole_frame_enu(inclination: f64, azimuth: f64) -> [Vector3<f64>; 3] {
 
 /// Wraps an angle to `[0, 2π)`.
 pub fn wrap_2pi(angle: f64) -> f64 {
-    let w = angle.rem_euclid(TAU);
+    // Within one turn of the range this is what `rem_euclid` returns (`a % TAU` is `a` there),
+    // without the software `fmod` it calls: every sample wraps several angles.
+    let w = if (0.0..TAU).contains(&angle) {
+        return angle;
+    } else if angle < 0.0 && angle > -TAU {
+        angle + TAU
+    } else {
+        angle.rem_euclid(TAU)
+    };
     // rem_euclid can return TAU itself for tiny negative inputs.
     if w >= TAU {
         0.0
@@ -416,6 +436,96 @@ mod tests {
         // Toolface rate alone spins the tool about its own axis.
         let spin = s.body_rate(0.0, 0.0, 1.0);
         assert!(close(&spin, &Vector3::new(0.0, 1.0, 0.0), 1e-15));
+    }
+
+    #[test]
+    fn body_rate_closed_form_matches_finite_differences_at_many_attitudes() {
+        let rates = [0.8e-2, -1.1e-2, 0.4e-2];
+        // Angle steps of ~1e-4 rad: truncation (fourth order) and rounding both near 1e-14.
+        let h = 1e-2;
+        for (i, a, t) in [
+            (0.5, 10.0, 170.0),
+            (20.0, 180.0, 0.0),
+            (50.0, 180.0, 0.0),
+            (89.0, 275.0, -100.0),
+            (120.0, 45.0, 60.0),
+            (179.5, 300.0, -10.0),
+        ] {
+            let s = SurveyAngles::from_degrees(i, a, t);
+            let at = |k: f64| {
+                SurveyAngles::new(
+                    s.inclination + rates[0] * k,
+                    s.azimuth + rates[1] * k,
+                    s.toolface + rates[2] * k,
+                )
+                .c_bn()
+            };
+            // Fourth-order central difference of C_b^n.
+            let dot = (8.0 * (at(h) - at(-h)) - (at(2.0 * h) - at(-2.0 * h))) / (12.0 * h);
+            let w = s.c_nb() * dot;
+            let fd = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+            let analytic = s.body_rate(rates[0], rates[1], rates[2]);
+            assert!(
+                (fd - analytic).norm() < 1e-10 * analytic.norm(),
+                "I {i} A {a} T {t}: {fd} vs {analytic}"
+            );
+        }
+    }
+
+    #[test]
+    fn nearby_sines_and_cosines_agree_with_the_full_ones() {
+        let mut worst = 0.0f64;
+        for base in [0.3, 0.61, 1.2, 2.9, -2.0, 3.14159] {
+            let (s, c) = f64::sin_cos(base);
+            for k in -40..=40 {
+                let d = (k as f64 / 40.0).powi(3) * 1.2 * NEAR_LIMIT_RAD;
+                let (sn, cn) = sin_cos_near(s, c, base, base + d);
+                let (se, ce) = (base + d).sin_cos();
+                worst = worst.max((sn - se).abs()).max((cn - ce).abs());
+            }
+            assert_eq!(sin_cos_near(s, c, base, base), (s, c));
+        }
+        assert!(worst < 4e-16, "{worst:e}");
+        let a = SurveyAngles::from_degrees(33.0, 150.0, 20.0);
+        let b = SurveyAngles::new(a.inclination + 1e-6, a.azimuth, a.toolface - 3e-5);
+        let near = AngleTrig::of(&a).near(&a, &b);
+        let full = AngleTrig::of(&b);
+        assert!((near.c_nb() - full.c_nb()).abs().max() < 1e-15);
+        assert_eq!((near.sa, near.ca), (full.sa, full.ca));
+    }
+
+    #[test]
+    fn wraps_equal_rem_euclid_bit_for_bit() {
+        let reference = |a: f64| {
+            let w = a.rem_euclid(TAU);
+            if w >= TAU {
+                0.0
+            } else {
+                w
+            }
+        };
+        for k in -2000..=2000 {
+            for a in [
+                k as f64 * 0.00731,
+                k as f64 * PI / 1000.0,
+                -(k as f64) * 1e-19,
+            ] {
+                assert_eq!(wrap_2pi(a).to_bits(), reference(a).to_bits(), "{a}");
+            }
+        }
+        for a in [
+            0.0,
+            -0.0,
+            TAU,
+            -TAU,
+            PI,
+            -PI,
+            TAU - 1e-16,
+            -1e-300,
+            7.0 * TAU + 0.1,
+        ] {
+            assert_eq!(wrap_2pi(a).to_bits(), reference(a).to_bits(), "{a}");
+        }
     }
 
     #[test]

@@ -46,7 +46,11 @@ pub fn gravity(latitude: f64, height: f64) -> f64 {
 
 /// `∂g/∂h` of [`gravity`] (s⁻²): about −3.09e-6, the vertical channel's unstable feedback.
 pub fn gravity_height_gradient(latitude: f64, height: f64) -> f64 {
-    let s2 = latitude.sin().powi(2);
+    gravity_gradient_at(latitude.sin().powi(2), height)
+}
+
+/// [`gravity_height_gradient`] from `sin² L`.
+fn gravity_gradient_at(s2: f64, height: f64) -> f64 {
     let g0 = GAMMA_E * (1.0 + SOMIGLIANA_K * s2) / (1.0 - E2 * s2).sqrt();
     g0 * (-2.0 * (1.0 + F + M_RATIO - 2.0 * F * s2) / A + 6.0 * height / (A * A))
 }
@@ -89,6 +93,11 @@ pub struct Local {
 impl Local {
     pub fn at(latitude: f64, height: f64) -> Self {
         let (sin_lat, cos_lat) = latitude.sin_cos();
+        Self::with_trig(sin_lat, cos_lat, height)
+    }
+
+    /// [`Local::at`] from the latitude's sine and cosine.
+    pub fn with_trig(sin_lat: f64, cos_lat: f64, height: f64) -> Self {
         let s2 = sin_lat * sin_lat;
         let w2 = 1.0 - E2 * s2;
         let w = w2.sqrt();
@@ -101,6 +110,11 @@ impl Local {
             g: GAMMA_E * (1.0 + SOMIGLIANA_K * s2) / w
                 * (1.0 - 2.0 * (1.0 + F + M_RATIO - 2.0 * F * s2) * r + 3.0 * r * r),
         }
+    }
+
+    /// `∂g/∂h` at this point's latitude and the given height ([`gravity_height_gradient`]).
+    pub fn gravity_height_gradient(&self, height: f64) -> f64 {
+        gravity_gradient_at(self.sin_lat * self.sin_lat, height)
     }
 
     pub fn earth_rate(&self) -> Vector3<f64> {
@@ -188,6 +202,7 @@ mod tests {
         assert!((loc.rmh - meridian_radius(l) - h).abs() < 1e-8);
         assert!((loc.rnh - prime_vertical_radius(l) - h).abs() < 1e-8);
         assert!((loc.g - gravity(l, h)).abs() < 1e-14);
+        assert!((loc.gravity_height_gradient(h) - gravity_height_gradient(l, h)).abs() < 1e-20);
         let v = Vector3::new(0.3, -0.2, 0.1);
         assert!((loc.transport_rate(&v) - transport_rate_enu(l, h, &v)).norm() < 1e-20);
         let p = Position {

@@ -22,7 +22,9 @@ pub mod turntable;
 pub mod vibration;
 
 use crate::error::{check_positive, check_range, ParamError};
-use crate::nav::angles::{wrap_2pi, wrap_pi, AngleTrig, SurveyAngles};
+use crate::nav::angles::{
+    sin_cos_near, wrap_2pi, wrap_pi, AngleTrig, SurveyAngles, NEAR_LIMIT_RAD,
+};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
@@ -290,6 +292,8 @@ struct Kinematics {
     toolface_rate: f64,
     velocity: Vector3<f64>,
     accel: Vector3<f64>,
+    /// True vertical depth of the drilled path (m), without the vibration's displacement.
+    tvd: f64,
     height: f64,
 }
 
@@ -430,6 +434,7 @@ impl Trajectory {
                 Self::position_rate(&k, &earth::Local::at(self.start.latitude, k.height))
             },
             next_stop: 1,
+            memo: TrigMemo::default(),
         }
     }
 
@@ -454,12 +459,65 @@ impl Trajectory {
     }
 
     fn kinematics(&self, t: f64) -> Kinematics {
+        self.kinematics_memo(t, &mut TrigMemo::default())
+    }
+
+    /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
+    fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
         let depth = self.profile.at(t);
         let (toolface, toolface_rate) = self.toolface(t);
-        let inc = self.inc0 + self.build * depth.md;
-        let azi = self.azi0 + self.turn * depth.md;
-        let angles = SurveyAngles::new(inc, azi, toolface);
-        let trig = AngleTrig::of(&angles);
+        let angles = self.angles(depth.md, toolface);
+        let (si, ci) = memo.inclination.sin_cos(angles.inclination);
+        let (sa, ca) = memo.azimuth.sin_cos(angles.azimuth);
+        let (st, ct) = memo.toolface.sin_cos(angles.toolface);
+        let trig = AngleTrig {
+            si,
+            ci,
+            sa,
+            ca,
+            st,
+            ct,
+        };
+        let tvd = self.tvd(depth.md, memo);
+        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
+    }
+
+    /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
+    /// `end` closes): the angles' sines and cosines and the vertical depth from `end`'s by short
+    /// series in the difference ([`AngleTrig::near`], [`tvd_step`]) instead of new trigonometry.
+    fn kinematics_near(&self, t: f64, end: &Kinematics) -> Kinematics {
+        let depth = self.profile.at(t);
+        let (toolface, toolface_rate) = self.toolface(t);
+        let angles = self.angles(depth.md, toolface);
+        let trig = end.trig.near(&end.angles, &angles);
+        let tvd = end.tvd
+            + tvd_step(
+                end.angles.inclination,
+                end.trig.si,
+                end.trig.ci,
+                self.build,
+                depth.md - end.depth.md,
+            );
+        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
+    }
+
+    fn angles(&self, md: f64, toolface: f64) -> SurveyAngles {
+        SurveyAngles::new(
+            self.inc0 + self.build * md,
+            self.azi0 + self.turn * md,
+            toolface,
+        )
+    }
+
+    fn kinematics_from(
+        &self,
+        t: f64,
+        depth: DepthState,
+        angles: SurveyAngles,
+        trig: AngleTrig,
+        toolface_rate: f64,
+        tvd: f64,
+    ) -> Kinematics {
         let AngleTrig { si, ci, sa, ca, .. } = trig;
         let u = trig.hole_direction_enu();
         let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
@@ -471,11 +529,19 @@ impl Trajectory {
             toolface_rate,
             velocity: depth.speed * u,
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
-            height: self.start.height - self.tvd(depth.md),
+            tvd,
+            height: self.start.height - tvd,
         };
         if let Some(vib) = &self.vibration {
             let v = self.profile.speed;
-            let frame = HoleFrame::new(inc, azi, self.build, self.turn, depth.speed, depth.accel);
+            let frame = HoleFrame::new(
+                angles.inclination,
+                angles.azimuth,
+                self.build,
+                self.turn,
+                depth.speed,
+                depth.accel,
+            );
             let s = [depth.speed / v, depth.accel / v, depth.jerk / v];
             let d = vib.at(t, s, &frame);
             k.velocity += d.velocity;
@@ -486,14 +552,14 @@ impl Trajectory {
     }
 
     /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.
-    fn tvd(&self, md: f64) -> f64 {
+    fn tvd(&self, md: f64, memo: &mut TrigMemo) -> f64 {
         let x = 0.5 * self.build * md;
         let sinc = if x.abs() < 1e-4 {
             1.0 - x * x / 6.0
         } else {
-            x.sin() / x
+            memo.half_build.sin_cos(x).0 / x
         };
-        md * (self.inc0 + x).cos() * sinc
+        md * memo.mid_inclination.sin_cos(self.inc0 + x).1 * sinc
     }
 
     /// `(L̇, λ̇)` for the kinematics `k` with the Earth quantities `loc` at its point.
@@ -538,10 +604,76 @@ impl Trajectory {
     }
 }
 
+/// `∫₀^Δ cos(I + b s) ds`: the vertical depth drilled over `Δ` (m) of measured depth from the
+/// inclination `I` (with its sine and cosine) at the build rate `b` (rad/m). For a short step
+/// (`|bΔ|` below [`NEAR_LIMIT_RAD`]) `Δ(cos I sinc(bΔ) − sin I (1 − cos bΔ)/(bΔ))` by series,
+/// with no cancellation between two nearly equal depths (and none as `b → 0`).
+fn tvd_step(inclination: f64, sin_i: f64, cos_i: f64, build: f64, step: f64) -> f64 {
+    let d = build * step;
+    if d.abs() >= NEAR_LIMIT_RAD {
+        return ((inclination + d).sin() - sin_i) / build;
+    }
+    let d2 = d * d;
+    let sinc = 1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)));
+    let one_minus_cos_over_d =
+        0.5 * d * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+    step * (cos_i * sinc - sin_i * one_minus_cos_over_d)
+}
+
 /// Iterator over a [`Trajectory`]'s epochs; carries latitude and longitude between samples.
 pub struct Epochs<'a> {
     trajectory: &'a Trajectory,
     cursor: EpochCursor,
+}
+
+/// The sine and cosine of the last angle asked for. A sample's end often has the angles of the
+/// one before (a well that does not turn keeps its azimuth and toolface, a stop all of them,
+/// and each interval starts at the last one's latitude). Keyed on the angle's bits, so it gives
+/// exactly what `sin_cos` gives: it is not saved with a cursor (it refills itself) and takes no
+/// part in a cursor's equality.
+#[derive(Debug, Clone, Copy)]
+struct SinCosMemo {
+    angle: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl Default for SinCosMemo {
+    fn default() -> Self {
+        SinCosMemo {
+            angle: f64::NAN,
+            sin: f64::NAN,
+            cos: f64::NAN,
+        }
+    }
+}
+
+impl PartialEq for SinCosMemo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl SinCosMemo {
+    fn sin_cos(&mut self, angle: f64) -> (f64, f64) {
+        if angle.to_bits() != self.angle.to_bits() {
+            (self.sin, self.cos) = angle.sin_cos();
+            self.angle = angle;
+        }
+        (self.sin, self.cos)
+    }
+}
+
+/// The [`SinCosMemo`]s of an interval's end kinematics and latitude.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct TrigMemo {
+    inclination: SinCosMemo,
+    azimuth: SinCosMemo,
+    toolface: SinCosMemo,
+    /// `b·MD/2` and `I₀ + b·MD/2` of [`Trajectory::tvd`].
+    half_build: SinCosMemo,
+    mid_inclination: SinCosMemo,
+    latitude: SinCosMemo,
 }
 
 /// Where an iteration over a trajectory's epochs stands: the next sample index and the latitude
@@ -554,6 +686,8 @@ pub struct EpochCursor {
     /// `(L̇, λ̇)` at the start of the next interval.
     rate_at_start: (f64, f64),
     next_stop: usize,
+    #[serde(skip)]
+    memo: TrigMemo,
 }
 
 impl EpochCursor {
@@ -574,15 +708,20 @@ impl EpochCursor {
 
         // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
         // order in time); within one interval the radii's dependence on latitude is held at the
-        // start value's neighbourhood (it changes the increment by ~1e-20 rad).
+        // start value's neighbourhood (it changes the increment by ~1e-20 rad). The nodes take
+        // their sines and cosines from the interval's end (the angles) and start (the latitude)
+        // by short series: one set of trigonometry per sample instead of four.
         let (l0, n0) = (self.latitude, self.longitude);
         let (rate0, _) = self.rate_at_start;
+        let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
+        let end = tr.kinematics_memo(t1, &mut self.memo);
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
         let (mut dl, mut dn) = (0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
-            let k = tr.kinematics(t0 + x * dt);
-            let loc = earth::Local::at(l0 + rate0 * x * dt, k.height);
+            let k = tr.kinematics_near(t0 + x * dt, &end);
+            let (sin_l, cos_l) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
+            let loc = earth::Local::with_trig(sin_l, cos_l, k.height);
             let (a, b) = Trajectory::position_rate(&k, &loc);
             dl += w * a;
             dn += w * b;
@@ -592,8 +731,9 @@ impl EpochCursor {
         }
         let l1 = l0 + dl * dt;
         let n1 = n0 + dn * dt;
-        let end = tr.kinematics(t1);
-        self.rate_at_start = Trajectory::position_rate(&end, &earth::Local::at(l1, end.height));
+        let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
+        let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
+        self.rate_at_start = Trajectory::position_rate(&end, &loc1);
 
         let mut connection = false;
         let (stop_start, _) = tr.profile.stop_window(self.next_stop);
@@ -704,13 +844,88 @@ mod tests {
     }
 
     #[test]
+    fn node_kinematics_from_the_interval_end_equal_the_full_ones() {
+        let wells = [
+            TrajectoryParams::default(),
+            TrajectoryParams {
+                build_rate_deg_per_30m: 0.0,
+                turn_rate_deg_per_30m: -4.0,
+                toolface_rate_deg_per_s: 30.0,
+                ..Default::default()
+            },
+            TrajectoryParams {
+                start_inclination_deg: 88.0,
+                build_rate_deg_per_30m: -9.0,
+                turn_rate_deg_per_30m: 6.0,
+                toolface_index_deg: 90.0,
+                ..Default::default()
+            },
+        ];
+        for p in wells {
+            let tr = Trajectory::new(p).unwrap();
+            let dt = tr.dt();
+            // Drilling, a ramp, at rest (with an indexing turn in the third well), drilling late.
+            for t1 in [0.01, 150.0, 300.5, 330.0, 4000.37] {
+                let end = tr.kinematics(t1);
+                for x in GAUSS_NODES {
+                    let t = t1 - (1.0 - x) * dt;
+                    let near = tr.kinematics_near(t, &end);
+                    let full = tr.kinematics(t);
+                    let at = format!("{p:?} t {t}");
+                    assert!((near.tvd - full.tvd).abs() < 1e-12, "{at}");
+                    assert!(
+                        (near.trig.c_nb() - full.trig.c_nb()).abs().max() < 1e-15,
+                        "{at}"
+                    );
+                    assert!((near.velocity - full.velocity).norm() < 1e-17, "{at}");
+                    assert!((near.accel - full.accel).norm() < 1e-17, "{at}");
+                }
+            }
+        }
+        // The series step against the closed form over a long step and as b → 0.
+        let (i, b) = (0.4f64, 3.7e-3);
+        let step = 2.0;
+        let closed = ((i + b * step).sin() - i.sin()) / b;
+        assert!((tvd_step(i, i.sin(), i.cos(), b, step) - closed).abs() < 1e-14);
+        assert_eq!(tvd_step(i, i.sin(), i.cos(), 0.0, step), step * i.cos());
+    }
+
+    #[test]
+    fn a_restored_cursor_continues_bit_for_bit() {
+        // The cursor's trigonometry memo is not saved: a restored cursor refills it and must give
+        // exactly the epochs the uninterrupted one gives.
+        let tr = Trajectory::new(TrajectoryParams {
+            toolface_index_deg: 45.0,
+            ..Default::default()
+        })
+        .unwrap();
+        let mut cursor = tr.cursor();
+        for _ in 0..30_050 {
+            cursor.next_epoch(&tr);
+        }
+        // What restoring does to the skipped memo (serde's `Default`), without a text format's
+        // rounding of the saved numbers.
+        let mut restored = EpochCursor {
+            memo: TrigMemo::default(),
+            ..cursor
+        };
+        assert_eq!(restored, cursor);
+        assert!(restored.memo.latitude.angle.is_nan() && !cursor.memo.latitude.angle.is_nan());
+        for _ in 0..6_000 {
+            let a = cursor.next_epoch(&tr).unwrap();
+            let b = restored.next_epoch(&tr).unwrap();
+            assert_eq!(a, b);
+        }
+    }
+
+    #[test]
     fn height_follows_the_closed_form_arc() {
         let tr = Trajectory::new(TrajectoryParams::default()).unwrap();
         let b = tr.build;
         let i0 = tr.inc0;
         let md = 142.0;
         let tvd = ((i0 + b * md).sin() - i0.sin()) / b;
-        assert!((tr.tvd(md) - tvd).abs() < 1e-10);
+        assert!((tr.tvd(md, &mut TrigMemo::default()) - tvd).abs() < 1e-10);
     }
 
     #[test]
