@@ -123,13 +123,13 @@ impl ProcessNoise {
 pub fn navigation_system(nav: &NavState, f_n: &Vector3<f64>) -> (SMatrix<f64, 9, 9>, Matrix3<f64>) {
     let p = &nav.position;
     let v = &nav.velocity;
-    let lat = p.latitude;
-    let (sl, cl) = lat.sin_cos();
+    // The Earth quantities once (one sine and cosine of the latitude for all of them).
+    let loc = earth::Local::at(p.latitude, p.height);
+    let (sl, cl) = (loc.sin_lat, loc.cos_lat);
     let tl = sl / cl;
-    let rmh = earth::meridian_radius(lat) + p.height;
-    let rnh = earth::prime_vertical_radius(lat) + p.height;
-    let w_ie = earth::earth_rate_enu(lat);
-    let w_en = earth::transport_rate_enu(lat, p.height, v);
+    let (rmh, rnh) = (loc.rmh, loc.rnh);
+    let w_ie = loc.earth_rate();
+    let w_en = loc.transport_rate(v);
     let w_in = w_ie + w_en;
     let c_bn = nav.attitude.to_rotation_matrix().into_inner();
     let om = earth::OMEGA;
@@ -181,7 +181,7 @@ pub fn navigation_system(nav: &NavState, f_n: &Vector3<f64>) -> (SMatrix<f64, 9,
         0.0,
     );
     let mut m_g = Matrix3::zeros();
-    m_g[(2, 2)] = -earth::gravity_height_gradient(lat, p.height);
+    m_g[(2, 2)] = -loc.gravity_height_gradient(p.height);
 
     let v_x = v.cross_matrix();
     let mut f = SMatrix::<f64, 9, 9>::zeros();
@@ -278,8 +278,29 @@ impl Transition {
         for (k, r) in noise.gm_rate().into_iter().enumerate() {
             f3[GM - 9 + k] = -r;
         }
+        let f1 = f1 * dt;
+        let c = c_bn * dt;
+        // `B = F₂Δt + ½(F₁Δt F₂Δt + F₂Δt F₃Δt)` on `F₂`'s three blocks (`C`, `−C`, `−C`, see
+        // [`sensor_coupling`]): `F₁F₂` is `F₁`'s velocity columns times `C` and its attitude
+        // columns times `−C` (the products `from_blocks` forms, without their zero terms).
+        let f1_c_vel = f1.fixed_columns::<3>(VEL) * c;
+        let f1_c_att = -(f1.fixed_columns::<3>(ATT) * c);
+        let mut f2 = NavSensor::zeros();
+        f2.fixed_view_mut::<3, 3>(VEL, ACC - 9).copy_from(&c);
+        f2.fixed_view_mut::<3, 3>(ATT, GYR - 9).copy_from(&(-c));
+        f2.fixed_view_mut::<3, 3>(ATT, GM - 9).copy_from(&(-c));
+        let mut f1_f2 = NavSensor::zeros();
+        f1_f2.fixed_columns_mut::<3>(ACC - 9).copy_from(&f1_c_vel);
+        f1_f2.fixed_columns_mut::<3>(GYR - 9).copy_from(&f1_c_att);
+        f1_f2.fixed_columns_mut::<3>(GM - 9).copy_from(&f1_c_att);
+        let f3 = f3 * dt;
+        let f2_f3 = NavSensor::from_fn(|i, j| f2[(i, j)] * f3[j]);
         (
-            Self::from_blocks(&f1, &sensor_coupling(&c_bn), &f3, dt),
+            Transition {
+                a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * f1 * f1,
+                b: f2 + 0.5 * (f1_f2 + f2_f3),
+                d: f3.map(|x| 1.0 + x + 0.5 * x * x),
+            },
             c_bn,
         )
     }
@@ -386,7 +407,13 @@ pub fn discrete_noise(
     let a_driven = phi.a.fixed_columns::<6>(VEL);
     let nav_driven = nav.fixed_view::<6, 6>(VEL, VEL);
     let b_scaled = NavSensor::from_fn(|i, j| phi.b[(i, j)] * sensor[j]);
-    let top_left = (a_driven * nav_driven) * a_driven.transpose() + b_scaled * phi.b.transpose();
+    // With isotropic noise `nav` is diagonal: `A D₁` is a scaling of `A`'s columns.
+    let a_scaled = if noise.is_isotropic() {
+        SMatrix::<f64, 9, 6>::from_fn(|i, j| a_driven[(i, j)] * nav_driven[(j, j)])
+    } else {
+        a_driven * nav_driven
+    };
+    let top_left = a_scaled * a_driven.transpose() + b_scaled * phi.b.transpose();
     let top_right = NavSensor::from_fn(|i, j| b_scaled[(i, j)] * phi.d[j]);
     let q11 = 0.5 * (top_left + nav) * dt;
     DiscreteNoise {
@@ -450,6 +477,10 @@ mod tests {
         let f = system_matrix(&nav, &f_n, &noise);
         let c_bn = nav.attitude.to_rotation_matrix().into_inner();
         let t = Transition::from_system(&f, 0.1);
+        // The engine's block construction equals the one from the dense F.
+        let (at, at_c_bn) = Transition::at(&nav, &f_n, &noise, 0.1);
+        assert!((at.full() - t.full()).abs().max() < 1e-18);
+        assert_eq!(at_c_bn, c_bn);
         // Isotropic (the diagonal path) and per-axis densities (the rotated blocks).
         for (gs, acs) in [([1.0; 3], [1.0; 3]), ([0.8, 1.0, 0.6], [0.45, 0.8, 1.0])] {
             let noise = ProcessNoise {
