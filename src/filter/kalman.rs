@@ -1,7 +1,7 @@
 //! Covariance propagation and the Joseph-form measurement update with an innovation gate.
 
-use super::model::{DiscreteNoise, StateMat, StateVec, Transition, N, SENSOR};
-use nalgebra::{SMatrix, SVector};
+use super::model::{DiscreteNoise, NavSensor, StateMat, StateVec, Transition, N, POS, SENSOR};
+use nalgebra::{Const, Matrix, SMatrix, SVector, Storage};
 
 /// One linearised observation `z = H x + v`, `v ~ N(0, R)`, of the error state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -10,6 +10,57 @@ pub struct Observation<const M: usize> {
     pub z: SVector<f64, M>,
     pub h: SMatrix<f64, M, N>,
     pub r: SMatrix<f64, M, M>,
+}
+
+/// `Φ`'s sensor-coupling block `B` with its structure: the sensor errors reach position only
+/// through velocity, so `B`'s position rows are zero outside the accelerometer-bias columns
+/// ([`crate::filter::model::Transition::at`]). Products with such a `B` leave those zero terms
+/// out (the same sums in the same order: equal to the dense products); any other `B` is
+/// multiplied in full.
+struct SparseB<'a> {
+    b: &'a NavSensor,
+    position_rows_accel_only: bool,
+}
+
+impl<'a> SparseB<'a> {
+    fn of(b: &'a NavSensor) -> Self {
+        SparseB {
+            b,
+            position_rows_accel_only: b
+                .fixed_view::<3, { SENSOR - 3 }>(POS, 3)
+                .iter()
+                .all(|x| *x == 0.0),
+        }
+    }
+
+    /// `B M`.
+    fn times<const C: usize, S: Storage<f64, Const<SENSOR>, Const<C>>>(
+        &self,
+        m: &Matrix<f64, Const<SENSOR>, Const<C>, S>,
+    ) -> SMatrix<f64, 9, C> {
+        if !self.position_rows_accel_only {
+            return self.b * m;
+        }
+        let mut out = SMatrix::<f64, 9, C>::zeros();
+        out.fixed_rows_mut::<3>(POS)
+            .copy_from(&(self.b.fixed_view::<3, 3>(POS, 0) * m.fixed_rows::<3>(0)));
+        out.fixed_rows_mut::<6>(3)
+            .copy_from(&(self.b.fixed_rows::<6>(3) * m));
+        out
+    }
+
+    /// `M Bᵀ`.
+    fn right_times_transpose(&self, m: &SMatrix<f64, 9, SENSOR>) -> SMatrix<f64, 9, 9> {
+        if !self.position_rows_accel_only {
+            return m * self.b.transpose();
+        }
+        let mut out = SMatrix::<f64, 9, 9>::zeros();
+        out.fixed_columns_mut::<3>(POS)
+            .copy_from(&(m.fixed_columns::<3>(0) * self.b.fixed_view::<3, 3>(POS, 0).transpose()));
+        out.fixed_columns_mut::<6>(3)
+            .copy_from(&(m * self.b.fixed_rows::<6>(3).transpose()));
+        out
+    }
 }
 
 /// What an update did.
@@ -51,9 +102,10 @@ impl Kalman {
         let p22 = p.fixed_view::<SENSOR, SENSOR>(9, 9);
         let p1c = p.fixed_view::<9, { N - C }>(0, C);
         let p2c = p.fixed_view::<SENSOR, { N - C }>(9, C);
-        let m1 = phi.a * p11 + phi.b * p21;
-        let m2 = phi.a * p12 + phi.b * p22;
-        let tl = m1 * phi.a.transpose() + m2 * phi.b.transpose() + q.nav;
+        let b = SparseB::of(&phi.b);
+        let m1 = phi.a * p11 + b.times(&p21);
+        let m2 = phi.a * p12 + b.times(&p22);
+        let tl = m1 * phi.a.transpose() + b.right_times_transpose(&m2) + q.nav;
         let d = phi.d.fixed_rows::<SENSOR>(0);
         let tr =
             SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| m2[(i, j)] * d[j] + q.nav_sensor[(i, j)]);
@@ -65,7 +117,7 @@ impl Kalman {
                 x
             }
         });
-        let nc = phi.a * p1c + phi.b * p2c;
+        let nc = phi.a * p1c + b.times(&p2c);
         let sc = SMatrix::<f64, SENSOR, { N - C }>::from_fn(|i, j| d[i] * p2c[(i, j)]);
         let p = &mut self.p;
         p.fixed_view_mut::<9, 9>(0, 0)
@@ -197,7 +249,7 @@ mod tests {
                 1.0
             }
         });
-        let phi = Transition { a, b, d };
+        let mut phi = Transition { a, b, d };
         let l = StateMat::from_fn(|i, j| {
             if j <= i {
                 ((i * 3 + j) % 7) as f64 * 0.1 + 0.5
@@ -217,5 +269,19 @@ mod tests {
         let mut blocks = Kalman::new(p0);
         blocks.predict_blocks(&phi, &q);
         assert!((dense.p - blocks.p).abs().max() < 1e-12 * dense.p.abs().max());
+        // B shaped as the error model makes it (position rows only in the accelerometer-bias
+        // columns): the products that leave its zero blocks out give the dense result exactly.
+        phi.b.fixed_view_mut::<3, { SENSOR - 3 }>(POS, 3).fill(0.0);
+        assert!(SparseB::of(&phi.b).position_rows_accel_only);
+        let mut dense = Kalman::new(p0);
+        dense.predict(&phi.full(), &qd);
+        let mut blocks = Kalman::new(p0);
+        blocks.predict_blocks(&phi, &q);
+        assert!((dense.p - blocks.p).abs().max() < 1e-12 * dense.p.abs().max());
+        let m = SMatrix::<f64, SENSOR, 5>::from_fn(|i, j| (i * 5 + j) as f64 * 0.37 - 4.0);
+        let sparse = SparseB::of(&phi.b);
+        assert_eq!(sparse.times(&m), phi.b * m);
+        let m2 = SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| (i * 3 + j * 7) as f64 * 0.11 - 2.0);
+        assert_eq!(sparse.right_times_transpose(&m2), m2 * phi.b.transpose());
     }
 }
