@@ -181,8 +181,26 @@ impl Kalman {
         // P − K Uᵀ − U Kᵀ + K S Kᵀ = P − K Uᵀ + (K S − U) Kᵀ, two rank-M products instead of the
         // factored form's four (the second term is what rounding leaves of the optimal gain).
         let w = k * s - ph_t;
-        let p = self.p - k * ph_t.transpose() + w * k.transpose();
-        self.p = 0.5 * (p + p.transpose());
+        // In place, each pair (i, j) from both of its entries: the same sums, in the same order,
+        // as `½(p + pᵀ)` of the full `p = P − K Uᵀ + W Kᵀ`, without its three 21 × 21 temporaries.
+        let entry = |p: &StateMat, i: usize, j: usize| {
+            let mut ku = k[(i, 0)] * ph_t[(j, 0)];
+            let mut wk = w[(i, 0)] * k[(j, 0)];
+            for m in 1..M {
+                ku += k[(i, m)] * ph_t[(j, m)];
+                wk += w[(i, m)] * k[(j, m)];
+            }
+            (p[(i, j)] - ku) + wk
+        };
+        for j in 0..N {
+            for i in 0..j {
+                let v = 0.5 * (entry(&self.p, i, j) + entry(&self.p, j, i));
+                self.p[(i, j)] = v;
+                self.p[(j, i)] = v;
+            }
+            let v = entry(&self.p, j, j);
+            self.p[(j, j)] = 0.5 * (v + v);
+        }
         (
             UpdateOutcome {
                 nis,
