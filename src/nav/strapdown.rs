@@ -20,6 +20,7 @@
 //!   `(g^n − (2ω_ie^n + ω_en^n) × v^n) dt` at the mid-point;
 //! * position: mid-point rule with the mean of the old and new velocity.
 
+use super::angles::sin_cos_near;
 use super::earth::{self, Position};
 use crate::sensor::ImuSample;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -83,10 +84,15 @@ impl Strapdown {
         let vel_mid = s.velocity + 0.5 * prev_dv_enu;
         let start = earth::Local::at(s.position.latitude, s.position.height);
         let half_step = start.position_rate(&vel_mid) * (0.5 * dt);
-        let mid = earth::Local::at(
+        // The mid-point latitude is within ~1e-10 rad of the start's: its sine and cosine from
+        // the start's by short series.
+        let (sin_mid, cos_mid) = sin_cos_near(
+            start.sin_lat,
+            start.cos_lat,
+            s.position.latitude,
             s.position.latitude + half_step.x,
-            s.position.height + half_step.z,
         );
+        let mid = earth::Local::with_trig(sin_mid, cos_mid, s.position.height + half_step.z);
         let w_ie = mid.earth_rate();
         let w_en = mid.transport_rate(&vel_mid);
         let zeta = (w_ie + w_en) * dt;
