@@ -153,9 +153,15 @@ pub struct AngleTrig {
 
 impl AngleTrig {
     pub fn of(angles: &SurveyAngles) -> Self {
-        let (si, ci) = angles.inclination.sin_cos();
-        let (sa, ca) = angles.azimuth.sin_cos();
-        let (st, ct) = angles.toolface.sin_cos();
+        Self::from_sin_cos(
+            angles.inclination.sin_cos(),
+            angles.azimuth.sin_cos(),
+            angles.toolface.sin_cos(),
+        )
+    }
+
+    /// From the `(sin, cos)` pairs of the inclination, azimuth and toolface.
+    pub fn from_sin_cos((si, ci): (f64, f64), (sa, ca): (f64, f64), (st, ct): (f64, f64)) -> Self {
         AngleTrig {
             si,
             ci,
@@ -214,17 +220,11 @@ impl AngleTrig {
     /// with the difference's sine and `cos − 1` by short series (within an ulp or two of
     /// [`AngleTrig::of`]); a difference of [`NEAR_LIMIT_RAD`] or more is taken in full.
     pub fn near(&self, base: &SurveyAngles, to: &SurveyAngles) -> AngleTrig {
-        let (si, ci) = sin_cos_near(self.si, self.ci, base.inclination, to.inclination);
-        let (sa, ca) = sin_cos_near(self.sa, self.ca, base.azimuth, to.azimuth);
-        let (st, ct) = sin_cos_near(self.st, self.ct, base.toolface, to.toolface);
-        AngleTrig {
-            si,
-            ci,
-            sa,
-            ca,
-            st,
-            ct,
-        }
+        Self::from_sin_cos(
+            sin_cos_near(self.si, self.ci, base.inclination, to.inclination),
+            sin_cos_near(self.sa, self.ca, base.azimuth, to.azimuth),
+            sin_cos_near(self.st, self.ct, base.toolface, to.toolface),
+        )
     }
 }
 
@@ -414,32 +414,6 @@ mod tests {
 
     #[test]
     fn body_rate_matches_finite_differences_of_the_matrix() {
-        let s = SurveyAngles::from_degrees(33.0, 210.0, -70.0);
-        let rates = [1.3e-2, -0.7e-2, 2.1e-2];
-        let h = 1e-3;
-        let at = |k: f64| {
-            SurveyAngles::new(
-                s.inclination + rates[0] * k,
-                s.azimuth + rates[1] * k,
-                s.toolface + rates[2] * k,
-            )
-            .c_bn()
-        };
-        let c_bn_dot = (at(h) - at(-h)) / (2.0 * h);
-        let w = s.c_nb() * c_bn_dot;
-        let fd = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
-        let analytic = s.body_rate(rates[0], rates[1], rates[2]);
-        assert!(
-            (fd - analytic).norm() < 1e-8 * analytic.norm(),
-            "{fd} vs {analytic}"
-        );
-        // Toolface rate alone spins the tool about its own axis.
-        let spin = s.body_rate(0.0, 0.0, 1.0);
-        assert!(close(&spin, &Vector3::new(0.0, 1.0, 0.0), 1e-15));
-    }
-
-    #[test]
-    fn body_rate_closed_form_matches_finite_differences_at_many_attitudes() {
         let rates = [0.8e-2, -1.1e-2, 0.4e-2];
         // Angle steps of ~1e-4 rad: truncation (fourth order) and rounding both near 1e-14.
         let h = 1e-2;
@@ -469,6 +443,9 @@ mod tests {
                 (fd - analytic).norm() < 1e-10 * analytic.norm(),
                 "I {i} A {a} T {t}: {fd} vs {analytic}"
             );
+            // Toolface rate alone spins the tool about its own axis.
+            let spin = s.body_rate(0.0, 0.0, 1.0);
+            assert!(close(&spin, &Vector3::new(0.0, 1.0, 0.0), 1e-15));
         }
     }
 

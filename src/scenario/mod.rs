@@ -17,20 +17,22 @@
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
 //! the same rule.
 
+mod kinematics;
 pub mod profile;
+#[cfg(test)]
+mod tests;
 pub mod turntable;
 pub mod vibration;
 
 use crate::error::{check_positive, check_range, ParamError};
-use crate::nav::angles::{
-    sin_cos_near, wrap_2pi, wrap_pi, AngleTrig, SurveyAngles, NEAR_LIMIT_RAD,
-};
+use crate::nav::angles::{sin_cos_near, wrap_2pi, wrap_pi, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
+use kinematics::{Kinematics, TrigMemo};
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
+use vibration::Vibration;
 pub use vibration::VibrationParams;
-use vibration::{HoleFrame, Vibration};
 
 /// Everything that shapes a generated well. Units are in the names; [`Default`] is the
 /// paper's standard trajectory.
@@ -282,21 +284,6 @@ pub struct Trajectory {
     vibration: Option<Vibration>,
 }
 
-/// Continuous-time kinematics at one instant (all but latitude and longitude).
-struct Kinematics {
-    depth: DepthState,
-    angles: SurveyAngles,
-    /// Their sines and cosines (taken once per instant).
-    trig: AngleTrig,
-    /// rad/s.
-    toolface_rate: f64,
-    velocity: Vector3<f64>,
-    accel: Vector3<f64>,
-    /// True vertical depth of the drilled path (m), without the vibration's displacement.
-    tvd: f64,
-    height: f64,
-}
-
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
 const GAUSS_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
 
@@ -438,151 +425,6 @@ impl Trajectory {
         }
     }
 
-    /// Toolface (rad, unwrapped) and its rate (rad/s) at `t`: the string rotation plus the
-    /// indexing turns completed so far and the one in progress.
-    fn toolface(&self, t: f64) -> (f64, f64) {
-        let mut angle = self.tool0 + self.tool_rate * t;
-        let mut rate = self.tool_rate;
-        if self.tool_index != 0.0 {
-            let p = &self.profile;
-            let period = p.cycle();
-            let cycle = (t / period).floor();
-            // The stop of this cycle is centred at move + stop/2 into it.
-            let start = p.move_duration() + 0.5 * p.stop - 0.5 * self.tool_index_duration;
-            let x = ((t - cycle * period - start) / self.tool_index_duration).clamp(0.0, 1.0);
-            angle += self.tool_index * (cycle + profile::smoothstep(x));
-            if x > 0.0 && x < 1.0 {
-                rate += self.tool_index * profile::smoothstep_rate(x) / self.tool_index_duration;
-            }
-        }
-        (angle, rate)
-    }
-
-    fn kinematics(&self, t: f64) -> Kinematics {
-        self.kinematics_memo(t, &mut TrigMemo::default())
-    }
-
-    /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
-    fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
-        let depth = self.profile.at(t);
-        let (toolface, toolface_rate) = self.toolface(t);
-        let angles = self.angles(depth.md, toolface);
-        let (si, ci) = memo.inclination.sin_cos(angles.inclination);
-        let (sa, ca) = memo.azimuth.sin_cos(angles.azimuth);
-        let (st, ct) = memo.toolface.sin_cos(angles.toolface);
-        let trig = AngleTrig {
-            si,
-            ci,
-            sa,
-            ca,
-            st,
-            ct,
-        };
-        let tvd = self.tvd(depth.md, memo);
-        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
-    }
-
-    /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
-    /// `end` closes): the angles' sines and cosines and the vertical depth from `end`'s by short
-    /// series in the difference ([`AngleTrig::near`], [`tvd_step`]) instead of new trigonometry.
-    fn kinematics_near(&self, t: f64, end: &Kinematics) -> Kinematics {
-        let depth = self.profile.at(t);
-        let (toolface, toolface_rate) = self.toolface(t);
-        let angles = self.angles(depth.md, toolface);
-        let trig = end.trig.near(&end.angles, &angles);
-        let tvd = end.tvd
-            + tvd_step(
-                end.angles.inclination,
-                end.trig.si,
-                end.trig.ci,
-                self.build,
-                depth.md - end.depth.md,
-            );
-        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
-    }
-
-    fn angles(&self, md: f64, toolface: f64) -> SurveyAngles {
-        SurveyAngles::new(
-            self.inc0 + self.build * md,
-            self.azi0 + self.turn * md,
-            toolface,
-        )
-    }
-
-    fn kinematics_from(
-        &self,
-        t: f64,
-        depth: DepthState,
-        angles: SurveyAngles,
-        trig: AngleTrig,
-        toolface_rate: f64,
-        tvd: f64,
-    ) -> Kinematics {
-        let AngleTrig { si, ci, sa, ca, .. } = trig;
-        let u = trig.hole_direction_enu();
-        let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
-            + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
-        let mut k = Kinematics {
-            depth,
-            angles,
-            trig,
-            toolface_rate,
-            velocity: depth.speed * u,
-            accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
-            tvd,
-            height: self.start.height - tvd,
-        };
-        if let Some(vib) = &self.vibration {
-            let v = self.profile.speed;
-            let frame = HoleFrame::new(
-                angles.inclination,
-                angles.azimuth,
-                self.build,
-                self.turn,
-                depth.speed,
-                depth.accel,
-            );
-            let s = [depth.speed / v, depth.accel / v, depth.jerk / v];
-            let d = vib.at(t, s, &frame);
-            k.velocity += d.velocity;
-            k.accel += d.accel;
-            k.height += d.displacement.z;
-        }
-        k
-    }
-
-    /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.
-    fn tvd(&self, md: f64, memo: &mut TrigMemo) -> f64 {
-        let x = 0.5 * self.build * md;
-        let sinc = if x.abs() < 1e-4 {
-            1.0 - x * x / 6.0
-        } else {
-            memo.half_build.sin_cos(x).0 / x
-        };
-        md * memo.mid_inclination.sin_cos(self.inc0 + x).1 * sinc
-    }
-
-    /// `(L̇, λ̇)` for the kinematics `k` with the Earth quantities `loc` at its point.
-    fn position_rate(k: &Kinematics, loc: &earth::Local) -> (f64, f64) {
-        let r = loc.position_rate(&k.velocity);
-        (r.x, r.y)
-    }
-
-    /// Body angular rate `ω_ib^b` and specific force `f^b` for the kinematics `k` with the Earth
-    /// quantities `loc` at its point.
-    fn sensors(&self, k: &Kinematics, loc: &earth::Local) -> (Vector3<f64>, Vector3<f64>) {
-        let w_ie = loc.earth_rate();
-        let w_en = loc.transport_rate(&k.velocity);
-        let gravity = Vector3::new(0.0, 0.0, -loc.g);
-        let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
-        let c_nb = k.trig.c_nb();
-        let speed = k.depth.speed;
-        let w_nb = k
-            .trig
-            .body_rate(self.build * speed, self.turn * speed, k.toolface_rate);
-        (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
-    }
-
     fn truth(k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
         TruthSample {
             time: t,
@@ -604,76 +446,10 @@ impl Trajectory {
     }
 }
 
-/// `∫₀^Δ cos(I + b s) ds`: the vertical depth drilled over `Δ` (m) of measured depth from the
-/// inclination `I` (with its sine and cosine) at the build rate `b` (rad/m). For a short step
-/// (`|bΔ|` below [`NEAR_LIMIT_RAD`]) `Δ(cos I sinc(bΔ) − sin I (1 − cos bΔ)/(bΔ))` by series,
-/// with no cancellation between two nearly equal depths (and none as `b → 0`).
-fn tvd_step(inclination: f64, sin_i: f64, cos_i: f64, build: f64, step: f64) -> f64 {
-    let d = build * step;
-    if d.abs() >= NEAR_LIMIT_RAD {
-        return ((inclination + d).sin() - sin_i) / build;
-    }
-    let d2 = d * d;
-    let sinc = 1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)));
-    let one_minus_cos_over_d =
-        0.5 * d * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-    step * (cos_i * sinc - sin_i * one_minus_cos_over_d)
-}
-
 /// Iterator over a [`Trajectory`]'s epochs; carries latitude and longitude between samples.
 pub struct Epochs<'a> {
     trajectory: &'a Trajectory,
     cursor: EpochCursor,
-}
-
-/// The sine and cosine of the last angle asked for. A sample's end often has the angles of the
-/// one before (a well that does not turn keeps its azimuth and toolface, a stop all of them,
-/// and each interval starts at the last one's latitude). Keyed on the angle's bits, so it gives
-/// exactly what `sin_cos` gives: it is not saved with a cursor (it refills itself) and takes no
-/// part in a cursor's equality.
-#[derive(Debug, Clone, Copy)]
-struct SinCosMemo {
-    angle: f64,
-    sin: f64,
-    cos: f64,
-}
-
-impl Default for SinCosMemo {
-    fn default() -> Self {
-        SinCosMemo {
-            angle: f64::NAN,
-            sin: f64::NAN,
-            cos: f64::NAN,
-        }
-    }
-}
-
-impl PartialEq for SinCosMemo {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
-
-impl SinCosMemo {
-    fn sin_cos(&mut self, angle: f64) -> (f64, f64) {
-        if angle.to_bits() != self.angle.to_bits() {
-            (self.sin, self.cos) = angle.sin_cos();
-            self.angle = angle;
-        }
-        (self.sin, self.cos)
-    }
-}
-
-/// The [`SinCosMemo`]s of an interval's end kinematics and latitude.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-struct TrigMemo {
-    inclination: SinCosMemo,
-    azimuth: SinCosMemo,
-    toolface: SinCosMemo,
-    /// `b·MD/2` and `I₀ + b·MD/2` of [`Trajectory::tvd`].
-    half_build: SinCosMemo,
-    mid_inclination: SinCosMemo,
-    latitude: SinCosMemo,
 }
 
 /// Where an iteration over a trajectory's epochs stands: the next sample index and the latitude
@@ -765,227 +541,5 @@ impl Iterator for Epochs<'_> {
     fn size_hint(&self) -> (usize, Option<usize>) {
         let left = self.trajectory.samples - self.cursor.k;
         (left, Some(left))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::nav::angles::angle_difference;
-
-    #[test]
-    fn standard_trajectory_matches_the_papers_description() {
-        let tr = Trajectory::new(TrajectoryParams::default()).unwrap();
-        assert_eq!(tr.len(), 510_000);
-        let conns = tr.connections();
-        assert_eq!(conns.len(), 14);
-        assert!((conns[0].time - 301.0).abs() < 1e-9 && conns[0].md == 10.0);
-        let mut last = tr.initial();
-        let mut stopped = 0usize;
-        let mut flagged = 0usize;
-        for e in tr.epochs() {
-            if !e.truth.moving {
-                stopped += 1;
-            }
-            if e.truth.connection {
-                flagged += 1;
-                assert!(!e.truth.moving);
-                assert!((e.truth.md / 10.0 - (e.truth.md / 10.0).round()).abs() < 1e-12);
-            }
-            last = e.truth;
-        }
-        assert_eq!(flagged, 14);
-        // 14 stops at exactly zero speed from 301 s to 359 s inclusive (5801 samples; the ramps take the rest of each minute).
-        assert_eq!(stopped, 14 * 5801);
-        assert!((last.md - 142.0).abs() < 1e-9);
-        let [inc, azi, tool] = last.angles.to_degrees();
-        assert!((inc - 50.0).abs() < 1e-9 && (azi - 180.0).abs() < 1e-12 && tool.abs() < 1e-12);
-    }
-
-    #[test]
-    fn toolface_indexing_turns_once_per_stop_and_only_at_rest() {
-        let tr = Trajectory::new(TrajectoryParams {
-            toolface_index_deg: 90.0,
-            toolface_index_duration_s: 20.0,
-            ..Default::default()
-        })
-        .unwrap();
-        let mut turned_while_moving = false;
-        let mut after_stop = Vec::new();
-        let mut last = tr.initial();
-        for e in tr.epochs() {
-            let dtool = angle_difference(e.truth.angles.toolface, last.angles.toolface);
-            if e.truth.moving && dtool != 0.0 {
-                turned_while_moving = true;
-            }
-            if e.truth.moving && !last.moving {
-                after_stop.push(e.truth.angles.toolface.to_degrees());
-            }
-            last = e.truth;
-        }
-        assert!(!turned_while_moving);
-        assert_eq!(after_stop.len(), 14);
-        for (k, t) in after_stop.iter().enumerate() {
-            let expected = wrap_pi((90.0 * (k + 1) as f64).to_radians()).to_degrees();
-            assert!(
-                (t - expected).abs() < 1e-9,
-                "stop {}: {t} vs {expected}",
-                k + 1
-            );
-        }
-        // A turn longer than the zero-speed part of a stop is refused by name.
-        let e = Trajectory::new(TrajectoryParams {
-            toolface_index_deg: 90.0,
-            toolface_index_duration_s: 59.0,
-            ..Default::default()
-        })
-        .unwrap_err();
-        assert_eq!(e.name, "toolface_index_duration_s", "{e}");
-    }
-
-    #[test]
-    fn node_kinematics_from_the_interval_end_equal_the_full_ones() {
-        let wells = [
-            TrajectoryParams::default(),
-            TrajectoryParams {
-                build_rate_deg_per_30m: 0.0,
-                turn_rate_deg_per_30m: -4.0,
-                toolface_rate_deg_per_s: 30.0,
-                ..Default::default()
-            },
-            TrajectoryParams {
-                start_inclination_deg: 88.0,
-                build_rate_deg_per_30m: -9.0,
-                turn_rate_deg_per_30m: 6.0,
-                toolface_index_deg: 90.0,
-                ..Default::default()
-            },
-        ];
-        for p in wells {
-            let tr = Trajectory::new(p).unwrap();
-            let dt = tr.dt();
-            // Drilling, a ramp, at rest (with an indexing turn in the third well), drilling late.
-            for t1 in [0.01, 150.0, 300.5, 330.0, 4000.37] {
-                let end = tr.kinematics(t1);
-                for x in GAUSS_NODES {
-                    let t = t1 - (1.0 - x) * dt;
-                    let near = tr.kinematics_near(t, &end);
-                    let full = tr.kinematics(t);
-                    let at = format!("{p:?} t {t}");
-                    assert!((near.tvd - full.tvd).abs() < 1e-12, "{at}");
-                    assert!(
-                        (near.trig.c_nb() - full.trig.c_nb()).abs().max() < 1e-15,
-                        "{at}"
-                    );
-                    assert!((near.velocity - full.velocity).norm() < 1e-17, "{at}");
-                    assert!((near.accel - full.accel).norm() < 1e-17, "{at}");
-                }
-            }
-        }
-        // The series step against the closed form over a long step and as b → 0.
-        let (i, b) = (0.4f64, 3.7e-3);
-        let step = 2.0;
-        let closed = ((i + b * step).sin() - i.sin()) / b;
-        assert!((tvd_step(i, i.sin(), i.cos(), b, step) - closed).abs() < 1e-14);
-        assert_eq!(tvd_step(i, i.sin(), i.cos(), 0.0, step), step * i.cos());
-    }
-
-    #[test]
-    fn a_restored_cursor_continues_bit_for_bit() {
-        // The cursor's trigonometry memo is not saved: a restored cursor refills it and must give
-        // exactly the epochs the uninterrupted one gives.
-        let tr = Trajectory::new(TrajectoryParams {
-            toolface_index_deg: 45.0,
-            ..Default::default()
-        })
-        .unwrap();
-        let mut cursor = tr.cursor();
-        for _ in 0..30_050 {
-            cursor.next_epoch(&tr);
-        }
-        // What restoring does to the skipped memo (serde's `Default`), without a text format's
-        // rounding of the saved numbers.
-        let mut restored = EpochCursor {
-            memo: TrigMemo::default(),
-            ..cursor
-        };
-        assert_eq!(restored, cursor);
-        assert!(restored.memo.latitude.angle.is_nan() && !cursor.memo.latitude.angle.is_nan());
-        for _ in 0..6_000 {
-            let a = cursor.next_epoch(&tr).unwrap();
-            let b = restored.next_epoch(&tr).unwrap();
-            assert_eq!(a, b);
-        }
-    }
-
-    #[test]
-    fn height_follows_the_closed_form_arc() {
-        let tr = Trajectory::new(TrajectoryParams::default()).unwrap();
-        let b = tr.build;
-        let i0 = tr.inc0;
-        let md = 142.0;
-        let tvd = ((i0 + b * md).sin() - i0.sin()) / b;
-        assert!((tr.tvd(md, &mut TrigMemo::default()) - tvd).abs() < 1e-10);
-    }
-
-    #[test]
-    fn bad_parameters_name_the_parameter_and_range() {
-        let cases: Vec<(&str, TrajectoryParams)> = vec![
-            (
-                "speed_m_per_min",
-                TrajectoryParams {
-                    speed_m_per_min: -1.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "sample_rate_hz",
-                TrajectoryParams {
-                    sample_rate_hz: 0.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "start_latitude_deg",
-                TrajectoryParams {
-                    start_latitude_deg: f64::NAN,
-                    ..Default::default()
-                },
-            ),
-            (
-                "start_inclination_deg",
-                TrajectoryParams {
-                    start_inclination_deg: 181.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "duration_s",
-                TrajectoryParams {
-                    duration_s: f64::INFINITY,
-                    ..Default::default()
-                },
-            ),
-            (
-                "ramp_duration_s",
-                TrajectoryParams {
-                    ramp_duration_s: 0.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "build_rate_deg_per_30m",
-                TrajectoryParams {
-                    start_inclination_deg: 170.0,
-                    build_rate_deg_per_30m: 10.0,
-                    ..Default::default()
-                },
-            ),
-        ];
-        for (name, p) in cases {
-            let e = Trajectory::new(p).unwrap_err();
-            assert_eq!(e.name, name, "{e}");
-            assert!(e.to_string().contains("accepted"), "{e}");
-        }
     }
 }

@@ -1,0 +1,236 @@
+//! The trajectory's kinematics at one instant: the profile's depth, the angles and their
+//! sines and cosines, velocity, acceleration and height, and the sensor outputs they imply
+//! (the module docs of [`super`]).
+
+use super::profile::{self, DepthState};
+use super::vibration::HoleFrame;
+use super::Trajectory;
+use crate::nav::angles::{AngleTrig, SurveyAngles, NEAR_LIMIT_RAD};
+use crate::nav::earth;
+use nalgebra::Vector3;
+
+/// Continuous-time kinematics at one instant (all but latitude and longitude).
+pub(super) struct Kinematics {
+    pub(super) depth: DepthState,
+    pub(super) angles: SurveyAngles,
+    /// Their sines and cosines (taken once per instant).
+    pub(super) trig: AngleTrig,
+    /// rad/s.
+    pub(super) toolface_rate: f64,
+    pub(super) velocity: Vector3<f64>,
+    pub(super) accel: Vector3<f64>,
+    /// True vertical depth of the drilled path (m), without the vibration's displacement.
+    pub(super) tvd: f64,
+    pub(super) height: f64,
+}
+
+impl Trajectory {
+    /// Toolface (rad, unwrapped) and its rate (rad/s) at `t`: the string rotation plus the
+    /// indexing turns completed so far and the one in progress.
+    fn toolface(&self, t: f64) -> (f64, f64) {
+        let mut angle = self.tool0 + self.tool_rate * t;
+        let mut rate = self.tool_rate;
+        if self.tool_index != 0.0 {
+            let p = &self.profile;
+            let period = p.cycle();
+            let cycle = (t / period).floor();
+            // The stop of this cycle is centred at move + stop/2 into it.
+            let start = p.move_duration() + 0.5 * p.stop - 0.5 * self.tool_index_duration;
+            let x = ((t - cycle * period - start) / self.tool_index_duration).clamp(0.0, 1.0);
+            angle += self.tool_index * (cycle + profile::smoothstep(x));
+            if x > 0.0 && x < 1.0 {
+                rate += self.tool_index * profile::smoothstep_rate(x) / self.tool_index_duration;
+            }
+        }
+        (angle, rate)
+    }
+
+    pub(super) fn kinematics(&self, t: f64) -> Kinematics {
+        self.kinematics_memo(t, &mut TrigMemo::default())
+    }
+
+    /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
+    pub(super) fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
+        let depth = self.profile.at(t);
+        let (toolface, toolface_rate) = self.toolface(t);
+        let angles = self.angles(depth.md, toolface);
+        let trig = AngleTrig::from_sin_cos(
+            memo.inclination.sin_cos(angles.inclination),
+            memo.azimuth.sin_cos(angles.azimuth),
+            memo.toolface.sin_cos(angles.toolface),
+        );
+        let tvd = self.tvd(depth.md, memo);
+        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
+    }
+
+    /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
+    /// `end` closes): the angles' sines and cosines and the vertical depth from `end`'s by short
+    /// series in the difference ([`AngleTrig::near`], [`tvd_step`]) instead of new trigonometry.
+    pub(super) fn kinematics_near(&self, t: f64, end: &Kinematics) -> Kinematics {
+        let depth = self.profile.at(t);
+        let (toolface, toolface_rate) = self.toolface(t);
+        let angles = self.angles(depth.md, toolface);
+        let trig = end.trig.near(&end.angles, &angles);
+        let tvd = end.tvd
+            + tvd_step(
+                end.angles.inclination,
+                end.trig.si,
+                end.trig.ci,
+                self.build,
+                depth.md - end.depth.md,
+            );
+        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
+    }
+
+    fn angles(&self, md: f64, toolface: f64) -> SurveyAngles {
+        SurveyAngles::new(
+            self.inc0 + self.build * md,
+            self.azi0 + self.turn * md,
+            toolface,
+        )
+    }
+
+    fn kinematics_from(
+        &self,
+        t: f64,
+        depth: DepthState,
+        angles: SurveyAngles,
+        trig: AngleTrig,
+        toolface_rate: f64,
+        tvd: f64,
+    ) -> Kinematics {
+        let AngleTrig { si, ci, sa, ca, .. } = trig;
+        let u = trig.hole_direction_enu();
+        let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
+            + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
+        let mut k = Kinematics {
+            depth,
+            angles,
+            trig,
+            toolface_rate,
+            velocity: depth.speed * u,
+            accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
+            tvd,
+            height: self.start.height - tvd,
+        };
+        if let Some(vib) = &self.vibration {
+            let v = self.profile.speed;
+            let frame = HoleFrame::new(
+                angles.inclination,
+                angles.azimuth,
+                self.build,
+                self.turn,
+                depth.speed,
+                depth.accel,
+            );
+            let s = [depth.speed / v, depth.accel / v, depth.jerk / v];
+            let d = vib.at(t, s, &frame);
+            k.velocity += d.velocity;
+            k.accel += d.accel;
+            k.height += d.displacement.z;
+        }
+        k
+    }
+
+    /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.
+    pub(super) fn tvd(&self, md: f64, memo: &mut TrigMemo) -> f64 {
+        let x = 0.5 * self.build * md;
+        let sinc = if x.abs() < 1e-4 {
+            1.0 - x * x / 6.0
+        } else {
+            memo.half_build.sin_cos(x).0 / x
+        };
+        md * memo.mid_inclination.sin_cos(self.inc0 + x).1 * sinc
+    }
+
+    /// `(L̇, λ̇)` for the kinematics `k` with the Earth quantities `loc` at its point.
+    pub(super) fn position_rate(k: &Kinematics, loc: &earth::Local) -> (f64, f64) {
+        let r = loc.position_rate(&k.velocity);
+        (r.x, r.y)
+    }
+
+    /// Body angular rate `ω_ib^b` and specific force `f^b` for the kinematics `k` with the Earth
+    /// quantities `loc` at its point.
+    pub(super) fn sensors(
+        &self,
+        k: &Kinematics,
+        loc: &earth::Local,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let w_ie = loc.earth_rate();
+        let w_en = loc.transport_rate(&k.velocity);
+        let gravity = Vector3::new(0.0, 0.0, -loc.g);
+        let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
+        let c_nb = k.trig.c_nb();
+        let speed = k.depth.speed;
+        let w_nb = k
+            .trig
+            .body_rate(self.build * speed, self.turn * speed, k.toolface_rate);
+        (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
+    }
+}
+
+/// `∫₀^Δ cos(I + b s) ds`: the vertical depth drilled over `Δ` (m) of measured depth from the
+/// inclination `I` (with its sine and cosine) at the build rate `b` (rad/m). For a short step
+/// (`|bΔ|` below [`NEAR_LIMIT_RAD`]) `Δ(cos I sinc(bΔ) − sin I (1 − cos bΔ)/(bΔ))` by series,
+/// with no cancellation between two nearly equal depths (and none as `b → 0`).
+pub(super) fn tvd_step(inclination: f64, sin_i: f64, cos_i: f64, build: f64, step: f64) -> f64 {
+    let d = build * step;
+    if d.abs() >= NEAR_LIMIT_RAD {
+        return ((inclination + d).sin() - sin_i) / build;
+    }
+    let d2 = d * d;
+    let sinc = 1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)));
+    let one_minus_cos_over_d =
+        0.5 * d * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+    step * (cos_i * sinc - sin_i * one_minus_cos_over_d)
+}
+
+/// The sine and cosine of the last angle asked for. A sample's end often has the angles of the
+/// one before (a well that does not turn keeps its azimuth and toolface, a stop all of them,
+/// and each interval starts at the last one's latitude). Keyed on the angle's bits, so it gives
+/// exactly what `sin_cos` gives: it is not saved with a cursor (it refills itself) and takes no
+/// part in a cursor's equality.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SinCosMemo {
+    pub(super) angle: f64,
+    pub(super) sin: f64,
+    pub(super) cos: f64,
+}
+
+impl Default for SinCosMemo {
+    fn default() -> Self {
+        SinCosMemo {
+            angle: f64::NAN,
+            sin: f64::NAN,
+            cos: f64::NAN,
+        }
+    }
+}
+
+impl PartialEq for SinCosMemo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl SinCosMemo {
+    pub(super) fn sin_cos(&mut self, angle: f64) -> (f64, f64) {
+        if angle.to_bits() != self.angle.to_bits() {
+            (self.sin, self.cos) = angle.sin_cos();
+            self.angle = angle;
+        }
+        (self.sin, self.cos)
+    }
+}
+
+/// The [`SinCosMemo`]s of an interval's end kinematics and latitude.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct TrigMemo {
+    pub(super) inclination: SinCosMemo,
+    pub(super) azimuth: SinCosMemo,
+    pub(super) toolface: SinCosMemo,
+    /// `b·MD/2` and `I₀ + b·MD/2` of [`Trajectory::tvd`].
+    pub(super) half_build: SinCosMemo,
+    pub(super) mid_inclination: SinCosMemo,
+    pub(super) latitude: SinCosMemo,
+}

@@ -1,0 +1,221 @@
+//! Tests of the trajectory generator.
+
+use super::kinematics::{tvd_step, TrigMemo};
+use super::*;
+use crate::nav::angles::angle_difference;
+
+#[test]
+fn standard_trajectory_matches_the_papers_description() {
+    let tr = Trajectory::new(TrajectoryParams::default()).unwrap();
+    assert_eq!(tr.len(), 510_000);
+    let conns = tr.connections();
+    assert_eq!(conns.len(), 14);
+    assert!((conns[0].time - 301.0).abs() < 1e-9 && conns[0].md == 10.0);
+    let mut last = tr.initial();
+    let mut stopped = 0usize;
+    let mut flagged = 0usize;
+    for e in tr.epochs() {
+        if !e.truth.moving {
+            stopped += 1;
+        }
+        if e.truth.connection {
+            flagged += 1;
+            assert!(!e.truth.moving);
+            assert!((e.truth.md / 10.0 - (e.truth.md / 10.0).round()).abs() < 1e-12);
+        }
+        last = e.truth;
+    }
+    assert_eq!(flagged, 14);
+    // 14 stops at exactly zero speed from 301 s to 359 s inclusive (5801 samples; the ramps take the rest of each minute).
+    assert_eq!(stopped, 14 * 5801);
+    assert!((last.md - 142.0).abs() < 1e-9);
+    let [inc, azi, tool] = last.angles.to_degrees();
+    assert!((inc - 50.0).abs() < 1e-9 && (azi - 180.0).abs() < 1e-12 && tool.abs() < 1e-12);
+}
+
+#[test]
+fn toolface_indexing_turns_once_per_stop_and_only_at_rest() {
+    let tr = Trajectory::new(TrajectoryParams {
+        toolface_index_deg: 90.0,
+        toolface_index_duration_s: 20.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut turned_while_moving = false;
+    let mut after_stop = Vec::new();
+    let mut last = tr.initial();
+    for e in tr.epochs() {
+        let dtool = angle_difference(e.truth.angles.toolface, last.angles.toolface);
+        if e.truth.moving && dtool != 0.0 {
+            turned_while_moving = true;
+        }
+        if e.truth.moving && !last.moving {
+            after_stop.push(e.truth.angles.toolface.to_degrees());
+        }
+        last = e.truth;
+    }
+    assert!(!turned_while_moving);
+    assert_eq!(after_stop.len(), 14);
+    for (k, t) in after_stop.iter().enumerate() {
+        let expected = wrap_pi((90.0 * (k + 1) as f64).to_radians()).to_degrees();
+        assert!(
+            (t - expected).abs() < 1e-9,
+            "stop {}: {t} vs {expected}",
+            k + 1
+        );
+    }
+    // A turn longer than the zero-speed part of a stop is refused by name.
+    let e = Trajectory::new(TrajectoryParams {
+        toolface_index_deg: 90.0,
+        toolface_index_duration_s: 59.0,
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert_eq!(e.name, "toolface_index_duration_s", "{e}");
+}
+
+#[test]
+fn node_kinematics_from_the_interval_end_equal_the_full_ones() {
+    let wells = [
+        TrajectoryParams::default(),
+        TrajectoryParams {
+            build_rate_deg_per_30m: 0.0,
+            turn_rate_deg_per_30m: -4.0,
+            toolface_rate_deg_per_s: 30.0,
+            ..Default::default()
+        },
+        TrajectoryParams {
+            start_inclination_deg: 88.0,
+            build_rate_deg_per_30m: -9.0,
+            turn_rate_deg_per_30m: 6.0,
+            toolface_index_deg: 90.0,
+            ..Default::default()
+        },
+    ];
+    for p in wells {
+        let tr = Trajectory::new(p).unwrap();
+        let dt = tr.dt();
+        // Drilling, a ramp, at rest (with an indexing turn in the third well), drilling late.
+        for t1 in [0.01, 150.0, 300.5, 330.0, 4000.37] {
+            let end = tr.kinematics(t1);
+            for x in GAUSS_NODES {
+                let t = t1 - (1.0 - x) * dt;
+                let near = tr.kinematics_near(t, &end);
+                let full = tr.kinematics(t);
+                let at = format!("{p:?} t {t}");
+                assert!((near.tvd - full.tvd).abs() < 1e-12, "{at}");
+                assert!(
+                    (near.trig.c_nb() - full.trig.c_nb()).abs().max() < 1e-15,
+                    "{at}"
+                );
+                assert!((near.velocity - full.velocity).norm() < 1e-17, "{at}");
+                assert!((near.accel - full.accel).norm() < 1e-17, "{at}");
+            }
+        }
+    }
+    // The series step against the closed form over a long step and as b → 0.
+    let (i, b) = (0.4f64, 3.7e-3);
+    let step = 2.0;
+    let closed = ((i + b * step).sin() - i.sin()) / b;
+    assert!((tvd_step(i, i.sin(), i.cos(), b, step) - closed).abs() < 1e-14);
+    assert_eq!(tvd_step(i, i.sin(), i.cos(), 0.0, step), step * i.cos());
+}
+
+#[test]
+fn a_restored_cursor_continues_bit_for_bit() {
+    // The cursor's trigonometry memo is not saved: a restored cursor refills it and must give
+    // exactly the epochs the uninterrupted one gives.
+    let tr = Trajectory::new(TrajectoryParams {
+        toolface_index_deg: 45.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut cursor = tr.cursor();
+    for _ in 0..30_050 {
+        cursor.next_epoch(&tr);
+    }
+    // What restoring does to the skipped memo (serde's `Default`), without a text format's
+    // rounding of the saved numbers.
+    let mut restored = EpochCursor {
+        memo: TrigMemo::default(),
+        ..cursor
+    };
+    assert_eq!(restored, cursor);
+    assert!(restored.memo.latitude.angle.is_nan() && !cursor.memo.latitude.angle.is_nan());
+    for _ in 0..6_000 {
+        let a = cursor.next_epoch(&tr).unwrap();
+        let b = restored.next_epoch(&tr).unwrap();
+        assert_eq!(a, b);
+    }
+}
+
+#[test]
+fn height_follows_the_closed_form_arc() {
+    let tr = Trajectory::new(TrajectoryParams::default()).unwrap();
+    let b = tr.build;
+    let i0 = tr.inc0;
+    let md = 142.0;
+    let tvd = ((i0 + b * md).sin() - i0.sin()) / b;
+    assert!((tr.tvd(md, &mut TrigMemo::default()) - tvd).abs() < 1e-10);
+}
+
+#[test]
+fn bad_parameters_name_the_parameter_and_range() {
+    let cases: Vec<(&str, TrajectoryParams)> = vec![
+        (
+            "speed_m_per_min",
+            TrajectoryParams {
+                speed_m_per_min: -1.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "sample_rate_hz",
+            TrajectoryParams {
+                sample_rate_hz: 0.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "start_latitude_deg",
+            TrajectoryParams {
+                start_latitude_deg: f64::NAN,
+                ..Default::default()
+            },
+        ),
+        (
+            "start_inclination_deg",
+            TrajectoryParams {
+                start_inclination_deg: 181.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "duration_s",
+            TrajectoryParams {
+                duration_s: f64::INFINITY,
+                ..Default::default()
+            },
+        ),
+        (
+            "ramp_duration_s",
+            TrajectoryParams {
+                ramp_duration_s: 0.0,
+                ..Default::default()
+            },
+        ),
+        (
+            "build_rate_deg_per_30m",
+            TrajectoryParams {
+                start_inclination_deg: 170.0,
+                build_rate_deg_per_30m: 10.0,
+                ..Default::default()
+            },
+        ),
+    ];
+    for (name, p) in cases {
+        let e = Trajectory::new(p).unwrap_err();
+        assert_eq!(e.name, name, "{e}");
+        assert!(e.to_string().contains("accepted"), "{e}");
+    }
+}
