@@ -3,14 +3,15 @@
 
 use crate::error::ParamError;
 use crate::evaluate::{NavError, RunMaxima};
-use crate::filter::model::{ATT, POS};
+use crate::filter::error_state::ErrorState;
+use crate::filter::model::{ATT, POS, VEL};
 use crate::nav::angles::SurveyAngles;
 use crate::nav::{NavState, Strapdown};
 use crate::scenario::{Epoch, Trajectory, TruthSample};
 use crate::sensor::{FixedBias, ImuSample};
 use crate::smoother::SmootherError;
 use crate::survey::{DrillingInput, Engine, EventCounts, FilterTuning, Method};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// What a free-inertial run produced: maxima (whole run and after the first connection) and the
 /// final error.
@@ -57,8 +58,9 @@ pub fn free_inertial(trajectory: &Trajectory, bias: Option<FixedBias>) -> RunRes
 /// assumes, for consistency checks.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Perturbations {
-    /// Initial error `[δL δλ δh | δv | φ]` applied to the INS at the tie-in (filter definitions).
-    pub initial_error: [f64; 9],
+    /// Initial error applied to the INS at the tie-in: its position, velocity and attitude
+    /// blocks (filter definitions; the others are not used).
+    pub initial_error: ErrorState,
     /// Measurement error of each pipe in the tally, in order (m); missing entries are 0.
     pub pipe_errors_m: Vec<f64>,
 }
@@ -78,10 +80,14 @@ impl Perturbations {
     ) -> Self {
         let mut normal = crate::sensor::process::NormalStream::new(seed, STREAM_PERTURBATIONS);
         let p0 = tuning.initial_covariance(position);
-        let mut initial_error = [0.0; 9];
-        for (i, e) in initial_error.iter_mut().enumerate() {
-            *e = p0[(i, i)].sqrt() * normal.draw();
-        }
+        // Position, velocity, attitude, in that order, each axis from its own 1σ.
+        let mut block = |first: usize| {
+            Vector3::from_fn(|k, _| p0[(first + k, first + k)].sqrt() * normal.draw())
+        };
+        let mut initial_error = ErrorState::zeros();
+        initial_error.set_position(&block(POS));
+        initial_error.set_velocity(&block(VEL));
+        initial_error.set_attitude(&block(ATT));
         let pipe_errors_m = (0..pipes)
             .map(|_| tuning.pipe_tally_sigma_m * normal.draw())
             .collect();
@@ -93,14 +99,7 @@ impl Perturbations {
 
     /// The INS's initial state: the truth with the initial error applied.
     pub fn initial_state(&self, truth: &TruthSample) -> NavState {
-        let mut s = initial_state(truth);
-        let e = &self.initial_error;
-        s.position.latitude += e[0];
-        s.position.longitude += e[1];
-        s.position.height += e[2];
-        s.velocity += Vector3::new(e[3], e[4], e[5]);
-        s.attitude = UnitQuaternion::from_scaled_axis(-Vector3::new(e[6], e[7], e[8])) * s.attitude;
-        s
+        self.initial_error.apply_to(&initial_state(truth))
     }
 
     /// The tally's measured depth at the `k`-th connection (1-based) whose true depth is `md`.

@@ -5,10 +5,11 @@
 //! `predicted − measured`, so that `z ≈ H x` with the error definitions of [`crate::filter::model`].
 //! Each type also exposes its nonlinear prediction so tests can check `H` by finite differences.
 
+use crate::filter::error_state::LocalMetres;
 use crate::filter::model::{ATT, CHAIN, N, POS, VEL};
 use crate::filter::Observation;
 use crate::nav::angles::SurveyAngles;
-use crate::nav::earth::{self, Position};
+use crate::nav::earth::Position;
 use crate::nav::NavState;
 use crate::wellpath::{self, Method, Station};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
@@ -134,9 +135,7 @@ impl StationPosition {
     }
 
     pub fn observe(&self, nav: &NavState) -> Observation<3> {
-        let lat = self.station.latitude;
-        let rmh = earth::meridian_radius(lat) + self.station.height;
-        let rnh = earth::prime_vertical_radius(lat) + self.station.height;
+        let m = LocalMetres::at(&self.station);
         let s2 = self.sigma_m.powi(2);
         let mut h = SMatrix::<f64, 3, N>::zeros();
         h.fixed_view_mut::<3, 3>(0, POS)
@@ -150,8 +149,8 @@ impl StationPosition {
             ),
             h,
             r: Matrix3::from_diagonal(&Vector3::new(
-                s2 / (rmh * rmh),
-                s2 / (rnh * rnh * lat.cos().powi(2)),
+                s2 / (m.north_per_rad * m.north_per_rad),
+                s2 / (m.east_per_rad * m.east_per_rad),
                 s2,
             )),
         }
@@ -176,13 +175,11 @@ pub struct StationAlongHole {
 
 impl StationAlongHole {
     fn metres_per_unit(&self) -> Vector3<f64> {
-        let lat = self.station.latitude;
-        let rmh = earth::meridian_radius(lat) + self.station.height;
-        let rnh = earth::prime_vertical_radius(lat) + self.station.height;
+        let m = LocalMetres::at(&self.station);
         // (latitude, longitude, height) → (north, east, up) metres, as weights on the axis.
         Vector3::new(
-            self.axis_enu.y * rmh,
-            self.axis_enu.x * rnh * lat.cos(),
+            self.axis_enu.y * m.north_per_rad,
+            self.axis_enu.x * m.east_per_rad,
             self.axis_enu.z,
         )
     }
@@ -228,15 +225,16 @@ pub fn mcm_next_station(
         &Station::new(course_m, angles.inclination, angles.azimuth),
     );
     // Radii at the mid-point of the course, so that the conversion is second-order accurate.
-    let lat_mid = previous.latitude
-        + 0.5 * d.north / (earth::meridian_radius(previous.latitude) + previous.height);
-    let h_mid = previous.height - 0.5 * d.tvd;
-    let rmh = earth::meridian_radius(lat_mid) + h_mid;
-    let rnh = earth::prime_vertical_radius(lat_mid) + h_mid;
+    let mid = Position {
+        latitude: previous.latitude + 0.5 * d.north / LocalMetres::at(previous).north_per_rad,
+        longitude: previous.longitude,
+        height: previous.height - 0.5 * d.tvd,
+    };
+    let step = LocalMetres::at(&mid).to_geodetic(&Vector3::new(d.east, d.north, -d.tvd));
     Position {
-        latitude: previous.latitude + d.north / rmh,
-        longitude: previous.longitude + d.east / (rnh * lat_mid.cos()),
-        height: previous.height - d.tvd,
+        latitude: previous.latitude + step.x,
+        longitude: previous.longitude + step.y,
+        height: previous.height + step.z,
     }
 }
 
@@ -244,6 +242,7 @@ pub fn mcm_next_station(
 mod tests {
     use super::*;
     use crate::filter::model::StateVec;
+    use crate::nav::earth;
     use nalgebra::UnitQuaternion;
 
     fn nav() -> NavState {

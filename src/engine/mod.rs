@@ -548,3 +548,6 @@ fn angle_var(p: &StateMat) -> [f64; 2] {
         p[(ATT + 2, ATT + 2)],
     ]
 }
+
+#[cfg(test)]
+mod tests;

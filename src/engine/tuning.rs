@@ -2,9 +2,10 @@
 //! and the gate, derived from the sensor model, the tool's vibration or a recording.
 
 use crate::error::ParamError;
+use crate::filter::error_state::LocalMetres;
 use crate::filter::model::{StateMat, StateVec, ACC, ATT, GM, GYR, POS, VEL};
 use crate::filter::ProcessNoise;
-use crate::nav::earth::{self, Position};
+use crate::nav::earth::Position;
 use crate::scenario::VibrationParams;
 use crate::sensor::{FixedBias, RecordedNoise, SensorErrorParams};
 
@@ -256,11 +257,10 @@ impl FilterTuning {
     /// The initial covariance `P₀` at a tie-in position.
     pub fn initial_covariance(&self, position: &Position) -> StateMat {
         let i = &self.initial;
-        let rmh = earth::meridian_radius(position.latitude) + position.height;
-        let rnh = earth::prime_vertical_radius(position.latitude) + position.height;
+        let m = LocalMetres::at(position);
         let mut d = StateVec::zeros();
-        d[POS] = (i.position_m / rmh).powi(2);
-        d[POS + 1] = (i.position_m / (rnh * position.latitude.cos())).powi(2);
+        d[POS] = (i.position_m / m.north_per_rad).powi(2);
+        d[POS + 1] = (i.position_m / m.east_per_rad).powi(2);
         d[POS + 2] = i.position_m.powi(2);
         for k in 0..3 {
             d[VEL + k] = i.velocity_m_s.powi(2);
@@ -316,5 +316,43 @@ impl FilterTuning {
         t.initial.gyro_bias_rad_s = bias.gyro.amax().max(1e-9);
         t.initial.accel_bias_m_s2 = bias.accel.amax().max(1e-6);
         t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::filter::model::CHAIN;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn initial_position_sigma_is_the_same_in_metres_on_every_axis() {
+        let tuning = FilterTuning::default();
+        let tie_in = Position::from_degrees(35.0, 116.0, -1000.0);
+        let p0 = tuning.initial_covariance(&tie_in);
+        let geodetic = Vector3::new(
+            p0[(POS, POS)].sqrt(),
+            p0[(POS + 1, POS + 1)].sqrt(),
+            p0[(POS + 2, POS + 2)].sqrt(),
+        );
+        let metres = LocalMetres::at(&tie_in).to_enu(&geodetic);
+        let sigma = tuning.initial.position_m;
+        assert!((metres - Vector3::repeat(sigma)).abs().max() < 1e-12 * sigma);
+        // Diagonal, positive where the tuning says so, zero for the chain (its block is the
+        // engine's to set).
+        assert!((p0 - StateMat::from_diagonal(&p0.diagonal())).abs().max() == 0.0);
+        assert_eq!(p0[(ATT + 2, ATT + 2)], tuning.initial.heading_rad.powi(2));
+        assert_eq!(p0[(CHAIN, CHAIN)], 0.0);
+    }
+
+    #[test]
+    fn bad_tuning_is_refused_by_name() {
+        let mut t = FilterTuning::default();
+        t.initial.position_m = f64::NAN;
+        assert_eq!(t.validate().unwrap_err().name, "initial.position_m");
+        let mut t = FilterTuning::default();
+        t.process.gyro_gm_time_s[1] = 0.0;
+        assert_eq!(t.validate().unwrap_err().name, "process.gyro_gm_time_s[y]");
+        assert!(FilterTuning::default().validate().is_ok());
     }
 }

@@ -13,6 +13,12 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ErrorState(pub StateVec);
 
+impl Default for ErrorState {
+    fn default() -> Self {
+        Self::zeros()
+    }
+}
+
 impl ErrorState {
     pub fn zeros() -> Self {
         ErrorState(StateVec::zeros())

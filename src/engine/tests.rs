@@ -1,0 +1,72 @@
+//! Unit tests of the engine's own parts (the integration tests drive whole runs).
+
+use super::*;
+use crate::filter::model::VEL;
+use crate::nav::angles::SurveyAngles;
+
+fn at_rest() -> NavState {
+    NavState {
+        time: 0.0,
+        position: Position::from_degrees(35.0, 116.0, -1000.0),
+        velocity: Vector3::zeros(),
+        attitude: SurveyAngles::from_degrees(20.0, 180.0, 0.0).q_bn(),
+    }
+}
+
+#[test]
+fn the_chain_starts_with_the_tie_ins_position_error() {
+    let init = at_rest();
+    let t = LocalMetres::at(&init.position).matrix();
+    for method in [Method::M3, Method::M4] {
+        let e = Engine::new(init, 0.0, method, FilterTuning::default(), 100.0).unwrap();
+        let p = e.covariance();
+        let pp = p.fixed_view::<3, 3>(POS, POS).into_owned();
+        let chain = p.fixed_view::<3, 3>(CHAIN, CHAIN).into_owned();
+        let cross = p.fixed_view::<3, 3>(CHAIN, POS).into_owned();
+        if method.aiding().chain_state {
+            // One shared error: the chain's block is the position block in metres and the
+            // two are fully correlated.
+            assert!((chain - t * pp * t.transpose()).abs().max() == 0.0);
+            assert!((cross - t * pp).abs().max() == 0.0);
+            let sigma = FilterTuning::default().initial.position_m;
+            assert!(
+                (chain.diagonal() - Vector3::repeat(sigma * sigma))
+                    .abs()
+                    .max()
+                    < 1e-9
+            );
+        } else {
+            assert_eq!(chain, Matrix3::zeros());
+            assert_eq!(cross, Matrix3::zeros());
+        }
+    }
+}
+
+#[test]
+fn the_covariance_is_propagated_once_per_filter_epoch() {
+    let init = at_rest();
+    let mut e = Engine::new(init, 0.0, Method::Ins, FilterTuning::default(), 100.0).unwrap();
+    let c_nb = SurveyAngles::from_degrees(20.0, 180.0, 0.0).c_nb();
+    let loc = crate::nav::earth::Local::at(init.position.latitude, init.position.height);
+    let sample = |k: usize| ImuSample {
+        time: k as f64 * 0.01,
+        dt: 0.01,
+        gyro: c_nb * loc.earth_rate(),
+        accel: c_nb * Vector3::new(0.0, 0.0, loc.g),
+    };
+    let p0 = *e.covariance();
+    let input = DrillingInput::default();
+    for k in 1..10 {
+        e.step(&sample(k), &input);
+        assert_eq!(
+            *e.covariance(),
+            p0,
+            "sample {k}: propagated before the epoch"
+        );
+    }
+    let sigma_before = e.solution().position_sigma_m;
+    e.step(&sample(10), &input);
+    assert!(e.covariance()[(VEL, VEL)] > p0[(VEL, VEL)]);
+    // The 1σ outputs follow the epoch's covariance, not the one before it.
+    assert_ne!(e.solution().position_sigma_m, sigma_before);
+}
