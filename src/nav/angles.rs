@@ -452,7 +452,7 @@ mod tests {
     #[test]
     fn nearby_sines_and_cosines_agree_with_the_full_ones() {
         let mut worst = 0.0f64;
-        for base in [0.3, 0.61, 1.2, 2.9, -2.0, 3.14159] {
+        for base in [0.3, 0.61, 1.2, 2.9, -2.0, 3.1] {
             let (s, c) = f64::sin_cos(base);
             for k in -40..=40 {
                 let d = (k as f64 / 40.0).powi(3) * 1.2 * NEAR_LIMIT_RAD;
