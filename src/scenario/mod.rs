@@ -17,21 +17,25 @@
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
 //! the same rule.
 
+mod kinematics;
 pub mod profile;
 pub mod spec;
 pub mod tally;
+#[cfg(test)]
+mod tests;
 pub mod turntable;
 pub mod vibration;
 
 use crate::error::{check_range, ParamError};
-use crate::nav::angles::{wrap_2pi, wrap_pi, AngleTrig, SurveyAngles};
+use crate::nav::angles::{sin_cos_near, wrap_2pi, wrap_pi, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
+use kinematics::{Kinematics, TrigMemo};
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
 pub use tally::{connection_md, PipeTally, TallyReader};
+use vibration::Vibration;
 pub use vibration::VibrationParams;
-use vibration::{HoleFrame, Vibration};
 
 /// Everything that shapes a generated well. Units are in the names; [`Default`] is the
 /// paper's standard trajectory.
@@ -229,19 +233,6 @@ pub struct Trajectory {
     vibration: Option<Vibration>,
 }
 
-/// Continuous-time kinematics at one instant (all but latitude and longitude).
-struct Kinematics {
-    depth: DepthState,
-    angles: SurveyAngles,
-    /// Their sines and cosines (taken once per instant).
-    trig: AngleTrig,
-    /// rad/s.
-    toolface_rate: f64,
-    velocity: Vector3<f64>,
-    accel: Vector3<f64>,
-    height: f64,
-}
-
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
 const GAUSS_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
 
@@ -379,91 +370,8 @@ impl Trajectory {
                 Self::position_rate(&k, &earth::Local::at(self.start.latitude, k.height))
             },
             next_stop: 1,
+            memo: TrigMemo::default(),
         }
-    }
-
-    /// Toolface (rad, unwrapped) and its rate (rad/s) at `t`: the string rotation plus the
-    /// indexing turns completed so far and the one in progress.
-    fn toolface(&self, t: f64) -> (f64, f64) {
-        let mut angle = self.tool0 + self.tool_rate * t;
-        let mut rate = self.tool_rate;
-        if self.tool_index != 0.0 {
-            let p = &self.profile;
-            let period = p.cycle();
-            let cycle = (t / period).floor();
-            // The stop of this cycle is centred at move + stop/2 into it.
-            let start = p.move_duration() + 0.5 * p.stop - 0.5 * self.tool_index_duration;
-            let x = ((t - cycle * period - start) / self.tool_index_duration).clamp(0.0, 1.0);
-            angle += self.tool_index * (cycle + profile::smoothstep(x));
-            if x > 0.0 && x < 1.0 {
-                rate += self.tool_index * profile::smoothstep_rate(x) / self.tool_index_duration;
-            }
-        }
-        (angle, rate)
-    }
-
-    fn kinematics(&self, t: f64) -> Kinematics {
-        let depth = self.profile.at(t);
-        let (toolface, toolface_rate) = self.toolface(t);
-        let inc = self.inc0 + self.build * depth.md;
-        let azi = self.azi0 + self.turn * depth.md;
-        let angles = SurveyAngles::new(inc, azi, toolface);
-        let trig = AngleTrig::of(&angles);
-        let AngleTrig { si, ci, sa, ca, .. } = trig;
-        let u = trig.hole_direction_enu();
-        let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
-            + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
-        let mut k = Kinematics {
-            depth,
-            angles,
-            trig,
-            toolface_rate,
-            velocity: depth.speed * u,
-            accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
-            height: self.start.height - self.tvd(depth.md),
-        };
-        if let Some(vib) = &self.vibration {
-            let v = self.profile.speed;
-            let frame = HoleFrame::new(inc, azi, self.build, self.turn, depth.speed, depth.accel);
-            let s = [depth.speed / v, depth.accel / v, depth.jerk / v];
-            let d = vib.at(t, s, &frame);
-            k.velocity += d.velocity;
-            k.accel += d.accel;
-            k.height += d.displacement.z;
-        }
-        k
-    }
-
-    /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.
-    fn tvd(&self, md: f64) -> f64 {
-        let x = 0.5 * self.build * md;
-        let sinc = if x.abs() < 1e-4 {
-            1.0 - x * x / 6.0
-        } else {
-            x.sin() / x
-        };
-        md * (self.inc0 + x).cos() * sinc
-    }
-
-    /// `(L̇, λ̇)` for the kinematics `k` with the Earth quantities `loc` at its point.
-    fn position_rate(k: &Kinematics, loc: &earth::Local) -> (f64, f64) {
-        let r = loc.position_rate(&k.velocity);
-        (r.x, r.y)
-    }
-
-    /// Body angular rate `ω_ib^b` and specific force `f^b` for the kinematics `k` with the Earth
-    /// quantities `loc` at its point.
-    fn sensors(&self, k: &Kinematics, loc: &earth::Local) -> (Vector3<f64>, Vector3<f64>) {
-        let w_ie = loc.earth_rate();
-        let w_en = loc.transport_rate(&k.velocity);
-        let gravity = Vector3::new(0.0, 0.0, -loc.g);
-        let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
-        let c_nb = k.trig.c_nb();
-        let speed = k.depth.speed;
-        let w_nb = k
-            .trig
-            .body_rate(self.build * speed, self.turn * speed, k.toolface_rate);
-        (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
     }
 
     fn truth(k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
@@ -503,6 +411,8 @@ pub struct EpochCursor {
     /// `(L̇, λ̇)` at the start of the next interval.
     rate_at_start: (f64, f64),
     next_stop: usize,
+    #[serde(skip)]
+    memo: TrigMemo,
 }
 
 impl EpochCursor {
@@ -523,15 +433,20 @@ impl EpochCursor {
 
         // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
         // order in time); within one interval the radii's dependence on latitude is held at the
-        // start value's neighbourhood (it changes the increment by ~1e-20 rad).
+        // start value's neighbourhood (it changes the increment by ~1e-20 rad). The nodes take
+        // their sines and cosines from the interval's end (the angles) and start (the latitude)
+        // by short series: one set of trigonometry per sample instead of four.
         let (l0, n0) = (self.latitude, self.longitude);
         let (rate0, _) = self.rate_at_start;
+        let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
+        let end = tr.kinematics_memo(t1, &mut self.memo);
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
         let (mut dl, mut dn) = (0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
-            let k = tr.kinematics(t0 + x * dt);
-            let loc = earth::Local::at(l0 + rate0 * x * dt, k.height);
+            let k = tr.kinematics_near(t0 + x * dt, &end);
+            let (sin_l, cos_l) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
+            let loc = earth::Local::with_trig(sin_l, cos_l, k.height);
             let (a, b) = Trajectory::position_rate(&k, &loc);
             dl += w * a;
             dn += w * b;
@@ -541,8 +456,9 @@ impl EpochCursor {
         }
         let l1 = l0 + dl * dt;
         let n1 = n0 + dn * dt;
-        let end = tr.kinematics(t1);
-        self.rate_at_start = Trajectory::position_rate(&end, &earth::Local::at(l1, end.height));
+        let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
+        let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
+        self.rate_at_start = Trajectory::position_rate(&end, &loc1);
 
         let mut connection = false;
         let (stop_start, _) = tr.profile.stop_window(self.next_stop);
@@ -574,152 +490,5 @@ impl Iterator for Epochs<'_> {
     fn size_hint(&self) -> (usize, Option<usize>) {
         let left = self.trajectory.samples - self.cursor.k;
         (left, Some(left))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::nav::angles::angle_difference;
-
-    #[test]
-    fn standard_trajectory_matches_the_papers_description() {
-        let tr = Trajectory::new(TrajectoryParams::default()).unwrap();
-        assert_eq!(tr.len(), 510_000);
-        let conns = tr.connections();
-        assert_eq!(conns.len(), 14);
-        assert!((conns[0].time - 301.0).abs() < 1e-9 && conns[0].md == 10.0);
-        let mut last = tr.initial();
-        let mut stopped = 0usize;
-        let mut flagged = 0usize;
-        for e in tr.epochs() {
-            if !e.truth.moving {
-                stopped += 1;
-            }
-            if e.truth.connection {
-                flagged += 1;
-                assert!(!e.truth.moving);
-                assert!((e.truth.md / 10.0 - (e.truth.md / 10.0).round()).abs() < 1e-12);
-            }
-            last = e.truth;
-        }
-        assert_eq!(flagged, 14);
-        // 14 stops at exactly zero speed from 301 s to 359 s inclusive (5801 samples; the ramps take the rest of each minute).
-        assert_eq!(stopped, 14 * 5801);
-        assert!((last.md - 142.0).abs() < 1e-9);
-        let [inc, azi, tool] = last.angles.to_degrees();
-        assert!((inc - 50.0).abs() < 1e-9 && (azi - 180.0).abs() < 1e-12 && tool.abs() < 1e-12);
-    }
-
-    #[test]
-    fn toolface_indexing_turns_once_per_stop_and_only_at_rest() {
-        let tr = Trajectory::new(TrajectoryParams {
-            toolface_index_deg: 90.0,
-            toolface_index_duration_s: 20.0,
-            ..Default::default()
-        })
-        .unwrap();
-        let mut turned_while_moving = false;
-        let mut after_stop = Vec::new();
-        let mut last = tr.initial();
-        for e in tr.epochs() {
-            let dtool = angle_difference(e.truth.angles.toolface, last.angles.toolface);
-            if e.truth.moving && dtool != 0.0 {
-                turned_while_moving = true;
-            }
-            if e.truth.moving && !last.moving {
-                after_stop.push(e.truth.angles.toolface.to_degrees());
-            }
-            last = e.truth;
-        }
-        assert!(!turned_while_moving);
-        assert_eq!(after_stop.len(), 14);
-        for (k, t) in after_stop.iter().enumerate() {
-            let expected = wrap_pi((90.0 * (k + 1) as f64).to_radians()).to_degrees();
-            assert!(
-                (t - expected).abs() < 1e-9,
-                "stop {}: {t} vs {expected}",
-                k + 1
-            );
-        }
-        // A turn longer than the zero-speed part of a stop is refused by name.
-        let e = Trajectory::new(TrajectoryParams {
-            toolface_index_deg: 90.0,
-            toolface_index_duration_s: 59.0,
-            ..Default::default()
-        })
-        .unwrap_err();
-        assert_eq!(e.name, "toolface_index_duration_s", "{e}");
-    }
-
-    #[test]
-    fn height_follows_the_closed_form_arc() {
-        let tr = Trajectory::new(TrajectoryParams::default()).unwrap();
-        let b = tr.build;
-        let i0 = tr.inc0;
-        let md = 142.0;
-        let tvd = ((i0 + b * md).sin() - i0.sin()) / b;
-        assert!((tr.tvd(md) - tvd).abs() < 1e-10);
-    }
-
-    #[test]
-    fn bad_parameters_name_the_parameter_and_range() {
-        let cases: Vec<(&str, TrajectoryParams)> = vec![
-            (
-                "speed_m_per_min",
-                TrajectoryParams {
-                    speed_m_per_min: -1.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "sample_rate_hz",
-                TrajectoryParams {
-                    sample_rate_hz: 0.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "start_latitude_deg",
-                TrajectoryParams {
-                    start_latitude_deg: f64::NAN,
-                    ..Default::default()
-                },
-            ),
-            (
-                "start_inclination_deg",
-                TrajectoryParams {
-                    start_inclination_deg: 181.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "duration_s",
-                TrajectoryParams {
-                    duration_s: f64::INFINITY,
-                    ..Default::default()
-                },
-            ),
-            (
-                "ramp_duration_s",
-                TrajectoryParams {
-                    ramp_duration_s: 0.0,
-                    ..Default::default()
-                },
-            ),
-            (
-                "build_rate_deg_per_30m",
-                TrajectoryParams {
-                    start_inclination_deg: 170.0,
-                    build_rate_deg_per_30m: 10.0,
-                    ..Default::default()
-                },
-            ),
-        ];
-        for (name, p) in cases {
-            let e = Trajectory::new(p).unwrap_err();
-            assert_eq!(e.name, name, "{e}");
-            assert!(e.to_string().contains("accepted"), "{e}");
-        }
     }
 }
