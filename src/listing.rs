@@ -32,12 +32,65 @@ pub struct ListedStation {
 }
 
 impl ListedStation {
+    /// The CSV columns of a station, in the order of [`ListedStation::csv_values`]: one owner
+    /// for `fogmwd survey --csv` and `fogmwd process --csv` (the covariances' upper triangles).
+    pub const CSV_COLUMNS: &'static str = "md_m,inclination_deg,azimuth_deg,tvd_m,north_m,east_m,\
+        dls_deg_per_30m,cov_nn_m2,cov_ne_m2,cov_nv_m2,cov_ee_m2,cov_ev_m2,cov_vv_m2,\
+        cov_hh_m2,cov_hl_m2,cov_ha_m2,cov_ll_m2,cov_la_m2,cov_aa_m2";
+
+    /// The station's CSV values, in the order of [`ListedStation::CSV_COLUMNS`].
+    pub fn csv_values(&self) -> [f64; 19] {
+        let (c, h) = (&self.covariance_nev_m2, &self.covariance_hla_m2);
+        [
+            self.md_m,
+            self.inclination_deg,
+            self.azimuth_deg,
+            self.tvd_m,
+            self.north_m,
+            self.east_m,
+            self.dls_deg_per_30m,
+            c[0][0],
+            c[0][1],
+            c[0][2],
+            c[1][1],
+            c[1][2],
+            c[2][2],
+            h[0][0],
+            h[0][1],
+            h[0][2],
+            h[1][1],
+            h[1][2],
+            h[2][2],
+        ]
+    }
+
+    /// The station's CSV line (no newline): [`ListedStation::csv_values`] then `extra`.
+    pub fn csv_line(&self, extra: &[f64]) -> String {
+        let fields: Vec<String> = self
+            .csv_values()
+            .iter()
+            .chain(extra)
+            .map(|&x| csv_number(x))
+            .collect();
+        fields.join(",")
+    }
+
     /// 1σ along each NEV and HLA axis (m).
     pub fn sigma_nev_m(&self) -> [f64; 3] {
         std::array::from_fn(|i| self.covariance_nev_m2[i][i].max(0.0).sqrt())
     }
     pub fn sigma_hla_m(&self) -> [f64; 3] {
         std::array::from_fn(|i| self.covariance_hla_m2[i][i].max(0.0).sqrt())
+    }
+}
+
+/// A number as a CSV field: the shortest text that reads back to the same `f64`, in exponent
+/// form where the plain one would be long (a covariance of 1e-30 m² is `1e-30`, not 31 zeros).
+pub fn csv_number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 
@@ -111,6 +164,32 @@ pub fn station_listing(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn csv_numbers_read_back_exactly_and_stay_short() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            20.0,
+            0.1,
+            1e-4,
+            9.99e-5,
+            -1.2345678901234567e-30,
+            1e15,
+            123.456,
+        ] {
+            let text = csv_number(x);
+            assert_eq!(
+                text.parse::<f64>().unwrap().to_bits(),
+                x.to_bits(),
+                "{text}"
+            );
+            assert!(text.len() <= 24, "{text}");
+        }
+        assert_eq!(csv_number(-1.5e-30), "-1.5e-30");
+        assert_eq!(csv_number(20.0), "20");
+    }
 
     #[test]
     fn hla_axes_are_orthonormal_and_along_hole_is_the_tool_axis() {

@@ -210,42 +210,20 @@ fn print_table(rows: &[Row], method: Method, kind: &str) {
 }
 
 fn csv(rows: &[Row]) -> String {
-    let mut out = String::from(
-        "md_m,inclination_deg,azimuth_deg,tvd_m,north_m,east_m,dls_deg_per_30m,\
-         cov_nn_m2,cov_ne_m2,cov_nv_m2,cov_ee_m2,cov_ev_m2,cov_vv_m2,\
-         cov_hh_m2,cov_hl_m2,cov_ha_m2,cov_ll_m2,cov_la_m2,cov_aa_m2,\
-         error_north_m,error_east_m,error_tvd_m,error_inclination_deg\n",
+    let mut out = format!(
+        "{},error_north_m,error_east_m,error_tvd_m,error_inclination_deg\n",
+        ListedStation::CSV_COLUMNS
     );
     for r in rows {
         let s = &r.listed;
-        let c = &s.covariance_nev_m2;
-        let h = &s.covariance_hla_m2;
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            s.md_m,
-            s.inclination_deg,
-            s.azimuth_deg,
-            s.tvd_m,
-            s.north_m,
-            s.east_m,
-            s.dls_deg_per_30m,
-            c[0][0],
-            c[0][1],
-            c[0][2],
-            c[1][1],
-            c[1][2],
-            c[2][2],
-            h[0][0],
-            h[0][1],
-            h[0][2],
-            h[1][1],
-            h[1][2],
-            h[2][2],
+        let errors = [
             s.north_m - r.truth.north_m,
             s.east_m - r.truth.east_m,
             s.tvd_m - r.truth.tvd_m,
             s.inclination_deg - r.truth.inclination_deg,
-        ));
+        ];
+        out.push_str(&s.csv_line(&errors));
+        out.push('\n');
     }
     out
 }
