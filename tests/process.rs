@@ -17,21 +17,17 @@ fn dir(name: &str) -> PathBuf {
     d
 }
 
-fn generate(d: &Path, name: &str, clock: &[&str]) -> (String, String) {
+fn generate(d: &Path, name: &str, flags: &[&str]) -> (String, String) {
     let (bin, csv) = (
         d.join(format!("{name}.bin")).display().to_string(),
         d.join(format!("{name}.csv")).display().to_string(),
     );
-    let mut args = vec![
-        "frames",
-        "--out",
-        &bin,
-        "--depth-log",
-        &csv,
-        "--duration-s",
-        "1500",
-    ];
-    args.extend_from_slice(clock);
+    let mut args = vec!["frames", "--out", &bin, "--depth-log", &csv];
+    // A short well (four stops) unless the flags give the duration.
+    if !flags.contains(&"--duration-s") {
+        args.extend_from_slice(&["--duration-s", "1500"]);
+    }
+    args.extend_from_slice(flags);
     let out = fogmwd(&args);
     assert!(
         out.status.success(),
@@ -41,9 +37,11 @@ fn generate(d: &Path, name: &str, clock: &[&str]) -> (String, String) {
     (bin, csv)
 }
 
-fn process(bin: &str, csv: &str, json: &Path) -> serde_json::Value {
+fn process(bin: &str, csv: &str, json: &Path, extra: &[&str]) -> serde_json::Value {
     let j = json.display().to_string();
-    let out = fogmwd(&["process", "--frames", bin, "--depth", csv, "--json", &j]);
+    let mut args = vec!["process", "--frames", bin, "--depth", csv, "--json", &j];
+    args.extend_from_slice(extra);
+    let out = fogmwd(&args);
     assert!(
         out.status.success(),
         "{}",
@@ -61,8 +59,8 @@ fn the_rig_clock_is_recovered_and_the_stations_do_not_depend_on_it() {
         "offset",
         &["--clock-offset-s", "37.3", "--clock-drift-ppm", "20"],
     );
-    let p0 = process(&b0, &c0, &d.join("aligned.json"));
-    let p1 = process(&b1, &c1, &d.join("offset.json"));
+    let p0 = process(&b0, &c0, &d.join("aligned.json"), &[]);
+    let p1 = process(&b1, &c1, &d.join("offset.json"), &[]);
     let c = &p1["clock"];
     let f = |v: &serde_json::Value| v.as_f64().unwrap();
     assert!((f(&c["offset_s"]) - 37.3).abs() < 0.02, "{c}");
@@ -87,6 +85,38 @@ fn the_rig_clock_is_recovered_and_the_stations_do_not_depend_on_it() {
         assert!(dist < 0.05, "{a} {b}");
         assert!((f(&a["md_m"]) - f(&b["md_m"])).abs() < 1e-3);
     }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_rig_clock_is_recovered_under_the_field_vibration() {
+    // The standard well (fourteen stops) with the vibration the filter's tuning assumes: 5 mm/s
+    // lateral while drilling, 1 mm/s at rest; the targets of 20 ms and 2 ppm.
+    let d = dir("vibration");
+    let (bin, csv) = generate(
+        &d,
+        "vibrating",
+        &[
+            "--duration-s",
+            "5100",
+            "--clock-offset-s",
+            "37.3",
+            "--clock-drift-ppm",
+            "20",
+            "--vibration-drilling-lateral-m-s",
+            "0.005",
+            "--vibration-rest-m-s",
+            "0.001",
+        ],
+    );
+    let p = process(&bin, &csv, &d.join("vibrating.json"), &["--real-time"]);
+    let c = &p["clock"];
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    assert_eq!(c["stops_matched"].as_u64(), Some(14), "{c}");
+    assert!((f(&c["offset_s"]) - 37.3).abs() < 0.02, "{c}");
+    assert!((f(&c["drift_ppm"]) - 20.0).abs() < 2.0, "{c}");
+    assert!(f(&c["offset_sigma_s"]) < 0.02, "{c}");
+    assert_eq!(p["stations"].as_array().unwrap().len(), 15);
     let _ = std::fs::remove_dir_all(&d);
 }
 

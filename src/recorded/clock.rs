@@ -2,20 +2,38 @@
 //! instants the depth log shows, give the rig clock as `t_rig = offset + (1 + drift)·t_tool` by
 //! least squares.
 //!
-//! The IMU side: 0.1 s means of the specific force; a block belongs to a speed change when it
-//! is off both the line through the blocks 2.5 s and 5 s before it and that through those after (a change of speed is a pulse
-//! of acceleration along the hole; a steady speed, like rest, is not). Each pulse's instant is its
-//! centroid above a baseline drawn between the levels before and after it; its extent is `±√7`
-//! of its second moment (exact for the generator's quintic speed ramp, whose acceleration is
-//! `30x²(1−x)²`). The depth side ([`super::depth`]): the steady drilling line extrapolated to
-//! the stop's depth. Both find the ramp's centre, so neither needs the ramp's length.
+//! The IMU side works on the along-hole specific force only: the tool's lateral vibration while
+//! drilling (5 mm/s RMS in the shipped tuning) does not enter it, and its axial vibration at rest
+//! (1 mm/s) is a velocity that stays bounded, so it shrinks under integration. Two steps:
+//!
+//! 1. detection: the 0.1 s block means averaged over [`SMOOTH`] blocks (1.1 s) against the mean
+//!    of the blocks 3–15 s either side (gravity's along-hole component, its drilling trend
+//!    cancelling); a speed change `ΔV` is a pulse of area `ΔV`, a vibration of velocity `σ_v` moves
+//!    the 1.1 s mean by `~σ_v/1.1 s` only. Blocks above the threshold are grouped;
+//! 2. timing: the along-hole specific force minus its window mean integrated twice to a distance
+//!    along the hole over up to 12 s either side, the ramp left out; the rest side fitted by a
+//!    quadratic (a residual gravity or bias), the drilling side by the same quadratic plus a line
+//!    and a cubic term (the speed `V` and gravity turning with the build). The ramp's centre is
+//!    where the drilling side's line meets the rest side: a speed change symmetric about its
+//!    centre travels the same distance as a step there, so outside the ramp the step model is
+//!    exact and the fit needs neither the ramp's length nor its shape. The depth side
+//!    ([`super::depth`]) finds the same centre from the drilling line and the stop's depth.
 
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, DVector, Vector3};
 
-/// Samples per block of the stationarity statistic (0.1 s at 100 Hz).
+/// Samples per block of the statistic (0.1 s at 100 Hz).
 pub const BLOCK: usize = 10;
-/// Blocks between a block and the two it is compared with.
-const LAG: usize = 25;
+/// Blocks in the detection's moving average (1.1 s, about a speed ramp's half-length).
+const SMOOTH: usize = 11;
+/// Blocks between a block and the near end of its baseline windows, and the windows' far end.
+const BASE_NEAR: usize = 30;
+const BASE_FAR: usize = 150;
+/// Most of the distance fit on the drilling and the rest side of a speed change (s), and the
+/// margin left out around the detected pulse (s). The rest side is the longer: its vibration
+/// averages out over it, while the drilling side's gravity trend and integrated sensor noise grow.
+const FIT_DRILLING_S: f64 = 6.0;
+const FIT_REST_S: f64 = 12.0;
+const FIT_MARGIN_S: f64 = 1.0;
 
 /// What a speed change did to the string.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -31,16 +49,23 @@ pub struct ImuTransition {
     pub tool_s: f64,
     pub half_width_s: f64,
     pub change: Change,
-    /// Peak deviation of the block means from the baseline (m/s²).
+    /// Peak deviation of the smoothed along-hole specific force from its baseline (m/s²).
     pub peak_m_s2: f64,
+    /// The distance fit timed it (`false`: the pulse's centroid, the fit being impossible).
+    pub fitted: bool,
 }
 
 /// Block means of the specific force, pushed sample by sample.
 #[derive(Debug, Clone, Default)]
 pub struct Blocks {
+    /// Middle of each block's sample intervals, and the block's end (its last sample's stamp).
     pub time: Vec<f64>,
+    pub end: Vec<f64>,
+    /// Summed sample intervals of each block (s).
+    pub duration: Vec<f64>,
     pub accel: Vec<Vector3<f64>>,
     sum_t: f64,
+    sum_dt: f64,
     sum_a: Vector3<f64>,
     n: usize,
 }
@@ -49,93 +74,168 @@ impl Blocks {
     /// A sample stamped at the end of its interval `dt`: its mean stands for the interval's middle.
     pub fn push(&mut self, time: f64, dt: f64, accel: &Vector3<f64>) {
         self.sum_t += time - 0.5 * dt;
+        self.sum_dt += dt;
         self.sum_a += accel;
         self.n += 1;
         if self.n == BLOCK {
             self.time.push(self.sum_t / BLOCK as f64);
+            self.end.push(time);
+            self.duration.push(self.sum_dt);
             self.accel.push(self.sum_a / BLOCK as f64);
-            (self.sum_t, self.sum_a, self.n) = (0.0, Vector3::zeros(), 0);
+            (self.sum_t, self.sum_dt, self.sum_a, self.n) = (0.0, 0.0, Vector3::zeros(), 0);
         }
     }
 }
 
 /// The speed changes in the block means. `hole_axis` is the body axis along the hole (down-hole
-/// positive), which tells a start from a stop; `floor_m_s2` the smallest threshold (a count or
-/// two of the accelerometer words, for noise-free logs).
-pub fn transitions(b: &Blocks, hole_axis: usize, floor_m_s2: f64) -> Vec<ImuTransition> {
+/// positive), which tells a start from a stop; `floor_m_s2` the smallest threshold (a few counts
+/// of the accelerometer words, for noise-free logs); `speed_m_s` the drilling speed the depth
+/// log shows, which sets the threshold at 0.3 of a full speed change's smoothed pulse.
+pub fn transitions(
+    b: &Blocks,
+    hole_axis: usize,
+    floor_m_s2: f64,
+    speed_m_s: Option<f64>,
+) -> Vec<ImuTransition> {
     let m = b.accel.len();
-    if m < 4 * LAG + 50 {
+    if m < 2 * BASE_FAR + 50 {
         return Vec::new();
     }
-    let a = &b.accel;
-    // Each block against the line through the two blocks `LAG` and `2·LAG` before it, and the
-    // two after it: a steady speed (its specific force turning slowly with the hole) fits both
-    // lines, a speed change fits neither.
-    let stat: Vec<f64> = (2 * LAG..m - 2 * LAG)
+    let a: Vec<f64> = b.accel.iter().map(|v| v[hole_axis]).collect();
+    let mut prefix = vec![0.0; m + 1];
+    for (k, x) in a.iter().enumerate() {
+        prefix[k + 1] = prefix[k] + x;
+    }
+    let mean = |from: usize, to: usize| (prefix[to] - prefix[from]) / (to - from) as f64;
+    let h = SMOOTH / 2;
+    let first = BASE_FAR;
+    let dev: Vec<f64> = (first..m - BASE_FAR)
         .map(|j| {
-            let left = a[j] - (2.0 * a[j - LAG] - a[j - 2 * LAG]);
-            let right = a[j] - (2.0 * a[j + LAG] - a[j + 2 * LAG]);
-            left.norm().min(right.norm())
+            let base = 0.5
+                * (mean(j - BASE_FAR, j - BASE_NEAR) + mean(j + BASE_NEAR + 1, j + BASE_FAR + 1));
+            mean(j - h, j + h + 1) - base
         })
         .collect();
-    let mut sorted = stat.clone();
+    let mut sorted: Vec<f64> = dev.iter().map(|x| x.abs()).collect();
     sorted.sort_by(f64::total_cmp);
-    let threshold = (10.0 * sorted[sorted.len() / 2]).max(floor_m_s2);
+    let block_s = b.time[1] - b.time[0];
+    let window_s = SMOOTH as f64 * block_s;
+    let expected = speed_m_s.map_or(0.0, |v| 0.3 * v.abs() / window_s);
+    let threshold = (10.0 * sorted[sorted.len() / 2])
+        .max(floor_m_s2)
+        .max(expected);
     // Flagged blocks, merged across gaps up to 1 s.
     let mut groups: Vec<(usize, usize)> = Vec::new();
-    for (k, s) in stat.iter().enumerate() {
-        if *s <= threshold {
+    for (k, d) in dev.iter().enumerate() {
+        if d.abs() <= threshold {
             continue;
         }
-        let j = k + 2 * LAG;
+        let j = k + first;
         match groups.last_mut() {
             Some(g) if j <= g.1 + 10 => g.1 = j,
             _ => groups.push((j, j)),
         }
     }
     let mut out = Vec::new();
-    for (j0, j1) in groups {
-        if j0 < 25 || j1 + 25 >= m {
-            continue;
-        }
-        let mean = |r: std::ops::Range<usize>| -> (f64, Vector3<f64>) {
-            let n = r.len() as f64;
-            let t = r.clone().map(|j| b.time[j]).sum::<f64>() / n;
-            let v = r.map(|j| a[j]).sum::<Vector3<f64>>() / n;
-            (t, v)
-        };
-        let (tp, pre) = mean(j0 - 25..j0 - 10);
-        let (tq, post) = mean(j1 + 11..j1 + 26);
-        let baseline = |t: f64| pre + (post - pre) * ((t - tp) / (tq - tp));
-        let window = j0 - 10..j1 + 11;
-        let sum_dev: Vector3<f64> = window.clone().map(|j| a[j] - baseline(b.time[j])).sum();
-        let Some(u) = sum_dev.try_normalize(0.0) else {
-            continue;
-        };
-        let p: Vec<(f64, f64)> = window
-            .map(|j| (b.time[j], (a[j] - baseline(b.time[j])).dot(&u)))
-            .collect();
+    for (g, &(j0, j1)) in groups.iter().enumerate() {
+        let span = j0.saturating_sub(h).max(first)..(j1 + h + 1).min(m - BASE_FAR);
+        let p: Vec<(f64, f64)> = span.map(|j| (b.time[j], dev[j - first])).collect();
         let w: f64 = p.iter().map(|x| x.1).sum();
-        if w <= 0.0 {
+        if w == 0.0 {
             continue;
         }
-        let tc = p.iter().map(|x| x.0 * x.1).sum::<f64>() / w;
-        let block_s = b.time[j0 + 1] - b.time[j0];
-        let var =
-            p.iter().map(|x| (x.0 - tc).powi(2) * x.1).sum::<f64>() / w - block_s * block_s / 12.0;
-        let peak = p.iter().map(|x| x.1).fold(0.0, f64::max);
+        let change = if w > 0.0 { Change::Start } else { Change::Stop };
+        let tc0 = p.iter().map(|x| x.0 * x.1).sum::<f64>() / w;
+        // The moving average adds its own variance to the pulse's: (SMOOTH² − 1)/12 blocks².
+        let box_var = ((SMOOTH * SMOOTH - 1) as f64 / 12.0 + 1.0 / 12.0) * block_s * block_s;
+        let var = p.iter().map(|x| (x.0 - tc0).powi(2) * x.1).sum::<f64>() / w - box_var;
+        let extent = (tc0 - b.time[j0]).max(b.time[j1] - tc0) + 0.5 * window_s;
+        let half_width_s = (7.0 * var.max(0.0)).sqrt().min(extent);
+        let peak = p.iter().map(|x| x.1.abs()).fold(0.0, f64::max);
+        // The fit's window stops short of the neighbouring pulses.
+        let lo = g
+            .checked_sub(1)
+            .map_or(b.time[0], |k| b.time[groups[k].1] + FIT_MARGIN_S);
+        let hi = groups
+            .get(g + 1)
+            .map_or(b.time[m - 1], |n| b.time[n.0] - FIT_MARGIN_S);
+        let gap = (b.time[j0] - FIT_MARGIN_S, b.time[j1] + FIT_MARGIN_S);
+        let fitted =
+            distance_fit(b, &a, change, tc0, gap, (lo, hi)).filter(|t| *t > gap.0 && *t < gap.1);
         out.push(ImuTransition {
-            tool_s: tc,
-            half_width_s: (7.0 * var.max(0.0)).sqrt(),
-            change: if u[hole_axis] > 0.0 {
-                Change::Start
-            } else {
-                Change::Stop
-            },
+            tool_s: fitted.unwrap_or(tc0),
+            half_width_s,
+            change,
             peak_m_s2: peak,
+            fitted: fitted.is_some(),
         });
     }
     out
+}
+
+/// The instant of one speed change from the along-hole distance (see the module's notes):
+/// `None` when either side has too few blocks or the fit shows no drilling speed.
+fn distance_fit(
+    b: &Blocks,
+    a: &[f64],
+    change: Change,
+    tc0: f64,
+    gap: (f64, f64),
+    limits: (f64, f64),
+) -> Option<f64> {
+    let (before, after) = match change {
+        Change::Stop => (FIT_DRILLING_S, FIT_REST_S),
+        Change::Start => (FIT_REST_S, FIT_DRILLING_S),
+    };
+    let from_t = (tc0 - before).max(limits.0);
+    let to_t = (tc0 + after).min(limits.1);
+    let j_from = b.end.partition_point(|t| *t < from_t);
+    let j_to = b.end.partition_point(|t| *t <= to_t);
+    if j_to < j_from + 20 {
+        return None;
+    }
+    let range = j_from..j_to;
+    let mean = range.clone().map(|j| a[j]).sum::<f64>() / range.len() as f64;
+    // Velocity and distance at each block's end, from the block's start.
+    let (mut v, mut s) = (0.0, 0.0);
+    let mut rows: Vec<(f64, f64)> = Vec::with_capacity(range.len());
+    for j in range {
+        let dv = (a[j] - mean) * b.duration[j];
+        s += (v + 0.5 * dv) * b.duration[j];
+        v += dv;
+        let t = b.end[j];
+        if t < gap.0 || t > gap.1 {
+            rows.push((t, s));
+        }
+    }
+    let drilling = |t: f64| match change {
+        Change::Stop => t < tc0,
+        Change::Start => t > tc0,
+    };
+    let n_drill = rows.iter().filter(|r| drilling(r.0)).count();
+    if n_drill < 10 || rows.len() - n_drill < 10 {
+        return None;
+    }
+    // Columns: 1, τ, τ² (both sides); τ, 1, τ³ (drilling side); τ in units of 10 s.
+    const SCALE_S: f64 = 10.0;
+    let mut x = DMatrix::<f64>::zeros(rows.len(), 6);
+    let mut y = DVector::<f64>::zeros(rows.len());
+    for (k, (t, d)) in rows.iter().enumerate() {
+        let tau = (t - tc0) / SCALE_S;
+        let on = if drilling(*t) { 1.0 } else { 0.0 };
+        let row = [1.0, tau, tau * tau, on * tau, on, on * tau.powi(3)];
+        for (c, value) in row.iter().enumerate() {
+            x[(k, c)] = *value;
+        }
+        y[k] = *d;
+    }
+    let coef = x.svd(true, true).solve(&y, 1e-12).ok()?;
+    let (slope, step) = (coef[3] / SCALE_S, coef[4]);
+    // A drilling side moving slower than 1 mm/s (down-hole) is no speed change.
+    if slope <= 1e-3 {
+        return None;
+    }
+    Some(tc0 - step / slope)
 }
 
 /// A speed change the depth log shows (rig time).
@@ -309,6 +409,7 @@ mod tests {
                 half_width_s: 1.0,
                 change: c,
                 peak_m_s2: 0.02,
+                fitted: true,
             })
             .collect();
         // Offset and drift with a 1 ms alternating misfit.

@@ -230,11 +230,20 @@ pub fn process(
         ));
     }
     let floor = 4.0 * FrameScales::prototype().accel_lsb_m_s2;
-    let imu = clock::transitions(&blocks, HOLE_AXIS, floor);
-    drop(blocks);
-    qc.imu_speed_changes = imu.len();
     let (dqc, dstops) = depth::analyse(depth_rows);
     qc.depth = dqc;
+    // The depth log's typical drilling speed sets the size of pulse a speed change makes.
+    let mut speeds: Vec<f64> = dstops
+        .iter()
+        .flat_map(|d| [d.speed_in, d.speed_out])
+        .flatten()
+        .filter(|v| v.is_finite())
+        .collect();
+    speeds.sort_by(f64::total_cmp);
+    let speed = speeds.get(speeds.len() / 2).copied();
+    let imu = clock::transitions(&blocks, HOLE_AXIS, floor, speed);
+    drop(blocks);
+    qc.imu_speed_changes = imu.len();
     let clock = clock::fit(&rig_transitions(&dstops), &imu, opts.clock_guess_s)?;
     qc.spike_tool_times_s = qc.depth.spikes.iter().map(|t| clock.to_tool(*t)).collect();
     qc.rollback_tool_times_s = qc
