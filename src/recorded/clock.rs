@@ -146,11 +146,9 @@ pub fn transitions(
         }
         let change = if w > 0.0 { Change::Start } else { Change::Stop };
         let tc0 = p.iter().map(|x| x.0 * x.1).sum::<f64>() / w;
-        // The moving average adds its own variance to the pulse's: (SMOOTH² − 1)/12 blocks².
-        let box_var = ((SMOOTH * SMOOTH - 1) as f64 / 12.0 + 1.0 / 12.0) * block_s * block_s;
-        let var = p.iter().map(|x| (x.0 - tc0).powi(2) * x.1).sum::<f64>() / w - box_var;
-        let extent = (tc0 - b.time[j0]).max(b.time[j1] - tc0) + 0.5 * window_s;
-        let half_width_s = (7.0 * var.max(0.0)).sqrt().min(extent);
+        // The pulse's extent: the flagged blocks' span, each end widened by half the moving
+        // average (its second moment is too noisy under vibration to give the ramp's length).
+        let half_width_s = (tc0 - b.time[j0]).max(b.time[j1] - tc0) + 0.5 * window_s;
         let peak = p.iter().map(|x| x.1.abs()).fold(0.0, f64::max);
         // The fit's window stops short of the neighbouring pulses.
         let lo = g
