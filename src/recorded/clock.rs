@@ -28,12 +28,14 @@ const SMOOTH: usize = 11;
 /// Blocks between a block and the near end of its baseline windows, and the windows' far end.
 const BASE_NEAR: usize = 30;
 const BASE_FAR: usize = 150;
-/// Most of the distance fit on the drilling and the rest side of a speed change (s), and the
-/// margin left out around the detected pulse (s). The rest side is the longer: its vibration
-/// averages out over it, while the drilling side's gravity trend and integrated sensor noise grow.
+/// Most of the distance fit on the drilling and the rest side of a speed change (s). The rest
+/// side is the longer: its vibration averages out over it, while the drilling side's gravity
+/// trend and integrated sensor noise grow.
 const FIT_DRILLING_S: f64 = 6.0;
 const FIT_REST_S: f64 = 12.0;
-const FIT_MARGIN_S: f64 = 1.0;
+/// Left out beyond the flagged blocks, which already span the ramp (s); a wider gap only made
+/// the extrapolation noisier (1 s: 10 ms RMS residual against 6.5 ms, seed 1).
+const FIT_MARGIN_S: f64 = 0.0;
 
 /// What a speed change did to the string.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
