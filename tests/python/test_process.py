@@ -35,7 +35,7 @@ def test_without_a_clock_offset_the_stations_are_the_surveys_to_the_frame_quanti
     processed = [s["station"] for s in runs["aligned"]["stations"]]
     assert len(processed) == len(survey) == 15
     worst = max(distance(a, b) for a, b in zip(survey, processed))
-    # Measured 3.4 mm (frames' FOG and accelerometer counts, the depth log's millimetres).
+    # Measured 3.5 mm (frames' FOG and accelerometer counts, the depth log's millimetres).
     assert worst < 0.005, worst
     for a, b in zip(survey, processed):
         assert a["md_m"] == pytest.approx(b["md_m"], abs=1e-3)
