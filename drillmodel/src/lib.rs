@@ -25,7 +25,8 @@ pub mod variables;
 
 use fmi2::{StepReport, Values};
 use fogmwd::error::ParamError;
-use fogmwd::scenario::{EpochCursor, Trajectory, TrajectoryParams, TruthSample};
+use fogmwd::scenario::{connection_md, EpochCursor, Trajectory, TrajectoryParams, TruthSample};
+use fogmwd::units::m_per_min_to_m_s;
 use nalgebra::Vector3;
 use std::path::Path;
 use variables::vr;
@@ -131,9 +132,9 @@ impl DrillModel {
             accel += epoch.imu.accel;
             n += 1;
             let t = epoch.truth;
-            if t.connection {
-                // The tally as FogMwd's built-in source forms it: tie-in plus the true depth.
-                self.tally_md = self.tie_in_md + t.md;
+            // The tally as FogMwd's built-in source forms it (scenario::tally).
+            if let Some(md) = connection_md(self.tie_in_md, &t) {
+                self.tally_md = md;
                 self.connections += 1;
                 connection = true;
                 events.push(format!(
@@ -163,7 +164,10 @@ impl DrillModel {
         }
         v.set(vr::TALLY_MD, self.tally_md);
         // As FogMwd's built-in source gives the engine the rig's rate of penetration.
-        v.set(vr::ROP, self.trajectory.params().speed_m_per_min / 60.0);
+        v.set(
+            vr::ROP,
+            m_per_min_to_m_s(self.trajectory.params().speed_m_per_min),
+        );
         v.boolean[vr::DRILLING as usize] = self.truth.moving;
         v.boolean[vr::CONNECTION as usize] = self.connection;
         v.integer[vr::CONNECTIONS as usize] = self.connections.min(i32::MAX as u32) as i32;
