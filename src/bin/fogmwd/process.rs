@@ -3,12 +3,13 @@
 //! the clock alignment and the QC report (src/recorded, docs/process.md).
 
 use crate::plot::{self, Figure, Series};
+use crate::well_args::flag_error;
 use fogmwd::listing::{covariance_nev, station_listing, ListedStation};
 use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::recorded::inout::{self, Angles};
 use fogmwd::recorded::{self, depth, Options, Processed, TieIn};
-use fogmwd::scenario::TrajectoryParams;
+use fogmwd::scenario::{spec, TrajectoryParams};
 use fogmwd::survey::{FilterTuning, Method};
 use nalgebra::{Matrix2, Matrix2x3, Vector3};
 use serde_json::json;
@@ -99,22 +100,17 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
     if method == Method::Ins {
         return Err("invalid method: INS (accepted: m1, m2, m3, m4) [flag --method]".into());
     }
-    check("start_latitude_deg", args.start_latitude_deg, -89.0, 89.0)?;
-    check(
-        "start_longitude_deg",
-        args.start_longitude_deg,
-        -180.0,
-        360.0,
-    )?;
-    check("start_height_m", args.start_height_m, -20_000.0, 10_000.0)?;
-    check(
-        "start_inclination_deg",
-        args.start_inclination_deg,
-        0.0,
-        180.0,
-    )?;
-    check("start_azimuth_deg", args.start_azimuth_deg, -360.0, 360.0)?;
-    check("start_toolface_deg", args.start_toolface_deg, -360.0, 360.0)?;
+    // The tie-in's ranges are the well's start's (one spec each, src/scenario/spec.rs).
+    for (spec, value) in [
+        (spec::START_LATITUDE, args.start_latitude_deg),
+        (spec::START_LONGITUDE, args.start_longitude_deg),
+        (spec::START_HEIGHT, args.start_height_m),
+        (spec::START_INCLINATION, args.start_inclination_deg),
+        (spec::START_AZIMUTH, args.start_azimuth_deg),
+        (spec::START_TOOLFACE, args.start_toolface_deg),
+    ] {
+        spec.check(value).map_err(flag_error)?;
+    }
     check("start_md_m", args.start_md_m, 0.0, 20_000.0)?;
     check("clock_offset_guess_s", args.clock_offset_guess_s, -1e6, 1e6)?;
     let read = |p: &Path| {
