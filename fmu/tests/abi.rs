@@ -1,36 +1,18 @@
 //! The C ABI called from Rust: the state table and the logger (the fmpy tests in
 //! tests/python/test_fmu.py cover the rest through a real importer).
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, CStr};
 use std::sync::Mutex;
 use FogMwd::*;
 
 mod support;
-use support::callbacks;
-
-fn instantiate(cb: &fmi2CallbackFunctions) -> fmi2Component {
-    let name = CString::new("test").unwrap();
-    let guid = CString::new(variables::guid()).unwrap();
-    let c = unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            cb,
-            fmi2False,
-            fmi2False,
-        )
-    };
-    assert!(!c.is_null());
-    c
-}
+use support::{callbacks, instantiate};
 
 #[test]
 fn illegal_call_sequence_returns_error_and_logs() {
     let log = Mutex::new(Vec::new());
     let cb = callbacks(&log);
-    let c = instantiate(&cb);
+    let c = instantiate("test", &cb);
     assert_eq!(fmi2DoStep(c, 0.0, 0.01, fmi2True), fmi2Error);
     assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
     assert_eq!(fmi2Terminate(c), fmi2Error);

@@ -77,24 +77,30 @@ pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
     }
 }
 
+/// A co-simulation instance of FogMwd with these callbacks (the caller keeps them alive).
+pub fn instantiate(instance_name: &str, cb: &fmi2CallbackFunctions) -> fmi2Component {
+    let name = CString::new(instance_name).unwrap();
+    let guid = CString::new(variables::guid()).unwrap();
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            cb,
+            fmi2False,
+            fmi2False,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
 impl Fmu {
     pub fn new() -> Fmu {
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
         let cb = Box::new(callbacks(&log));
-        let name = CString::new("fuzz").unwrap();
-        let guid = CString::new(variables::guid()).unwrap();
-        let c = unsafe {
-            fmi2Instantiate(
-                name.as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*cb,
-                fmi2False,
-                fmi2False,
-            )
-        };
-        assert!(!c.is_null());
+        let c = instantiate("fuzz", &cb);
         Fmu { c, log, _cb: cb }
     }
 
