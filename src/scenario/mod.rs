@@ -17,6 +17,7 @@
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
 //! the same rule.
 
+pub mod field;
 mod kinematics;
 pub mod profile;
 pub mod spec;

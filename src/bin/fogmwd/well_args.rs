@@ -1,5 +1,6 @@
 //! The trajectory generator's parameters as command-line flags (defaults: the paper's well).
 
+use fogmwd::scenario::field::{FieldEffect, FieldParams, Scenario};
 use fogmwd::scenario::{Trajectory, TrajectoryParams, VibrationParams};
 
 fn d() -> TrajectoryParams {
@@ -73,6 +74,17 @@ pub struct WellArgs {
     /// Tool vibration: highest tone frequency (Hz, up to a fifth of the sample rate)
     #[arg(long, default_value_t = VibrationParams::none().band_high_hz, allow_hyphen_values = true)]
     pub vibration_band_high_hz: f64,
+    /// The hole: ideal (the paper's) | field (every field effect at its typical value,
+    /// docs/field.md)
+    #[arg(long, default_value = "ideal")]
+    pub scenario: String,
+    /// With --scenario field: keep only these effects (comma list of depth, misalignment,
+    /// tortuosity, vibration, shocks, rotation, sensor-vibration; default all)
+    #[arg(long)]
+    pub field_effects: Option<String>,
+    /// Set one field parameter, NAME=VALUE (repeatable; names and ranges in docs/field.md)
+    #[arg(long = "field", value_name = "NAME=VALUE")]
+    pub field_settings: Vec<String>,
 }
 
 impl WellArgs {
@@ -110,10 +122,49 @@ impl WellArgs {
             band_high_hz: self.vibration_band_high_hz,
             seed,
         };
+        let field = self.field()?;
+        if !field.is_ideal() {
+            return Err(format!(
+                "the field effects ({}) are not simulated yet: use --scenario ideal",
+                field
+                    .effects()
+                    .iter()
+                    .map(|e| e.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
         Trajectory::with_vibration(self.params(), vibration).map_err(|mut e| {
             e.name = e.name.replace("vibration.", "vibration_");
             flag_error(e)
         })
+    }
+}
+
+impl WellArgs {
+    /// The field effects of `--scenario`, `--field-effects` and `--field NAME=VALUE`.
+    pub fn field(&self) -> Result<FieldParams, String> {
+        let scenario: Scenario = self.scenario.parse().map_err(flag_error)?;
+        let mut params = scenario.params();
+        if let Some(list) = &self.field_effects {
+            if scenario == Scenario::Ideal {
+                return Err("--field-effects needs --scenario field".into());
+            }
+            params = params.only(&FieldEffect::parse_list(list).map_err(flag_error)?);
+        }
+        for setting in &self.field_settings {
+            let (name, value) = setting
+                .split_once('=')
+                .ok_or_else(|| format!("--field {setting}: expected NAME=VALUE"))?;
+            let value: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| format!("--field {setting}: `{value}` is not a number"))?;
+            params
+                .set(name.trim(), value)
+                .map_err(|e| format!("{e} [flag --field]"))?;
+        }
+        Ok(params)
     }
 }
 
