@@ -35,6 +35,7 @@ use kinematics::{Kinematics, TrigMemo};
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
 pub use tally::{connection_md, PipeTally, TallyReader};
+use field::FieldParams;
 use vibration::Vibration;
 pub use vibration::VibrationParams;
 
@@ -232,6 +233,9 @@ pub struct Trajectory {
     samples: usize,
     /// Tool vibration added to the drilled path (none by default).
     vibration: Option<Vibration>,
+    /// The field effects ([`field`]; the ideal hole by default) and the seed of their draws.
+    field: FieldParams,
+    field_seed: u64,
 }
 
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
@@ -269,7 +273,22 @@ impl Trajectory {
             dt,
             samples: (p.duration_s / dt + 1e-9).floor() as usize,
             vibration: None,
+            field: FieldParams::ideal(),
+            field_seed: 0,
         }
+    }
+
+    /// The same well in a field hole: `field`'s effects drawn from `seed` ([`field`]).
+    pub fn with_field(mut self, field: FieldParams, seed: u64) -> Result<Self, ParamError> {
+        field.validate()?;
+        self.field = field;
+        self.field_seed = seed;
+        Ok(self)
+    }
+
+    /// The field effects' magnitudes (all 0 in the ideal hole) and the seed of their draws.
+    pub fn field(&self) -> (&FieldParams, u64) {
+        (&self.field, self.field_seed)
     }
 
     /// The well of `params` drilled by a vibrating tool ([`vibration`]); `VibrationParams::none()`
@@ -292,10 +311,12 @@ impl Trajectory {
         self.vibration.as_ref().map(|v| v.params())
     }
 
-    /// The same well and vibration statistics with the vibration realisation of `seed` (a Monte
-    /// Carlo gives each seed its own); a copy of `self` if the tool does not vibrate.
+    /// The same well, vibration statistics and field effects with the realisations of `seed` (a
+    /// Monte Carlo gives each seed its own); a copy of `self` if the tool does not vibrate and
+    /// the hole is ideal.
     pub fn with_vibration_seed(&self, seed: u64) -> Self {
         let mut tr = *self;
+        tr.field_seed = seed;
         if let Some(v) = &self.vibration {
             tr.vibration = Some(Vibration::new(v.params().with_seed(seed)));
         }
