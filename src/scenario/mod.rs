@@ -31,11 +31,11 @@ use crate::error::{check_range, ParamError};
 use crate::nav::angles::{sin_cos_near, wrap_2pi, wrap_pi, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
+use field::FieldParams;
 use kinematics::{Kinematics, TrigMemo};
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
 pub use tally::{connection_md, PipeTally, TallyReader};
-use field::FieldParams;
 use vibration::Vibration;
 pub use vibration::VibrationParams;
 

@@ -123,21 +123,12 @@ impl WellArgs {
             seed,
         };
         let field = self.field()?;
-        if !field.is_ideal() {
-            return Err(format!(
-                "the field effects ({}) are not simulated yet: use --scenario ideal",
-                field
-                    .effects()
-                    .iter()
-                    .map(|e| e.name())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-        }
-        Trajectory::with_vibration(self.params(), vibration).map_err(|mut e| {
-            e.name = e.name.replace("vibration.", "vibration_");
-            flag_error(e)
-        })
+        Trajectory::with_vibration(self.params(), vibration)
+            .and_then(|tr| tr.with_field(field, seed))
+            .map_err(|mut e| {
+                e.name = e.name.replace("vibration.", "vibration_");
+                flag_error(e)
+            })
     }
 }
 
