@@ -167,7 +167,7 @@ impl BitBudget {
             start += q[k].bits;
         }
         if self.station_bits > 0 {
-            out.push(super::count(
+            out.push(super::messages::count(
                 "Station",
                 start,
                 self.station_bits,
