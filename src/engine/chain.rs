@@ -120,7 +120,7 @@ impl McmChain {
     /// the standard run).
     pub fn station_sigma(&mut self, course: f64, tally_sigma_m: f64, angle_sigma: f64) -> f64 {
         self.chain_tally_var += tally_sigma_m.powi(2);
-        self.chain_angle_sigma += course * angle_sigma;
+        self.chain_angle_sigma += course.abs() * angle_sigma;
         (self.chain_tally_var + self.chain_angle_sigma.powi(2)).sqrt()
     }
 

@@ -108,13 +108,15 @@ pub fn timing_ok(sample: &ImuSample, now: f64) -> bool {
 
 /// Why a connection at tally depth `md` is refused, `course` metres after the last station at
 /// `last_md`, or `None`.
-pub fn connection_fault(md: f64, last_md: f64) -> Option<String> {
-    let course = md - last_md;
+/// `sign`: +1 drilling in (MD must increase), −1 tripping out (MD must decrease).
+pub fn connection_fault(md: f64, last_md: f64, sign: f64) -> Option<String> {
+    let course = (md - last_md) * sign;
     if !md.is_finite() {
         Some("measured depth is not finite".to_string())
     } else if course <= 0.0 {
         Some(format!(
-            "the pipe tally goes backwards or stands still (last station at MD {last_md} m)"
+            "the pipe tally goes backwards or stands still (last station at MD {last_md} m{})",
+            if sign < 0.0 { ", tripping out" } else { "" }
         ))
     } else if course > MAX_COURSE_M {
         Some(format!(
@@ -176,10 +178,14 @@ mod tests {
 
     #[test]
     fn the_tally_must_advance_by_at_most_a_stand() {
-        assert_eq!(connection_fault(10.0, 0.0), None);
-        assert!(connection_fault(10.0, 10.0).unwrap().contains("backwards"));
-        assert!(connection_fault(f64::NAN, 10.0).unwrap().contains("finite"));
-        assert!(connection_fault(200.0, 10.0).unwrap().contains("exceeds"));
+        assert_eq!(connection_fault(10.0, 0.0, 1.0), None);
+        assert!(connection_fault(10.0, 10.0, 1.0).unwrap().contains("backwards"));
+        assert!(connection_fault(f64::NAN, 10.0, 1.0).unwrap().contains("finite"));
+        assert!(connection_fault(200.0, 10.0, 1.0).unwrap().contains("exceeds"));
+        // Tripping out, the tally goes up the hole.
+        assert_eq!(connection_fault(0.0, 10.0, -1.0), None);
+        assert!(connection_fault(20.0, 10.0, -1.0).unwrap().contains("backwards"));
+        assert!(connection_fault(10.0, 200.0, -1.0).unwrap().contains("exceeds"));
     }
 
     #[test]

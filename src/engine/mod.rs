@@ -145,6 +145,10 @@ pub struct Engine {
     #[serde(skip)]
     history: Option<History>,
     counts: EventCounts,
+    /// The tool travels up the hole: the tally's MD decreases from station to station
+    /// ([`Engine::set_tripping_out`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    tripping_out: bool,
 }
 
 impl Engine {
@@ -192,11 +196,19 @@ impl Engine {
             events: EventLog::default(),
             history: None,
             counts: EventCounts::default(),
+            tripping_out: false,
         })
     }
 
     pub fn method(&self) -> Method {
         self.method
+    }
+
+    /// The tool is tripped out of the hole: connections come at decreasing MD (the courses,
+    /// the minimum-curvature chain's steps and the stands' speeds along the body `y` axis are
+    /// then negative).
+    pub fn set_tripping_out(&mut self, out: bool) {
+        self.tripping_out = out;
     }
 
     pub fn covariance(&self) -> &StateMat {
@@ -353,7 +365,8 @@ impl Engine {
     fn connection(&mut self, md: f64) {
         let now = self.ins.state().time;
         let last = *self.stations.last().expect("the tie-in is always present");
-        if let Some(reason) = guard::connection_fault(md, last.md) {
+        let sign = if self.tripping_out { -1.0 } else { 1.0 };
+        if let Some(reason) = guard::connection_fault(md, last.md, sign) {
             self.counts.connections_rejected += 1;
             self.events.push(EngineEvent::ConnectionRejected {
                 time: now,

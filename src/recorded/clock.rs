@@ -19,6 +19,7 @@
 //!    exact and the fit needs neither the ramp's length nor its shape. The depth side
 //!    ([`super::depth`]) finds the same centre from the drilling line and the stop's depth.
 
+use crate::scenario::Trip;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Samples per block of the statistic (0.1 s at 100 Hz).
@@ -90,15 +91,18 @@ impl Blocks {
 }
 
 /// The speed changes in the block means. `hole_axis` is the body axis along the hole (down-hole
-/// positive), which tells a start from a stop; `floor_m_s2` the smallest threshold (a few counts
+/// positive), which with `trip` (a start accelerates down the hole in, up it out) tells a start
+/// from a stop; `floor_m_s2` the smallest threshold (a few counts
 /// of the accelerometer words, for noise-free logs); `speed_m_s` the drilling speed the depth
 /// log shows, which sets the threshold at 0.3 of a full speed change's smoothed pulse.
 pub fn transitions(
     b: &Blocks,
     hole_axis: usize,
+    trip: Trip,
     floor_m_s2: f64,
     speed_m_s: Option<f64>,
 ) -> Vec<ImuTransition> {
+    let sign = trip.sign();
     let m = b.accel.len();
     if m < 2 * BASE_FAR + 50 {
         return Vec::new();
@@ -146,7 +150,11 @@ pub fn transitions(
         if w == 0.0 {
             continue;
         }
-        let change = if w > 0.0 { Change::Start } else { Change::Stop };
+        let change = if w * sign > 0.0 {
+            Change::Start
+        } else {
+            Change::Stop
+        };
         let tc0 = p.iter().map(|x| x.0 * x.1).sum::<f64>() / w;
         // The pulse's extent: the flagged blocks' span, each end widened by half the moving
         // average (its second moment is too noisy under vibration to give the ramp's length).
@@ -161,7 +169,8 @@ pub fn transitions(
             .map_or(b.time[m - 1], |n| b.time[n.0] - FIT_MARGIN_S);
         let gap = (b.time[j0] - FIT_MARGIN_S, b.time[j1] + FIT_MARGIN_S);
         let fitted =
-            distance_fit(b, &a, change, tc0, gap, (lo, hi)).filter(|t| *t > gap.0 && *t < gap.1);
+            distance_fit(b, &a, change, sign, tc0, gap, (lo, hi))
+                .filter(|t| *t > gap.0 && *t < gap.1);
         out.push(ImuTransition {
             tool_s: fitted.unwrap_or(tc0),
             half_width_s,
@@ -179,6 +188,7 @@ fn distance_fit(
     b: &Blocks,
     a: &[f64],
     change: Change,
+    sign: f64,
     tc0: f64,
     gap: (f64, f64),
     limits: (f64, f64),
@@ -231,8 +241,8 @@ fn distance_fit(
     }
     let coef = x.svd(true, true).solve(&y, 1e-12).ok()?;
     let (slope, step) = (coef[3] / SCALE_S, coef[4]);
-    // A drilling side moving slower than 1 mm/s (down-hole) is no speed change.
-    if slope <= 1e-3 {
+    // A drilling side moving slower than 1 mm/s (down the hole in, up it out) is no speed change.
+    if slope * sign <= 1e-3 {
         return None;
     }
     Some(tc0 - step / slope)

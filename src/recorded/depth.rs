@@ -7,6 +7,7 @@
 //! in seconds (strictly increasing), bit and hole depth in metres of measured depth, and the
 //! in-slips flag 0/1. A per-stand tally (`stand,length_m`) is read by [`read_tally`].
 
+use crate::scenario::Trip;
 use std::fmt;
 
 pub const HEADER: &str = "rig_time_s,bit_depth_m,hole_depth_m,in_slips";
@@ -253,8 +254,27 @@ const MIN_STOP_S: f64 = 10.0;
 const FIT_NEAR_S: f64 = 5.0;
 const FIT_FAR_S: f64 = 30.0;
 
-/// Checks the log and finds its stops.
-pub fn analyse(rows: &[DepthRow]) -> (DepthQc, Vec<DepthStop>) {
+/// Which way the bit travels over the log: out of the hole when the median of the last rows'
+/// bit depth is shallower than the first rows' by more than a spike (a single bad row cannot
+/// turn it).
+pub fn trip(rows: &[DepthRow]) -> Trip {
+    let median = |r: &[DepthRow]| {
+        let mut v: Vec<f64> = r.iter().map(|r| r.bit_depth_m).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let k = rows.len().min(11);
+    if median(&rows[rows.len() - k..]) < median(&rows[..k]) - SPIKE_M {
+        Trip::Out
+    } else {
+        Trip::In
+    }
+}
+
+/// Checks the log and finds its stops; `trip` says which way the bit goes (a rollback goes the
+/// other way, the drilling lines' speeds have its sign).
+pub fn analyse(rows: &[DepthRow], trip: Trip) -> (DepthQc, Vec<DepthStop>) {
+    let sign = trip.sign();
     let n = rows.len();
     let mut periods: Vec<f64> = rows
         .windows(2)
@@ -284,13 +304,15 @@ pub fn analyse(rows: &[DepthRow]) -> (DepthQc, Vec<DepthStop>) {
             qc.spikes.push(rows[i].rig_time_s);
         }
     }
+    // The farthest along the trip so far (the deepest in, the shallowest out).
     let mut high = f64::NEG_INFINITY;
     let mut in_rollback = false;
     for i in 0..n {
         if !usable[i] {
             continue;
         }
-        if d[i] < high - STILL_STEP_M {
+        let along = sign * d[i];
+        if along < high - STILL_STEP_M {
             if !in_rollback {
                 qc.rollbacks.push(rows[i].rig_time_s);
                 in_rollback = true;
@@ -298,7 +320,7 @@ pub fn analyse(rows: &[DepthRow]) -> (DepthQc, Vec<DepthStop>) {
             usable[i] = false;
         } else {
             in_rollback = false;
-            high = high.max(d[i]);
+            high = high.max(along);
         }
     }
     let good: Vec<usize> = (0..n).filter(|&i| usable[i]).collect();
@@ -341,8 +363,10 @@ pub fn analyse(rows: &[DepthRow]) -> (DepthQc, Vec<DepthStop>) {
         let (t0, t1) = (rows[a].rig_time_s, rows[b].rig_time_s);
         let fit_in = fit_line(rows, &good, t0 - FIT_FAR_S, t0 - FIT_NEAR_S);
         let fit_out = fit_line(rows, &good, t1 + FIT_NEAR_S, t1 + FIT_FAR_S);
-        let cross =
-            |f: Option<(f64, f64)>| f.filter(|(_, s)| *s > 1e-4).map(|(c, s)| (level - c) / s);
+        let cross = |f: Option<(f64, f64)>| {
+            f.filter(|(_, s)| *s * sign > 1e-4)
+                .map(|(c, s)| (level - c) / s)
+        };
         stops.push(DepthStop {
             stopped_s: cross(fit_in),
             started_s: cross(fit_out),
@@ -433,7 +457,8 @@ mod tests {
             .map(|k| (k as f64, (depth(k as f64) * 1000.0).round() / 1000.0))
             .collect();
         let rows = read_depth_log("d.csv", &log(&rows)).unwrap();
-        let (qc, stops) = analyse(&rows);
+        assert_eq!(trip(&rows), Trip::In);
+        let (qc, stops) = analyse(&rows, Trip::In);
         assert_eq!(stops.len(), 1);
         assert!(qc.spikes.is_empty() && qc.rollbacks.is_empty());
         let s = stops[0];

@@ -15,6 +15,7 @@ use crate::listing::StationEstimate;
 use crate::nav::angles::{hole_direction_enu, SurveyAngles};
 use crate::nav::earth::Position;
 use crate::nav::NavState;
+use crate::scenario::Trip;
 use crate::sensor::ImuSample;
 use clock::{Blocks, Change, ClockFit, ImuTransition, RigTransition};
 use depth::{DepthQc, DepthRow, DepthStop};
@@ -49,7 +50,27 @@ pub struct Options {
     /// The rig-minus-tool offset the clocks were nominally set to (breaks the tie between offsets
     /// a stand cycle apart).
     pub clock_guess_s: f64,
+    /// Another survey's stations (an in-run's definitive listing): tie in at the first stop to
+    /// the one at its MD instead of at tool time 0 ([`TieInStation`]).
+    pub tie_in_stations: Option<Vec<TieInStation>>,
 }
+
+/// A station of another survey to tie in to: the out-run starts at its first break-out from the
+/// in-run's station there (position, inclination and azimuth; the toolface by levelling at the
+/// stop, or all angles by gyrocompassing there with [`TieIn::gyrocompass`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TieInStation {
+    pub md_m: f64,
+    #[serde(skip)]
+    pub position: Position,
+    pub inclination_deg: f64,
+    pub azimuth_deg: f64,
+    /// The largest 1σ axis of the station's position covariance (m): the tie-in's position σ.
+    pub position_sigma_m: f64,
+}
+
+/// MDs of a stop and another survey's station agree to this for a tie-in (m).
+pub const TIE_IN_MD_MATCH_M: f64 = 0.5;
 
 /// A rest interval of the tool (tool time) and the connection taken in it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -97,6 +118,10 @@ pub struct Processed {
     pub stops: Vec<Stop>,
     /// Gyrocompassing at the first stop: the angles found and their 1σ (tilt, heading; rad).
     pub alignment: Option<(SurveyAngles, [f64; 2])>,
+    /// Which way the tool travelled (from the depth log); the stations are in the run's order.
+    pub trip: Trip,
+    /// The other survey's station tied in to, and the toolface levelled there (rad).
+    pub tie_in_station: Option<(TieInStation, f64)>,
 }
 
 /// Decodes a frame log, one frame at a time, through the timing checker and the accelerometer
@@ -230,7 +255,9 @@ pub fn process(
         ));
     }
     let floor = 4.0 * FrameScales::prototype().accel_lsb_m_s2;
-    let (dqc, dstops) = depth::analyse(depth_rows);
+    let trip = depth::trip(depth_rows);
+    let sign = trip.sign();
+    let (dqc, dstops) = depth::analyse(depth_rows, trip);
     qc.depth = dqc;
     // The depth log's typical drilling speed sets the size of pulse a speed change makes.
     let mut speeds: Vec<f64> = dstops
@@ -241,7 +268,7 @@ pub fn process(
         .collect();
     speeds.sort_by(f64::total_cmp);
     let speed = speeds.get(speeds.len() / 2).copied();
-    let imu = clock::transitions(&blocks, HOLE_AXIS, floor, speed);
+    let imu = clock::transitions(&blocks, HOLE_AXIS, trip, floor, speed);
     drop(blocks);
     qc.imu_speed_changes = imu.len();
     let clock = clock::fit(&rig_transitions(&dstops), &imu, opts.clock_guess_s)?;
@@ -252,7 +279,11 @@ pub fn process(
         .iter()
         .map(|t| clock.to_tool(*t))
         .collect();
-    qc.depth.starts_mid_stand = depth_rows[0].bit_depth_m > opts.tie_in.md_m + 0.05;
+    let first_depth = depth_rows[0].bit_depth_m;
+    qc.depth.starts_mid_stand = match trip {
+        Trip::In => first_depth > opts.tie_in.md_m + 0.05,
+        Trip::Out => first_depth < opts.tie_in.md_m - 0.05,
+    };
 
     // Rest intervals from the IMU, each matched to the depth-log stop it contains.
     let scale = 1.0 + clock.drift_ppm * 1e-6;
@@ -289,7 +320,8 @@ pub fn process(
         let mut md = opts.tie_in.md_m;
         let mut stand = tally.iter();
         for s in stops.iter_mut().filter(|s| s.depth_stop.is_some()) {
-            md += stand.next().ok_or_else(|| {
+            md += sign
+                * stand.next().ok_or_else(|| {
                 "the tally lists fewer stands than the run has connections".to_string()
             })?;
             s.connection_md_m = Some(md);
@@ -314,14 +346,36 @@ pub fn process(
     // Pass 2: the engine.
     let tie = &opts.tie_in;
     let mut tuning = opts.tuning;
+    if trip == Trip::Out {
+        tuning.axial_speed_sigma_m_s = trip_axial_sigma(&stops, speed, tuning.axial_speed_sigma_m_s);
+    }
     let mut alignment = None;
     let first_stop = stops.first().copied();
     let (mut start_s, mut tie_md) = (f64::NEG_INFINITY, tie.md_m);
-    if tie.gyrocompass {
-        let s = first_stop.ok_or("gyrocompassing at the first stop: the tool never stopped")?;
+    let mut tie_position = tie.position;
+    let mut tie_in_station = None;
+    if tie.gyrocompass || opts.tie_in_stations.is_some() {
+        let s = first_stop.ok_or("tying in at the first stop: the tool never stopped")?;
         start_s = s.to_s;
         tie_md = s.connection_md_m.unwrap_or(tie.md_m);
     }
+    if let Some(list) = &opts.tie_in_stations {
+        let md = tie_md;
+        let st = list
+            .iter()
+            .filter(|r| (r.md_m - md).abs() <= TIE_IN_MD_MATCH_M)
+            .min_by(|a, b| (a.md_m - md).abs().total_cmp(&(b.md_m - md).abs()))
+            .ok_or_else(|| {
+                format!(
+                    "tie-in: the other survey has no station within {TIE_IN_MD_MATCH_M} m of \
+                     the first stop's MD {md:.3} m"
+                )
+            })?;
+        tie_position = st.position;
+        tuning.initial.position_m = tuning.initial.position_m.max(st.position_sigma_m);
+        tie_in_station = Some(*st);
+    }
+    let mut tie_in_toolface = 0.0;
     // Sums over the first stop for the gyrocompass.
     let (mut sum_f, mut sum_w, mut sq_w, mut sq_f, mut n_rest) = (
         Vector3::zeros(),
@@ -352,7 +406,19 @@ pub fn process(
                     }
                     return;
                 }
-                let (angles, velocity) = if tie.gyrocompass {
+                let (angles, velocity) = if let (Some(st), false) = (tie_in_station, tie.gyrocompass)
+                {
+                    // The reference's inclination and azimuth; the toolface from levelling.
+                    let f = sum_f / n_rest.max(1) as f64;
+                    let (_, toolface) = crate::nav::alignment::level(&f);
+                    tie_in_toolface = toolface;
+                    let a = SurveyAngles::new(
+                        st.inclination_deg.to_radians(),
+                        st.azimuth_deg.to_radians(),
+                        toolface,
+                    );
+                    (a, Vector3::zeros())
+                } else if tie.gyrocompass {
                     let n = n_rest.max(1) as f64;
                     let (f, w) = (sum_f / n, sum_w / n);
                     let var = |sq: Vector3<f64>, m: Vector3<f64>| {
@@ -379,12 +445,13 @@ pub fn process(
                 };
                 let initial = NavState {
                     time: s.time - s.dt,
-                    position: tie.position,
+                    position: tie_position,
                     velocity,
                     attitude: angles.q_bn(),
                 };
                 match Engine::new(initial, tie_md, opts.method, tuning, rate_hz) {
                     Ok(mut e) => {
+                        e.set_tripping_out(trip == Trip::Out);
                         if opts.smooth {
                             e.record_history();
                             epochs.push((
@@ -394,10 +461,10 @@ pub fn process(
                         }
                         real_time.push(StationEstimate {
                             md: tie_md,
-                            position: tie.position,
+                            position: tie_position,
                             angles,
                             position_covariance: tuning
-                                .initial_covariance(&tie.position)
+                                .initial_covariance(&tie_position)
                                 .fixed_view::<3, 3>(0, 0)
                                 .into_owned(),
                         });
@@ -462,6 +529,7 @@ pub fn process(
     qc.accel_flagged_frames = counts.1;
     let mut engine = engine.ok_or("no sample after the tie-in")?;
     qc.engine_samples_rejected = engine.counts().samples_rejected;
+
     let stations = if opts.smooth {
         let history = engine.take_history().ok_or("the engine kept no history")?;
         let mut out = Vec::new();
@@ -494,7 +562,29 @@ pub fn process(
         qc,
         stops,
         alignment,
+        trip,
+        tie_in_station: tie_in_station.map(|s| (s, tie_in_toolface)),
     })
+}
+
+/// Share of a pull's mean speed that misses the speed on a trip out (no automatic driller holds
+/// it): the two ramps and the rest intervals' margins, about 4 s of a 60 s pull.
+const TRIP_SPEED_MISFIT: f64 = 0.05;
+
+/// M4's axial-speed σ for a trip out: the tuning's rule (a persistent misfit of the stand's mean
+/// speed as white noise at the reference rate, `σ_b·√(T·r)`, [`FilterTuning`]) with the trip's
+/// speed, pull time `T` (the median time between rest intervals) and [`TRIP_SPEED_MISFIT`];
+/// never below the drilling tuning's.
+fn trip_axial_sigma(stops: &[Stop], speed_m_s: Option<f64>, drilling: f64) -> f64 {
+    let mut pulls: Vec<f64> = stops.windows(2).map(|w| w[1].from_s - w[0].to_s).collect();
+    pulls.sort_by(f64::total_cmp);
+    match (pulls.get(pulls.len() / 2), speed_m_s) {
+        (Some(t), Some(v)) => {
+            let r = crate::engine::AIDING_REFERENCE_RATE_HZ;
+            (TRIP_SPEED_MISFIT * v.abs() * (t * r).sqrt()).max(drilling)
+        }
+        _ => drilling,
+    }
 }
 
 /// 1σ of the tilt and the heading from levelling and gyrocompassing, by propagating each axis'

@@ -27,7 +27,7 @@ pub(super) struct Kinematics {
 impl Trajectory {
     /// Toolface (rad, unwrapped) and its rate (rad/s) at `t`: the string rotation plus the
     /// indexing turns completed so far and the one in progress.
-    fn toolface(&self, t: f64) -> (f64, f64) {
+    pub(super) fn toolface(&self, t: f64) -> (f64, f64) {
         let mut angle = self.tool0 + self.tool_rate * t;
         let mut rate = self.tool_rate;
         if self.tool_index != 0.0 {
@@ -51,7 +51,7 @@ impl Trajectory {
 
     /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
     pub(super) fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
-        let depth = self.profile.at(t);
+        let depth = self.depth_at(t);
         let (toolface, toolface_rate) = self.toolface(t);
         let angles = self.angles(depth.md, toolface);
         let trig = AngleTrig::from_sin_cos(
@@ -67,7 +67,7 @@ impl Trajectory {
     /// `end` closes): the angles' sines and cosines and the vertical depth from `end`'s by short
     /// series in the difference ([`AngleTrig::near`], [`tvd_step`]) instead of new trigonometry.
     pub(super) fn kinematics_near(&self, t: f64, end: &Kinematics) -> Kinematics {
-        let depth = self.profile.at(t);
+        let depth = self.depth_at(t);
         let (toolface, toolface_rate) = self.toolface(t);
         let angles = self.angles(depth.md, toolface);
         let trig = end.trig.near(&end.angles, &angles);
@@ -114,7 +114,7 @@ impl Trajectory {
             height: self.start.height - tvd,
         };
         if let Some(vib) = &self.vibration {
-            let v = self.profile.speed;
+            let v = self.cruise_speed();
             let frame = HoleFrame::new(
                 angles.inclination,
                 angles.azimuth,

@@ -24,6 +24,7 @@ pub mod spec;
 pub mod tally;
 #[cfg(test)]
 mod tests;
+pub mod trip;
 pub mod turntable;
 pub mod vibration;
 
@@ -36,6 +37,7 @@ use kinematics::{Kinematics, TrigMemo};
 use nalgebra::Vector3;
 pub use profile::{DepthState, SpeedProfile};
 pub use tally::{connection_md, PipeTally, TallyReader};
+pub use trip::Trip;
 use vibration::Vibration;
 pub use vibration::VibrationParams;
 
@@ -236,6 +238,9 @@ pub struct Trajectory {
     /// The field effects ([`field`]; the ideal hole by default) and the seed of their draws.
     field: FieldParams,
     field_seed: u64,
+    /// The out-of-hole run's motion ([`trip`]; `None`: drilling in).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    trip: Option<trip::TripOut>,
 }
 
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
@@ -275,6 +280,7 @@ impl Trajectory {
             vibration: None,
             field: FieldParams::ideal(),
             field_seed: 0,
+            trip: None,
         }
     }
 
@@ -347,17 +353,15 @@ impl Trajectory {
 
     /// The truth at `t = 0`, where the mechanization is initialised.
     pub fn initial(&self) -> TruthSample {
-        Self::truth(
-            &self.kinematics(0.0),
-            0.0,
-            self.start.latitude,
-            self.start.longitude,
-            false,
-        )
+        let (latitude, longitude) = self.start_latitude_longitude();
+        self.truth(&self.kinematics(0.0), 0.0, latitude, longitude, false)
     }
 
     /// The pipe connections inside the run, in order.
     pub fn connections(&self) -> Vec<Connection> {
+        if let Some(out) = self.trip_connections() {
+            return out;
+        }
         let mut out = Vec::new();
         for k in 1.. {
             let (start, _) = self.profile.stop_window(k);
@@ -383,20 +387,21 @@ impl Trajectory {
     /// The iteration state of [`Trajectory::epochs`] on its own, for owners that cannot hold a
     /// borrow (the FMU instance, which also saves and restores it).
     pub fn cursor(&self) -> EpochCursor {
+        let (latitude, longitude) = self.start_latitude_longitude();
         EpochCursor {
             k: 0,
-            latitude: self.start.latitude,
-            longitude: self.start.longitude,
+            latitude,
+            longitude,
             rate_at_start: {
                 let k = self.kinematics(0.0);
-                Self::position_rate(&k, &earth::Local::at(self.start.latitude, k.height))
+                Self::position_rate(&k, &earth::Local::at(latitude, k.height))
             },
             next_stop: 1,
             memo: TrigMemo::default(),
         }
     }
 
-    fn truth(k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
+    fn truth(&self, k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
         TruthSample {
             time: t,
             position: Position {
@@ -411,7 +416,7 @@ impl Trajectory {
                 wrap_pi(k.angles.toolface),
             ),
             md: k.depth.md,
-            moving: k.depth.speed > 0.0,
+            moving: self.is_moving(&k.depth),
             connection,
         }
     }
@@ -483,7 +488,7 @@ impl EpochCursor {
         self.rate_at_start = Trajectory::position_rate(&end, &loc1);
 
         let mut connection = false;
-        let (stop_start, _) = tr.profile.stop_window(self.next_stop);
+        let (stop_start, _) = tr.stop_window(self.next_stop);
         if stop_start <= t1 {
             connection = true;
             self.next_stop += 1;
@@ -491,7 +496,7 @@ impl EpochCursor {
         self.latitude = l1;
         self.longitude = n1;
         Some(Epoch {
-            truth: Trajectory::truth(&end, t1, l1, n1, connection),
+            truth: tr.truth(&end, t1, l1, n1, connection),
             imu: ImuSample {
                 time: t1,
                 dt,

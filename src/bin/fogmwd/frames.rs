@@ -4,7 +4,8 @@
 use crate::sensor_args::SensorArgs;
 use crate::well_args::WellArgs;
 use fogmwd::frame::{FrameEncoder, FrameScales, TimingLimits};
-use fogmwd::scenario::PipeTally;
+use crate::well_args::flag_error;
+use fogmwd::scenario::{PipeTally, Trip};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -28,6 +29,13 @@ pub struct FramesArgs {
     pub seed: u64,
     #[command(flatten)]
     pub depth: DepthLogArgs,
+    /// in: the well drilled from the tie-in (the well flags' run); out: the tool tripped out of
+    /// that well from where the run ends (TD) back up to MD 0, stopping at each break-out
+    #[arg(long, default_value = "in")]
+    pub trip: String,
+    /// Speed of the trip out along the hole (m/min, 0.5 to 60)
+    #[arg(long, default_value_t = fogmwd::scenario::trip::TRIP_SPEED_DEFAULT_M_PER_MIN)]
+    pub trip_speed_m_per_min: f64,
     #[command(flatten)]
     pub well: WellArgs,
 }
@@ -71,7 +79,18 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
         return Ok(());
     };
     validate_depth_args(&args.depth)?;
-    let trajectory = args.well.trajectory(args.seed)?;
+    let trip: Trip = args.trip.parse().map_err(|_| {
+        format!(
+            "invalid trip: {:?} (accepted: in, out) [flag --trip]",
+            args.trip
+        )
+    })?;
+    let mut trajectory = args.well.trajectory(args.seed)?;
+    if trip == Trip::Out {
+        trajectory = trajectory
+            .trip_out(args.trip_speed_m_per_min)
+            .map_err(flag_error)?;
+    }
     let source = args.sensor.source()?;
     let rate = trajectory.params().sample_rate_hz;
     let mut sensor = args.sensor.sensor(&source, rate, args.seed)?;
@@ -161,7 +180,6 @@ fn write_depth_log(
     a: &DepthLogArgs,
     trajectory: &fogmwd::scenario::Trajectory,
 ) -> Result<(), String> {
-    let profile = *trajectory.profile();
     let stops = trajectory.connections().len();
     if a.depth_missing_connection > stops {
         return Err(format!(
@@ -169,8 +187,9 @@ fn write_depth_log(
             a.depth_missing_connection
         ));
     }
-    let md0 = trajectory.initial().md;
-    let duration = trajectory.params().duration_s;
+    let duration = trajectory.run_duration_s();
+    // A rollback is the string going back against the trip: up the hole in, down it out.
+    let sign = trajectory.trip().sign();
     let scale = 1.0 + a.clock_drift_ppm * 1e-6;
     let to_tool = |rig: f64| (rig - a.clock_offset_s) / scale;
     let period = a.depth_log_period_s;
@@ -182,27 +201,27 @@ fn write_depth_log(
         if t > duration {
             break;
         }
-        if a.depth_start_mid_stand && t < 0.5 * profile.move_duration() {
+        if a.depth_start_mid_stand && t < trajectory.mid_stand(1) {
             continue;
         }
         if a.depth_missing_connection > 0 {
-            let (s0, s1) = profile.stop_window(a.depth_missing_connection);
+            let (s0, s1) = trajectory.stop_window(a.depth_missing_connection);
             if t > s0 - 15.0 && t < s1 + 15.0 {
                 continue;
             }
         }
-        let st = profile.at(t);
-        let mut depth = md0 + st.md;
+        let st = trajectory.depth_at(t);
+        let mut depth = st.md;
         for r in 0..a.depth_rollbacks {
-            let mid = (r + 1) as f64 * profile.cycle() + 0.5 * profile.move_duration();
+            let mid = trajectory.mid_stand(r + 2);
             if t >= mid && t < mid + 5.0 {
-                depth -= 0.5;
+                depth -= sign * 0.5;
             }
         }
         rows.push(fogmwd::recorded::depth::DepthRow {
             rig_time_s: rig,
             bit_depth_m: depth,
-            hole_depth_m: md0 + st.md,
+            hole_depth_m: trajectory.hole_depth_at(t),
             in_slips: st.speed == 0.0,
         });
     }

@@ -14,6 +14,7 @@ mod survey;
 mod trajectory;
 mod turntable;
 mod well_args;
+mod witsml;
 mod wellpath;
 
 use clap::{Parser, Subcommand};

@@ -8,8 +8,8 @@ use fogmwd::listing::{covariance_nev, station_listing, ListedStation};
 use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::recorded::inout::{self, Angles};
-use fogmwd::recorded::{self, depth, Options, Processed, TieIn};
-use fogmwd::scenario::{spec, TrajectoryParams};
+use fogmwd::recorded::{self, depth, Options, Processed, TieIn, TieInStation};
+use fogmwd::scenario::{spec, Trip, TrajectoryParams};
 use fogmwd::survey::{FilterTuning, Method};
 use nalgebra::{Matrix2, Matrix2x3, Vector3};
 use serde_json::json;
@@ -75,6 +75,14 @@ pub struct ProcessArgs {
     /// (the `--json` of its `fogmwd process` or `fogmwd survey`), station by station
     #[arg(long)]
     pub compare_with: Option<PathBuf>,
+    /// Tie in at the first stop to another survey's station there (the `--json` of the in-run's
+    /// `fogmwd process`: its position, inclination and azimuth; the toolface levelled at the
+    /// stop); the listing is then relative to that survey's tie-in. For an out-run
+    #[arg(long)]
+    pub tie_in_from: Option<PathBuf>,
+    /// Write the listing as a WITSML 1.4.1.1 trajectory object (XML)
+    #[arg(long)]
+    pub witsml: Option<PathBuf>,
     /// The rig-minus-tool clock offset the clocks were nominally set to (s): picks between
     /// offsets a stand cycle apart when the stops' pattern repeats
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -144,6 +152,14 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         md_m: args.start_md_m,
         gyrocompass: args.gyrocompass_at_first_stop,
     };
+    let reference = match &args.tie_in_from {
+        Some(path) => Some(read_listing(path, "tie-in-from")?),
+        None => None,
+    };
+    let tie_in_stations = match &reference {
+        Some(r) => Some(tie_in_stations(r, args.tie_in_from.as_deref().unwrap_or(Path::new("")))?),
+        None => None,
+    };
     let opts = Options {
         method,
         smooth: !args.real_time,
@@ -151,20 +167,31 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         tie_in,
         tally,
         clock_guess_s: args.clock_offset_guess_s,
+        tie_in_stations,
     };
-    let p = recorded::process(&args.frames, &rows, &opts)?;
-    let listed = station_listing(&p.stations[0].position, 0.0, &p.stations);
-    let kind = if args.real_time {
-        "real-time filter"
-    } else {
-        "definitive (smoothed)"
+    let mut p = recorded::process(&args.frames, &rows, &opts)?;
+    // The listing's origin: the other survey's tie-in when tied in to it, else this run's.
+    let origin = reference
+        .as_ref()
+        .and_then(|r| r.origin)
+        .unwrap_or(p.stations[0].position);
+    if p.trip == Trip::Out {
+        // Listed down the hole, like the in-run (the tie-in at TD last).
+        p.stations.reverse();
+    }
+    let listed = station_listing(&origin, 0.0, &p.stations);
+    let kind = match (args.real_time, p.trip) {
+        (true, Trip::In) => "real-time filter",
+        (false, Trip::In) => "definitive (smoothed)",
+        (true, Trip::Out) => "real-time filter, out-run",
+        (false, Trip::Out) => "definitive (smoothed), out-run",
     };
     print_table(&listed, &p, method, kind);
     let comparison = match &args.compare_with {
         Some(path) => {
-            let other = read_listing(path)?;
+            let other = read_listing(path, "compare-with")?;
             let ours: Vec<Angles> = listed.iter().map(angles_of).collect();
-            let c = inout::compare(&ours, &other);
+            let c = inout::compare(&ours, &other.stations);
             print_comparison(&c, path);
             Some(c)
         }
@@ -176,7 +203,13 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
     if let Some(path) = &args.json {
         write(
             path,
-            &json_text(&listed, &p, method, kind, comparison.as_ref()),
+            &json_text(&listed, &origin, &p, method, kind, comparison.as_ref()),
+        )?;
+    }
+    if let Some(path) = &args.witsml {
+        write(
+            path,
+            &crate::witsml::trajectory(&listed, &origin, method.name(), kind),
         )?;
     }
     if let Some(path) = &args.las {
@@ -252,37 +285,108 @@ fn angles_of(s: &ListedStation) -> Angles {
         md_m: s.md_m,
         inclination_deg: s.inclination_deg,
         azimuth_deg: s.azimuth_deg,
+        nev_m: Some([s.north_m, s.east_m, s.tvd_m]),
+        covariance_nev_m2: Some(s.covariance_nev_m2),
     }
 }
 
-/// The stations of another run's JSON listing (`stations[].station`).
-fn read_listing(path: &Path) -> Result<Vec<Angles>, String> {
+/// Another run's JSON listing: its tie-in (the origin of its north, east and TVD) and stations.
+struct OtherListing {
+    origin: Option<Position>,
+    stations: Vec<Angles>,
+}
+
+/// The stations of another run's JSON listing (`stations[].station`; positions and NEV
+/// covariances where given) and its `tie_in`'s position.
+fn read_listing(path: &Path, flag: &str) -> Result<OtherListing, String> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e} [flag --compare-with]", path.display()))?;
+        .map_err(|e| format!("cannot read {}: {e} [flag --{flag}]", path.display()))?;
     let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| format!("{}: not JSON: {e} [flag --compare-with]", path.display()))?;
+        .map_err(|e| format!("{}: not JSON: {e} [flag --{flag}]", path.display()))?;
     let stations = v["stations"].as_array().ok_or_else(|| {
-        format!(
-            "{}: no \"stations\" array [flag --compare-with]",
-            path.display()
-        )
+        format!("{}: no \"stations\" array [flag --{flag}]", path.display())
     })?;
-    stations
+    let t = &v["tie_in"];
+    let origin = match (
+        t["latitude_deg"].as_f64(),
+        t["longitude_deg"].as_f64(),
+        t["height_m"].as_f64(),
+    ) {
+        (Some(lat), Some(lon), Some(h)) => Some(Position::from_degrees(lat, lon, h)),
+        _ => None,
+    };
+    let stations = stations
         .iter()
         .enumerate()
         .map(|(k, s)| {
+            let st = &s["station"];
             let f = |key: &str| {
-                s["station"][key].as_f64().ok_or_else(|| {
+                st[key].as_f64().ok_or_else(|| {
                     format!(
-                        "{}: stations[{k}].station.{key} missing or not a number [flag --compare-with]",
+                        "{}: stations[{k}].station.{key} missing or not a number [flag --{flag}]",
                         path.display()
                     )
                 })
             };
+            let nev = match (st["north_m"].as_f64(), st["east_m"].as_f64(), st["tvd_m"].as_f64()) {
+                (Some(n), Some(e), Some(v)) => Some([n, e, v]),
+                _ => None,
+            };
+            let cov = st["covariance_nev_m2"].as_array().and_then(|rows| {
+                let m: Vec<f64> = rows
+                    .iter()
+                    .filter_map(|r| r.as_array())
+                    .flatten()
+                    .filter_map(|x| x.as_f64())
+                    .collect();
+                (m.len() == 9).then(|| std::array::from_fn(|i| std::array::from_fn(|j| m[3 * i + j])))
+            });
             Ok(Angles {
                 md_m: f("md_m")?,
                 inclination_deg: f("inclination_deg")?,
                 azimuth_deg: f("azimuth_deg")?,
+                nev_m: nev,
+                covariance_nev_m2: cov,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(OtherListing { origin, stations })
+}
+
+/// The stations of `--tie-in-from`'s listing as tie-in candidates: positions back from its
+/// north, east and TVD (the inverse of [`fogmwd::nav::earth::Position::enu_offset_from`]).
+fn tie_in_stations(other: &OtherListing, path: &Path) -> Result<Vec<TieInStation>, String> {
+    let origin = other.origin.ok_or_else(|| {
+        format!(
+            "{}: no tie_in latitude_deg, longitude_deg and height_m [flag --tie-in-from]",
+            path.display()
+        )
+    })?;
+    let loc = fogmwd::nav::earth::Local::at(origin.latitude, origin.height);
+    other
+        .stations
+        .iter()
+        .map(|s| {
+            let (Some([n, e, tvd]), Some(c)) = (s.nev_m, s.covariance_nev_m2) else {
+                return Err(format!(
+                    "{}: station at MD {} m has no north_m, east_m, tvd_m and covariance_nev_m2 \
+                     [flag --tie-in-from]",
+                    path.display(),
+                    s.md_m
+                ));
+            };
+            let cov = nalgebra::Matrix3::from_fn(|i, j| c[i][j]);
+            let sigma = cov.symmetric_eigen().eigenvalues.max().max(0.0).sqrt();
+            Ok(TieInStation {
+                md_m: s.md_m,
+                position: Position {
+                    latitude: origin.latitude + n / loc.rmh,
+                    longitude: origin.longitude + e / (loc.rnh * loc.cos_lat),
+                    height: origin.height - tvd,
+                },
+                inclination_deg: s.inclination_deg,
+                azimuth_deg: s.azimuth_deg,
+                position_sigma_m: sigma,
             })
         })
         .collect()
@@ -322,14 +426,14 @@ fn print_comparison(c: &inout::Comparison, other: &Path) {
 
 fn json_text(
     rows: &[ListedStation],
+    tie: &Position,
     p: &Processed,
     method: Method,
     kind: &str,
     comparison: Option<&inout::Comparison>,
 ) -> String {
-    let tie = &p.stations[0].position;
     let c = &p.clock;
-    let out = json!({
+    let mut out = json!({
         "method": method.name(),
         "survey": kind,
         "tie_in": {"latitude_deg": tie.latitude.to_degrees(),
@@ -354,6 +458,15 @@ fn json_text(
         "stops": p.stops,
         "in_out_run": comparison,
     });
+    // Only where they apply, so an in-run's listing keeps its keys.
+    if p.trip == Trip::Out {
+        out["trip"] = json!(p.trip.name());
+    }
+    if let Some((s, toolface)) = &p.tie_in_station {
+        out["tie_in"]["station"] = json!({"md_m": s.md_m, "inclination_deg": s.inclination_deg,
+            "azimuth_deg": s.azimuth_deg, "toolface_deg": toolface.to_degrees(),
+            "position_sigma_m": s.position_sigma_m});
+    }
     serde_json::to_string_pretty(&out).expect("plain numbers")
 }
 
