@@ -180,3 +180,97 @@ fn bad_input_is_refused_by_name_with_a_non_zero_exit() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("clock_drift_ppm"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn an_out_run_along_the_reversed_path_passes_the_in_run_out_run_qc_and_a_fault_fails_it() {
+    // The short well (42 m, stations at 10–40 m) in, then tripped out at 10 m/min: break-outs
+    // at 30, 20, 10 and 0 m (the joint at 40 m is too close to TD for a first pull). The out-run
+    // ties in to the in-run's station at its first break-out.
+    let d = dir("inout");
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    let (bi, ci) = generate(&d, "in", &["--clock-offset-s", "37.3"]);
+    let in_json = d.join("in.json");
+    process(&bi, &ci, &in_json, &[]);
+    let (bo, co) = generate(
+        &d,
+        "out",
+        &[
+            "--trip",
+            "out",
+            "--clock-offset-s",
+            "-20",
+            "--clock-drift-ppm",
+            "15",
+        ],
+    );
+    let depth = std::fs::read_to_string(&co).unwrap();
+    let first: Vec<f64> = depth
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(
+        (first[1] - 42.0).abs() < 0.2 && first[2] == 42.0,
+        "{first:?}"
+    );
+    let i = in_json.display().to_string();
+    let p = process(
+        &bo,
+        &co,
+        &d.join("out.json"),
+        &["--tie-in-from", &i, "--compare-with", &i],
+    );
+    assert_eq!(p["trip"], "out");
+    let c = &p["clock"];
+    assert!((f(&c["offset_s"]) + 20.0).abs() < 0.02, "{c}");
+    let mds: Vec<f64> = p["stations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| f(&s["station"]["md_m"]))
+        .collect();
+    assert_eq!(mds, vec![0.0, 10.0, 20.0, 30.0]);
+    assert_eq!(p["tie_in"]["station"]["md_m"], 30.0);
+    let q = &p["in_out_run"];
+    let stations = q["stations"].as_array().unwrap();
+    assert_eq!(stations.len(), 4);
+    assert_eq!(q["failed"], 0, "{q}");
+    for s in stations {
+        assert!(f(&s["separation_sigma"]) < 3.0, "{s}");
+    }
+    // Four stations are fewer than the QC's ten: the run as a whole does not pass.
+    assert_eq!(q["pass"], false);
+    // A tie-in 1.5 m deeper along the hole: the stations' separations exceed 3 combined σ.
+    let moved = std::fs::read_to_string(&in_json).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&moved).unwrap();
+    for s in v["stations"].as_array_mut().unwrap() {
+        let st = &mut s["station"];
+        let tvd = f(&st["tvd_m"]);
+        st["tvd_m"] = serde_json::json!(tvd + 1.5);
+    }
+    let wrong = d.join("wrong.json");
+    std::fs::write(&wrong, serde_json::to_string(&v).unwrap()).unwrap();
+    let p = process(
+        &bo,
+        &co,
+        &d.join("bad.json"),
+        &[
+            "--tie-in-from",
+            &wrong.display().to_string(),
+            "--compare-with",
+            &i,
+        ],
+    );
+    let q = &p["in_out_run"];
+    let failed: Vec<f64> = q["stations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["pass"] == false)
+        .map(|s| f(&s["md_m"]))
+        .collect();
+    assert_eq!(failed, vec![0.0, 10.0, 20.0, 30.0], "{q}");
+    let _ = std::fs::remove_dir_all(&d);
+}

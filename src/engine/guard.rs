@@ -179,13 +179,23 @@ mod tests {
     #[test]
     fn the_tally_must_advance_by_at_most_a_stand() {
         assert_eq!(connection_fault(10.0, 0.0, 1.0), None);
-        assert!(connection_fault(10.0, 10.0, 1.0).unwrap().contains("backwards"));
-        assert!(connection_fault(f64::NAN, 10.0, 1.0).unwrap().contains("finite"));
-        assert!(connection_fault(200.0, 10.0, 1.0).unwrap().contains("exceeds"));
+        assert!(connection_fault(10.0, 10.0, 1.0)
+            .unwrap()
+            .contains("backwards"));
+        assert!(connection_fault(f64::NAN, 10.0, 1.0)
+            .unwrap()
+            .contains("finite"));
+        assert!(connection_fault(200.0, 10.0, 1.0)
+            .unwrap()
+            .contains("exceeds"));
         // Tripping out, the tally goes up the hole.
         assert_eq!(connection_fault(0.0, 10.0, -1.0), None);
-        assert!(connection_fault(20.0, 10.0, -1.0).unwrap().contains("backwards"));
-        assert!(connection_fault(10.0, 200.0, -1.0).unwrap().contains("exceeds"));
+        assert!(connection_fault(20.0, 10.0, -1.0)
+            .unwrap()
+            .contains("backwards"));
+        assert!(connection_fault(10.0, 200.0, -1.0)
+            .unwrap()
+            .contains("exceeds"));
     }
 
     #[test]

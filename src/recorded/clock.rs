@@ -168,9 +168,8 @@ pub fn transitions(
             .get(g + 1)
             .map_or(b.time[m - 1], |n| b.time[n.0] - FIT_MARGIN_S);
         let gap = (b.time[j0] - FIT_MARGIN_S, b.time[j1] + FIT_MARGIN_S);
-        let fitted =
-            distance_fit(b, &a, change, sign, tc0, gap, (lo, hi))
-                .filter(|t| *t > gap.0 && *t < gap.1);
+        let fitted = distance_fit(b, &a, change, sign, tc0, gap, (lo, hi))
+            .filter(|t| *t > gap.0 && *t < gap.1);
         out.push(ImuTransition {
             tool_s: fitted.unwrap_or(tc0),
             half_width_s,

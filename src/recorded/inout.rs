@@ -89,7 +89,7 @@ pub fn compare(a: &[Angles], b: &[Angles]) -> Comparison {
             separation_sigma,
             pass: di.abs() <= INCLINATION_TOLERANCE_DEG
                 && da.abs() <= tol
-                && separation_sigma.is_none_or(|d| d <= SEPARATION_LIMIT),
+                && separation_sigma.map_or(true, |d| d <= SEPARATION_LIMIT),
         });
     }
     let failed = stations.iter().filter(|s| !s.pass).count();

@@ -322,8 +322,8 @@ pub fn process(
         for s in stops.iter_mut().filter(|s| s.depth_stop.is_some()) {
             md += sign
                 * stand.next().ok_or_else(|| {
-                "the tally lists fewer stands than the run has connections".to_string()
-            })?;
+                    "the tally lists fewer stands than the run has connections".to_string()
+                })?;
             s.connection_md_m = Some(md);
         }
     }
@@ -347,7 +347,8 @@ pub fn process(
     let tie = &opts.tie_in;
     let mut tuning = opts.tuning;
     if trip == Trip::Out {
-        tuning.axial_speed_sigma_m_s = trip_axial_sigma(&stops, speed, tuning.axial_speed_sigma_m_s);
+        tuning.axial_speed_sigma_m_s =
+            trip_axial_sigma(&stops, speed, tuning.axial_speed_sigma_m_s);
     }
     let mut alignment = None;
     let first_stop = stops.first().copied();
@@ -406,43 +407,43 @@ pub fn process(
                     }
                     return;
                 }
-                let (angles, velocity) = if let (Some(st), false) = (tie_in_station, tie.gyrocompass)
-                {
-                    // The reference's inclination and azimuth; the toolface from levelling.
-                    let f = sum_f / n_rest.max(1) as f64;
-                    let (_, toolface) = crate::nav::alignment::level(&f);
-                    tie_in_toolface = toolface;
-                    let a = SurveyAngles::new(
-                        st.inclination_deg.to_radians(),
-                        st.azimuth_deg.to_radians(),
-                        toolface,
-                    );
-                    (a, Vector3::zeros())
-                } else if tie.gyrocompass {
-                    let n = n_rest.max(1) as f64;
-                    let (f, w) = (sum_f / n, sum_w / n);
-                    let var = |sq: Vector3<f64>, m: Vector3<f64>| {
-                        (sq / n - m.component_mul(&m)).map(|x| x.max(0.0) / n)
-                    };
-                    let sig_w =
-                        var(sq_w, w).map(|v| (v + tuning.initial.gyro_bias_rad_s.powi(2)).sqrt());
-                    let sig_f =
-                        var(sq_f, f).map(|v| (v + tuning.initial.accel_bias_m_s2.powi(2)).sqrt());
-                    let a = crate::nav::alignment::static_survey(&f, &w);
-                    let sig = alignment_sigma(&f, &w, &sig_f, &sig_w);
-                    tuning.initial.tilt_rad = sig[0];
-                    tuning.initial.heading_rad = sig[1];
-                    alignment = Some((a, sig));
-                    (a, Vector3::zeros())
-                } else {
-                    let v = if stops.iter().any(|r| s.time > r.from_s && s.time <= r.to_s) {
-                        Vector3::zeros()
+                let (angles, velocity) =
+                    if let (Some(st), false) = (tie_in_station, tie.gyrocompass) {
+                        // The reference's inclination and azimuth; the toolface from levelling.
+                        let f = sum_f / n_rest.max(1) as f64;
+                        let (_, toolface) = crate::nav::alignment::level(&f);
+                        tie_in_toolface = toolface;
+                        let a = SurveyAngles::new(
+                            st.inclination_deg.to_radians(),
+                            st.azimuth_deg.to_radians(),
+                            toolface,
+                        );
+                        (a, Vector3::zeros())
+                    } else if tie.gyrocompass {
+                        let n = n_rest.max(1) as f64;
+                        let (f, w) = (sum_f / n, sum_w / n);
+                        let var = |sq: Vector3<f64>, m: Vector3<f64>| {
+                            (sq / n - m.component_mul(&m)).map(|x| x.max(0.0) / n)
+                        };
+                        let sig_w = var(sq_w, w)
+                            .map(|v| (v + tuning.initial.gyro_bias_rad_s.powi(2)).sqrt());
+                        let sig_f = var(sq_f, f)
+                            .map(|v| (v + tuning.initial.accel_bias_m_s2.powi(2)).sqrt());
+                        let a = crate::nav::alignment::static_survey(&f, &w);
+                        let sig = alignment_sigma(&f, &w, &sig_f, &sig_w);
+                        tuning.initial.tilt_rad = sig[0];
+                        tuning.initial.heading_rad = sig[1];
+                        alignment = Some((a, sig));
+                        (a, Vector3::zeros())
                     } else {
-                        hole_direction_enu(tie.angles.inclination, tie.angles.azimuth)
-                            * rop_at(s.time).unwrap_or(0.0)
+                        let v = if stops.iter().any(|r| s.time > r.from_s && s.time <= r.to_s) {
+                            Vector3::zeros()
+                        } else {
+                            hole_direction_enu(tie.angles.inclination, tie.angles.azimuth)
+                                * rop_at(s.time).unwrap_or(0.0)
+                        };
+                        (tie.angles, v)
                     };
-                    (tie.angles, v)
-                };
                 let initial = NavState {
                     time: s.time - s.dt,
                     position: tie_position,

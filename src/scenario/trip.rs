@@ -94,13 +94,7 @@ impl Trajectory {
     /// duration, with this run's ramps, vibration and field effects.
     pub fn trip_out(&self, speed_m_per_min: f64) -> Result<Trajectory, ParamError> {
         let [lo, hi] = TRIP_SPEED_RANGE_M_PER_MIN;
-        check_range(
-            "trip_speed_m_per_min",
-            speed_m_per_min,
-            lo,
-            hi,
-            "m/min",
-        )?;
+        check_range("trip_speed_m_per_min", speed_m_per_min, lo, hi, "m/min")?;
         if self.trip.is_some() {
             return Err(ParamError::new(
                 "trip",
@@ -364,7 +358,10 @@ mod tests {
                 continue;
             };
             let d = o.position.enu_offset_from(&i.position).norm();
-            println!("MD {}: out-run station {d:.3e} m from the in-run truth", o.md);
+            println!(
+                "MD {}: out-run station {d:.3e} m from the in-run truth",
+                o.md
+            );
             assert!(d < 1e-6, "MD {}: {d} m", o.md);
             assert!((o.angles.inclination - i.angles.inclination).abs() < 1e-12);
             assert!(angle_difference(o.angles.azimuth, i.angles.azimuth).abs() < 1e-12);
@@ -373,7 +370,12 @@ mod tests {
         assert_eq!(compared, 3);
         // The last break-out is at the tie-in.
         let top = out.last().unwrap();
-        assert!(top.position.enu_offset_from(&well.initial().position).norm() < 1e-6);
+        assert!(
+            top.position
+                .enu_offset_from(&well.initial().position)
+                .norm()
+                < 1e-6
+        );
     }
 
     #[test]

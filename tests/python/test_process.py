@@ -146,8 +146,7 @@ def test_a_tally_gives_the_connection_depths(run_fogmwd, runs, tmp_path):
 
 def test_a_repeat_run_passes_the_in_run_out_run_tolerances_and_a_misaligned_one_fails(
         run_fogmwd, runs, tmp_path):
-    # A second run over the same stations (seed 2, its own rig clock) stands in for the out-run:
-    # the generator does not make the reversed path.
+    # A second run over the same stations (seed 2, its own rig clock): a repeat run.
     run_fogmwd("frames", "--out", tmp_path / "r.bin", "--depth-log", tmp_path / "r.csv",
                "--seed", 2, "--clock-offset-s", -12)
     first = runs["dir"] / "offset.json"
@@ -189,3 +188,78 @@ def test_bad_input_is_refused_with_a_clear_message(run_fogmwd, runs, tmp_path, c
     assert proc.returncode == 2, proc.stderr
     assert expect in proc.stderr, proc.stderr
     assert "panicked" not in proc.stderr
+
+
+@pytest.fixture(scope="module")
+def out_run(run_fogmwd, runs):
+    """The standard well tripped out (10 m/min, its own rig clock), tied in to the offset run's
+    definitive station at its first break-out and compared with it; also written as WITSML."""
+    d = runs["dir"]
+    run_fogmwd("frames", "--out", d / "out.bin", "--depth-log", d / "out.csv", "--trip", "out",
+               "--clock-offset-s", -20, "--clock-drift-ppm", 15, "--seed", 3)
+    inn = d / "offset.json"
+    run_fogmwd("process", "--frames", d / "out.bin", "--depth", d / "out.csv", "--tie-in-from", inn,
+               "--compare-with", inn, "--json", d / "out.json", "--witsml", d / "out.xml")
+    return json.loads((d / "out.json").read_text())
+
+
+def test_the_out_run_passes_the_in_run_out_run_qc_at_the_in_runs_stations(out_run, runs):
+    assert out_run["trip"] == "out"
+    mds = [s["station"]["md_m"] for s in out_run["stations"]]
+    assert mds == pytest.approx([10.0 * k for k in range(14)], abs=1e-3)  # 0 … 130 m
+    assert out_run["tie_in"]["station"]["md_m"] == pytest.approx(130.0)
+    c = out_run["clock"]
+    assert abs(c["offset_s"] + 20.0) < 0.02 and abs(c["drift_ppm"] - 15.0) < 2.0, c
+    q = out_run["in_out_run"]
+    assert q["pass"] and q["failed"] == 0 and len(q["stations"]) == 14, q
+    for s in q["stations"]:
+        assert abs(s["inclination_difference_deg"]) < 0.23 and abs(s["azimuth_difference_deg"]) < 1.0
+        assert s["separation_sigma"] < 3.0, s
+    # The last break-out is the in-run's tie-in: the out-run closes on it.
+    top = out_run["stations"][0]["station"]
+    assert math.hypot(top["north_m"], top["east_m"]) < 3 * math.sqrt(top["covariance_nev_m2"][0][0]
+                                                                   + top["covariance_nev_m2"][1][1])
+
+
+def test_an_out_run_tied_in_to_a_wrong_azimuth_fails_the_qc(run_fogmwd, runs, out_run, tmp_path):
+    d = runs["dir"]
+    inn = json.loads((d / "offset.json").read_text())
+    for s in inn["stations"]:
+        s["station"]["azimuth_deg"] += 1.5
+    wrong = tmp_path / "wrong.json"
+    wrong.write_text(json.dumps(inn))
+    run_fogmwd("process", "--frames", d / "out.bin", "--depth", d / "out.csv", "--tie-in-from", wrong,
+               "--compare-with", d / "offset.json", "--json", tmp_path / "w.json")
+    q = json.loads((tmp_path / "w.json").read_text())["in_out_run"]
+    assert not q["pass"] and q["failed"] == 14, q
+    assert all(1.0 < s["azimuth_difference_deg"] < 2.0 for s in q["stations"])
+
+
+def test_the_witsml_trajectory_reads_back_as_the_json_listing(runs, out_run):
+    import xml.etree.ElementTree as ET
+    ns = {"w": "http://www.witsml.org/schemas/1series"}
+    root = ET.parse(runs["dir"] / "out.xml").getroot()
+    assert root.tag == "{http://www.witsml.org/schemas/1series}trajectorys"
+    assert root.get("version") == "1.4.1.1"
+    traj = root.find("w:trajectory", ns)
+    assert traj.get("uidWell") and traj.get("uidWellbore") and traj.get("uid")
+    stations = traj.findall("w:trajectoryStation", ns)
+    listed = [s["station"] for s in out_run["stations"]]
+    assert len(stations) == len(listed)
+    keys = {"md": ("md_m", "m"), "tvd": ("tvd_m", "m"), "incl": ("inclination_deg", "dega"),
+            "azi": ("azimuth_deg", "dega"), "dispNs": ("north_m", "m"), "dispEw": ("east_m", "m"),
+            "dls": ("dls_deg_per_30m", "dega/30m")}
+    for el, s in zip(stations, listed):
+        for tag, (key, uom) in keys.items():
+            e = el.find(f"w:{tag}", ns)
+            assert e.get("uom") == uom, tag
+            assert float(e.text) == s[key], (tag, e.text, s[key])
+        cov = el.find("w:matrixCov", ns)
+        c = s["covariance_nev_m2"]
+        for tag, value in [("varianceNN", c[0][0]), ("varianceNE", c[0][1]), ("varianceNVert", c[0][2]),
+                           ("varianceEE", c[1][1]), ("varianceEVert", c[1][2]),
+                           ("varianceVertVert", c[2][2])]:
+            e = cov.find(f"w:{tag}", ns)
+            assert e.get("uom") == "m2" and float(e.text) == value, tag
+    assert stations[0].find("w:typeTrajStation", ns).text == "tie in point"
+    assert float(traj.find("w:mdMx", ns).text) == listed[-1]["md_m"]

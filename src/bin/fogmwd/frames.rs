@@ -2,9 +2,9 @@
 //! encoded as 58-byte frames (src/frame), with a CSV of the drilling inputs and the truth.
 
 use crate::sensor_args::SensorArgs;
+use crate::well_args::flag_error;
 use crate::well_args::WellArgs;
 use fogmwd::frame::{FrameEncoder, FrameScales, TimingLimits};
-use crate::well_args::flag_error;
 use fogmwd::scenario::{PipeTally, Trip};
 use std::fs::File;
 use std::io::{BufWriter, Write};

@@ -14,8 +14,8 @@ mod survey;
 mod trajectory;
 mod turntable;
 mod well_args;
-mod witsml;
 mod wellpath;
+mod witsml;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

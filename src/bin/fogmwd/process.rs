@@ -9,7 +9,7 @@ use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::recorded::inout::{self, Angles};
 use fogmwd::recorded::{self, depth, Options, Processed, TieIn, TieInStation};
-use fogmwd::scenario::{spec, Trip, TrajectoryParams};
+use fogmwd::scenario::{spec, TrajectoryParams, Trip};
 use fogmwd::survey::{FilterTuning, Method};
 use nalgebra::{Matrix2, Matrix2x3, Vector3};
 use serde_json::json;
@@ -157,7 +157,10 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         None => None,
     };
     let tie_in_stations = match &reference {
-        Some(r) => Some(tie_in_stations(r, args.tie_in_from.as_deref().unwrap_or(Path::new("")))?),
+        Some(r) => Some(tie_in_stations(
+            r,
+            args.tie_in_from.as_deref().unwrap_or(Path::new("")),
+        )?),
         None => None,
     };
     let opts = Options {
@@ -303,9 +306,9 @@ fn read_listing(path: &Path, flag: &str) -> Result<OtherListing, String> {
         .map_err(|e| format!("cannot read {}: {e} [flag --{flag}]", path.display()))?;
     let v: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| format!("{}: not JSON: {e} [flag --{flag}]", path.display()))?;
-    let stations = v["stations"].as_array().ok_or_else(|| {
-        format!("{}: no \"stations\" array [flag --{flag}]", path.display())
-    })?;
+    let stations = v["stations"]
+        .as_array()
+        .ok_or_else(|| format!("{}: no \"stations\" array [flag --{flag}]", path.display()))?;
     let t = &v["tie_in"];
     let origin = match (
         t["latitude_deg"].as_f64(),
@@ -328,7 +331,11 @@ fn read_listing(path: &Path, flag: &str) -> Result<OtherListing, String> {
                     )
                 })
             };
-            let nev = match (st["north_m"].as_f64(), st["east_m"].as_f64(), st["tvd_m"].as_f64()) {
+            let nev = match (
+                st["north_m"].as_f64(),
+                st["east_m"].as_f64(),
+                st["tvd_m"].as_f64(),
+            ) {
                 (Some(n), Some(e), Some(v)) => Some([n, e, v]),
                 _ => None,
             };
@@ -339,7 +346,8 @@ fn read_listing(path: &Path, flag: &str) -> Result<OtherListing, String> {
                     .flatten()
                     .filter_map(|x| x.as_f64())
                     .collect();
-                (m.len() == 9).then(|| std::array::from_fn(|i| std::array::from_fn(|j| m[3 * i + j])))
+                (m.len() == 9)
+                    .then(|| std::array::from_fn(|i| std::array::from_fn(|j| m[3 * i + j])))
             });
             Ok(Angles {
                 md_m: f("md_m")?,

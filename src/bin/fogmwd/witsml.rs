@@ -54,9 +54,7 @@ pub fn trajectory(rows: &[ListedStation], origin: &Position, method: &str, kind:
         let c = &s.covariance_nev_m2;
         o.push_str(&format!("  <trajectoryStation uid=\"stn-{}\">\n", k + 1));
         let kind = if k == 0 { "tie in point" } else { "gyro MWD" };
-        o.push_str(&format!(
-            "   <typeTrajStation>{kind}</typeTrajStation>\n"
-        ));
+        o.push_str(&format!("   <typeTrajStation>{kind}</typeTrajStation>\n"));
         o.push_str("   <calcAlgorithm>minimum curvature</calcAlgorithm>\n");
         for (name, uom, value) in [
             ("md", "m", s.md_m),
