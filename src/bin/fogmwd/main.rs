@@ -5,6 +5,7 @@ mod can;
 mod fmu;
 mod frames;
 mod noise;
+mod other_listing;
 mod plot;
 mod process;
 mod psins;
