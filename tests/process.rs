@@ -223,6 +223,8 @@ fn an_out_run_along_the_reversed_path_passes_the_in_run_out_run_qc_and_a_fault_f
         &["--tie-in-from", &i, "--compare-with", &i],
     );
     assert_eq!(p["trip"], "out");
+    assert_eq!(p["qc"]["depth"]["starts_mid_stand"], false);
+    assert_eq!(p["qc"]["depth"]["rollbacks"].as_array().unwrap().len(), 0);
     let c = &p["clock"];
     assert!((f(&c["offset_s"]) + 20.0).abs() < 0.02, "{c}");
     let mds: Vec<f64> = p["stations"]

@@ -220,7 +220,12 @@ pub fn process(
     let first_depth = depth_rows[0].bit_depth_m;
     qc.depth.starts_mid_stand = match trip {
         Trip::In => first_depth > opts.tie_in.md_m + 0.05,
-        Trip::Out => first_depth < opts.tie_in.md_m - 0.05,
+        // Out of the hole the log's first bit depth is short of the hole's (TD) by what the
+        // pull covers before the first row (up to two row periods at the trip's speed).
+        Trip::Out => {
+            let slack = 2.0 * qc.depth.row_period_s * speed.map_or(0.0, f64::abs);
+            depth_rows[0].hole_depth_m - first_depth > 0.05 + slack
+        }
     };
 
     // Rest intervals from the IMU, each matched to the depth-log stop it contains.
