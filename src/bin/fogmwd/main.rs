@@ -5,6 +5,7 @@ mod can;
 mod fmu;
 mod frames;
 mod noise;
+mod other_listing;
 mod plot;
 mod process;
 mod psins;
@@ -15,6 +16,7 @@ mod trajectory;
 mod turntable;
 mod well_args;
 mod wellpath;
+mod witsml;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -2,6 +2,7 @@
 //! listing — definitive (smoothed) or real-time — as table, CSV, JSON, LAS 2.0 and plots, with
 //! the clock alignment and the QC report (src/recorded, docs/process.md).
 
+use crate::other_listing::{angles_of, read_listing, tie_in_stations};
 use crate::plot::{self, Figure, Series};
 use crate::well_args::flag_error;
 use fogmwd::listing::{covariance_nev, station_listing, ListedStation};
@@ -9,7 +10,7 @@ use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::recorded::inout::{self, Angles};
 use fogmwd::recorded::{self, depth, Options, Processed, TieIn};
-use fogmwd::scenario::{spec, TrajectoryParams};
+use fogmwd::scenario::{spec, TrajectoryParams, Trip};
 use fogmwd::survey::{FilterTuning, Method};
 use nalgebra::{Matrix2, Matrix2x3, Vector3};
 use serde_json::json;
@@ -75,6 +76,14 @@ pub struct ProcessArgs {
     /// (the `--json` of its `fogmwd process` or `fogmwd survey`), station by station
     #[arg(long)]
     pub compare_with: Option<PathBuf>,
+    /// Tie in at the first stop to another survey's station there (the `--json` of the in-run's
+    /// `fogmwd process`: its position, inclination and azimuth; the toolface levelled at the
+    /// stop); the listing is then relative to that survey's tie-in. For an out-run
+    #[arg(long)]
+    pub tie_in_from: Option<PathBuf>,
+    /// Write the listing as a WITSML 1.4.1.1 trajectory object (XML)
+    #[arg(long)]
+    pub witsml: Option<PathBuf>,
     /// The rig-minus-tool clock offset the clocks were nominally set to (s): picks between
     /// offsets a stand cycle apart when the stops' pattern repeats
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -144,6 +153,17 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         md_m: args.start_md_m,
         gyrocompass: args.gyrocompass_at_first_stop,
     };
+    let reference = match &args.tie_in_from {
+        Some(path) => Some(read_listing(path, "tie-in-from")?),
+        None => None,
+    };
+    let tie_in_stations = match &reference {
+        Some(r) => Some(tie_in_stations(
+            r,
+            args.tie_in_from.as_deref().unwrap_or(Path::new("")),
+        )?),
+        None => None,
+    };
     let opts = Options {
         method,
         smooth: !args.real_time,
@@ -151,20 +171,31 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         tie_in,
         tally,
         clock_guess_s: args.clock_offset_guess_s,
+        tie_in_stations,
     };
-    let p = recorded::process(&args.frames, &rows, &opts)?;
-    let listed = station_listing(&p.stations[0].position, 0.0, &p.stations);
-    let kind = if args.real_time {
-        "real-time filter"
-    } else {
-        "definitive (smoothed)"
+    let mut p = recorded::process(&args.frames, &rows, &opts)?;
+    // The listing's origin: the other survey's tie-in when tied in to it, else this run's.
+    let origin = reference
+        .as_ref()
+        .and_then(|r| r.origin)
+        .unwrap_or(p.stations[0].position);
+    if p.trip == Trip::Out {
+        // Listed down the hole, like the in-run (the tie-in at TD last).
+        p.stations.reverse();
+    }
+    let listed = station_listing(&origin, 0.0, &p.stations);
+    let kind = match (args.real_time, p.trip) {
+        (true, Trip::In) => "real-time filter",
+        (false, Trip::In) => "definitive (smoothed)",
+        (true, Trip::Out) => "real-time filter, out-run",
+        (false, Trip::Out) => "definitive (smoothed), out-run",
     };
     print_table(&listed, &p, method, kind);
     let comparison = match &args.compare_with {
         Some(path) => {
-            let other = read_listing(path)?;
+            let other = read_listing(path, "compare-with")?;
             let ours: Vec<Angles> = listed.iter().map(angles_of).collect();
-            let c = inout::compare(&ours, &other);
+            let c = inout::compare(&ours, &other.stations);
             print_comparison(&c, path);
             Some(c)
         }
@@ -176,7 +207,13 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
     if let Some(path) = &args.json {
         write(
             path,
-            &json_text(&listed, &p, method, kind, comparison.as_ref()),
+            &json_text(&listed, &origin, &p, method, kind, comparison.as_ref()),
+        )?;
+    }
+    if let Some(path) = &args.witsml {
+        write(
+            path,
+            &crate::witsml::trajectory(&listed, &origin, method.name(), kind),
         )?;
     }
     if let Some(path) = &args.las {
@@ -247,47 +284,6 @@ fn csv(rows: &[ListedStation]) -> String {
     out
 }
 
-fn angles_of(s: &ListedStation) -> Angles {
-    Angles {
-        md_m: s.md_m,
-        inclination_deg: s.inclination_deg,
-        azimuth_deg: s.azimuth_deg,
-    }
-}
-
-/// The stations of another run's JSON listing (`stations[].station`).
-fn read_listing(path: &Path) -> Result<Vec<Angles>, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e} [flag --compare-with]", path.display()))?;
-    let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| format!("{}: not JSON: {e} [flag --compare-with]", path.display()))?;
-    let stations = v["stations"].as_array().ok_or_else(|| {
-        format!(
-            "{}: no \"stations\" array [flag --compare-with]",
-            path.display()
-        )
-    })?;
-    stations
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let f = |key: &str| {
-                s["station"][key].as_f64().ok_or_else(|| {
-                    format!(
-                        "{}: stations[{k}].station.{key} missing or not a number [flag --compare-with]",
-                        path.display()
-                    )
-                })
-            };
-            Ok(Angles {
-                md_m: f("md_m")?,
-                inclination_deg: f("inclination_deg")?,
-                azimuth_deg: f("azimuth_deg")?,
-            })
-        })
-        .collect()
-}
-
 fn print_comparison(c: &inout::Comparison, other: &Path) {
     let mut o = std::io::stdout().lock();
     let _ = writeln!(
@@ -322,14 +318,14 @@ fn print_comparison(c: &inout::Comparison, other: &Path) {
 
 fn json_text(
     rows: &[ListedStation],
+    tie: &Position,
     p: &Processed,
     method: Method,
     kind: &str,
     comparison: Option<&inout::Comparison>,
 ) -> String {
-    let tie = &p.stations[0].position;
     let c = &p.clock;
-    let out = json!({
+    let mut out = json!({
         "method": method.name(),
         "survey": kind,
         "tie_in": {"latitude_deg": tie.latitude.to_degrees(),
@@ -354,6 +350,15 @@ fn json_text(
         "stops": p.stops,
         "in_out_run": comparison,
     });
+    // Only where they apply, so an in-run's listing keeps its keys.
+    if p.trip == Trip::Out {
+        out["trip"] = json!(p.trip.name());
+    }
+    if let Some((s, toolface)) = &p.tie_in_station {
+        out["tie_in"]["station"] = json!({"md_m": s.md_m, "inclination_deg": s.inclination_deg,
+            "azimuth_deg": s.azimuth_deg, "toolface_deg": toolface.to_degrees(),
+            "position_sigma_m": s.position_sigma_m});
+    }
     serde_json::to_string_pretty(&out).expect("plain numbers")
 }
 
