@@ -215,6 +215,13 @@ fn an_out_run_along_the_reversed_path_passes_the_in_run_out_run_qc_and_a_fault_f
         (first[1] - 42.0).abs() < 0.2 && first[2] == 42.0,
         "{first:?}"
     );
+    // Without a tie-in the out-run would start at MD 0: refused by name.
+    let o = fogmwd(&["process", "--frames", &bo, "--depth", &co]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("--tie-in-from"),
+        "{err}"
+    );
     let i = in_json.display().to_string();
     let p = process(
         &bo,

@@ -127,6 +127,13 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
     };
     let name = args.depth.display().to_string();
     let rows = depth::read_depth_log(&name, &read(&args.depth)?).map_err(|e| e.to_string())?;
+    if depth::trip(&rows) == Trip::Out && args.tie_in_from.is_none() && args.start_md_m == 0.0 {
+        return Err(format!(
+            "{name} is an out-run (the bit depth falls): its tie-in is at the first stop, not MD 0; \
+             give --tie-in-from IN.json (the in-run's listing) or --start-md-m with the tie-in \
+             survey flags"
+        ));
+    }
     let tally = match &args.tally {
         Some(p) => Some(
             depth::read_tally(&p.display().to_string(), &read(p)?).map_err(|e| e.to_string())?,
