@@ -5,6 +5,8 @@
 //! `predicted − measured`, so that `z ≈ H x` with the error definitions of [`crate::filter::model`].
 //! Each type also exposes its nonlinear prediction so tests can check `H` by finite differences.
 
+pub mod field;
+
 use crate::filter::error_state::LocalMetres;
 use crate::filter::model::{ATT, CHAIN, N, POS, VEL};
 use crate::filter::Observation;

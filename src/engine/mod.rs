@@ -19,11 +19,13 @@
 //! estimates (closed loop).
 
 pub mod chain;
+pub mod field;
 pub mod guard;
 pub mod method;
 pub mod tuning;
 
 pub use crate::filter::error_state::correct;
+pub use field::{FieldCounts, FieldTuning};
 pub use guard::{EngineEvent, EventCounts, MAX_COURSE_M};
 pub use method::{Aiding, EpochAid, Method, StationAid};
 pub use tuning::{
@@ -145,6 +147,9 @@ pub struct Engine {
     #[serde(skip)]
     history: Option<History>,
     counts: EventCounts,
+    /// The field states and robust aiding ([`field`]), when the tuning asks for them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    field: Option<field::FieldFilter>,
 }
 
 impl Engine {
@@ -192,6 +197,7 @@ impl Engine {
             events: EventLog::default(),
             history: None,
             counts: EventCounts::default(),
+            field: tuning.field.map(|t| field::FieldFilter::new(t, &initial)),
         })
     }
 
@@ -254,6 +260,9 @@ impl Engine {
             // is plenty for the error model).
             self.sum_f_n_dt += self.ins.state().attitude * corrected.delta_velocity();
             self.ins.step(&corrected);
+            if let Some(f) = self.field.as_mut() {
+                f.sample(self.ins.state(), &corrected);
+            }
             self.pending += 1;
             self.pending_dt += corrected.dt;
             let p = &self.kf.p;
@@ -285,6 +294,9 @@ impl Engine {
         let (phi, c_bn) = model::Transition::at(&nav, &f_n, &self.tuning.process, dt);
         let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
         self.kf.predict_blocks(&phi, &qd);
+        if let Some(f) = self.field.as_mut() {
+            f.predict(&phi, dt);
+        }
         self.sigmas = None;
         // The estimate decays with its model, so the error state β follows Φ's decay too.
         self.gyro_gm.component_mul_assign(&phi.gm_decay());
@@ -302,6 +314,10 @@ impl Engine {
 
     /// The method's updates at a filter epoch ([`Aiding`]: drilling or stopped).
     fn epoch_updates(&mut self, input: &DrillingInput) {
+        if self.field.is_some() {
+            self.field_epoch_updates(input.drilling, input.rop_m_s);
+            return;
+        }
         let nav = *self.ins.state();
         let t = &self.tuning;
         let lateral = t.nhc_sigma_m_s * self.rate_scale;
@@ -362,9 +378,10 @@ impl Engine {
             });
             return;
         }
-        let course = md - last.md;
+        let tally_course = md - last.md;
         self.propagate();
-        let angles = self.solution().angles;
+        let angles = self.hole_angles_now();
+        let course = self.field_course(tally_course);
         let station = self
             .chain
             .next_station(&last.angles, &angles, course, now - last.time);
@@ -379,6 +396,9 @@ impl Engine {
             );
             self.add_chain_noise(&q);
         }
+        if self.field.is_some() {
+            self.field_stand(tally_course);
+        }
         self.chain.end_stand();
         let p = &self.kf.p;
         let mean_inc = 0.5 * (last.angles.inclination + angles.inclination);
@@ -389,6 +409,7 @@ impl Engine {
             .chain
             .station_sigma(course, self.tuning.pipe_tally_sigma_m, angle_sigma);
         match self.method.aiding().connection {
+            _ if self.field.is_some() => self.field_station(station, sigma_m),
             StationAid::None => {}
             StationAid::Position => {
                 let obs = StationPosition { station, sigma_m }.observe(self.ins.state());
@@ -407,7 +428,7 @@ impl Engine {
                 self.apply(&obs, "MCM station (along hole)");
             }
         }
-        let angles = self.solution().angles;
+        let angles = self.hole_angles_now();
         self.stations.push(StationRecord {
             time: now,
             md,

@@ -54,6 +54,9 @@ pub struct FilterTuning {
     /// Innovation gate: reject when the normalised innovation exceeds the χ² quantile at
     /// probability `1 − 1e-4` (scaled by this factor; 1 = the quantile itself).
     pub gate_scale: f64,
+    /// The field states and robust aiding ([`super::field`]); `None` is the ideal hole's filter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub field: Option<super::field::FieldTuning>,
 }
 
 /// Gyro-bias random walk a vibrating tool's filter allows for (rad/s/√s; 0.05 °/h in an hour,
@@ -172,6 +175,7 @@ impl FilterTuning {
             // A steel tape on a 10 m pipe, and its stretch under load: 5 mm.
             pipe_tally_sigma_m: 0.005,
             gate_scale: 1.0,
+            field: None,
         }
     }
 
@@ -255,6 +259,9 @@ impl FilterTuning {
             ("gate_scale", self.gate_scale),
         ] {
             check_positive(name, v, 1e6, "")?;
+        }
+        if let Some(f) = &self.field {
+            f.validate()?;
         }
         Ok(())
     }

@@ -177,6 +177,25 @@ impl Kalman {
         // K = P Hᵀ S⁻¹, via the Cholesky factor: Kᵀ = S⁻¹ H P.
         let k = chol.solve(&ph_t.transpose()).transpose();
         let x = k * obs.z;
+        self.joseph(&k, &ph_t, &s);
+        (
+            UpdateOutcome {
+                nis,
+                accepted: true,
+            },
+            Some(x),
+        )
+    }
+
+    /// The Joseph-form covariance step of an update with gain `k`, `U = P Hᵀ` (`ph_t`) and
+    /// innovation covariance `s` (also the augmented states' update, [`super::augmented`], and
+    /// the smoother's replay of it).
+    pub(crate) fn joseph<const M: usize>(
+        &mut self,
+        k: &SMatrix<f64, N, M>,
+        ph_t: &SMatrix<f64, N, M>,
+        s: &SMatrix<f64, M, M>,
+    ) {
         // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ expanded with U = P Hᵀ and S = H U + R:
         // P − K Uᵀ − U Kᵀ + K S Kᵀ = P − K Uᵀ + (K S − U) Kᵀ, two rank-M products instead of the
         // factored form's four (the second term is what rounding leaves of the optimal gain).
@@ -201,13 +220,6 @@ impl Kalman {
             let v = entry(&self.p, j, j);
             self.p[(j, j)] = 0.5 * (v + v);
         }
-        (
-            UpdateOutcome {
-                nis,
-                accepted: true,
-            },
-            Some(x),
-        )
     }
 }
 

@@ -1,6 +1,7 @@
 //! The error-state Kalman filter: error model (F, G, Φ, Q_d), the error state's blocks,
 //! predict/update, and the fixed-interval smoother over its history.
 
+pub mod augmented;
 pub mod error_state;
 pub mod kalman;
 pub mod model;

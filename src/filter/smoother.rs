@@ -110,6 +110,10 @@ struct EpochRecord {
 /// Tags of the covariance operations in [`History::ops`].
 const OP_CHAIN_NOISE: f64 = 1.0;
 const OP_UPDATE: f64 = 2.0;
+/// With the field states ([`super::augmented`]): an update given by its `U = P Hᵀ` (N × M) and
+/// `S` (M × M), and the chain's rows of the covariance after a stand's `δc += G δa`.
+const OP_JOINT_UPDATE: f64 = 3.0;
+const OP_CHAIN_ROWS: f64 = 4.0;
 
 /// The filter's epochs as the smoother needs them, compact (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -204,6 +208,34 @@ impl History {
         last.estimates = *estimates;
     }
 
+    /// An accepted update with the field states: the 21-state covariance step is
+    /// `P − K Uᵀ + (K S − U) Kᵀ`, `K = U S⁻¹`, whatever the field states' share of `U`, so `U`
+    /// and `S` replay it to the bit. The smoother then treats the 21 states as the filter's
+    /// marginal: the field states, random constants, are not smoothed.
+    pub fn joint_update<const M: usize>(
+        &mut self,
+        u: &SMatrix<f64, N, M>,
+        s: &SMatrix<f64, M, M>,
+        x: &StateVec,
+        nav: &NavState,
+        estimates: &SensorEstimates,
+    ) {
+        self.ops.push(OP_JOINT_UPDATE);
+        self.ops.push(M as f64);
+        self.ops.extend(u.iter());
+        self.ops.extend(s.iter());
+        let last = self.epochs.last_mut().expect("epoch 0 is always present");
+        last.correction += x;
+        last.nav = *nav;
+        last.estimates = *estimates;
+    }
+
+    /// The chain's rows of the covariance after a stand's field-state transition.
+    pub fn chain_rows(&mut self, rows: &SMatrix<f64, 3, N>) {
+        self.ops.push(OP_CHAIN_ROWS);
+        self.ops.extend(rows.iter());
+    }
+
     /// Filter epochs recorded.
     pub fn len(&self) -> usize {
         self.epochs.len()
@@ -251,6 +283,21 @@ impl History {
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
                 block += q;
                 i += 10;
+            } else if self.ops[i] == OP_CHAIN_ROWS {
+                let rows = SMatrix::<f64, 3, N>::from_column_slice(&self.ops[i + 1..i + 1 + 3 * N]);
+                kf.p.fixed_rows_mut::<3>(CHAIN).copy_from(&rows);
+                kf.p.fixed_columns_mut::<3>(CHAIN)
+                    .copy_from(&rows.transpose());
+                i += 1 + 3 * N;
+            } else if self.ops[i] == OP_JOINT_UPDATE {
+                p_predicted.get_or_insert(kf.p);
+                let m = self.ops[i + 1] as usize;
+                i += match m {
+                    1 => self.replay_joint::<1>(i, kf),
+                    2 => self.replay_joint::<2>(i, kf),
+                    3 => self.replay_joint::<3>(i, kf),
+                    _ => unreachable!("updates of 1 to 3 rows are recorded"),
+                };
             } else {
                 // P⁻ is the covariance before the epoch's first update.
                 p_predicted.get_or_insert(kf.p);
@@ -264,6 +311,19 @@ impl History {
             }
         }
         (phi, p_predicted.unwrap_or(kf.p))
+    }
+
+    /// Replays the joint update recorded at `ops[i]` on `kf` (as
+    /// [`super::augmented::Augmented::update`] did it); returns its length in `ops`.
+    fn replay_joint<const M: usize>(&self, i: usize, kf: &mut Kalman) -> usize {
+        let u = SMatrix::<f64, N, M>::from_column_slice(&self.ops[i + 2..i + 2 + N * M]);
+        let s_start = i + 2 + N * M;
+        let s = SMatrix::<f64, M, M>::from_column_slice(&self.ops[s_start..s_start + M * M]);
+        if let Some(chol) = s.cholesky() {
+            let k = chol.solve(&u.transpose()).transpose();
+            kf.joseph(&k, &u, &s);
+        }
+        2 + N * M + M * M
     }
 
     /// Replays the update recorded at `ops[i]` on `kf`; returns its length in `ops`.

@@ -1,0 +1,424 @@
+//! The engine under field effects (docs/algorithms.md, "The estimator under field effects"):
+//! the field states ([`crate::filter::augmented`]: tool-to-hole misalignment, depth scale), the
+//! NHC and ZUPT on the filter epoch's mean velocity, and the shock gate. Off
+//! ([`FilterTuning::field`] `None`), none of this runs and the engine is the ideal hole's.
+
+use super::{Engine, EpochAid, StationAid, MCM_ARC_MISFIT_M};
+use crate::aiding::field::{
+    hole_angles, stand_displacement, stand_sensitivity, FieldEstimate, MisalignedAxialSpeed,
+    MisalignedNhc,
+};
+use crate::aiding::{StationAlongHole, StationPosition, Zupt};
+use crate::error::ParamError;
+use crate::filter::augmented::{Augmented, A, MIS_X, MIS_Z, SCALE};
+use crate::filter::error_state::LocalMetres;
+use crate::filter::kalman::chi2_gate_9999;
+use crate::filter::model::Transition;
+use crate::filter::Observation;
+use crate::nav::angles::{hole_direction_enu, SurveyAngles};
+use crate::nav::NavState;
+use crate::scenario::field::FieldParams;
+use crate::scenario::Trajectory;
+use crate::sensor::ImuSample;
+use nalgebra::{Matrix3, SMatrix, Vector3};
+
+/// The field states' priors and the robust aiding's levels, from the run's declared field
+/// effects ([`FieldTuning::for_field`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FieldTuning {
+    /// 1σ of each misalignment angle (rad): the misalignment and, since a sag fixed in the
+    /// hole's vertical plane looks the same to a tool that does not turn, the sag at the run's
+    /// deepest inclination.
+    pub misalignment_sigma_rad: f64,
+    /// Random-walk density of the misalignment angles (rad/√s): the sag's change with
+    /// inclination over the run.
+    pub misalignment_rw: f64,
+    /// 1σ of the depth scale factor: the scale error and the pipe stretch's share per metre.
+    pub scale_sigma: f64,
+    /// The minimum-curvature arc's misfit across the hole per stand (m, 1σ): tortuosity.
+    pub stand_lateral_sigma_m: f64,
+    /// An epoch whose specific force departs from its mean by more than this (m/s²) is a shock:
+    /// its velocity aiding is skipped.
+    pub shock_threshold_m_s2: f64,
+}
+
+/// Standard gravity (m/s²), for the field parameters given in g.
+const G0: f64 = 9.80665;
+
+impl FieldTuning {
+    /// From the field effects the run declares and its well (the deepest measured depth and the
+    /// inclinations the plan passes through).
+    pub fn for_field(field: &FieldParams, trajectory: &Trajectory) -> Self {
+        let p = trajectory.params();
+        let md_end = trajectory.connections().last().map_or(0.0, |c| c.md);
+        let inc0 = p.start_inclination_deg.to_radians();
+        let inc1 = inc0 + (p.build_rate_deg_per_30m / 30.0 * md_end).to_radians();
+        let (sin_lo, sin_hi) = {
+            let (a, b) = (inc0.sin(), inc1.clamp(0.0, std::f64::consts::PI).sin());
+            (a.min(b), a.max(b))
+        };
+        let sag = field.sag_sigma_deg.to_radians();
+        let mis = field.misalignment_sigma_deg.to_radians();
+        let duration = p.duration_s.max(1.0);
+        // The stretch k·MD·TVD grows by at most 2k·MD per metre of MD (TVD ≤ MD).
+        let stretch = 2.0 * field.depth_stretch_sigma_per_m * md_end;
+        // A wander of RMS curvature κ and wavelength λ tilts the hole by κλ/2π about its mean:
+        // the station's angles sample that tilt, the arc over a stand of length L misses the
+        // hole across by L times it.
+        let tilt = field.tortuosity_rad_per_m * field.tortuosity_wavelength_m
+            / (2.0 * std::f64::consts::PI);
+        // Vibration's acceleration in its band (up to 20 Hz): 2π·20 Hz × the RMS velocity; a
+        // shock is several times it, and at most a third of the declared shock level.
+        let vibration_accel = 2.0
+            * std::f64::consts::PI
+            * 20.0
+            * field.vibration_lateral_m_s.max(field.vibration_rest_m_s);
+        let shock = field.shock_axial_g.min(field.shock_lateral_g) * G0;
+        let shock_threshold = if field.shock_rate_per_h > 0.0 && shock > 0.0 {
+            (5.0 * vibration_accel).max(shock / 3.0).max(1.0)
+        } else {
+            f64::INFINITY
+        };
+        FieldTuning {
+            misalignment_sigma_rad: (mis.powi(2) + (sag * sin_hi).powi(2)).sqrt().max(1e-5),
+            misalignment_rw: sag * (sin_hi - sin_lo) / duration.sqrt(),
+            scale_sigma: (field.depth_scale_sigma.powi(2) + stretch.powi(2))
+                .sqrt()
+                .max(1e-6),
+            stand_lateral_sigma_m: p.pipe_length_m * tilt,
+            shock_threshold_m_s2: shock_threshold,
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), ParamError> {
+        use crate::error::{check_positive, check_range};
+        check_positive(
+            "field.misalignment_sigma_rad",
+            self.misalignment_sigma_rad,
+            0.1,
+            "rad",
+        )?;
+        check_range(
+            "field.misalignment_rw",
+            self.misalignment_rw,
+            0.0,
+            1e-2,
+            "rad/sqrt(s)",
+        )?;
+        check_positive("field.scale_sigma", self.scale_sigma, 0.1, "")?;
+        check_range(
+            "field.stand_lateral_sigma_m",
+            self.stand_lateral_sigma_m,
+            0.0,
+            10.0,
+            "m",
+        )?;
+        if !(self.shock_threshold_m_s2 > 0.0) {
+            return Err(ParamError::new(
+                "field.shock_threshold_m_s2",
+                self.shock_threshold_m_s2.to_string(),
+                "> 0 m/s² (infinite: no shock gate)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What the field filter counted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub struct FieldCounts {
+    /// Filter epochs whose velocity aiding the shock gate skipped.
+    pub shock_epochs: u64,
+}
+
+/// The engine's field-state part.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FieldFilter {
+    pub tuning: FieldTuning,
+    pub aug: Augmented,
+    /// Sums over the epoch's samples: navigation-frame and body velocity, and the specific
+    /// force's largest departure from the previous epoch's mean.
+    sum_v_n: Vector3<f64>,
+    sum_v_b: Vector3<f64>,
+    samples: usize,
+    sum_f_b: Vector3<f64>,
+    mean_f_b: Option<Vector3<f64>>,
+    peak_f_dev: f64,
+    /// M3: `∂(chain position ENU)/∂a`, the chain's error being `J δa` (the chain is corrected
+    /// by `J δâ` at each feedback).
+    sensitivity: Matrix3<f64>,
+    /// The attitude at the last station (the stand's start, for `G`).
+    station_nav: NavState,
+    pub counts: FieldCounts,
+}
+
+impl FieldFilter {
+    pub fn new(tuning: FieldTuning, initial: &NavState) -> Self {
+        let m = tuning.misalignment_sigma_rad;
+        let mut rw = Vector3::zeros();
+        rw[MIS_X] = tuning.misalignment_rw;
+        rw[MIS_Z] = tuning.misalignment_rw;
+        let mut sigma = Vector3::repeat(m);
+        sigma[SCALE] = tuning.scale_sigma;
+        FieldFilter {
+            tuning,
+            aug: Augmented::new(sigma, rw),
+            sum_v_n: Vector3::zeros(),
+            sum_v_b: Vector3::zeros(),
+            samples: 0,
+            sum_f_b: Vector3::zeros(),
+            mean_f_b: None,
+            peak_f_dev: 0.0,
+            sensitivity: Matrix3::zeros(),
+            station_nav: *initial,
+            counts: FieldCounts::default(),
+        }
+    }
+
+    /// One integrated sample (the INS state after it, the bias-corrected sample).
+    pub fn sample(&mut self, nav: &NavState, corrected: &ImuSample) {
+        self.sum_v_n += nav.velocity;
+        self.sum_v_b += nav.attitude.inverse_transform_vector(&nav.velocity);
+        self.samples += 1;
+        self.sum_f_b += corrected.accel;
+        if let Some(mean) = self.mean_f_b {
+            self.peak_f_dev = self.peak_f_dev.max((corrected.accel - mean).norm());
+        }
+    }
+
+    pub fn predict(&mut self, phi: &Transition, dt: f64) {
+        self.aug.predict(phi, dt);
+    }
+
+    /// The epoch's mean velocity as navigation states: `(n-frame mean, body mean)` (the body
+    /// mean expressed through the epoch's last attitude), and whether a shock hit it. Resets
+    /// the sums.
+    fn close_epoch(&mut self, nav: &NavState) -> (NavState, NavState, bool) {
+        let n = self.samples.max(1) as f64;
+        let mean_n = NavState {
+            velocity: self.sum_v_n / n,
+            ..*nav
+        };
+        let mean_b = NavState {
+            velocity: nav.attitude * (self.sum_v_b / n),
+            ..*nav
+        };
+        let shock = self.peak_f_dev > self.tuning.shock_threshold_m_s2;
+        let mean_f = self.sum_f_b / n;
+        // A shocked epoch's mean is no reference for the next.
+        if !shock || self.mean_f_b.is_none() {
+            self.mean_f_b = Some(mean_f);
+        }
+        self.sum_v_n = Vector3::zeros();
+        self.sum_v_b = Vector3::zeros();
+        self.sum_f_b = Vector3::zeros();
+        self.samples = 0;
+        self.peak_f_dev = 0.0;
+        (mean_n, mean_b, shock)
+    }
+}
+
+impl Engine {
+    /// The field filter's epoch updates ([`Engine::epoch_updates`] with the field states): the
+    /// method's row, on the epoch's mean velocity, skipped in a shock.
+    pub(super) fn field_epoch_updates(&mut self, drilling: bool, rop_m_s: Option<f64>) {
+        let nav = *self.ins.state();
+        let Some(field) = self.field.as_mut() else {
+            return;
+        };
+        let (mean_n, mean_b, shock) = field.close_epoch(&nav);
+        let a = field.aug.estimate;
+        let aid = if drilling {
+            self.method.aiding().drilling
+        } else {
+            self.method.aiding().stopped
+        };
+        if shock && aid != EpochAid::None {
+            field.counts.shock_epochs += 1;
+            return;
+        }
+        let t = &self.tuning;
+        let lateral = t.nhc_sigma_m_s * self.rate_scale;
+        let nhc =
+            |e: &Self| MisalignedNhc { sigma_m_s: lateral }.observe(&mean_b, &e.field_estimate());
+        match aid {
+            EpochAid::None => {}
+            EpochAid::Zupt => {
+                let sigma_m_s = t.zupt_sigma_m_s * self.rate_scale;
+                let obs = Zupt { sigma_m_s }.observe(&mean_n);
+                self.apply_joint(&obs, &SMatrix::zeros(), "ZUPT");
+            }
+            EpochAid::NonHolonomic => {
+                let (obs, h_a) = nhc(self);
+                self.apply_joint(&obs, &h_a, "NHC");
+            }
+            EpochAid::StandSpeed | EpochAid::AxialSpeed => {
+                let (speed, axial) = if aid == EpochAid::StandSpeed {
+                    (self.chain.stand_speed, t.pipe_speed_axial_sigma_m_s)
+                } else {
+                    (
+                        self.chain.stand_drilling_speed.or(rop_m_s),
+                        t.axial_speed_sigma_m_s,
+                    )
+                };
+                match speed {
+                    Some(speed_m_s) => {
+                        let (obs, h_a) = MisalignedAxialSpeed {
+                            speed_m_s,
+                            lateral_sigma_m_s: lateral,
+                            axial_sigma_m_s: axial * self.rate_scale,
+                        }
+                        .observe(&mean_b, &a);
+                        self.apply_joint(&obs, &h_a, "axial speed");
+                    }
+                    None if aid == EpochAid::AxialSpeed => {
+                        let (obs, h_a) = nhc(self);
+                        self.apply_joint(&obs, &h_a, "NHC");
+                    }
+                    None => {}
+                }
+            }
+        }
+    }
+
+    fn field_estimate(&self) -> FieldEstimate {
+        self.field
+            .as_ref()
+            .map_or(FieldEstimate::zeros(), |f| f.aug.estimate)
+    }
+
+    /// The hole's survey angles now: the tool's, corrected by the misalignment estimate when the
+    /// field states are on.
+    pub(super) fn hole_angles_now(&self) -> SurveyAngles {
+        let angles = self.solution().angles;
+        match &self.field {
+            Some(f) => hole_angles(self.ins.state(), &f.aug.estimate, angles.azimuth),
+            None => angles,
+        }
+    }
+
+    /// The tally's course corrected by the depth-scale estimate.
+    pub(super) fn field_course(&self, course: f64) -> f64 {
+        course / (1.0 + self.field_estimate()[SCALE])
+    }
+
+    /// A stand completed with the field states: its displacement's sensitivity `G` to them
+    /// enters the chain's error state (M4) or the chain's sensitivity (M3).
+    pub(super) fn field_stand(&mut self, course_tally: f64) {
+        let nav = *self.ins.state();
+        let chain_state = self.method.aiding().chain_state;
+        let Some(field) = self.field.as_mut() else {
+            return;
+        };
+        let a = field.aug.estimate;
+        let d = stand_displacement(&field.station_nav, &nav, course_tally, &a);
+        let g = stand_sensitivity(&field.station_nav, &nav, course_tally, &a, &d);
+        field.station_nav = nav;
+        if chain_state {
+            let rows = field.aug.chain_transition(&mut self.kf, &g);
+            self.sigmas = None;
+            if let Some(h) = self.history.as_mut() {
+                h.chain_rows(&rows);
+            }
+            // Tortuosity: the arc misses the hole across it.
+            let s2 = field.tuning.stand_lateral_sigma_m.powi(2);
+            if s2 > 0.0 {
+                let angles = self.hole_angles_now();
+                let u = hole_direction_enu(angles.inclination, angles.azimuth);
+                let q = s2 * (Matrix3::identity() - u * u.transpose());
+                self.add_chain_noise(&q);
+            }
+        } else {
+            field.sensitivity += g;
+        }
+    }
+
+    /// The station update of the method's row with the field states.
+    pub(super) fn field_station(&mut self, station: crate::nav::earth::Position, sigma_m: f64) {
+        let nav = *self.ins.state();
+        let Some(field) = self.field.as_ref() else {
+            return;
+        };
+        let lateral = field.tuning.stand_lateral_sigma_m;
+        match self.method.aiding().connection {
+            StationAid::None => {}
+            StationAid::Position => {
+                let obs = StationPosition {
+                    station,
+                    sigma_m: (sigma_m.powi(2) + lateral.powi(2)).sqrt(),
+                }
+                .observe(&nav);
+                // z = p − p_station, the station's error J δa: H_a = −J in (L, λ, h).
+                let m = LocalMetres::at(&station);
+                let mut h_a = SMatrix::<f64, 3, A>::zeros();
+                for j in 0..A {
+                    let g = m.to_geodetic(&field.sensitivity.column(j).into_owned());
+                    h_a.set_column(j, &(-g));
+                }
+                self.apply_joint(&obs, &h_a, "MCM station");
+            }
+            StationAid::AlongHole => {
+                let angles = self.hole_angles_now();
+                let obs = StationAlongHole {
+                    station,
+                    axis_enu: hole_direction_enu(angles.inclination, angles.azimuth),
+                    sigma_m: MCM_ARC_MISFIT_M,
+                }
+                .observe(&nav);
+                self.apply_joint(&obs, &SMatrix::zeros(), "MCM station (along hole)");
+            }
+        }
+    }
+
+    /// [`Engine::apply`] with the field states: the joint update, gated as the 21-state one.
+    pub(super) fn apply_joint<const M: usize>(
+        &mut self,
+        obs: &Observation<M>,
+        h_a: &SMatrix<f64, M, A>,
+        kind: &'static str,
+    ) {
+        let gate = chi2_gate_9999(M) * self.tuning.gate_scale;
+        let Some(field) = self.field.as_mut() else {
+            return;
+        };
+        let out = field.aug.update(&mut self.kf, obs, h_a, gate);
+        match out.x {
+            Some((x, da)) => {
+                self.counts.updates_accepted += 1;
+                self.sigmas = None;
+                field.aug.feed_back(&da);
+                if !self.method.aiding().chain_state {
+                    // M3's chain was built with the old estimate: it moves with it.
+                    let shift = field.sensitivity * da;
+                    self.chain.correct(&shift);
+                }
+                self.feed_back(&x);
+                if self.history.is_some() {
+                    let (nav, estimates) = (*self.ins.state(), self.estimates());
+                    if let Some(h) = self.history.as_mut() {
+                        h.joint_update(&out.u, &out.s, &x, &nav, &estimates);
+                    }
+                }
+            }
+            None => {
+                self.counts.updates_rejected += 1;
+                let time = self.ins.state().time;
+                self.events.push(super::EngineEvent::UpdateRejected {
+                    time,
+                    kind,
+                    nis: out.outcome.nis,
+                });
+            }
+        }
+    }
+
+    /// The field states' estimate `[μ̂_x, μ̂_z, ŝ]` and 1σ, when they are on.
+    pub fn field_states(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        self.field.as_ref().map(|f| (f.aug.estimate, f.aug.sigma()))
+    }
+
+    /// The shock gate's count, when the field states are on.
+    pub fn field_counts(&self) -> Option<FieldCounts> {
+        self.field.as_ref().map(|f| f.counts)
+    }
+}

@@ -1,0 +1,275 @@
+//! The field states: random constants the drilling features observe beside the 21-state error
+//! model ([`super::model`]), kept as an augmented block so that the 21-state propagation does not
+//! grow (`Φ` of the augmented block is the identity, so only `P_xa ← Φ P_xa` is added there, and
+//! nothing at all when the states are off).
+//!
+//! `a = [μ_x, μ_z, s]`: the tool-to-hole misalignment, the hole's direction in the tool's body
+//! axes being `(μ_x, 1, μ_z)` (normalised; body `y` is the tool axis), and the depth scale
+//! factor, the tally's course being `(1 + s)` times the hole's. Errors are estimate − truth, as
+//! for the other states. The joint covariance is `[[P, P_xa], [P_xaᵀ, P_aa]]`; an update with
+//! `H = [H_x, H_a]` is the 24-state Joseph update written on the blocks
+//! (docs/algorithms.md, "The estimator under field effects").
+
+use super::kalman::{Kalman, Observation, UpdateOutcome};
+use super::model::{StateVec, Transition, CHAIN, N, SENSOR};
+use nalgebra::{Matrix3, SMatrix, Vector3};
+
+/// Number of field states.
+pub const A: usize = 3;
+/// Index of the misalignment's body-`x` and body-`z` angles and of the depth scale in `a`.
+pub const MIS_X: usize = 0;
+pub const MIS_Z: usize = 1;
+pub const SCALE: usize = 2;
+
+pub type CrossMat = SMatrix<f64, N, A>;
+
+/// The field states' estimate and their covariance blocks.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Augmented {
+    /// `â = [μ̂_x, μ̂_z, ŝ]` (rad, rad, 1).
+    pub estimate: Vector3<f64>,
+    pub p_xa: CrossMat,
+    pub p_aa: Matrix3<f64>,
+    /// Random-walk density of each state (per √s): the sag's change with inclination on the
+    /// misalignment, zero for the scale.
+    pub random_walk: Vector3<f64>,
+}
+
+/// What a joint update did: its outcome, the 21-state and field-state corrections, and what the
+/// smoother needs to replay the 21-state covariance step (`U_x = P Hᵀ` of the joint covariance,
+/// and `S`).
+pub struct JointUpdate<const M: usize> {
+    pub outcome: UpdateOutcome,
+    pub x: Option<(StateVec, Vector3<f64>)>,
+    pub u: SMatrix<f64, N, M>,
+    pub s: SMatrix<f64, M, M>,
+}
+
+impl Augmented {
+    /// Independent of the 21 states at the start, 1σ `sigma`.
+    pub fn new(sigma: Vector3<f64>, random_walk: Vector3<f64>) -> Self {
+        Augmented {
+            estimate: Vector3::zeros(),
+            p_xa: CrossMat::zeros(),
+            p_aa: Matrix3::from_diagonal(&sigma.component_mul(&sigma)),
+            random_walk,
+        }
+    }
+
+    /// The propagation over `dt` with the 21 states' `Φ` (its block form; the field states'
+    /// own transition is the identity).
+    pub fn predict(&mut self, phi: &Transition, dt: f64) {
+        let p = &self.p_xa;
+        let top = phi.a * p.fixed_rows::<9>(0) + phi.b * p.fixed_rows::<SENSOR>(9);
+        let mut out = CrossMat::zeros();
+        out.fixed_rows_mut::<9>(0).copy_from(&top);
+        for i in 9..N {
+            for j in 0..A {
+                out[(i, j)] = phi.d[i - 9] * p[(i, j)];
+            }
+        }
+        self.p_xa = out;
+        for k in 0..A {
+            self.p_aa[(k, k)] += self.random_walk[k].powi(2) * dt;
+        }
+    }
+
+    /// The joint update of `z = H_x x + H_a a + v` with the χ² `gate`; `kf` holds the 21
+    /// states' covariance.
+    pub fn update<const M: usize>(
+        &mut self,
+        kf: &mut Kalman,
+        obs: &Observation<M>,
+        h_a: &SMatrix<f64, M, A>,
+        gate: f64,
+    ) -> JointUpdate<M> {
+        let mut u = self.p_xa * h_a.transpose();
+        for j in 0..N {
+            let hj = obs.h.column(j);
+            if hj.iter().any(|v| *v != 0.0) {
+                u += kf.p.column(j) * hj.transpose();
+            }
+        }
+        let u_a = self.p_xa.transpose() * obs.h.transpose() + self.p_aa * h_a.transpose();
+        let s = obs.h * u + h_a * u_a + obs.r;
+        let s = 0.5 * (s + s.transpose());
+        let rejected = |nis| JointUpdate {
+            outcome: UpdateOutcome {
+                nis,
+                accepted: false,
+            },
+            x: None,
+            u,
+            s,
+        };
+        let Some(chol) = s.cholesky() else {
+            return rejected(f64::INFINITY);
+        };
+        let nis = obs.z.dot(&chol.solve(&obs.z));
+        if nis.is_nan() || nis > gate {
+            return rejected(nis);
+        }
+        let k_x = chol.solve(&u.transpose()).transpose();
+        let k_a = chol.solve(&u_a.transpose()).transpose();
+        let x = k_x * obs.z;
+        let da = k_a * obs.z;
+        // Joseph form on the blocks: P − K Uᵀ + (K S − U) Kᵀ.
+        self.p_xa = self.p_xa - k_x * u_a.transpose() + (k_x * s - u) * k_a.transpose();
+        let p_aa = self.p_aa - k_a * u_a.transpose() + (k_a * s - u_a) * k_a.transpose();
+        self.p_aa = 0.5 * (p_aa + p_aa.transpose());
+        kf.joseph(&k_x, &u, &s);
+        JointUpdate {
+            outcome: UpdateOutcome {
+                nis,
+                accepted: true,
+            },
+            x: Some((x, da)),
+            u,
+            s,
+        }
+    }
+
+    /// A stand's displacement error `δc += G δa` on the chain's error state (`g`: ENU metres per
+    /// unit of each field state). Returns the chain's new rows of the 21-state covariance.
+    pub fn chain_transition(&mut self, kf: &mut Kalman, g: &Matrix3<f64>) -> SMatrix<f64, 3, N> {
+        let rows = g * self.p_xa.transpose();
+        let gpg = g * self.p_aa * g.transpose();
+        let mut p = kf.p;
+        for i in 0..3 {
+            for j in 0..N {
+                p[(CHAIN + i, j)] += rows[(i, j)];
+            }
+        }
+        for i in 0..N {
+            for j in 0..3 {
+                p[(i, CHAIN + j)] += rows[(j, i)];
+            }
+        }
+        for i in 0..3 {
+            for j in 0..3 {
+                p[(CHAIN + i, CHAIN + j)] += gpg[(i, j)];
+            }
+        }
+        let gp_aa = g * self.p_aa;
+        for i in 0..3 {
+            for j in 0..A {
+                self.p_xa[(CHAIN + i, j)] += gp_aa[(i, j)];
+            }
+        }
+        kf.p = 0.5 * (p + p.transpose());
+        kf.p.fixed_rows::<3>(CHAIN).into_owned()
+    }
+
+    /// Removes an estimated error from the estimate (closed loop).
+    pub fn feed_back(&mut self, da: &Vector3<f64>) {
+        self.estimate -= da;
+    }
+
+    /// 1σ of each field state.
+    pub fn sigma(&self) -> Vector3<f64> {
+        self.p_aa.diagonal().map(f64::sqrt)
+    }
+}
+
+/// `z` from a field-state-free observation: the same rows with zero `H_a`.
+pub fn no_field_rows<const M: usize>() -> SMatrix<f64, M, A> {
+    SMatrix::<f64, M, A>::zeros()
+}
+
+/// The joint covariance (24 × 24) of a filter and its field states, for tests.
+pub fn joint(kf: &Kalman, aug: &Augmented) -> SMatrix<f64, { N + A }, { N + A }> {
+    let mut p = SMatrix::<f64, { N + A }, { N + A }>::zeros();
+    p.fixed_view_mut::<N, N>(0, 0).copy_from(&kf.p);
+    p.fixed_view_mut::<N, A>(0, N).copy_from(&aug.p_xa);
+    p.fixed_view_mut::<A, N>(N, 0)
+        .copy_from(&aug.p_xa.transpose());
+    p.fixed_view_mut::<A, A>(N, N).copy_from(&aug.p_aa);
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::filter::model::DiscreteNoise;
+    use nalgebra::SVector;
+
+    fn spd(seed: usize) -> SMatrix<f64, { N + A }, { N + A }> {
+        let l = SMatrix::<f64, { N + A }, { N + A }>::from_fn(|i, j| {
+            if j <= i {
+                ((i * 5 + j * 3 + seed) % 9) as f64 * 0.1 + if i == j { 0.5 } else { 0.0 }
+            } else {
+                0.0
+            }
+        });
+        l * l.transpose()
+    }
+
+    fn split(p: &SMatrix<f64, { N + A }, { N + A }>) -> (Kalman, Augmented) {
+        let kf = Kalman::new(p.fixed_view::<N, N>(0, 0).into_owned());
+        let mut aug = Augmented::new(Vector3::zeros(), Vector3::zeros());
+        aug.p_xa = p.fixed_view::<N, A>(0, N).into_owned();
+        aug.p_aa = p.fixed_view::<A, A>(N, N).into_owned();
+        (kf, aug)
+    }
+
+    #[test]
+    fn the_block_update_is_the_joint_joseph_update() {
+        let p0 = spd(1);
+        let (mut kf, mut aug) = split(&p0);
+        let h = SMatrix::<f64, 2, N>::from_fn(|i, j| ((i * 3 + j * 7) % 5) as f64 - 2.0);
+        let h_a = SMatrix::<f64, 2, A>::from_fn(|i, j| (i + 2 * j) as f64 * 0.3 - 0.4);
+        let obs = Observation {
+            z: nalgebra::Vector2::new(0.3, -0.2),
+            h,
+            r: SMatrix::<f64, 2, 2>::new(0.5, 0.1, 0.1, 0.4),
+        };
+        let out = aug.update(&mut kf, &obs, &h_a, f64::INFINITY);
+        let (x, da) = out.x.unwrap();
+        let mut hj = SMatrix::<f64, 2, { N + A }>::zeros();
+        hj.fixed_view_mut::<2, N>(0, 0).copy_from(&h);
+        hj.fixed_view_mut::<2, A>(0, N).copy_from(&h_a);
+        let s = hj * p0 * hj.transpose() + obs.r;
+        let k = p0 * hj.transpose() * s.try_inverse().unwrap();
+        let i_kh = SMatrix::<f64, { N + A }, { N + A }>::identity() - k * hj;
+        let dense = i_kh * p0 * i_kh.transpose() + k * obs.r * k.transpose();
+        let got = joint(&kf, &aug);
+        assert!((got - dense).abs().max() < 1e-10 * dense.abs().max());
+        let xj = k * obs.z;
+        assert!((xj.fixed_rows::<N>(0) - x).abs().max() < 1e-12);
+        assert!((xj.fixed_rows::<A>(N) - da).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn the_block_prediction_and_chain_transition_are_the_joint_ones() {
+        let p0 = spd(4);
+        let (mut kf, mut aug) = split(&p0);
+        let a = SMatrix::<f64, 9, 9>::from_fn(|i, j| {
+            ((i * 7 + j * 3) % 11) as f64 * 0.01 + if i == j { 1.0 } else { 0.0 }
+        });
+        let b = SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| ((i + 2 * j) % 5) as f64 * 0.02);
+        let d = SVector::<f64, { N - 9 }>::from_fn(|i, _| if i < 9 { 0.95 } else { 1.0 });
+        let phi = Transition { a, b, d };
+        let q = DiscreteNoise {
+            nav: SMatrix::<f64, 9, 9>::from_diagonal_element(1e-3),
+            nav_sensor: SMatrix::<f64, 9, SENSOR>::zeros(),
+            sensor: SVector::<f64, SENSOR>::from_element(1e-3),
+        };
+        kf.predict_blocks(&phi, &q);
+        aug.predict(&phi, 0.1);
+        let mut phi_j = SMatrix::<f64, { N + A }, { N + A }>::identity();
+        phi_j.fixed_view_mut::<N, N>(0, 0).copy_from(&phi.full());
+        let mut q_j = SMatrix::<f64, { N + A }, { N + A }>::zeros();
+        q_j.fixed_view_mut::<N, N>(0, 0).copy_from(&q.full());
+        let dense = phi_j * p0 * phi_j.transpose() + q_j;
+        assert!((joint(&kf, &aug) - dense).abs().max() < 1e-10 * dense.abs().max());
+        // δc += G δa.
+        let g = Matrix3::new(0.5, -0.2, 3.0, 0.1, 0.7, -1.0, 0.0, 0.3, 2.0);
+        let before = joint(&kf, &aug);
+        let rows = aug.chain_transition(&mut kf, &g);
+        let mut t = SMatrix::<f64, { N + A }, { N + A }>::identity();
+        t.fixed_view_mut::<3, A>(CHAIN, N).copy_from(&g);
+        let dense = t * before * t.transpose();
+        assert!((joint(&kf, &aug) - dense).abs().max() < 1e-10 * dense.abs().max());
+        assert_eq!(rows, kf.p.fixed_rows::<3>(CHAIN).into_owned());
+    }
+}
