@@ -5,9 +5,18 @@
 use super::profile::{self, DepthState};
 use super::vibration::HoleFrame;
 use super::Trajectory;
-use crate::nav::angles::{AngleTrig, SurveyAngles, NEAR_LIMIT_RAD};
+use crate::nav::angles::{sin_cos_near, AngleTrig, SurveyAngles, NEAR_LIMIT_RAD};
 use crate::nav::earth;
 use nalgebra::Vector3;
+
+/// The aligned frame's inclination (the hole's less the sag), the sines and cosines of its
+/// angles, and `dI_a/dI_h`; the hole frame's own when the BHA does not sag.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ToolFrame {
+    pub(super) inclination: f64,
+    pub(super) trig: AngleTrig,
+    pub(super) inclination_rate_factor: f64,
+}
 
 /// Continuous-time kinematics at one instant (all but latitude and longitude).
 pub(super) struct Kinematics {
@@ -15,6 +24,8 @@ pub(super) struct Kinematics {
     pub(super) angles: SurveyAngles,
     /// Their sines and cosines (taken once per instant).
     pub(super) trig: AngleTrig,
+    /// The aligned frame ([`super::hole`]): the hole frame with the sag's lower inclination.
+    pub(super) tool: ToolFrame,
     /// rad/s.
     pub(super) toolface_rate: f64,
     pub(super) velocity: Vector3<f64>,
@@ -60,7 +71,8 @@ impl Trajectory {
             memo.toolface.sin_cos(angles.toolface),
         );
         let tvd = self.tvd(depth.md, memo);
-        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
+        let tool = self.tool_frame(&angles, &trig, |i| memo.tool_inclination.sin_cos(i));
+        self.kinematics_from(t, depth, angles, trig, tool, toolface_rate, tvd)
     }
 
     /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
@@ -79,7 +91,37 @@ impl Trajectory {
                 self.build,
                 depth.md - end.depth.md,
             );
-        self.kinematics_from(t, depth, angles, trig, toolface_rate, tvd)
+        let tool = self.tool_frame(&angles, &trig, |i| {
+            sin_cos_near(end.tool.trig.si, end.tool.trig.ci, end.tool.inclination, i)
+        });
+        self.kinematics_from(t, depth, angles, trig, tool, toolface_rate, tvd)
+    }
+
+    /// The aligned frame of the hole frame `angles` (with its sines and cosines `trig`): the BHA
+    /// sags by `sag·sin I` in the hole's vertical plane, the weight of the collar between the
+    /// stabilisers across the hole (docs/field.md); `sin_cos` gives the sine and cosine of the
+    /// lowered inclination. No trigonometry without sag.
+    fn tool_frame(
+        &self,
+        angles: &SurveyAngles,
+        trig: &AngleTrig,
+        sin_cos: impl FnOnce(f64) -> (f64, f64),
+    ) -> ToolFrame {
+        let sag = self.draws.sag_rad;
+        if sag == 0.0 {
+            return ToolFrame {
+                inclination: angles.inclination,
+                trig: *trig,
+                inclination_rate_factor: 1.0,
+            };
+        }
+        let inclination = angles.inclination - sag * trig.si;
+        let (si, ci) = sin_cos(inclination);
+        ToolFrame {
+            inclination,
+            trig: AngleTrig { si, ci, ..*trig },
+            inclination_rate_factor: 1.0 - sag * trig.ci,
+        }
     }
 
     fn angles(&self, md: f64, toolface: f64) -> SurveyAngles {
@@ -96,6 +138,7 @@ impl Trajectory {
         depth: DepthState,
         angles: SurveyAngles,
         trig: AngleTrig,
+        tool: ToolFrame,
         toolface_rate: f64,
         tvd: f64,
     ) -> Kinematics {
@@ -107,6 +150,7 @@ impl Trajectory {
             depth,
             angles,
             trig,
+            tool,
             toolface_rate,
             velocity: depth.speed * u,
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
@@ -160,11 +204,15 @@ impl Trajectory {
         let w_en = loc.transport_rate(&k.velocity);
         let gravity = Vector3::new(0.0, 0.0, -loc.g);
         let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
-        let c_nb = k.trig.c_nb();
+        // The sensors are in the (aligned) tool's axes; the misalignment's constant turn is
+        // applied to the interval's means.
+        let c_nb = k.tool.trig.c_nb();
         let speed = k.depth.speed;
+        let inclination_rate = self.build * speed * k.tool.inclination_rate_factor;
         let w_nb = k
+            .tool
             .trig
-            .body_rate(self.build * speed, self.turn * speed, k.toolface_rate);
+            .body_rate(inclination_rate, self.turn * speed, k.toolface_rate);
         (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
     }
 }
@@ -233,4 +281,6 @@ pub(super) struct TrigMemo {
     pub(super) half_build: SinCosMemo,
     pub(super) mid_inclination: SinCosMemo,
     pub(super) latitude: SinCosMemo,
+    /// The aligned frame's inclination under sag.
+    pub(super) tool_inclination: SinCosMemo,
 }

@@ -18,6 +18,7 @@
 //! the same rule.
 
 pub mod field;
+pub mod hole;
 mod kinematics;
 pub mod profile;
 pub mod spec;
@@ -32,8 +33,9 @@ use crate::nav::angles::{sin_cos_near, wrap_2pi, wrap_pi, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
 use field::FieldParams;
+pub use hole::FieldDraws;
 use kinematics::{Kinematics, TrigMemo};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 pub use profile::{DepthState, SpeedProfile};
 pub use tally::{connection_md, PipeTally, TallyReader};
 use vibration::Vibration;
@@ -184,7 +186,12 @@ pub struct TruthSample {
     pub position: Position,
     /// ENU velocity (m/s).
     pub velocity: Vector3<f64>,
+    /// The tool's attitude (what the INS estimates): the hole's turned by the misalignment and
+    /// the sag ([`hole`]).
     pub angles: SurveyAngles,
+    /// The hole axis' inclination and azimuth, with the toolface of the hole frame (equal to
+    /// `angles` in an ideal hole).
+    pub hole: SurveyAngles,
     /// Measured depth drilled since the start (m).
     pub md: f64,
     /// Speed along the hole is non-zero.
@@ -236,6 +243,10 @@ pub struct Trajectory {
     /// The field effects ([`field`]; the ideal hole by default) and the seed of their draws.
     field: FieldParams,
     field_seed: u64,
+    /// Their per-run values, drawn from `field` and `field_seed`.
+    draws: FieldDraws,
+    /// `C_a^b` of the misalignment ([`hole`]), if any.
+    misalignment: Option<Matrix3<f64>>,
 }
 
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
@@ -275,7 +286,15 @@ impl Trajectory {
             vibration: None,
             field: FieldParams::ideal(),
             field_seed: 0,
+            draws: FieldDraws::default(),
+            misalignment: None,
         }
+    }
+
+    /// Draws the field effects' per-run values from `field` and `field_seed`.
+    fn redraw(&mut self) {
+        self.draws = FieldDraws::draw(&self.field, self.field_seed);
+        self.misalignment = self.draws.misalignment_matrix();
     }
 
     /// The same well in a field hole: `field`'s effects drawn from `seed` ([`field`]).
@@ -283,7 +302,14 @@ impl Trajectory {
         field.validate()?;
         self.field = field;
         self.field_seed = seed;
+        self.redraw();
         Ok(self)
+    }
+
+    /// The field effects' per-run values (all 0 in the ideal hole), for comparing estimates
+    /// with the truth.
+    pub fn field_draws(&self) -> &FieldDraws {
+        &self.draws
     }
 
     /// The field effects' magnitudes (all 0 in the ideal hole) and the seed of their draws.
@@ -317,6 +343,7 @@ impl Trajectory {
     pub fn with_vibration_seed(&self, seed: u64) -> Self {
         let mut tr = *self;
         tr.field_seed = seed;
+        tr.redraw();
         if let Some(v) = &self.vibration {
             tr.vibration = Some(Vibration::new(v.params().with_seed(seed)));
         }
@@ -347,7 +374,7 @@ impl Trajectory {
 
     /// The truth at `t = 0`, where the mechanization is initialised.
     pub fn initial(&self) -> TruthSample {
-        Self::truth(
+        self.truth(
             &self.kinematics(0.0),
             0.0,
             self.start.latitude,
@@ -396,7 +423,20 @@ impl Trajectory {
         }
     }
 
-    fn truth(k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
+    fn truth(&self, k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
+        let hole = SurveyAngles::new(
+            k.angles.inclination,
+            wrap_2pi(k.angles.azimuth),
+            wrap_pi(k.angles.toolface),
+        );
+        let aligned = SurveyAngles {
+            inclination: k.tool.inclination,
+            ..hole
+        };
+        let angles = match &self.misalignment {
+            Some(c_ab) => SurveyAngles::from_c_nb(&(c_ab * k.tool.trig.c_nb()), hole.azimuth),
+            None => aligned,
+        };
         TruthSample {
             time: t,
             position: Position {
@@ -405,11 +445,8 @@ impl Trajectory {
                 height: k.height,
             },
             velocity: k.velocity,
-            angles: SurveyAngles::new(
-                k.angles.inclination,
-                wrap_2pi(k.angles.azimuth),
-                wrap_pi(k.angles.toolface),
-            ),
+            angles,
+            hole,
             md: k.depth.md,
             moving: k.depth.speed > 0.0,
             connection,
@@ -476,6 +513,11 @@ impl EpochCursor {
             gyro += w * g;
             accel += w * f;
         }
+        if let Some(c_ab) = &tr.misalignment {
+            // A constant turn of the body: ω_ib^b and f^b are the aligned frame's, turned.
+            gyro = c_ab * gyro;
+            accel = c_ab * accel;
+        }
         let l1 = l0 + dl * dt;
         let n1 = n0 + dn * dt;
         let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
@@ -491,7 +533,7 @@ impl EpochCursor {
         self.latitude = l1;
         self.longitude = n1;
         Some(Epoch {
-            truth: Trajectory::truth(&end, t1, l1, n1, connection),
+            truth: tr.truth(&end, t1, l1, n1, connection),
             imu: ImuSample {
                 time: t1,
                 dt,
