@@ -122,6 +122,7 @@ pub fn smoothed_runs(runs: &[MethodRun]) -> Option<Vec<MethodRun>> {
                 history: Vec::new(),
                 counts: r.counts,
                 smoothed: None,
+                field_states: r.field_states,
             })
         })
         .collect()

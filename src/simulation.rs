@@ -152,6 +152,26 @@ pub struct MethodRun {
     pub counts: EventCounts,
     /// The definitive survey over the same run, when asked for ([`run_method_smoothed_on`]).
     pub smoothed: Option<SmoothedRun>,
+    /// With the field states on: their estimate at the end of the run against the truth.
+    pub field_states: Option<FieldStateCheck>,
+}
+
+/// The field states at the end of a run: estimate, 1σ and truth of `[μ_x, μ_z, s]` (the hole's
+/// direction in the tool's body axes `(μ_x, 1, μ_z)`, the depth scale), and the shock gate's
+/// count.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FieldStateCheck {
+    pub estimate: [f64; 3],
+    pub sigma: [f64; 3],
+    pub truth: [f64; 3],
+    pub shock_epochs: u64,
+}
+
+/// The truth of the misalignment states at a sample: the hole axis in the tool's body axes.
+fn true_misalignment(t: &TruthSample) -> [f64; 2] {
+    let u = crate::nav::angles::hole_direction_enu(t.hole.inclination, t.hole.azimuth);
+    let b = t.angles.q_bn().inverse_transform_vector(&u);
+    [b.x / b.y, b.z / b.y]
 }
 
 /// The smoother's result beside the filter's, both evaluated at the filter epochs (10 Hz: the
@@ -303,6 +323,7 @@ pub fn run_method_smoothed_on(
     let mut stations = Vec::new();
     let mut history = Vec::new();
     let mut connections = 0;
+    let mut last_truth = init;
     for (k, epoch) in epochs.into_iter().enumerate() {
         let t = &epoch.truth;
         connections += usize::from(t.connection);
@@ -316,6 +337,7 @@ pub fn run_method_smoothed_on(
             )),
         };
         let sol = engine.step(&corrupt(&epoch.imu), &input);
+        last_truth = *t;
         final_error = NavError::with_angles(&sol.nav, &sol.angles, t);
         maxima.include(&final_error, t);
         if smooth {
@@ -389,7 +411,17 @@ pub fn run_method_smoothed_on(
     } else {
         None
     };
+    let field_states = engine.field_states().map(|(est, sigma)| {
+        let [mx, mz] = true_misalignment(&last_truth);
+        FieldStateCheck {
+            estimate: est.into(),
+            sigma: sigma.into(),
+            truth: [mx, mz, 0.0],
+            shock_epochs: engine.field_counts().map_or(0, |c| c.shock_epochs),
+        }
+    });
     Ok(MethodRun {
+        field_states,
         method,
         maxima,
         final_error,

@@ -124,6 +124,34 @@ impl FieldTuning {
     }
 }
 
+impl super::FilterTuning {
+    /// This tuning with the field states on, for the field effects `field` of `trajectory`'s
+    /// well: their priors ([`FieldTuning::for_field`]), the NHC and ZUPT noise of the declared
+    /// vibration (when it declares any) and the tally's per-stand error.
+    pub fn with_field_states(mut self, field: &FieldParams, trajectory: &Trajectory) -> Self {
+        // The declared vibration: the field's levels, or the tool's vibration model. Its full
+        // RMS, though the aiding sees the epoch's mean: the mean removes the tones above the
+        // epoch rate, but those below it leave means correlated from epoch to epoch, which
+        // white noise of the smaller RMS does not describe (with the mean's sinc gain, 0.42 on
+        // a 2–20 Hz band, the M4 attitude NEES rose to 4.7 at TD: 11 of 14 stations inside the
+        // 95 % interval, 20 seeds; with the full RMS 14 of 14).
+        let tool = trajectory.vibration().copied().unwrap_or_default();
+        let lateral = field.vibration_lateral_m_s.max(tool.drilling_lateral_m_s);
+        let rest = field.vibration_rest_m_s.max(tool.rest_m_s);
+        if lateral > 0.0 {
+            self.nhc_sigma_m_s = lateral.max(super::NHC_FLOOR_M_S);
+        }
+        if rest > 0.0 {
+            self.zupt_sigma_m_s = rest.max(super::ZUPT_FLOOR_M_S);
+        }
+        if field.stand_tally_sigma_m > 0.0 {
+            self.pipe_tally_sigma_m = field.stand_tally_sigma_m;
+        }
+        self.field = Some(FieldTuning::for_field(field, trajectory));
+        self
+    }
+}
+
 /// What the field filter counted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct FieldCounts {

@@ -43,6 +43,11 @@ pub struct SimulateArgs {
     /// tuning for a vibrating tool (5 mm/s, 1 mm/s)
     #[arg(long)]
     pub tune_to_tool: bool,
+    /// The filter's field states (tool-to-hole misalignment, depth scale) and robust aiding
+    /// (NHC/ZUPT on the epoch's mean velocity, shock gate): on | off; default on in a field
+    /// scenario, off in the ideal hole
+    #[arg(long, value_name = "on|off")]
+    pub field_states: Option<String>,
     /// Print one JSON object instead of the tables
     #[arg(long)]
     pub json: bool,
@@ -96,6 +101,22 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let source = args.sensor.source()?;
     // The filter assumes the noise it is fed: the prototype's, or the recording's own.
     let tuning = sensor_args::tuning(&source, &trajectory, args.tune_to_tool)?;
+    let field = *trajectory.field().0;
+    let field_states = match args.field_states.as_deref() {
+        None => !field.is_ideal(),
+        Some("on") => true,
+        Some("off") => false,
+        Some(other) => {
+            return Err(format!(
+                "field_states `{other}`: expected on or off [flag --field-states]"
+            ))
+        }
+    };
+    let tuning = if field_states {
+        tuning.with_field_states(&field, &trajectory)
+    } else {
+        tuning
+    };
     if args.consistency && !matches!(args.sensor.noise, Noise::Synthetic) {
         return Err("--consistency needs --noise synthetic (it draws the sensor's biases)".into());
     }
@@ -223,11 +244,15 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
                 .iter()
                 .zip(&args_seeds(args))
                 .map(|(r, seed)| {
-                    json!({
+                    let mut run = json!({
                         "seed": seed,
                         "maxima": r.maxima,
                         "final_error_m": [r.final_error.east_m, r.final_error.north_m, r.final_error.vertical_m],
-                    })
+                    });
+                    if let (Some(f), Value::Object(o)) = (&r.field_states, &mut run) {
+                        o.insert("field_states".into(), json!(f));
+                    }
+                    run
                 })
                 .collect();
             obj.insert("per_run".into(), Value::Array(per_run));
