@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{97c5798c-debf-55ff-14b2-a2827f6b467b}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{13867f4b-7ab1-e215-56fa-1d5fb13c5549}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FogMwd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -30,6 +30,27 @@
     <Unit name="deg/h">
       <BaseUnit s="-1" rad="1" factor="4.84813681109536e-6"/>
     </Unit>
+    <Unit name="1/m">
+      <BaseUnit m="-1"/>
+    </Unit>
+    <Unit name="rad/m">
+      <BaseUnit m="-1" rad="1"/>
+    </Unit>
+    <Unit name="1/h">
+      <BaseUnit s="-1" factor="0.0002777777777777778"/>
+    </Unit>
+    <Unit name="g">
+      <BaseUnit m="1" s="-2" factor="9.80665"/>
+    </Unit>
+    <Unit name="rpm">
+      <BaseUnit s="-1" rad="1" factor="0.10471975511965977"/>
+    </Unit>
+    <Unit name="ug/g2">
+      <BaseUnit m="-1" s="2" factor="1.0197162129779283e-7"/>
+    </Unit>
+    <Unit name="deg/h/g">
+      <BaseUnit m="-1" s="1" rad="1" factor="4.94372370900905e-7"/>
+    </Unit>
     <Unit name="deg/h0.5"/>
     <Unit name="m/s/s0.5"/>
   </UnitDefinitions>
@@ -41,6 +62,13 @@
         <Item name="M2" value="2" description="pipe speed from the stand length (paper M2)"/>
         <Item name="M3" value="3" description="NHC while drilling + minimum-curvature stations (paper M3)"/>
         <Item name="M4" value="4" description="ours: M3 with along-hole stations + ZUPT in the stops + the axial speed from the tally"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Scenario" description="Which hole the built-in trajectory drills (docs/field.md)">
+      <Enumeration>
+        <Item name="Ideal" value="0" description="The paper's ideal hole: every field magnitude 0"/>
+        <Item name="Field" value="1" description="Every field effect at its preset value (fogmwd --scenario field)"/>
+        <Item name="Custom" value="2" description="The field.* parameters' values (they start at the preset's)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -629,6 +657,86 @@
     <!-- 144 -->
     <ScalarVariable name="step.maxSamples" valueReference="143" causality="parameter" variability="fixed" initial="exact" description="The most sensor samples one fmi2DoStep may integrate (default 1e6: 10000 s at 100 Hz, about 2 s of work); a longer step is refused with fmi2Error before anything is done">
       <Integer min="1" max="100000000" start="1000000"/>
+    </ScalarVariable>
+    <!-- 145 -->
+    <ScalarVariable name="scenario" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); its draws come from sensor.seed (as fogmwd simulate --seed)">
+      <Enumeration declaredType="Scenario" min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <!-- 146 -->
+    <ScalarVariable name="field.depth.scaleSigma" valueReference="145" causality="parameter" variability="fixed" initial="exact" description="Depth scale factor error, 1 sigma, drawn per run (OWSG DSFS 5.6e-4): the tally's MD is (1 + s) times the true MD">
+      <Real unit="1" min="0.0" max="0.01" start="0.00056"/>
+    </ScalarVariable>
+    <!-- 147 -->
+    <ScalarVariable name="field.depth.stretchSigma" valueReference="146" causality="parameter" variability="fixed" initial="exact" description="Pipe stretch and thermal elongation, 1 sigma, drawn per run (OWSG DSTG 2.5e-7 /m): a depth error of k x MD x TVD">
+      <Real unit="1/m" min="0.0" max="1e-5" start="2.5e-7"/>
+    </ScalarVariable>
+    <!-- 148 -->
+    <ScalarVariable name="field.depth.referenceSigma" valueReference="147" causality="parameter" variability="fixed" initial="exact" description="Depth reference error, 1 sigma, drawn per run (OWSG DRFR 0.35 m): every tally depth offset by the same amount">
+      <Real unit="m" min="0.0" max="5.0" start="0.35"/>
+    </ScalarVariable>
+    <!-- 149 -->
+    <ScalarVariable name="field.depth.standSigma" valueReference="148" causality="parameter" variability="fixed" initial="exact" description="Measurement error of each stand in the tally, 1 sigma, drawn per stand (a steel tape on a stand: about 1 cm)">
+      <Real unit="m" min="0.0" max="0.5" start="0.01"/>
+    </ScalarVariable>
+    <!-- 150 -->
+    <ScalarVariable name="field.misalignment.sigma" valueReference="149" causality="parameter" variability="fixed" initial="exact" description="Tool-to-hole misalignment, 1 sigma of each of two constant angles, drawn per run (OWSG XYM1, XYM2 0.1 deg)">
+      <Real unit="deg" min="0.0" max="2.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- 151 -->
+    <ScalarVariable name="field.misalignment.sagSigma" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="BHA sag at 90 deg inclination, 1 sigma, drawn per run (OWSG SAGE 0.2 deg): the tool axis droops below the hole axis, growing with inclination">
+      <Real unit="deg" min="0.0" max="2.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- 152 -->
+    <ScalarVariable name="field.tortuosity.curvature" valueReference="151" causality="parameter" variability="fixed" initial="exact" description="RMS curvature of the hole's wander about the planned arc between stations (OWSG XCL tortuosity 0.000573 rad/m, 1 deg per 100 ft)">
+      <Real unit="rad/m" min="0.0" max="0.01" start="0.000573"/>
+    </ScalarVariable>
+    <!-- 153 -->
+    <ScalarVariable name="field.tortuosity.wavelength" valueReference="152" causality="parameter" variability="fixed" initial="exact" description="Typical wavelength of the wander along the hole (spiralling holes: a few metres)">
+      <Real unit="m" min="0.0" max="100.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- 154 -->
+    <ScalarVariable name="field.vibration.lateral" valueReference="153" causality="parameter" variability="fixed" initial="exact" description="RMS lateral velocity of the tool while drilling (the filter's NHC noise level)">
+      <Real unit="m/s" min="0.0" max="1.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- 155 -->
+    <ScalarVariable name="field.vibration.rest" valueReference="154" causality="parameter" variability="fixed" initial="exact" description="RMS velocity of the tool at rest: mud pumps, a string never quite still (the ZUPT's noise level)">
+      <Real unit="m/s" min="0.0" max="1.0" start="0.001"/>
+    </ScalarVariable>
+    <!-- 156 -->
+    <ScalarVariable name="field.shocks.rate" valueReference="155" causality="parameter" variability="fixed" initial="exact" description="Mean rate of shocks while drilling (Poisson)">
+      <Real unit="1/h" min="0.0" max="3600.0" start="30.0"/>
+    </ScalarVariable>
+    <!-- 157 -->
+    <ScalarVariable name="field.shocks.axial" valueReference="156" causality="parameter" variability="fixed" initial="exact" description="Peak axial acceleration of a shock, 1 sigma">
+      <Real unit="g" min="0.0" max="100.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- 158 -->
+    <ScalarVariable name="field.shocks.lateral" valueReference="157" causality="parameter" variability="fixed" initial="exact" description="Peak lateral acceleration of a shock, 1 sigma">
+      <Real unit="g" min="0.0" max="100.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- 159 -->
+    <ScalarVariable name="field.rotation.rpm" valueReference="158" causality="parameter" variability="fixed" initial="exact" description="String rotation while rotary drilling (60 to 120 rpm is typical)">
+      <Real unit="rpm" min="0.0" max="300.0" start="80.0"/>
+    </ScalarVariable>
+    <!-- 160 -->
+    <ScalarVariable name="field.rotation.slidingFraction" valueReference="159" causality="parameter" variability="fixed" initial="exact" description="Fraction of the stands drilled sliding (no string rotation); the others are rotated">
+      <Real unit="1" min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- 161 -->
+    <ScalarVariable name="field.sensor.accelVre" valueReference="160" causality="parameter" variability="fixed" initial="exact" description="Accelerometer vibration rectification coefficient, 1 sigma per axis (quartz pendulous accelerometers: tens of ug/g2)">
+      <Real unit="ug/g2" min="0.0" max="1000.0" start="20.0"/>
+    </ScalarVariable>
+    <!-- 162 -->
+    <ScalarVariable name="field.sensor.gyroG" valueReference="161" causality="parameter" variability="fixed" initial="exact" description="FOG g-sensitivity (mass unbalance), in-phase part: 1 sigma of each gyro's coefficient to the specific force along its own axis, drawn per run (OWSG GXY-G1 0.4 deg/h per g)">
+      <Real unit="deg/h/g" min="0.0" max="10.0" start="0.4"/>
+    </ScalarVariable>
+    <!-- 163 -->
+    <ScalarVariable name="field.sensor.gyroGQuadrature" valueReference="162" causality="parameter" variability="fixed" initial="exact" description="FOG g-sensitivity, quadrature part: 1 sigma of each of the six cross-axis coefficients, drawn per run (OWSG GXY-G4 1.0 deg/h per g)">
+      <Real unit="deg/h/g" min="0.0" max="10.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- 164 -->
+    <ScalarVariable name="field.sensor.gyroGCompensation" valueReference="163" causality="parameter" variability="fixed" initial="exact" description="Fraction of the FOG g-sensitivity the DSP removes with a calibrated coefficient from the measured specific force (0 = none, the preset: OWSG's figures are a calibrated tool's residual; 0.9 = a coefficient known to 10 %)">
+      <Real unit="1" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

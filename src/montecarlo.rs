@@ -41,10 +41,10 @@ where
     S: FnMut(&ImuSample) -> ImuSample,
 {
     // A well of up to SHARED_EPOCHS_MAX samples is generated once and shared by all runs (about
-    // 200 bytes a sample); a longer one, or a vibrating tool's (it vibrates differently in every
+    // 200 bytes a sample); a longer one, or a vibrating tool's or a field hole's (different in every
     // realisation), is streamed by each run as its engine consumes it, so memory does not grow
     // with the run's length.
-    let shared: Option<Vec<_>> = (trajectory.vibration().is_none()
+    let shared: Option<Vec<_>> = (!trajectory.epochs_depend_on_seed()
         && trajectory.len() <= SHARED_EPOCHS_MAX
         && methods.len() * seeds.len() > 1)
         .then(|| trajectory.epochs().collect());

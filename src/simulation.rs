@@ -7,8 +7,8 @@ use crate::filter::error_state::ErrorState;
 use crate::filter::model::{ATT, POS, VEL};
 use crate::nav::angles::SurveyAngles;
 use crate::nav::{NavState, Strapdown};
-use crate::scenario::{Epoch, Trajectory, TruthSample};
-use crate::sensor::{FixedBias, ImuSample};
+use crate::scenario::{Epoch, PipeTally, Trajectory, TruthSample};
+use crate::sensor::{FixedBias, ImuSample, VibrationSensitivity};
 use crate::smoother::SmootherError;
 use crate::survey::{DrillingInput, Engine, EventCounts, FilterTuning, Method};
 use nalgebra::{Matrix3, Vector3};
@@ -303,19 +303,30 @@ pub fn run_method_smoothed_on(
     let mut stations = Vec::new();
     let mut history = Vec::new();
     let mut connections = 0;
+    // The rig's tally of this well (its field depth errors) under the perturbations' own.
+    let mut rig = PipeTally::for_trajectory(trajectory, 0.0);
+    let (field, field_seed) = trajectory.field();
+    let sensitivity = VibrationSensitivity::draw(field, field_seed);
+    let planned_speed = crate::units::m_per_min_to_m_s(trajectory.params().speed_m_per_min);
     for (k, epoch) in epochs.into_iter().enumerate() {
         let t = &epoch.truth;
         connections += usize::from(t.connection);
         let input = DrillingInput {
             drilling: t.moving,
-            connection_md: t.connection.then(|| perturbations.tally(connections, t.md)),
+            connection_md: rig
+                .advance(t)
+                .map(|md| perturbations.tally(connections, md)),
             // The rig's rate of penetration: the plan's, which the generator holds exactly
-            // between the speed ramps.
-            rop_m_s: Some(crate::units::m_per_min_to_m_s(
-                trajectory.params().speed_m_per_min,
-            )),
+            // between the speed ramps, as the rig's depth measurement reports it.
+            rop_m_s: Some(rig.rop_m_s(planned_speed, t)),
         };
-        let sol = engine.step(&corrupt(&epoch.imu), &input);
+        let reading = VibrationSensitivity::read(
+            sensitivity.as_ref(),
+            &epoch.imu,
+            &epoch.vibration_mean_square,
+            &mut corrupt,
+        );
+        let sol = engine.step(&reading, &input);
         final_error = NavError::with_angles(&sol.nav, &sol.angles, t);
         maxima.include(&final_error, t);
         if smooth {

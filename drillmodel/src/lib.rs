@@ -25,7 +25,7 @@ pub mod variables;
 
 use fmi2::{StepReport, Values};
 use fogmwd::error::ParamError;
-use fogmwd::scenario::{connection_md, EpochCursor, Trajectory, TrajectoryParams, TruthSample};
+use fogmwd::scenario::{field, EpochCursor, PipeTally, Trajectory, TrajectoryParams, TruthSample};
 use fogmwd::units::m_per_min_to_m_s;
 use nalgebra::Vector3;
 use std::path::Path;
@@ -75,13 +75,19 @@ pub struct DrillModel {
     gyro: Vector3<f64>,
     accel: Vector3<f64>,
     tally_md: f64,
+    /// The rig's tally of the well (the field hole's depth errors).
+    tally: PipeTally,
     connection: bool,
     connections: u32,
 }
 
 impl DrillModel {
     pub fn new(v: &Values, t0: f64) -> Result<Self, String> {
-        let trajectory = Trajectory::new(plan(v)).map_err(rename)?;
+        let field = field::fmu_params(v.i(vr::SCENARIO), |i| v.r(vr::FIELD_DEPTH_SCALE + i as u32))
+            .map_err(|e| format!("{e} [scenario]"))?;
+        let trajectory = Trajectory::new(plan(v))
+            .and_then(|t| t.with_field(field, v.i(vr::FIELD_SEED) as u64))
+            .map_err(rename)?;
         let tie_in_md = v.r(vr::INITIAL_MD);
         // Before the first step the IMU outputs are the first sample's (over [t0, t0 + dt]),
         // so a master that feeds FogMwd the outputs at t for the step [t, t + h] (Jacobi order)
@@ -90,6 +96,7 @@ impl DrillModel {
         let (gyro, accel) = first.map_or((Vector3::zeros(), Vector3::zeros()), |e| {
             (e.imu.gyro, e.imu.accel)
         });
+        let tally = PipeTally::for_trajectory(&trajectory, tie_in_md);
         Ok(DrillModel {
             cursor: trajectory.cursor(),
             truth: trajectory.initial(),
@@ -100,6 +107,7 @@ impl DrillModel {
             gyro,
             accel,
             tally_md: tie_in_md,
+            tally,
             connection: false,
             connections: 0,
         })
@@ -133,7 +141,7 @@ impl DrillModel {
             n += 1;
             let t = epoch.truth;
             // The tally as FogMwd's built-in source forms it (scenario::tally).
-            if let Some(md) = connection_md(self.tie_in_md, &t) {
+            if let Some(md) = self.tally.advance(&t) {
                 self.tally_md = md;
                 self.connections += 1;
                 connection = true;
@@ -164,10 +172,8 @@ impl DrillModel {
         }
         v.set(vr::TALLY_MD, self.tally_md);
         // As FogMwd's built-in source gives the engine the rig's rate of penetration.
-        v.set(
-            vr::ROP,
-            m_per_min_to_m_s(self.trajectory.params().speed_m_per_min),
-        );
+        let planned = m_per_min_to_m_s(self.trajectory.params().speed_m_per_min);
+        v.set(vr::ROP, self.tally.rop_m_s(planned, &self.truth));
         v.boolean[vr::DRILLING as usize] = self.truth.moving;
         v.boolean[vr::CONNECTION as usize] = self.connection;
         v.integer[vr::CONNECTIONS as usize] = self.connections.min(i32::MAX as u32) as i32;
@@ -188,7 +194,7 @@ impl fmi2::Model for DrillModel {
     const NAME: &'static str = "DrillModel";
     const DESCRIPTION: fmi2::Description = variables::DESCRIPTION;
     const STATE_MAGIC: &'static [u8; 16] = b"DRILLMODEL-STATE";
-    const STATE_VERSION: u32 = 1;
+    const STATE_VERSION: u32 = 2;
 
     fn initialize(values: &Values, _resources: Option<&Path>, t0: f64) -> Result<Self, String> {
         DrillModel::new(values, t0)

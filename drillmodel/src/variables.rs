@@ -9,12 +9,13 @@
 //! wire to them name for name.
 
 use fmi2::description::units;
-use fmi2::{variables, Start, Unit};
+use fmi2::{variables, EnumItem, Enumeration, Start, Unit};
+use fogmwd::scenario::field as F;
 use fogmwd::scenario::spec as P;
 
 const INF: f64 = f64::INFINITY;
 
-use Start::None as NO;
+use Start::{Integer as I, None as NO};
 
 variables! {
     // ---- parameters: the tie-in (as FogMwd's) and the plan, from the core's specs ----
@@ -74,10 +75,63 @@ variables! {
     TRUTH_AZIMUTH = "truth.azimuth", Real, Output, Continuous, "deg", NO, [-INF, INF], "True azimuth";
     TRUTH_TOOLFACE = "truth.toolface", Real, Output, Continuous, "deg", NO, [-INF, INF], "True toolface";
     TRUTH_MD = "truth.md", Real, Output, Continuous, "m", NO, [-INF, INF], "True measured depth drilled since the tie-in";
+    // Appended, so that the value references above stay what they were.
+    // ---- the field hole (docs/field.md): the scenario and every field parameter ----
+    SCENARIO = "scenario", Integer, Parameter, Fixed, "", I(0), [0.0, 2.0],
+        "The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); its draws come from field.seed";
+    FIELD_SEED = "field.seed", Integer, Parameter, Fixed, "", I(1), [0.0, 2147483647.0],
+        "Seed of the field effects' draws (FogMwd's built-in trajectory draws them from its sensor.seed)";
+    FIELD_DEPTH_SCALE = field F::DEPTH_SCALE, Parameter, Fixed;
+    FIELD_DEPTH_STRETCH = field F::DEPTH_STRETCH, Parameter, Fixed;
+    FIELD_DEPTH_REFERENCE = field F::DEPTH_REFERENCE, Parameter, Fixed;
+    FIELD_STAND_TALLY = field F::STAND_TALLY, Parameter, Fixed;
+    FIELD_MISALIGNMENT = field F::MISALIGNMENT, Parameter, Fixed;
+    FIELD_SAG = field F::SAG, Parameter, Fixed;
+    FIELD_TORTUOSITY = field F::TORTUOSITY, Parameter, Fixed;
+    FIELD_TORTUOSITY_WAVELENGTH = field F::TORTUOSITY_WAVELENGTH, Parameter, Fixed;
+    FIELD_VIBRATION_LATERAL = field F::VIBRATION_LATERAL, Parameter, Fixed;
+    FIELD_VIBRATION_REST = field F::VIBRATION_REST, Parameter, Fixed;
+    FIELD_SHOCK_RATE = field F::SHOCK_RATE, Parameter, Fixed;
+    FIELD_SHOCK_AXIAL = field F::SHOCK_AXIAL, Parameter, Fixed;
+    FIELD_SHOCK_LATERAL = field F::SHOCK_LATERAL, Parameter, Fixed;
+    FIELD_ROTARY_SPEED = field F::ROTARY_SPEED, Parameter, Fixed;
+    FIELD_SLIDING_FRACTION = field F::SLIDING_FRACTION, Parameter, Fixed;
+    FIELD_ACCEL_VRE = field F::ACCEL_VRE, Parameter, Fixed;
+    FIELD_GYRO_G_SENSITIVITY = field F::GYRO_G_SENSITIVITY, Parameter, Fixed;
+    FIELD_GYRO_G_QUADRATURE = field F::GYRO_G_QUADRATURE, Parameter, Fixed;
+    FIELD_GYRO_G_COMPENSATION = field F::GYRO_G_COMPENSATION, Parameter, Fixed;
 }
+
+/// The `Scenario` enumeration's items: the core's FMU scenarios, in code order.
+const SCENARIO_ITEMS: [EnumItem; 3] = {
+    let s = F::FMU_SCENARIOS;
+    [
+        EnumItem {
+            name: s[0].0,
+            description: s[0].1,
+        },
+        EnumItem {
+            name: s[1].0,
+            description: s[1].1,
+        },
+        EnumItem {
+            name: s[2].0,
+            description: s[2].1,
+        },
+    ]
+};
+
+/// The `Scenario` type of the `scenario` parameter.
+const SCENARIO_TYPE: Enumeration = Enumeration {
+    type_name: "Scenario",
+    description: "Which hole the built-in trajectory drills (docs/field.md)",
+    variable: "scenario",
+    items: &SCENARIO_ITEMS,
+};
 
 /// Units used by the table (FMI 2.0 §2.2.2): the drilling units at the edges, SI inside.
 const UNITS: &[Unit] = &[
+    units::ONE,
     units::HZ,
     units::S,
     units::M,
@@ -88,6 +142,13 @@ const UNITS: &[Unit] = &[
     units::DEG,
     units::DEG_PER_S,
     units::DEG_PER_30M,
+    units::PER_M,
+    units::RAD_PER_M,
+    units::PER_H,
+    units::G,
+    units::RPM,
+    units::UG_PER_G2,
+    units::DEG_PER_H_PER_G,
 ];
 
 pub const DESCRIPTION: fmi2::Description = fmi2::Description {
@@ -100,7 +161,7 @@ pub const DESCRIPTION: fmi2::Description = fmi2::Description {
     // The paper's standard well at the natural coupling step: one 100 Hz sample per step.
     default_experiment: (0.0, 5100.0, 0.01),
     variables: VARIABLES,
-    enumerations: &[],
+    enumerations: &[SCENARIO_TYPE],
     checked_in: "modelDescription.xml",
 };
 

@@ -60,6 +60,15 @@ pub mod units {
     pub const DEG_PER_S: Unit = unit("deg/s", 0, -1, 1, RAD_PER_DEG);
     pub const DEG_PER_H: Unit = unit("deg/h", 0, -1, 1, RAD_PER_DEG / 3600.0);
     pub const DEG_PER_30M: Unit = unit("deg/30m", -1, 0, 1, RAD_PER_DEG / 30.0);
+    // The field effects' parameters (fogmwd::scenario::field).
+    const G0: f64 = 9.80665;
+    pub const PER_M: Unit = unit("1/m", -1, 0, 0, 1.0);
+    pub const RAD_PER_M: Unit = unit("rad/m", -1, 0, 1, 1.0);
+    pub const PER_H: Unit = unit("1/h", 0, -1, 0, 1.0 / 3600.0);
+    pub const G: Unit = unit("g", 1, -2, 0, G0);
+    pub const RPM: Unit = unit("rpm", 0, -1, 1, 2.0 * std::f64::consts::PI / 60.0);
+    pub const UG_PER_G2: Unit = unit("ug/g2", -1, 2, 0, 1e-6 / G0);
+    pub const DEG_PER_H_PER_G: Unit = unit("deg/h/g", -1, 1, 1, RAD_PER_DEG / 3600.0 / G0);
 }
 
 /// The log categories (FMI 2.0 §2.2.4) of the reference FMUs, `logEvents` described by the FMU.

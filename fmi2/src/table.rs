@@ -77,6 +77,15 @@ macro_rules! variables {
                 [$s.min, $s.max], ($s.description);
         ] $($rest)*);
     };
+    // A field-effect parameter (`fogmwd::scenario::field::FieldSpec`): its spec, started at
+    // its field preset's value.
+    (@rows [$($done:tt)*] $id:ident = field $s:path, $caus:ident, $var:ident; $($rest:tt)*) => {
+        $crate::variables!(@rows [$($done)*
+            $id = ($s.spec.name), Real, $caus, $var, ($s.spec.unit),
+                $crate::Start::Real($s.field_value), [$s.spec.min, $s.spec.max],
+                ($s.spec.description);
+        ] $($rest)*);
+    };
     (@rows [$($done:tt)*] $id:ident = $name:expr, $ty:ident, $caus:ident, $var:ident,
         $unit:expr, $start:expr, [$min:expr, $max:expr], $desc:expr; $($rest:tt)*) => {
         $crate::variables!(@rows [$($done)*

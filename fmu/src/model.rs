@@ -21,9 +21,11 @@ use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::nav::NavState;
 use fogmwd::scenario::{
-    connection_md, EpochCursor, TallyReader, Trajectory, TrajectoryParams, TruthSample,
+    field, EpochCursor, PipeTally, TallyReader, Trajectory, TrajectoryParams, TruthSample,
 };
-use fogmwd::sensor::{FixedBias, ImuSample, RecordedNoise, SensorErrorParams};
+use fogmwd::sensor::{
+    FixedBias, ImuSample, RecordedNoise, SensorErrorParams, VibrationSensitivity,
+};
 use fogmwd::simulation::initial_state;
 use fogmwd::source::{Sensor, SensorSource};
 use fogmwd::survey::{DrillingInput, Engine, FilterTuning, Method, Solution};
@@ -41,6 +43,10 @@ enum Source {
     BuiltIn {
         trajectory: Box<Trajectory>,
         cursor: EpochCursor,
+        /// The rig's tally of the well (its field depth errors) and the sensors' vibration
+        /// sensitivities of the field hole, as `fogmwd simulate` has them.
+        tally: PipeTally,
+        sensitivity: Option<VibrationSensitivity>,
     },
     External,
     /// FPGA frames, one per communication step; `origin_us` maps the FPGA clock to FMI time.
@@ -226,19 +232,29 @@ impl Model {
                 sample_rate_hz: rate,
                 ..TrajectoryParams::default()
             };
-            let trajectory = Trajectory::new(params).map_err(|mut e| {
-                // The core names its own fields: name the FMU variable (the same spec) instead.
-                if let Some(s) = fogmwd::scenario::spec::by_field(&e.name) {
-                    e.name = s.name.to_string();
-                }
-                format!("{e} [built-in trajectory]")
-            })?;
+            let field =
+                field::fmu_params(v.i(vr::SCENARIO), |i| v.r(vr::FIELD_DEPTH_SCALE + i as u32))
+                    .map_err(|e| format!("{e} [scenario]"))?;
+            // The field hole's draws come from the sensor's seed, as `fogmwd simulate --seed`.
+            let field_seed = v.i(vr::SENSOR_SEED) as u64;
+            let trajectory = Trajectory::new(params)
+                .and_then(|t| t.with_field(field, field_seed))
+                .map_err(|mut e| {
+                    // The core names its own fields: name the FMU variable (the same spec) instead.
+                    if let Some(s) = fogmwd::scenario::spec::by_field(&e.name) {
+                        e.name = s.name.to_string();
+                    }
+                    format!("{e} [built-in trajectory]")
+                })?;
             // The engine runs on the trajectory's own clock (0 at its start); the FMI time is
             // `t0` plus that, so any startTime works.
             let initial = initial_state(&trajectory.initial());
             let cursor = trajectory.cursor();
+            let (field, seed) = trajectory.field();
             (
                 Source::BuiltIn {
+                    tally: PipeTally::for_trajectory(&trajectory, tie_in_md),
+                    sensitivity: VibrationSensitivity::draw(field, seed),
                     trajectory: Box::new(trajectory),
                     cursor,
                 },
@@ -343,15 +359,26 @@ impl Model {
         let mut first = true;
         while self.samples < target {
             let ok = match &mut self.source {
-                Source::BuiltIn { trajectory, cursor } => match cursor.next_epoch(trajectory) {
+                Source::BuiltIn {
+                    trajectory,
+                    cursor,
+                    tally,
+                    sensitivity,
+                } => match cursor.next_epoch(trajectory) {
                     None => false,
                     Some(epoch) => {
                         let t = epoch.truth;
-                        let reading = self.sensor.apply(&epoch.imu);
+                        let reading = VibrationSensitivity::read(
+                            sensitivity.as_ref(),
+                            &epoch.imu,
+                            &epoch.vibration_mean_square,
+                            |s| self.sensor.apply(s),
+                        );
+                        let planned = m_per_min_to_m_s(trajectory.params().speed_m_per_min);
                         let input = DrillingInput {
                             drilling: t.moving,
-                            connection_md: connection_md(self.tie_in_md, &t),
-                            rop_m_s: Some(m_per_min_to_m_s(trajectory.params().speed_m_per_min)),
+                            connection_md: tally.advance(&t),
+                            rop_m_s: Some(tally.rop_m_s(planned, &t)),
                         };
                         let sol = self.engine.step(&reading, &input);
                         let error = NavError::with_angles(&sol.nav, &sol.angles, &t);

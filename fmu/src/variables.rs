@@ -10,6 +10,7 @@
 use fmi2::description::units;
 use fmi2::{variables, EnumItem, Enumeration, Unit};
 pub use fmi2::{Causality, Start, Ty, Var, Variability};
+use fogmwd::scenario::field as F;
 use fogmwd::scenario::spec as P;
 use fogmwd::survey::Method;
 
@@ -223,6 +224,28 @@ variables! {
     // Appended, so that the value references above stay what they were.
     STEP_MAX_SAMPLES = "step.maxSamples", Integer, Parameter, Fixed, "", I(1000000), [1.0, 100000000.0],
         "The most sensor samples one fmi2DoStep may integrate (default 1e6: 10000 s at 100 Hz, about 2 s of work); a longer step is refused with fmi2Error before anything is done";
+    // ---- the field hole (docs/field.md): the scenario and every field parameter ----
+    SCENARIO = "scenario", Integer, Parameter, Fixed, "", I(0), [0.0, 2.0],
+        "The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); its draws come from sensor.seed (as fogmwd simulate --seed)";
+    FIELD_DEPTH_SCALE = field F::DEPTH_SCALE, Parameter, Fixed;
+    FIELD_DEPTH_STRETCH = field F::DEPTH_STRETCH, Parameter, Fixed;
+    FIELD_DEPTH_REFERENCE = field F::DEPTH_REFERENCE, Parameter, Fixed;
+    FIELD_STAND_TALLY = field F::STAND_TALLY, Parameter, Fixed;
+    FIELD_MISALIGNMENT = field F::MISALIGNMENT, Parameter, Fixed;
+    FIELD_SAG = field F::SAG, Parameter, Fixed;
+    FIELD_TORTUOSITY = field F::TORTUOSITY, Parameter, Fixed;
+    FIELD_TORTUOSITY_WAVELENGTH = field F::TORTUOSITY_WAVELENGTH, Parameter, Fixed;
+    FIELD_VIBRATION_LATERAL = field F::VIBRATION_LATERAL, Parameter, Fixed;
+    FIELD_VIBRATION_REST = field F::VIBRATION_REST, Parameter, Fixed;
+    FIELD_SHOCK_RATE = field F::SHOCK_RATE, Parameter, Fixed;
+    FIELD_SHOCK_AXIAL = field F::SHOCK_AXIAL, Parameter, Fixed;
+    FIELD_SHOCK_LATERAL = field F::SHOCK_LATERAL, Parameter, Fixed;
+    FIELD_ROTARY_SPEED = field F::ROTARY_SPEED, Parameter, Fixed;
+    FIELD_SLIDING_FRACTION = field F::SLIDING_FRACTION, Parameter, Fixed;
+    FIELD_ACCEL_VRE = field F::ACCEL_VRE, Parameter, Fixed;
+    FIELD_GYRO_G_SENSITIVITY = field F::GYRO_G_SENSITIVITY, Parameter, Fixed;
+    FIELD_GYRO_G_QUADRATURE = field F::GYRO_G_QUADRATURE, Parameter, Fixed;
+    FIELD_GYRO_G_COMPENSATION = field F::GYRO_G_COMPENSATION, Parameter, Fixed;
 }
 
 /// The row of a value reference of the given type, if there is one.
@@ -250,6 +273,33 @@ const METHOD_ITEMS: [EnumItem; Method::ALL.len()] = {
     items
 };
 
+/// The `Scenario` enumeration's items: the core's FMU scenarios, in code order.
+const SCENARIO_ITEMS: [EnumItem; 3] = {
+    let s = F::FMU_SCENARIOS;
+    [
+        EnumItem {
+            name: s[0].0,
+            description: s[0].1,
+        },
+        EnumItem {
+            name: s[1].0,
+            description: s[1].1,
+        },
+        EnumItem {
+            name: s[2].0,
+            description: s[2].1,
+        },
+    ]
+};
+
+/// The `Scenario` type of the `scenario` parameter.
+const SCENARIO_TYPE: Enumeration = Enumeration {
+    type_name: "Scenario",
+    description: "Which hole the built-in trajectory drills (docs/field.md)",
+    variable: "scenario",
+    items: &SCENARIO_ITEMS,
+};
+
 /// Units used by the table (FMI 2.0 §2.2.2).
 const UNITS: &[Unit] = &[
     units::ONE,
@@ -261,6 +311,13 @@ const UNITS: &[Unit] = &[
     units::RAD_PER_S,
     units::DEG,
     units::DEG_PER_H,
+    units::PER_M,
+    units::RAD_PER_M,
+    units::PER_H,
+    units::G,
+    units::RPM,
+    units::UG_PER_G2,
+    units::DEG_PER_H_PER_G,
 ];
 
 /// Units with a half-integer power of time (random-walk densities): FMI 2.0 base units take
@@ -286,7 +343,7 @@ pub const DESCRIPTION: fmi2::Description = fmi2::Description {
         description: "Which drilling features aid the INS (paper Table 4, and ours)",
         variable: "method",
         items: &METHOD_ITEMS,
-    }],
+    }, SCENARIO_TYPE],
     checked_in: "../modelDescription/modelDescription.xml",
 };
 

@@ -14,6 +14,23 @@ use crate::error::ParamError;
 use std::fmt;
 use std::str::FromStr;
 
+/// Random streams of the field effects' draws, all of the trajectory's field seed (the sensor
+/// model's and the simulation's streams are below 0x100, [`crate::sensor`]): one per drawn
+/// quantity, so switching one effect on never changes what another draws.
+pub(crate) mod stream {
+    pub const DEPTH_REFERENCE: u64 = 0x210;
+    pub const DEPTH_SCALE: u64 = 0x211;
+    pub const DEPTH_STRETCH: u64 = 0x212;
+    pub const STAND_TALLY: u64 = 0x213;
+    /// Accelerometer rectification coefficients (three axes).
+    pub const ACCEL_VRE: u64 = 0x220;
+    /// FOG g-sensitivity: in-phase (three) and quadrature (six) coefficients.
+    pub const GYRO_G: u64 = 0x221;
+    pub const GYRO_G_QUADRATURE: u64 = 0x222;
+    /// Shock arrivals: one stream per time slot, this plus the slot's index.
+    pub const SHOCK_SLOTS: u64 = 0x2_0000_0000;
+}
+
 /// One field effect: a group of parameters switched on and off together.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum FieldEffect {
@@ -209,9 +226,11 @@ field_params! {
     ACCEL_VRE.accel_vre_ug_per_g2 = SensorVibration, "ug/g2", [0.0, 1000.0], 20.0, "field.sensor.accelVre",
         "Accelerometer vibration rectification coefficient, 1 sigma per axis (quartz pendulous accelerometers: tens of ug/g2)";
     GYRO_G_SENSITIVITY.gyro_g_sensitivity_deg_per_h_per_g = SensorVibration, "deg/h/g", [0.0, 10.0], 0.4, "field.sensor.gyroG",
-        "FOG g-sensitivity (mass unbalance), 1 sigma per axis, drawn per run (OWSG GXY-G1 0.4 deg/h per g)";
+        "FOG g-sensitivity (mass unbalance), in-phase part: 1 sigma of each gyro's coefficient to the specific force along its own axis, drawn per run (OWSG GXY-G1 0.4 deg/h per g)";
     GYRO_G_QUADRATURE.gyro_g_quadrature_deg_per_h_per_g = SensorVibration, "deg/h/g", [0.0, 10.0], 1.0, "field.sensor.gyroGQuadrature",
-        "FOG g-sensitivity, quadrature part, 1 sigma per axis, drawn per run (OWSG GXY-G4 1.0 deg/h per g)";
+        "FOG g-sensitivity, quadrature part: 1 sigma of each of the six cross-axis coefficients, drawn per run (OWSG GXY-G4 1.0 deg/h per g)";
+    GYRO_G_COMPENSATION.gyro_g_compensation = SensorVibration, "1", [0.0, 1.0], 0.0, "field.sensor.gyroGCompensation",
+        "Fraction of the FOG g-sensitivity the DSP removes with a calibrated coefficient from the measured specific force (0 = none, the preset: OWSG's figures are a calibrated tool's residual; 0.9 = a coefficient known to 10 %)";
 }
 
 impl Default for FieldParams {
@@ -308,6 +327,60 @@ impl FromStr for Scenario {
     }
 }
 
+/// The table of every field parameter (docs/field.md, "The field preset"): its names, unit,
+/// range, preset value and source, from the specs.
+pub fn markdown_table() -> String {
+    let mut out = String::from(
+        "| effect | parameter (`--field`) | FMU parameter | unit | range | preset | what it is, and its source |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for s in SPECS {
+        let p = &s.spec;
+        out += &format!(
+            "| {} | `{}` | `{}` | {} | {} to {} | {} | {} |\n",
+            s.effect, p.field, p.name, p.unit, p.min, p.max, s.field_value, p.description
+        );
+    }
+    out
+}
+
+/// The FMUs' `scenario` parameter: its items in code order (name, description).
+pub const FMU_SCENARIOS: [(&str, &str); 3] = [
+    ("Ideal", "The paper's ideal hole: every field magnitude 0"),
+    (
+        "Field",
+        "Every field effect at its preset value (fogmwd --scenario field)",
+    ),
+    (
+        "Custom",
+        "The field.* parameters' values (they start at the preset's)",
+    ),
+];
+
+/// The field parameters of the FMUs' scenario `code`; Custom takes `custom(i)`, the value of
+/// `SPECS[i]`'s FMU parameter. The error names the FMU parameter and its range.
+pub fn fmu_params(code: i32, custom: impl Fn(usize) -> f64) -> Result<FieldParams, ParamError> {
+    match code {
+        0 => Ok(FieldParams::ideal()),
+        1 => Ok(FieldParams::field()),
+        2 => {
+            let mut p = FieldParams::ideal();
+            for (i, s) in SPECS.iter().enumerate() {
+                p.set(s.spec.field, custom(i)).map_err(|mut e| {
+                    e.name = s.spec.name.to_string();
+                    e
+                })?;
+            }
+            Ok(p)
+        }
+        _ => Err(ParamError::new(
+            "scenario",
+            code,
+            "0 (Ideal), 1 (Field) or 2 (Custom)",
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -326,6 +399,28 @@ mod tests {
         assert_eq!(p.effects(), vec![FieldEffect::Depth]);
         assert_eq!(p.depth_scale_sigma, 5.6e-4);
         assert_eq!(p.misalignment_sigma_deg, 0.0);
+    }
+
+    /// docs/field.md carries the specs' table as [`markdown_table`] makes it.
+    #[test]
+    fn the_docs_table_is_the_specs() {
+        let doc = include_str!("../../docs/field.md");
+        let table = markdown_table();
+        assert!(
+            doc.contains(&table),
+            "docs/field.md: put this table in:\n{table}"
+        );
+    }
+
+    #[test]
+    fn fmu_scenarios_give_their_parameters_and_name_bad_values() {
+        let preset = |i: usize| SPECS[i].field_value;
+        assert!(fmu_params(0, preset).unwrap().is_ideal());
+        assert_eq!(fmu_params(1, |_| f64::NAN).unwrap(), FieldParams::field());
+        assert_eq!(fmu_params(2, preset).unwrap(), FieldParams::field());
+        let e = fmu_params(2, |i| if i == 10 { -1.0 } else { 0.0 }).unwrap_err();
+        assert!(e.to_string().contains("field.shocks.rate"), "{e}");
+        assert!(fmu_params(3, preset).is_err());
     }
 
     #[test]

@@ -22,6 +22,9 @@ pub(super) struct Kinematics {
     /// True vertical depth of the drilled path (m), without the vibration's displacement.
     pub(super) tvd: f64,
     pub(super) height: f64,
+    /// The vibration's part of `accel` (ENU; zero without vibration): the sensors' vibration
+    /// effects take its mean square.
+    pub(super) vibration_accel: Vector3<f64>,
 }
 
 impl Trajectory {
@@ -112,6 +115,7 @@ impl Trajectory {
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
             tvd,
             height: self.start.height - tvd,
+            vibration_accel: Vector3::zeros(),
         };
         if let Some(vib) = &self.vibration {
             let v = self.profile.speed;
@@ -127,6 +131,7 @@ impl Trajectory {
             let d = vib.at(t, s, &frame);
             k.velocity += d.velocity;
             k.accel += d.accel;
+            k.vibration_accel = d.accel;
             k.height += d.displacement.z;
         }
         k

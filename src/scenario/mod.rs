@@ -17,9 +17,13 @@
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
 //! the same rule.
 
+pub mod depth;
 pub mod field;
+#[cfg(test)]
+mod field_tests;
 mod kinematics;
 pub mod profile;
+pub mod shock;
 pub mod spec;
 pub mod tally;
 #[cfg(test)]
@@ -199,6 +203,11 @@ pub struct TruthSample {
 pub struct Epoch {
     pub truth: TruthSample,
     pub imu: ImuSample,
+    /// Mean square over the interval of the vibratory acceleration (the tones' and the shocks'),
+    /// per body axis (m²/s⁴; zero for a still tool): what the sensors' vibration effects
+    /// rectify ([`crate::sensor::VibrationSensitivity`]). Kept beside the sample, not in it: an
+    /// [`ImuSample`] is what a sensor outputs, and no sensor outputs this.
+    pub vibration_mean_square: Vector3<f64>,
 }
 
 /// A pipe connection: the survey station at the start of a stop.
@@ -279,8 +288,24 @@ impl Trajectory {
     }
 
     /// The same well in a field hole: `field`'s effects drawn from `seed` ([`field`]).
+    /// The field's vibration levels, when not both 0, drive the [`vibration`] model (its band
+    /// kept from [`Trajectory::with_vibration`]'s, else the default 2 to 20 Hz; its realisation
+    /// `seed`'s).
     pub fn with_field(mut self, field: FieldParams, seed: u64) -> Result<Self, ParamError> {
         field.validate()?;
+        if field.vibration_lateral_m_s != 0.0 || field.vibration_rest_m_s != 0.0 {
+            let band = self
+                .vibration
+                .map_or_else(VibrationParams::none, |v| *v.params());
+            let levels = VibrationParams {
+                drilling_lateral_m_s: field.vibration_lateral_m_s,
+                rest_m_s: field.vibration_rest_m_s,
+                seed,
+                ..band
+            };
+            levels.validate(self.params.sample_rate_hz)?;
+            self.vibration = Some(Vibration::new(levels));
+        }
         self.field = field;
         self.field_seed = seed;
         Ok(self)
@@ -304,6 +329,12 @@ impl Trajectory {
             tr.vibration = Some(Vibration::new(vibration));
         }
         Ok(tr)
+    }
+
+    /// Whether two seeds give different epochs (a vibrating tool, a field hole): a Monte Carlo
+    /// then generates each run's own.
+    pub fn epochs_depend_on_seed(&self) -> bool {
+        self.vibration.is_some() || !self.field.is_ideal()
     }
 
     /// The vibration's parameters, if the tool vibrates.
@@ -461,9 +492,10 @@ impl EpochCursor {
         let (l0, n0) = (self.latitude, self.longitude);
         let (rate0, _) = self.rate_at_start;
         let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
-        let end = tr.kinematics_memo(t1, &mut self.memo);
+        let mut end = tr.kinematics_memo(t1, &mut self.memo);
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
+        let mut vibration_mean_square = Vector3::zeros();
         let (mut dl, mut dn) = (0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
             let k = tr.kinematics_near(t0 + x * dt, &end);
@@ -475,12 +507,30 @@ impl EpochCursor {
             let (g, f) = tr.sensors(&k, &loc);
             gyro += w * g;
             accel += w * f;
+            if tr.vibration.is_some() {
+                let a_b = k.trig.c_nb() * k.vibration_accel;
+                vibration_mean_square += w * a_b.component_mul(&a_b);
+            }
         }
-        let l1 = l0 + dl * dt;
-        let n1 = n0 + dn * dt;
+        let mut l1 = l0 + dl * dt;
+        let mut n1 = n0 + dn * dt;
         let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
         let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
         self.rate_at_start = Trajectory::position_rate(&end, &loc1);
+        // Shocks (none in the ideal hole): their part of the sensors apart from the 3-point
+        // rule, their motion in closed form on top of the smooth path's ([`shock`]).
+        if shock::any(&tr.field) {
+            let loc0 = earth::Local::with_trig(sin_l0, cos_l0, end.height);
+            if let Some(s) = tr.shock_step(t0, t1, &end, &loc0) {
+                accel += s.accel_mean;
+                vibration_mean_square += s.mean_square;
+                let step = loc1.position_rate(&s.displacement_step);
+                l1 += step.x;
+                n1 += step.y;
+                end.velocity += s.velocity_end;
+                end.height += s.displacement_end.z;
+            }
+        }
 
         let mut connection = false;
         let (stop_start, _) = tr.profile.stop_window(self.next_stop);
@@ -498,6 +548,7 @@ impl EpochCursor {
                 gyro,
                 accel,
             },
+            vibration_mean_square,
         })
     }
 }

@@ -1,9 +1,11 @@
 //! The pipe tally: the measured depth the rig's tally reads, which changes only at a pipe
 //! connection (a survey station). One convention for every producer and reader of it: from the
 //! truth, the tally after a connection is the tie-in's measured depth plus the depth drilled
-//! from it; read back, a change of the tally's value is a connection at that depth.
+//! from it (plus, in a field hole, the depth errors of [`super::depth`]); read back, a change of
+//! the tally's value is a connection at that depth.
 
-use super::TruthSample;
+use super::depth::DepthErrors;
+use super::{Trajectory, TruthSample};
 
 /// The tally's measured depth at a connection in `truth` (none between connections): the
 /// tie-in's plus the depth drilled from it.
@@ -12,10 +14,15 @@ pub fn connection_md(tie_in_md: f64, truth: &TruthSample) -> Option<f64> {
 }
 
 /// The tally as formed from the truth, sample by sample.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct PipeTally {
     tie_in_md: f64,
     md: f64,
+    /// The field hole's depth errors (none: the exact tally), the connections so far and the
+    /// tie-in's height (for the vertical depth of the stretch).
+    errors: Option<DepthErrors>,
+    connections: usize,
+    start_height_m: f64,
 }
 
 impl PipeTally {
@@ -25,6 +32,38 @@ impl PipeTally {
         PipeTally {
             tie_in_md,
             md: tie_in_md + start_md,
+            errors: None,
+            connections: 0,
+            start_height_m: 0.0,
+        }
+    }
+
+    /// The rig's tally of `trajectory`'s well: exact in the ideal hole, with the depth errors of
+    /// its field effects and field seed otherwise.
+    pub fn for_trajectory(trajectory: &Trajectory, tie_in_md: f64) -> Self {
+        let initial = trajectory.initial();
+        let (field, seed) = trajectory.field();
+        PipeTally {
+            errors: DepthErrors::draw(field, seed),
+            start_height_m: initial.position.height,
+            ..PipeTally::new(tie_in_md, initial.md)
+        }
+    }
+
+    /// The depth errors drawn for this tally, if any.
+    pub fn errors(&self) -> Option<&DepthErrors> {
+        self.errors.as_ref()
+    }
+
+    /// The rig's rate of penetration for the planned `speed_m_s` at `truth`: the plan's set
+    /// point scaled by the tally's depth errors (the rig measures the depth it reports).
+    pub fn rop_m_s(&self, speed_m_s: f64, truth: &TruthSample) -> f64 {
+        match &self.errors {
+            None => speed_m_s,
+            Some(e) => {
+                let tvd = self.start_height_m - truth.position.height;
+                speed_m_s * e.rate_factor(truth.md, tvd, truth.angles.inclination.cos())
+            }
         }
     }
 
@@ -36,7 +75,12 @@ impl PipeTally {
     /// Takes a truth sample; at a connection the tally moves to the depth drilled and that
     /// depth is returned (the station's measured depth).
     pub fn advance(&mut self, truth: &TruthSample) -> Option<f64> {
-        let md = connection_md(self.tie_in_md, truth)?;
+        let mut md = connection_md(self.tie_in_md, truth)?;
+        self.connections += 1;
+        if let Some(e) = &mut self.errors {
+            let tvd = self.start_height_m - truth.position.height;
+            md += e.error_m(self.connections, truth.md, tvd);
+        }
         self.md = md;
         Some(md)
     }

@@ -24,6 +24,7 @@ pub mod params;
 pub mod process;
 pub mod recorded;
 pub mod temperature;
+pub mod vibration;
 
 pub use model::{SampleFlags, SensorModel};
 pub use params::{
@@ -31,6 +32,7 @@ pub use params::{
 };
 pub use recorded::RecordedNoise;
 pub use temperature::{CalibrationRecorder, CalibrationRow, TemperatureCompensation};
+pub use vibration::VibrationSensitivity;
 
 use nalgebra::Vector3;
 

@@ -87,8 +87,20 @@ impl Model {
                 ));
             }
         }
-        if let Source::BuiltIn { trajectory, cursor } = &self.source {
-            if Trajectory::new(*trajectory.params()).ok().as_ref() != Some(&**trajectory) {
+        if let Source::BuiltIn {
+            trajectory,
+            cursor,
+            tally,
+            ..
+        } = &self.source
+        {
+            if let Some(e) = tally.errors() {
+                e.check_restored()?;
+            }
+            let (field, seed) = trajectory.field();
+            let rebuilt =
+                Trajectory::new(*trajectory.params()).and_then(|t| t.with_field(*field, seed));
+            if rebuilt.ok().as_ref() != Some(&**trajectory) {
                 return Err("built-in trajectory differs from the one its parameters make".into());
             }
             if cursor.samples_done() as u64 != self.samples

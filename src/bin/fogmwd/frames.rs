@@ -5,6 +5,7 @@ use crate::sensor_args::SensorArgs;
 use crate::well_args::WellArgs;
 use fogmwd::frame::{FrameEncoder, FrameScales, TimingLimits};
 use fogmwd::scenario::PipeTally;
+use fogmwd::sensor::VibrationSensitivity;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -90,11 +91,20 @@ pub fn run(args: &FramesArgs) -> Result<(), String> {
     writeln!(csv, "time_s,drilling,tally_md_m,connection,truth_inclination_deg,truth_azimuth_deg,truth_toolface_deg").map_err(io)?;
     let mut n = 0u64;
     // The tally: the measured depth of the last pipe connection (changes only at connections).
-    let mut tally = PipeTally::new(0.0, trajectory.initial().md);
+    // In a field hole: its depth errors and the sensors' vibration effects, as `simulate` has.
+    let mut tally = PipeTally::for_trajectory(&trajectory, 0.0);
+    let (field, field_seed) = trajectory.field();
+    let sensitivity = VibrationSensitivity::draw(field, field_seed);
     for epoch in trajectory.epochs() {
         let t = &epoch.truth;
         tally.advance(t);
-        bin.write_all(&enc.encode(&sensor.apply(&epoch.imu), &[25.0; 6]))
+        let reading = VibrationSensitivity::read(
+            sensitivity.as_ref(),
+            &epoch.imu,
+            &epoch.vibration_mean_square,
+            |s| sensor.apply(s),
+        );
+        bin.write_all(&enc.encode(&reading, &[25.0; 6]))
             .map_err(io)?;
         let [i, a, f] = t.angles.to_degrees();
         writeln!(

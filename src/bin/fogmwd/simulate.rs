@@ -239,7 +239,7 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
         }
         per_method.insert(name.clone(), v);
     }
-    let out = json!({
+    let mut out = json!({
         "methods": per_method,
         "statistic": if args.runs > 1 { "median over runs (p95 beside)" } else { "single run" },
         "seeds": {"first": args.seed, "runs": args.runs},
@@ -248,6 +248,11 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
         "trajectory": trajectory.params(),
         "tuning": tuning,
     });
+    // A field hole's parameters beside the well's (the ideal hole's output is as it was).
+    let (field, _) = trajectory.field();
+    if !field.is_ideal() {
+        out["field"] = serde_json::to_value(field).expect("plain numbers");
+    }
     println!(
         "{}",
         serde_json::to_string_pretty(&out).expect("plain numbers")

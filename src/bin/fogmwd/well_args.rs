@@ -61,13 +61,15 @@ pub struct WellArgs {
     /// Sensor sample rate (Hz)
     #[arg(long, default_value_t = d().sample_rate_hz, allow_hyphen_values = true)]
     pub sample_rate_hz: f64,
-    /// Tool vibration: RMS velocity of each lateral axis while drilling (m/s, 0 = none; the
-    /// filter's NHC assumes 0.005)
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub vibration_drilling_lateral_m_s: f64,
-    /// Tool vibration: RMS velocity of each axis at rest (m/s, 0 = none; the ZUPT assumes 0.001)
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub vibration_rest_m_s: f64,
+    /// Tool vibration: RMS velocity of each lateral axis while drilling (m/s; default: the
+    /// scenario's, 0 in the ideal hole; given, it wins over the scenario's; the filter's NHC
+    /// assumes 0.005)
+    #[arg(long, allow_hyphen_values = true)]
+    pub vibration_drilling_lateral_m_s: Option<f64>,
+    /// Tool vibration: RMS velocity of each axis at rest (m/s; default: the scenario's, 0 in
+    /// the ideal hole; given, it wins; the ZUPT assumes 0.001)
+    #[arg(long, allow_hyphen_values = true)]
+    pub vibration_rest_m_s: Option<f64>,
     /// Tool vibration: lowest tone frequency (Hz)
     #[arg(long, default_value_t = VibrationParams::none().band_low_hz, allow_hyphen_values = true)]
     pub vibration_band_low_hz: f64,
@@ -115,14 +117,20 @@ impl WellArgs {
     /// The generated well; a vibrating tool gets the realisation of `seed` (a Monte Carlo
     /// reseeds it per run).
     pub fn trajectory(&self, seed: u64) -> Result<Trajectory, String> {
+        let mut field = self.field()?;
+        // An explicit --vibration-* level wins over the scenario's, level by level; the field
+        // parameters then carry the levels the tool gets, so the two never disagree.
+        field.vibration_lateral_m_s = self
+            .vibration_drilling_lateral_m_s
+            .unwrap_or(field.vibration_lateral_m_s);
+        field.vibration_rest_m_s = self.vibration_rest_m_s.unwrap_or(field.vibration_rest_m_s);
         let vibration = VibrationParams {
-            drilling_lateral_m_s: self.vibration_drilling_lateral_m_s,
-            rest_m_s: self.vibration_rest_m_s,
+            drilling_lateral_m_s: field.vibration_lateral_m_s,
+            rest_m_s: field.vibration_rest_m_s,
             band_low_hz: self.vibration_band_low_hz,
             band_high_hz: self.vibration_band_high_hz,
             seed,
         };
-        let field = self.field()?;
         Trajectory::with_vibration(self.params(), vibration)
             .and_then(|tr| tr.with_field(field, seed))
             .map_err(|mut e| {
