@@ -7,8 +7,8 @@ use crate::filter::error_state::ErrorState;
 use crate::filter::model::{ATT, POS, VEL};
 use crate::nav::angles::SurveyAngles;
 use crate::nav::{NavState, Strapdown};
-use crate::scenario::{Epoch, Trajectory, TruthSample};
-use crate::sensor::{FixedBias, ImuSample};
+use crate::scenario::{Epoch, PipeTally, Trajectory, TruthSample};
+use crate::sensor::{FixedBias, ImuSample, VibrationSensitivity};
 use crate::smoother::SmootherError;
 use crate::survey::{DrillingInput, Engine, EventCounts, FilterTuning, Method};
 use nalgebra::{Matrix3, Vector3};
@@ -165,6 +165,16 @@ pub struct FieldStateCheck {
     pub sigma: [f64; 3],
     pub truth: [f64; 3],
     pub shock_epochs: u64,
+}
+
+/// The truth of the depth-scale state at a sample: the tally's `d(tally)/d(MD) − 1` there
+/// (scale and stretch; 0 without depth errors).
+fn true_depth_scale(trajectory: &Trajectory, init: &TruthSample, t: &TruthSample) -> f64 {
+    let (field, seed) = trajectory.field();
+    crate::scenario::depth::DepthErrors::draw(field, seed).map_or(0.0, |d| {
+        let tvd = init.position.height - t.position.height;
+        d.rate_factor(t.md, tvd, t.hole.inclination.cos()) - 1.0
+    })
 }
 
 /// The truth of the misalignment states at a sample: the hole axis in the tool's body axes.
@@ -324,19 +334,30 @@ pub fn run_method_smoothed_on(
     let mut history = Vec::new();
     let mut connections = 0;
     let mut last_truth = init;
+    // The rig's tally of this well (its field depth errors) under the perturbations' own.
+    let mut rig = PipeTally::for_trajectory(trajectory, 0.0);
+    let (field, field_seed) = trajectory.field();
+    let sensitivity = VibrationSensitivity::draw(field, field_seed);
+    let planned_speed = crate::units::m_per_min_to_m_s(trajectory.params().speed_m_per_min);
     for (k, epoch) in epochs.into_iter().enumerate() {
         let t = &epoch.truth;
         connections += usize::from(t.connection);
         let input = DrillingInput {
             drilling: t.moving,
-            connection_md: t.connection.then(|| perturbations.tally(connections, t.md)),
+            connection_md: rig
+                .advance(t)
+                .map(|md| perturbations.tally(connections, md)),
             // The rig's rate of penetration: the plan's, which the generator holds exactly
-            // between the speed ramps.
-            rop_m_s: Some(crate::units::m_per_min_to_m_s(
-                trajectory.params().speed_m_per_min,
-            )),
+            // between the speed ramps, as the rig's depth measurement reports it.
+            rop_m_s: Some(rig.rop_m_s(planned_speed, t)),
         };
-        let sol = engine.step(&corrupt(&epoch.imu), &input);
+        let reading = VibrationSensitivity::read(
+            sensitivity.as_ref(),
+            &epoch.imu,
+            &epoch.vibration_mean_square,
+            &mut corrupt,
+        );
+        let sol = engine.step(&reading, &input);
         last_truth = *t;
         final_error = NavError::with_angles(&sol.nav, &sol.angles, t);
         maxima.include(&final_error, t);
@@ -416,7 +437,7 @@ pub fn run_method_smoothed_on(
         FieldStateCheck {
             estimate: est.into(),
             sigma: sigma.into(),
-            truth: [mx, mz, 0.0],
+            truth: [mx, mz, true_depth_scale(trajectory, &init, &last_truth)],
             shock_epochs: engine.field_counts().map_or(0, |c| c.shock_epochs),
         }
     });

@@ -37,6 +37,9 @@ pub struct FieldTuning {
     pub scale_sigma: f64,
     /// The minimum-curvature arc's misfit across the hole per stand (m, 1σ): tortuosity.
     pub stand_lateral_sigma_m: f64,
+    /// The depth reference error (m, 1σ): the first station's course from the tie-in carries it.
+    #[serde(default)]
+    pub depth_reference_sigma_m: f64,
     /// An epoch whose specific force departs from its mean by more than this (m/s²) is a shock:
     /// its velocity aiding is skipped.
     pub shock_threshold_m_s2: f64,
@@ -86,6 +89,7 @@ impl FieldTuning {
                 .sqrt()
                 .max(1e-6),
             stand_lateral_sigma_m: p.pipe_length_m * tilt,
+            depth_reference_sigma_m: field.depth_reference_sigma_m,
             shock_threshold_m_s2: shock_threshold,
         }
     }
@@ -177,6 +181,8 @@ pub struct FieldFilter {
     sensitivity: Matrix3<f64>,
     /// The attitude at the last station (the stand's start, for `G`).
     station_nav: NavState,
+    /// Stands completed.
+    stands: usize,
     pub counts: FieldCounts,
 }
 
@@ -199,6 +205,7 @@ impl FieldFilter {
             peak_f_dev: 0.0,
             sensitivity: Matrix3::zeros(),
             station_nav: *initial,
+            stands: 0,
             counts: FieldCounts::default(),
         }
     }
@@ -342,6 +349,13 @@ impl Engine {
         let d = stand_displacement(&field.station_nav, &nav, course_tally, &a);
         let g = stand_sensitivity(&field.station_nav, &nav, course_tally, &a, &d);
         field.station_nav = nav;
+        let first = field.stands == 0;
+        field.stands += 1;
+        let reference = if first {
+            field.tuning.depth_reference_sigma_m.powi(2)
+        } else {
+            0.0
+        };
         if chain_state {
             let rows = field.aug.chain_transition(&mut self.kf, &g);
             self.sigmas = None;
@@ -349,11 +363,13 @@ impl Engine {
                 h.chain_rows(&rows);
             }
             // Tortuosity: the arc misses the hole across it.
+            // and the first course carries the depth reference error along it.
             let s2 = field.tuning.stand_lateral_sigma_m.powi(2);
-            if s2 > 0.0 {
+            if s2 > 0.0 || reference > 0.0 {
                 let angles = self.hole_angles_now();
                 let u = hole_direction_enu(angles.inclination, angles.azimuth);
-                let q = s2 * (Matrix3::identity() - u * u.transpose());
+                let uu = u * u.transpose();
+                let q = s2 * (Matrix3::identity() - uu) + reference * uu;
                 self.add_chain_noise(&q);
             }
         } else {
@@ -368,12 +384,13 @@ impl Engine {
             return;
         };
         let lateral = field.tuning.stand_lateral_sigma_m;
+        let reference = field.tuning.depth_reference_sigma_m;
         match self.method.aiding().connection {
             StationAid::None => {}
             StationAid::Position => {
                 let obs = StationPosition {
                     station,
-                    sigma_m: (sigma_m.powi(2) + lateral.powi(2)).sqrt(),
+                    sigma_m: (sigma_m.powi(2) + lateral.powi(2) + reference.powi(2)).sqrt(),
                 }
                 .observe(&nav);
                 // z = p − p_station, the station's error J δa: H_a = −J in (L, λ, h).
