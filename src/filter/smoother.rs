@@ -543,6 +543,55 @@ mod tests {
     }
 
     #[test]
+    fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
+        use crate::filter::augmented::Augmented;
+        let mut nav = NavState {
+            time: 0.0,
+            position: Position::from_degrees(35.0, 116.0, -1000.0),
+            velocity: Vector3::new(0.0, -0.03, -0.01),
+            attitude: SurveyAngles::from_degrees(30.0, 180.0, 0.0).q_bn(),
+        };
+        let mut kf = Kalman::new(StateMat::from_diagonal_element(1e-6));
+        let mut aug = Augmented::new(Vector3::new(2e-3, 2e-3, 5e-4), Vector3::repeat(1e-6));
+        let est = SensorEstimates::default();
+        let mut h = History::new(noise(), &kf.p, &nav, &est);
+        let mut upd = vec![kf.p];
+        let f_n = Vector3::new(0.0, 0.0, 9.8);
+        let n = 2 * CHECKPOINT_EPOCHS + 5;
+        for k in 1..n {
+            nav.time += 0.1;
+            let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
+            kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
+            aug.predict(&phi, 0.1);
+            h.open_epoch(Propagation { nav, f_n, dt: 0.1 }, &kf.p, &nav, &est);
+            if k % 40 == 0 {
+                let g = Matrix3::new(5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0);
+                let rows = aug.chain_transition(&mut kf, &g);
+                h.chain_rows(&rows);
+            }
+            let mut hm = SMatrix::<f64, 2, N>::zeros();
+            hm[(0, VEL)] = 1.0;
+            hm[(1, VEL + 2)] = 0.9;
+            let h_a = SMatrix::<f64, 2, 3>::new(-0.03, 0.0, 0.0, 0.0, -0.03, 0.0);
+            let obs = Observation {
+                z: nalgebra::Vector2::new(1e-3, -2e-3),
+                h: hm,
+                r: SMatrix::<f64, 2, 2>::from_diagonal_element(1e-6),
+            };
+            let out = aug.update(&mut kf, &obs, &h_a, f64::INFINITY);
+            let (x, _) = out.x.unwrap();
+            h.joint_update(&out.u, &out.s, &x, &nav, &est);
+            upd.push(kf.p);
+        }
+        let mut replay = Kalman::new(StateMat::zeros());
+        for (k, p) in upd.iter().enumerate() {
+            h.replay(k, &mut replay);
+            assert_eq!(replay.p, *p, "P⁺ at epoch {k}");
+        }
+        assert!(smooth(&h).is_ok());
+    }
+
+    #[test]
     fn smoothed_covariance_is_no_larger_than_the_filters_and_equal_at_the_end() {
         let n = 2 * CHECKPOINT_EPOCHS + 3;
         let (h, _, upd) = recorded_run(n);
