@@ -117,7 +117,7 @@ impl FieldTuning {
             10.0,
             "m",
         )?;
-        if !(self.shock_threshold_m_s2 > 0.0) {
+        if self.shock_threshold_m_s2.is_nan() || self.shock_threshold_m_s2 <= 0.0 {
             return Err(ParamError::new(
                 "field.shock_threshold_m_s2",
                 self.shock_threshold_m_s2.to_string(),
