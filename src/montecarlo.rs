@@ -41,10 +41,10 @@ where
     S: FnMut(&ImuSample) -> ImuSample,
 {
     // A well of up to SHARED_EPOCHS_MAX samples is generated once and shared by all runs (about
-    // 200 bytes a sample); a longer one, or a vibrating tool's (it vibrates differently in every
+    // 200 bytes a sample); a longer one, or a vibrating tool's or a field hole's (different in every
     // realisation), is streamed by each run as its engine consumes it, so memory does not grow
     // with the run's length.
-    let shared: Option<Vec<_>> = (trajectory.vibration().is_none()
+    let shared: Option<Vec<_>> = (!trajectory.epochs_depend_on_seed()
         && trajectory.len() <= SHARED_EPOCHS_MAX
         && methods.len() * seeds.len() > 1)
         .then(|| trajectory.epochs().collect());
@@ -122,6 +122,7 @@ pub fn smoothed_runs(runs: &[MethodRun]) -> Option<Vec<MethodRun>> {
                 history: Vec::new(),
                 counts: r.counts,
                 smoothed: None,
+                field_states: r.field_states,
             })
         })
         .collect()

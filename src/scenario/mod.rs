@@ -17,9 +17,14 @@
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
 //! the same rule.
 
+pub mod depth;
 pub mod field;
+#[cfg(test)]
+mod field_tests;
+pub mod hole;
 mod kinematics;
 pub mod profile;
+pub mod shock;
 pub mod spec;
 pub mod tally;
 #[cfg(test)]
@@ -33,8 +38,9 @@ use crate::nav::angles::{sin_cos_near, wrap_2pi, wrap_pi, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
 use field::FieldParams;
+pub use hole::FieldDraws;
 use kinematics::{Kinematics, TrigMemo};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 pub use profile::{DepthState, SpeedProfile};
 pub use tally::{connection_md, PipeTally, TallyReader};
 pub use trip::Trip;
@@ -186,7 +192,12 @@ pub struct TruthSample {
     pub position: Position,
     /// ENU velocity (m/s).
     pub velocity: Vector3<f64>,
+    /// The tool's attitude (what the INS estimates): the hole's turned by the misalignment and
+    /// the sag ([`hole`]).
     pub angles: SurveyAngles,
+    /// The hole axis' inclination and azimuth, with the toolface of the hole frame (equal to
+    /// `angles` in an ideal hole).
+    pub hole: SurveyAngles,
     /// Measured depth drilled since the start (m).
     pub md: f64,
     /// Speed along the hole is non-zero.
@@ -201,6 +212,11 @@ pub struct TruthSample {
 pub struct Epoch {
     pub truth: TruthSample,
     pub imu: ImuSample,
+    /// Mean square over the interval of the vibratory acceleration (the tones' and the shocks'),
+    /// per body axis (m²/s⁴; zero for a still tool): what the sensors' vibration effects
+    /// rectify ([`crate::sensor::VibrationSensitivity`]). Kept beside the sample, not in it: an
+    /// [`ImuSample`] is what a sensor outputs, and no sensor outputs this.
+    pub vibration_mean_square: Vector3<f64>,
 }
 
 /// A pipe connection: the survey station at the start of a stop.
@@ -241,6 +257,10 @@ pub struct Trajectory {
     /// The out-of-hole run's motion ([`trip`]; `None`: drilling in).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     trip: Option<trip::TripOut>,
+    /// Their per-run values, drawn from `field` and `field_seed`.
+    draws: FieldDraws,
+    /// `C_a^b` of the misalignment ([`hole`]), if any.
+    misalignment: Option<Matrix3<f64>>,
 }
 
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
@@ -281,15 +301,46 @@ impl Trajectory {
             field: FieldParams::ideal(),
             field_seed: 0,
             trip: None,
+            draws: FieldDraws::default(),
+            misalignment: None,
         }
     }
 
+    /// Draws the field effects' per-run values from `field` and `field_seed`.
+    fn redraw(&mut self) {
+        self.draws = FieldDraws::draw(&self.field, self.field_seed);
+        self.misalignment = self.draws.misalignment_matrix();
+    }
+
     /// The same well in a field hole: `field`'s effects drawn from `seed` ([`field`]).
+    /// The field's vibration levels, when not both 0, drive the [`vibration`] model (its band
+    /// kept from [`Trajectory::with_vibration`]'s, else the default 2 to 20 Hz; its realisation
+    /// `seed`'s).
     pub fn with_field(mut self, field: FieldParams, seed: u64) -> Result<Self, ParamError> {
         field.validate()?;
+        if field.vibration_lateral_m_s != 0.0 || field.vibration_rest_m_s != 0.0 {
+            let band = self
+                .vibration
+                .map_or_else(VibrationParams::none, |v| *v.params());
+            let levels = VibrationParams {
+                drilling_lateral_m_s: field.vibration_lateral_m_s,
+                rest_m_s: field.vibration_rest_m_s,
+                seed,
+                ..band
+            };
+            levels.validate(self.params.sample_rate_hz)?;
+            self.vibration = Some(Vibration::new(levels));
+        }
         self.field = field;
         self.field_seed = seed;
+        self.redraw();
         Ok(self)
+    }
+
+    /// The field effects' per-run values (all 0 in the ideal hole), for comparing estimates
+    /// with the truth.
+    pub fn field_draws(&self) -> &FieldDraws {
+        &self.draws
     }
 
     /// The field effects' magnitudes (all 0 in the ideal hole) and the seed of their draws.
@@ -312,6 +363,12 @@ impl Trajectory {
         Ok(tr)
     }
 
+    /// Whether two seeds give different epochs (a vibrating tool, a field hole): a Monte Carlo
+    /// then generates each run's own.
+    pub fn epochs_depend_on_seed(&self) -> bool {
+        self.vibration.is_some() || !self.field.is_ideal()
+    }
+
     /// The vibration's parameters, if the tool vibrates.
     pub fn vibration(&self) -> Option<&VibrationParams> {
         self.vibration.as_ref().map(|v| v.params())
@@ -323,6 +380,7 @@ impl Trajectory {
     pub fn with_vibration_seed(&self, seed: u64) -> Self {
         let mut tr = *self;
         tr.field_seed = seed;
+        tr.redraw();
         if let Some(v) = &self.vibration {
             tr.vibration = Some(Vibration::new(v.params().with_seed(seed)));
         }
@@ -402,6 +460,19 @@ impl Trajectory {
     }
 
     fn truth(&self, k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
+        let hole = SurveyAngles::new(
+            k.angles.inclination,
+            wrap_2pi(k.angles.azimuth),
+            wrap_pi(k.angles.toolface),
+        );
+        let aligned = SurveyAngles {
+            inclination: k.tool.inclination,
+            ..hole
+        };
+        let angles = match &self.misalignment {
+            Some(c_ab) => SurveyAngles::from_c_nb(&(c_ab * k.tool.trig.c_nb()), hole.azimuth),
+            None => aligned,
+        };
         TruthSample {
             time: t,
             position: Position {
@@ -410,11 +481,8 @@ impl Trajectory {
                 height: k.height,
             },
             velocity: k.velocity,
-            angles: SurveyAngles::new(
-                k.angles.inclination,
-                wrap_2pi(k.angles.azimuth),
-                wrap_pi(k.angles.toolface),
-            ),
+            angles,
+            hole,
             md: k.depth.md,
             moving: self.is_moving(&k.depth),
             connection,
@@ -466,9 +534,10 @@ impl EpochCursor {
         let (l0, n0) = (self.latitude, self.longitude);
         let (rate0, _) = self.rate_at_start;
         let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
-        let end = tr.kinematics_memo(t1, &mut self.memo);
+        let mut end = tr.kinematics_memo(t1, &mut self.memo);
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
+        let mut vibration_mean_square = Vector3::zeros();
         let (mut dl, mut dn) = (0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
             let k = tr.kinematics_near(t0 + x * dt, &end);
@@ -480,12 +549,35 @@ impl EpochCursor {
             let (g, f) = tr.sensors(&k, &loc);
             gyro += w * g;
             accel += w * f;
+            if tr.vibration.is_some() {
+                let a_b = k.trig.c_nb() * k.vibration_accel;
+                vibration_mean_square += w * a_b.component_mul(&a_b);
+            }
         }
-        let l1 = l0 + dl * dt;
-        let n1 = n0 + dn * dt;
+        if let Some(c_ab) = &tr.misalignment {
+            // A constant turn of the body: ω_ib^b and f^b are the aligned frame's, turned.
+            gyro = c_ab * gyro;
+            accel = c_ab * accel;
+        }
+        let mut l1 = l0 + dl * dt;
+        let mut n1 = n0 + dn * dt;
         let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
         let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
         self.rate_at_start = Trajectory::position_rate(&end, &loc1);
+        // Shocks (none in the ideal hole): their part of the sensors apart from the 3-point
+        // rule, their motion in closed form on top of the smooth path's ([`shock`]).
+        if shock::any(&tr.field) {
+            let loc0 = earth::Local::with_trig(sin_l0, cos_l0, end.height);
+            if let Some(s) = tr.shock_step(t0, t1, &end, &loc0) {
+                accel += s.accel_mean;
+                vibration_mean_square += s.mean_square;
+                let step = loc1.position_rate(&s.displacement_step);
+                l1 += step.x;
+                n1 += step.y;
+                end.velocity += s.velocity_end;
+                end.height += s.displacement_end.z;
+            }
+        }
 
         let mut connection = false;
         let (stop_start, _) = tr.stop_window(self.next_stop);
@@ -503,6 +595,7 @@ impl EpochCursor {
                 gyro,
                 accel,
             },
+            vibration_mean_square,
         })
     }
 }
