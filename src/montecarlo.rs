@@ -42,9 +42,9 @@ where
 {
     // A well of up to SHARED_EPOCHS_MAX samples is generated once and shared by all runs (about
     // 200 bytes a sample); a longer one, or a vibrating tool's (it vibrates differently in every
-    // realisation), is streamed by each run as its engine consumes it, so memory does not grow
-    // with the run's length.
-    let shared: Option<Vec<_>> = (trajectory.vibration().is_none()
+    // realisation, as a field hole's effects are drawn differently), is streamed by each run as
+    // its engine consumes it, so memory does not grow with the run's length.
+    let shared: Option<Vec<_>> = (trajectory.same_for_every_seed()
         && trajectory.len() <= SHARED_EPOCHS_MAX
         && methods.len() * seeds.len() > 1)
         .then(|| trajectory.epochs().collect());

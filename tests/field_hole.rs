@@ -111,3 +111,146 @@ fn the_misaligned_tools_samples_reproduce_its_truth() {
     );
     assert!(w.velocity_m_s < 1e-5, "{w:?}");
 }
+
+/// Trapezoidal integral of the truth's vertical velocity against its height: an independent
+/// rule (error ~dt²·v̈/12 per sample, below 1e-7 m over the run here) for the generator's
+/// Gauss–Legendre height.
+fn height_against_velocity(tr: &Trajectory) -> f64 {
+    let mut last = tr.initial();
+    let mut integral = last.position.height;
+    let mut worst = 0.0f64;
+    for e in tr.epochs() {
+        integral += 0.5 * tr.dt() * (last.velocity.z + e.truth.velocity.z);
+        worst = worst.max((integral - e.truth.position.height).abs());
+        last = e.truth;
+    }
+    worst
+}
+
+#[test]
+fn a_tortuous_hole_wanders_and_its_position_is_its_velocitys_integral() {
+    // Ten times the field curvature, so the wander is well above the checks' tolerances.
+    let set = [("tortuosity_rad_per_m", 5.73e-3)];
+    let tr = with(FieldEffect::Tortuosity, &set, 4, 5100.0);
+    let ideal = well(5100.0);
+    let (mut angle_off, mut height_off, mut lateral) = (0.0f64, 0.0f64, 0.0f64);
+    for (a, b) in tr.epochs().zip(ideal.epochs()) {
+        angle_off = angle_off.max((a.truth.hole.inclination - b.truth.hole.inclination).abs());
+        height_off = height_off.max((a.truth.position.height - b.truth.position.height).abs());
+        // The velocity is along the real hole (and the tool, without misalignment, on it): the
+        // NHC holds along the wandering hole, not along the arc.
+        let v_b = a.truth.angles.c_nb() * a.truth.velocity;
+        lateral = lateral.max(v_b.x.abs()).max(v_b.z.abs());
+        assert_eq!(a.truth.angles, a.truth.hole);
+        // The stations' MD stays the tally's.
+        assert_eq!(a.truth.md, b.truth.md);
+    }
+    println!("wander: {angle_off} rad, height {height_off} m, lateral {lateral} m/s");
+    assert!(angle_off > 1e-3, "{angle_off}");
+    assert!(height_off > 1e-3, "{height_off}");
+    assert!(lateral < 1e-16, "{lateral}");
+    let closure = height_against_velocity(&tr);
+    println!("height against the integrated velocity: {closure} m");
+    assert!(closure < 1e-6, "{closure}");
+    assert!(height_against_velocity(&ideal) < 1e-6);
+    let w = free_inertial(&tr, None).maxima.whole_run;
+    println!("tortuous hole, error-free, 5100 s: {w:#?}");
+    assert!(w.horizontal_m < 0.02 && w.vertical_m < 0.02, "{w:?}");
+    assert!(
+        w.inclination_deg < 1e-4 && w.azimuth_deg < 1e-4 && w.toolface_deg < 1e-4,
+        "{w:?}"
+    );
+    assert!(w.velocity_m_s < 1e-5, "{w:?}");
+}
+
+#[test]
+fn a_restored_cursor_in_a_field_hole_continues_bit_for_bit() {
+    // The integrated height and the stand memo: a cursor that went through a save (its memos
+    // refilled) gives the same epochs.
+    let tr = well(1200.0)
+        .with_field(
+            FieldParams::field().only(&[
+                FieldEffect::Tortuosity,
+                FieldEffect::Rotation,
+                FieldEffect::Misalignment,
+            ]),
+            8,
+        )
+        .unwrap();
+    let mut cursor = tr.cursor();
+    for _ in 0..40_000 {
+        cursor.next_epoch(&tr);
+    }
+    let text = serde_json::to_string(&cursor).unwrap();
+    let mut restored: fogmwd::scenario::EpochCursor = serde_json::from_str(&text).unwrap();
+    for _ in 0..20_000 {
+        assert_eq!(cursor.next_epoch(&tr), restored.next_epoch(&tr));
+    }
+}
+
+#[test]
+fn rotary_drilling_turns_the_rotated_stands_at_the_rpm_with_smooth_ramps() {
+    let tr = with(FieldEffect::Rotation, &[], 6, 5100.0);
+    let rpm = FieldParams::field().rotary_rpm;
+    let omega = rpm * 2.0 * std::f64::consts::PI / 60.0;
+    let rotated: Vec<bool> = (0..15).map(|k| tr.stand_rotated(k)).collect();
+    println!("rotated stands: {rotated:?}");
+    assert!(rotated.contains(&true) && rotated.contains(&false));
+    let mut last = tr.initial();
+    // The run starts drilling (at cruise speed, paper §4.1): a rotated first stand turns from
+    // t = 0 on.
+    let mut last_rate = if rotated[0] { omega } else { 0.0 };
+    let mut worst_jump = 0.0f64;
+    let (mut cruise_checked, mut slid_checked) = (0, 0);
+    let speed = tr.profile().speed;
+    for e in tr.epochs() {
+        let rate =
+            fogmwd::nav::angles::angle_difference(e.truth.angles.toolface, last.angles.toolface)
+                / tr.dt();
+        let stand = (e.truth.md / 10.0).floor() as u64;
+        let cruising = e.truth.velocity.norm() == speed && last.velocity.norm() == speed;
+        if cruising && rotated[stand as usize] {
+            assert!((rate - omega).abs() < 1e-6 * omega, "{rate} vs {omega}");
+            cruise_checked += 1;
+        }
+        if !rotated[stand as usize] || !e.truth.moving {
+            if !last.moving || !rotated[(last.md / 10.0).floor() as usize] {
+                assert_eq!(rate, 0.0, "t {}", e.truth.time);
+                slid_checked += 1;
+            }
+        }
+        worst_jump = worst_jump.max((rate - last_rate).abs());
+        (last, last_rate) = (e.truth, rate);
+    }
+    assert!(cruise_checked > 10_000 && slid_checked > 10_000);
+    // A smooth start: the largest change of rate in one sample is the ramp's peak angular
+    // acceleration (1.875 ω / ramp) times dt, not a jump to ω.
+    let bound = 1.875 * omega / tr.params().ramp_duration_s * tr.dt() * 1.01;
+    assert!(worst_jump < bound, "{worst_jump} vs {bound}");
+    let w = free_inertial(&tr, None).maxima.whole_run;
+    println!("rotary drilling at {rpm} rpm, error-free, 5100 s: {w:#?}");
+    // At 80 rpm (4.8° a sample) the two-sample coning and sculling leave an attitude drift
+    // that grows as ω³ (the same for a constant --toolface-rate-deg-per-s 480 well; docs/field.md
+    // "Rotary drilling"): 3.9e-4° of azimuth and 34 m horizontal, 104 m vertical free-inertial
+    // over 5100 s, against kilometres from the sensors' biases. The bounds hold it there.
+    assert!(w.horizontal_m < 100.0 && w.vertical_m < 300.0, "{w:?}");
+    assert!(
+        w.inclination_deg < 1e-4 && w.azimuth_deg < 2e-3 && w.toolface_deg < 1e-3,
+        "{w:?}"
+    );
+}
+
+#[test]
+fn slow_rotary_drilling_is_reproduced_as_closely_as_the_ideal_hole() {
+    // At 10 rpm the algorithm's residual is below the ideal hole's own: any slip of the
+    // generator's rotation (angle against rate, the stands' switching) would show here.
+    let set = [("rotary_rpm", 10.0), ("sliding_fraction", 0.0)];
+    let tr = with(FieldEffect::Rotation, &set, 6, 1200.0);
+    let w = free_inertial(&tr, None).maxima.whole_run;
+    println!("rotary drilling at 10 rpm, error-free, 1200 s: {w:#?}");
+    assert!(w.horizontal_m < 0.02 && w.vertical_m < 0.01, "{w:?}");
+    assert!(
+        w.inclination_deg < 1e-5 && w.azimuth_deg < 1e-5 && w.toolface_deg < 1e-5,
+        "{w:?}"
+    );
+}

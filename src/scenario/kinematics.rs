@@ -2,6 +2,7 @@
 //! sines and cosines, velocity, acceleration and height, and the sensor outputs they imply
 //! (the module docs of [`super`]).
 
+use super::hole::StandMemo;
 use super::profile::{self, DepthState};
 use super::vibration::HoleFrame;
 use super::Trajectory;
@@ -33,6 +34,11 @@ pub(super) struct Kinematics {
     /// True vertical depth of the drilled path (m), without the vibration's displacement.
     pub(super) tvd: f64,
     pub(super) height: f64,
+    /// The vibration's part of the height (m).
+    pub(super) vibration_height: f64,
+    /// The hole's inclination and azimuth rates along MD (rad/m).
+    pub(super) build: f64,
+    pub(super) turn: f64,
 }
 
 impl Trajectory {
@@ -63,8 +69,8 @@ impl Trajectory {
     /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
     pub(super) fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
         let depth = self.profile.at(t);
-        let (toolface, toolface_rate) = self.toolface(t);
-        let angles = self.angles(depth.md, toolface);
+        let (toolface, toolface_rate) = self.toolface_drilled(t, &depth, &mut memo.stands);
+        let (angles, rates) = self.hole(depth.md, toolface);
         let trig = AngleTrig::from_sin_cos(
             memo.inclination.sin_cos(angles.inclination),
             memo.azimuth.sin_cos(angles.azimuth),
@@ -72,16 +78,21 @@ impl Trajectory {
         );
         let tvd = self.tvd(depth.md, memo);
         let tool = self.tool_frame(&angles, &trig, |i| memo.tool_inclination.sin_cos(i));
-        self.kinematics_from(t, depth, angles, trig, tool, toolface_rate, tvd)
+        self.kinematics_from(t, depth, angles, rates, trig, tool, toolface_rate, tvd)
     }
 
     /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
     /// `end` closes): the angles' sines and cosines and the vertical depth from `end`'s by short
     /// series in the difference ([`AngleTrig::near`], [`tvd_step`]) instead of new trigonometry.
-    pub(super) fn kinematics_near(&self, t: f64, end: &Kinematics) -> Kinematics {
+    pub(super) fn kinematics_near(
+        &self,
+        t: f64,
+        end: &Kinematics,
+        stands: &mut StandMemo,
+    ) -> Kinematics {
         let depth = self.profile.at(t);
-        let (toolface, toolface_rate) = self.toolface(t);
-        let angles = self.angles(depth.md, toolface);
+        let (toolface, toolface_rate) = self.toolface_drilled(t, &depth, stands);
+        let (angles, rates) = self.hole(depth.md, toolface);
         let trig = end.trig.near(&end.angles, &angles);
         let tvd = end.tvd
             + tvd_step(
@@ -94,7 +105,7 @@ impl Trajectory {
         let tool = self.tool_frame(&angles, &trig, |i| {
             sin_cos_near(end.tool.trig.si, end.tool.trig.ci, end.tool.inclination, i)
         });
-        self.kinematics_from(t, depth, angles, trig, tool, toolface_rate, tvd)
+        self.kinematics_from(t, depth, angles, rates, trig, tool, toolface_rate, tvd)
     }
 
     /// The aligned frame of the hole frame `angles` (with its sines and cosines `trig`): the BHA
@@ -124,12 +135,42 @@ impl Trajectory {
         }
     }
 
-    fn angles(&self, md: f64, toolface: f64) -> SurveyAngles {
-        SurveyAngles::new(
-            self.inc0 + self.build * md,
-            self.azi0 + self.turn * md,
-            toolface,
-        )
+    /// The hole frame's angles at `md` with `toolface`, and the hole's inclination and azimuth
+    /// rates along MD (rad/m): the plan's arc, plus the tortuosity's wander if any.
+    fn hole(&self, md: f64, toolface: f64) -> (SurveyAngles, [f64; 2]) {
+        let inclination = self.inc0 + self.build * md;
+        let azimuth = self.azi0 + self.turn * md;
+        match &self.tortuosity {
+            None => (
+                SurveyAngles::new(inclination, azimuth, toolface),
+                [self.build, self.turn],
+            ),
+            Some(tort) => {
+                let w = tort.at(md, inclination, self.build);
+                (
+                    SurveyAngles::new(inclination + w.inclination, azimuth + w.azimuth, toolface),
+                    [self.build + w.inclination_rate, self.turn + w.azimuth_rate],
+                )
+            }
+        }
+    }
+
+    /// [`Trajectory::toolface`] with the rotary drilling's turn at the depth `depth`.
+    fn toolface_drilled(&self, t: f64, depth: &DepthState, stands: &mut StandMemo) -> (f64, f64) {
+        let (angle, rate) = self.toolface(t);
+        let Some(rot) = &self.rotation else {
+            return (angle, rate);
+        };
+        let pipe = self.profile.pipe_length;
+        let stand = (depth.md / pipe).floor().max(0.0);
+        let (before, rotated) = stands.lookup(rot, stand as u64);
+        let mut rotated_md = before as f64 * pipe;
+        let mut turn_rate = 0.0;
+        if rotated {
+            rotated_md += depth.md - stand * pipe;
+            turn_rate = rot.rad_per_m * depth.speed;
+        }
+        (angle + rot.rad_per_m * rotated_md, rate + turn_rate)
     }
 
     fn kinematics_from(
@@ -137,6 +178,7 @@ impl Trajectory {
         t: f64,
         depth: DepthState,
         angles: SurveyAngles,
+        [build, turn]: [f64; 2],
         trig: AngleTrig,
         tool: ToolFrame,
         toolface_rate: f64,
@@ -144,26 +186,32 @@ impl Trajectory {
     ) -> Kinematics {
         let AngleTrig { si, ci, sa, ca, .. } = trig;
         let u = trig.hole_direction_enu();
-        let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
-            + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
+        let du_dmd = build * Vector3::new(ci * sa, ci * ca, si)
+            + turn * Vector3::new(si * ca, -si * sa, 0.0);
         let mut k = Kinematics {
             depth,
             angles,
             trig,
             tool,
+            build,
+            turn,
             toolface_rate,
             velocity: depth.speed * u,
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
             tvd,
             height: self.start.height - tvd,
+            vibration_height: 0.0,
         };
         if let Some(vib) = &self.vibration {
             let v = self.profile.speed;
+            // With tortuosity the frame's second derivative leaves out the rates' own change
+            // along MD (the wander's curvature rate times the vibration's sub-millimetre
+            // displacement: below 1e-10 m/s²).
             let frame = HoleFrame::new(
                 angles.inclination,
                 angles.azimuth,
-                self.build,
-                self.turn,
+                build,
+                turn,
                 depth.speed,
                 depth.accel,
             );
@@ -172,8 +220,16 @@ impl Trajectory {
             k.velocity += d.velocity;
             k.accel += d.accel;
             k.height += d.displacement.z;
+            k.vibration_height = d.displacement.z;
         }
         k
+    }
+
+    /// Sets the drilled path's vertical depth (integrated in a tortuous hole) and the height
+    /// that follows.
+    pub(super) fn set_tvd(&self, k: &mut Kinematics, tvd: f64) {
+        k.tvd = tvd;
+        k.height = self.start.height - tvd + k.vibration_height;
     }
 
     /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.
@@ -208,11 +264,11 @@ impl Trajectory {
         // applied to the interval's means.
         let c_nb = k.tool.trig.c_nb();
         let speed = k.depth.speed;
-        let inclination_rate = self.build * speed * k.tool.inclination_rate_factor;
+        let inclination_rate = k.build * speed * k.tool.inclination_rate_factor;
         let w_nb = k
             .tool
             .trig
-            .body_rate(inclination_rate, self.turn * speed, k.toolface_rate);
+            .body_rate(inclination_rate, k.turn * speed, k.toolface_rate);
         (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
     }
 }
@@ -283,4 +339,6 @@ pub(super) struct TrigMemo {
     pub(super) latitude: SinCosMemo,
     /// The aligned frame's inclination under sag.
     pub(super) tool_inclination: SinCosMemo,
+    /// The rotary drilling's stands.
+    pub(super) stands: StandMemo,
 }

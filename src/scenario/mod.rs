@@ -247,6 +247,10 @@ pub struct Trajectory {
     draws: FieldDraws,
     /// `C_a^b` of the misalignment ([`hole`]), if any.
     misalignment: Option<Matrix3<f64>>,
+    /// The hole's wander about the plan, if any.
+    tortuosity: Option<hole::Tortuosity>,
+    /// Rotary drilling, if any.
+    rotation: Option<hole::Rotation>,
 }
 
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
@@ -288,6 +292,8 @@ impl Trajectory {
             field_seed: 0,
             draws: FieldDraws::default(),
             misalignment: None,
+            tortuosity: None,
+            rotation: None,
         }
     }
 
@@ -295,11 +301,19 @@ impl Trajectory {
     fn redraw(&mut self) {
         self.draws = FieldDraws::draw(&self.field, self.field_seed);
         self.misalignment = self.draws.misalignment_matrix();
+        self.tortuosity = hole::Tortuosity::draw(&self.field, self.field_seed);
+        self.rotation = hole::Rotation::draw(&self.field, self.field_seed, self.profile.speed);
+    }
+
+    /// Whether stand `k` (0-based) is drilled rotating (`false` without rotary drilling).
+    pub fn stand_rotated(&self, stand: u64) -> bool {
+        self.rotation.is_some_and(|r| r.rotated(stand))
     }
 
     /// The same well in a field hole: `field`'s effects drawn from `seed` ([`field`]).
     pub fn with_field(mut self, field: FieldParams, seed: u64) -> Result<Self, ParamError> {
         field.validate()?;
+        hole::check_tortuosity(&field)?;
         self.field = field;
         self.field_seed = seed;
         self.redraw();
@@ -330,6 +344,12 @@ impl Trajectory {
             tr.vibration = Some(Vibration::new(vibration));
         }
         Ok(tr)
+    }
+
+    /// Whether [`Trajectory::with_vibration_seed`] gives this very well for every seed (no
+    /// vibration, an ideal hole): a Monte Carlo may then generate it once for all its runs.
+    pub fn same_for_every_seed(&self) -> bool {
+        self.vibration.is_none() && self.field.is_ideal()
     }
 
     /// The vibration's parameters, if the tool vibrates.
@@ -419,6 +439,11 @@ impl Trajectory {
                 Self::position_rate(&k, &earth::Local::at(self.start.latitude, k.height))
             },
             next_stop: 1,
+            tvd: 0.0,
+            tvd_rate: {
+                let k = self.kinematics(0.0);
+                k.depth.speed * k.trig.ci
+            },
             memo: TrigMemo::default(),
         }
     }
@@ -470,6 +495,11 @@ pub struct EpochCursor {
     /// `(L̇, λ̇)` at the start of the next interval.
     rate_at_start: (f64, f64),
     next_stop: usize,
+    /// The drilled path's vertical depth and its rate at the start of the next interval: a
+    /// tortuous hole's height is integrated with latitude and longitude (the ideal one is closed
+    /// form).
+    tvd: f64,
+    tvd_rate: f64,
     #[serde(skip)]
     memo: TrigMemo,
 }
@@ -498,12 +528,19 @@ impl EpochCursor {
         let (l0, n0) = (self.latitude, self.longitude);
         let (rate0, _) = self.rate_at_start;
         let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
-        let end = tr.kinematics_memo(t1, &mut self.memo);
+        let mut end = tr.kinematics_memo(t1, &mut self.memo);
+        let tortuous = tr.tortuosity.is_some();
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
-        let (mut dl, mut dn) = (0.0, 0.0);
+        let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
-            let k = tr.kinematics_near(t0 + x * dt, &end);
+            let mut k = tr.kinematics_near(t0 + x * dt, &end, &mut self.memo.stands);
+            if tortuous {
+                // The node's height only sets its gravity and radii: extrapolated like its
+                // latitude; the sample's is the quadrature's.
+                tr.set_tvd(&mut k, self.tvd + self.tvd_rate * x * dt);
+                dtvd += w * k.depth.speed * k.trig.ci;
+            }
             let (sin_l, cos_l) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
             let loc = earth::Local::with_trig(sin_l, cos_l, k.height);
             let (a, b) = Trajectory::position_rate(&k, &loc);
@@ -517,6 +554,11 @@ impl EpochCursor {
             // A constant turn of the body: ω_ib^b and f^b are the aligned frame's, turned.
             gyro = c_ab * gyro;
             accel = c_ab * accel;
+        }
+        if tortuous {
+            self.tvd += dtvd * dt;
+            self.tvd_rate = end.depth.speed * end.trig.ci;
+            tr.set_tvd(&mut end, self.tvd);
         }
         let l1 = l0 + dl * dt;
         let n1 = n0 + dn * dt;

@@ -100,7 +100,7 @@ fn node_kinematics_from_the_interval_end_equal_the_full_ones() {
             let end = tr.kinematics(t1);
             for x in GAUSS_NODES {
                 let t = t1 - (1.0 - x) * dt;
-                let near = tr.kinematics_near(t, &end);
+                let near = tr.kinematics_near(t, &end, &mut Default::default());
                 let full = tr.kinematics(t);
                 let at = format!("{p:?} t {t}");
                 assert!((near.tvd - full.tvd).abs() < 1e-12, "{at}");
