@@ -172,7 +172,7 @@ impl Rotation {
     }
 
     /// Whether stand `k` (0-based: MD from `k·L` to `(k+1)·L`) is rotated.
-    pub fn rotated(&self, stand: u64) -> bool {
+    pub(super) fn rotated(&self, stand: u64) -> bool {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed ^ ROTATION_STREAM);
         rng.set_stream(stand);
         rng.random::<f64>() >= self.sliding_fraction

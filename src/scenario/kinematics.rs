@@ -2,7 +2,7 @@
 //! sines and cosines, velocity, acceleration and height, and the sensor outputs they imply
 //! (the module docs of [`super`]).
 
-use super::hole::StandMemo;
+use super::hole::{Rotation, StandMemo};
 use super::profile::{self, DepthState};
 use super::vibration::HoleFrame;
 use super::Trajectory;
@@ -15,8 +15,28 @@ use nalgebra::Vector3;
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ToolFrame {
     pub(super) inclination: f64,
-    pub(super) trig: AngleTrig,
+    pub(super) si: f64,
+    pub(super) ci: f64,
     pub(super) inclination_rate_factor: f64,
+}
+
+impl ToolFrame {
+    /// The aligned frame's sines and cosines, from the hole frame's `hole`.
+    pub(super) fn trig(&self, hole: &AngleTrig) -> AngleTrig {
+        AngleTrig {
+            si: self.si,
+            ci: self.ci,
+            ..*hole
+        }
+    }
+}
+
+/// The hole frame's angles, their MD-rates and sines and cosines, and the aligned frame.
+struct Frames {
+    angles: SurveyAngles,
+    rates: [f64; 2],
+    trig: AngleTrig,
+    tool: ToolFrame,
 }
 
 /// Continuous-time kinematics at one instant (all but latitude and longitude).
@@ -34,8 +54,6 @@ pub(super) struct Kinematics {
     /// True vertical depth of the drilled path (m), without the vibration's displacement.
     pub(super) tvd: f64,
     pub(super) height: f64,
-    /// The vibration's part of the height (m).
-    pub(super) vibration_height: f64,
     /// The hole's inclination and azimuth rates along MD (rad/m).
     pub(super) build: f64,
     pub(super) turn: f64,
@@ -69,7 +87,12 @@ impl Trajectory {
     /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
     pub(super) fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
         let depth = self.profile.at(t);
-        let (toolface, toolface_rate) = self.toolface_drilled(t, &depth, &mut memo.stands);
+        let (mut toolface, mut toolface_rate) = self.toolface(t);
+        if let Some(rot) = &self.rotation {
+            let (angle, rate) = self.rotary_turn(rot, &depth, &mut memo.stands);
+            toolface += angle;
+            toolface_rate += rate;
+        }
         let (angles, rates) = self.hole(depth.md, toolface);
         let trig = AngleTrig::from_sin_cos(
             memo.inclination.sin_cos(angles.inclination),
@@ -78,7 +101,13 @@ impl Trajectory {
         );
         let tvd = self.tvd(depth.md, memo);
         let tool = self.tool_frame(&angles, &trig, |i| memo.tool_inclination.sin_cos(i));
-        self.kinematics_from(t, depth, angles, rates, trig, tool, toolface_rate, tvd)
+        let frames = Frames {
+            angles,
+            rates,
+            trig,
+            tool,
+        };
+        self.kinematics_from(t, depth, frames, toolface_rate, tvd)
     }
 
     /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
@@ -91,7 +120,12 @@ impl Trajectory {
         stands: &mut StandMemo,
     ) -> Kinematics {
         let depth = self.profile.at(t);
-        let (toolface, toolface_rate) = self.toolface_drilled(t, &depth, stands);
+        let (mut toolface, mut toolface_rate) = self.toolface(t);
+        if let Some(rot) = &self.rotation {
+            let (angle, rate) = self.rotary_turn(rot, &depth, stands);
+            toolface += angle;
+            toolface_rate += rate;
+        }
         let (angles, rates) = self.hole(depth.md, toolface);
         let trig = end.trig.near(&end.angles, &angles);
         let tvd = end.tvd
@@ -103,15 +137,22 @@ impl Trajectory {
                 depth.md - end.depth.md,
             );
         let tool = self.tool_frame(&angles, &trig, |i| {
-            sin_cos_near(end.tool.trig.si, end.tool.trig.ci, end.tool.inclination, i)
+            sin_cos_near(end.tool.si, end.tool.ci, end.tool.inclination, i)
         });
-        self.kinematics_from(t, depth, angles, rates, trig, tool, toolface_rate, tvd)
+        let frames = Frames {
+            angles,
+            rates,
+            trig,
+            tool,
+        };
+        self.kinematics_from(t, depth, frames, toolface_rate, tvd)
     }
 
     /// The aligned frame of the hole frame `angles` (with its sines and cosines `trig`): the BHA
     /// sags by `sag·sin I` in the hole's vertical plane, the weight of the collar between the
     /// stabilisers across the hole (docs/field.md); `sin_cos` gives the sine and cosine of the
     /// lowered inclination. No trigonometry without sag.
+    #[inline]
     fn tool_frame(
         &self,
         angles: &SurveyAngles,
@@ -122,7 +163,8 @@ impl Trajectory {
         if sag == 0.0 {
             return ToolFrame {
                 inclination: angles.inclination,
-                trig: *trig,
+                si: trig.si,
+                ci: trig.ci,
                 inclination_rate_factor: 1.0,
             };
         }
@@ -130,13 +172,15 @@ impl Trajectory {
         let (si, ci) = sin_cos(inclination);
         ToolFrame {
             inclination,
-            trig: AngleTrig { si, ci, ..*trig },
+            si,
+            ci,
             inclination_rate_factor: 1.0 - sag * trig.ci,
         }
     }
 
     /// The hole frame's angles at `md` with `toolface`, and the hole's inclination and azimuth
     /// rates along MD (rad/m): the plan's arc, plus the tortuosity's wander if any.
+    #[inline]
     fn hole(&self, md: f64, toolface: f64) -> (SurveyAngles, [f64; 2]) {
         let inclination = self.inc0 + self.build * md;
         let azimuth = self.azi0 + self.turn * md;
@@ -155,12 +199,13 @@ impl Trajectory {
         }
     }
 
-    /// [`Trajectory::toolface`] with the rotary drilling's turn at the depth `depth`.
-    fn toolface_drilled(&self, t: f64, depth: &DepthState, stands: &mut StandMemo) -> (f64, f64) {
-        let (angle, rate) = self.toolface(t);
-        let Some(rot) = &self.rotation else {
-            return (angle, rate);
-        };
+    /// The rotary drilling's toolface turn (rad) and its rate (rad/s) at the depth `depth`.
+    fn rotary_turn(
+        &self,
+        rot: &Rotation,
+        depth: &DepthState,
+        stands: &mut StandMemo,
+    ) -> (f64, f64) {
         let pipe = self.profile.pipe_length;
         let stand = (depth.md / pipe).floor().max(0.0);
         let (before, rotated) = stands.lookup(rot, stand as u64);
@@ -170,20 +215,23 @@ impl Trajectory {
             rotated_md += depth.md - stand * pipe;
             turn_rate = rot.rad_per_m * depth.speed;
         }
-        (angle + rot.rad_per_m * rotated_md, rate + turn_rate)
+        (rot.rad_per_m * rotated_md, turn_rate)
     }
 
     fn kinematics_from(
         &self,
         t: f64,
         depth: DepthState,
-        angles: SurveyAngles,
-        [build, turn]: [f64; 2],
-        trig: AngleTrig,
-        tool: ToolFrame,
+        frames: Frames,
         toolface_rate: f64,
         tvd: f64,
     ) -> Kinematics {
+        let Frames {
+            angles,
+            rates: [build, turn],
+            trig,
+            tool,
+        } = frames;
         let AngleTrig { si, ci, sa, ca, .. } = trig;
         let u = trig.hole_direction_enu();
         let du_dmd = build * Vector3::new(ci * sa, ci * ca, si)
@@ -200,7 +248,6 @@ impl Trajectory {
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
             tvd,
             height: self.start.height - tvd,
-            vibration_height: 0.0,
         };
         if let Some(vib) = &self.vibration {
             let v = self.profile.speed;
@@ -220,16 +267,15 @@ impl Trajectory {
             k.velocity += d.velocity;
             k.accel += d.accel;
             k.height += d.displacement.z;
-            k.vibration_height = d.displacement.z;
         }
         k
     }
 
-    /// Sets the drilled path's vertical depth (integrated in a tortuous hole) and the height
-    /// that follows.
-    pub(super) fn set_tvd(&self, k: &mut Kinematics, tvd: f64) {
+    /// Sets the drilled path's vertical depth (integrated in a tortuous hole) and moves the
+    /// height with it (the vibration's part kept).
+    pub(super) fn set_tvd(k: &mut Kinematics, tvd: f64) {
+        k.height += k.tvd - tvd;
         k.tvd = tvd;
-        k.height = self.start.height - tvd + k.vibration_height;
     }
 
     /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.
@@ -262,13 +308,11 @@ impl Trajectory {
         let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
         // The sensors are in the (aligned) tool's axes; the misalignment's constant turn is
         // applied to the interval's means.
-        let c_nb = k.tool.trig.c_nb();
+        let tool_trig = k.tool.trig(&k.trig);
+        let c_nb = tool_trig.c_nb();
         let speed = k.depth.speed;
         let inclination_rate = k.build * speed * k.tool.inclination_rate_factor;
-        let w_nb = k
-            .tool
-            .trig
-            .body_rate(inclination_rate, k.turn * speed, k.toolface_rate);
+        let w_nb = tool_trig.body_rate(inclination_rate, k.turn * speed, k.toolface_rate);
         (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
     }
 }

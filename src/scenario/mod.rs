@@ -448,6 +448,13 @@ impl Trajectory {
         }
     }
 
+    /// The tool's angles: the aligned frame of `k` turned by `c_ab` (off the ideal hole's path).
+    #[inline(never)]
+    fn misaligned(c_ab: &Matrix3<f64>, k: &Kinematics, azimuth_hint: f64) -> SurveyAngles {
+        SurveyAngles::from_c_nb(&(c_ab * k.tool.trig(&k.trig).c_nb()), azimuth_hint)
+    }
+
+    #[inline]
     fn truth(&self, k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
         let hole = SurveyAngles::new(
             k.angles.inclination,
@@ -459,7 +466,7 @@ impl Trajectory {
             ..hole
         };
         let angles = match &self.misalignment {
-            Some(c_ab) => SurveyAngles::from_c_nb(&(c_ab * k.tool.trig.c_nb()), hole.azimuth),
+            Some(c_ab) => Self::misaligned(c_ab, k, hole.azimuth),
             None => aligned,
         };
         TruthSample {
@@ -538,7 +545,7 @@ impl EpochCursor {
             if tortuous {
                 // The node's height only sets its gravity and radii: extrapolated like its
                 // latitude; the sample's is the quadrature's.
-                tr.set_tvd(&mut k, self.tvd + self.tvd_rate * x * dt);
+                Trajectory::set_tvd(&mut k, self.tvd + self.tvd_rate * x * dt);
                 dtvd += w * k.depth.speed * k.trig.ci;
             }
             let (sin_l, cos_l) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
@@ -558,7 +565,7 @@ impl EpochCursor {
         if tortuous {
             self.tvd += dtvd * dt;
             self.tvd_rate = end.depth.speed * end.trig.ci;
-            tr.set_tvd(&mut end, self.tvd);
+            Trajectory::set_tvd(&mut end, self.tvd);
         }
         let l1 = l0 + dl * dt;
         let n1 = n0 + dn * dt;
