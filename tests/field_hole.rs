@@ -213,11 +213,11 @@ fn rotary_drilling_turns_the_rotated_stands_at_the_rpm_with_smooth_ramps() {
             assert!((rate - omega).abs() < 1e-6 * omega, "{rate} vs {omega}");
             cruise_checked += 1;
         }
-        if !rotated[stand as usize] || !e.truth.moving {
-            if !last.moving || !rotated[(last.md / 10.0).floor() as usize] {
-                assert_eq!(rate, 0.0, "t {}", e.truth.time);
-                slid_checked += 1;
-            }
+        // Not turning over the whole interval: both of its ends slid or at rest.
+        let still = |moving: bool, md: f64| !moving || !rotated[(md / 10.0).floor() as usize];
+        if still(e.truth.moving, e.truth.md) && still(last.moving, last.md) {
+            assert_eq!(rate, 0.0, "t {}", e.truth.time);
+            slid_checked += 1;
         }
         worst_jump = worst_jump.max((rate - last_rate).abs());
         (last, last_rate) = (e.truth, rate);
