@@ -16,6 +16,12 @@
 //! `f^b = C_n^b(v̇ + (2ω_ie^n + ω_en^n) × v − g^n)` (paper Eq. 4 solved for the sensor outputs),
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
 //! the same rule.
+//!
+//! A field hole ([`field`], [`hole`]; docs/field.md) changes this: the tool's attitude is the
+//! hole frame turned by the misalignment and the sag (the sensors and `TruthSample::angles` are
+//! the tool's, `TruthSample::hole` the hole's), a tortuous hole's angles wander about the plan's
+//! (its height is then integrated with latitude and longitude), and rotary drilling adds the
+//! string's turn to the toolface. With every magnitude 0 the well is the ideal one bit for bit.
 
 pub mod field;
 pub mod hole;
