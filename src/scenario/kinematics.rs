@@ -2,6 +2,7 @@
 //! sines and cosines, velocity, acceleration and height, and the sensor outputs they imply
 //! (the module docs of [`super`]).
 
+use super::hole::{Rotation, StandMemo};
 use super::profile::{self, DepthState};
 use super::vibration::HoleFrame;
 use super::Trajectory;
@@ -14,8 +15,28 @@ use nalgebra::Vector3;
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ToolFrame {
     pub(super) inclination: f64,
-    pub(super) trig: AngleTrig,
+    pub(super) si: f64,
+    pub(super) ci: f64,
     pub(super) inclination_rate_factor: f64,
+}
+
+impl ToolFrame {
+    /// The aligned frame's sines and cosines, from the hole frame's `hole`.
+    pub(super) fn trig(&self, hole: &AngleTrig) -> AngleTrig {
+        AngleTrig {
+            si: self.si,
+            ci: self.ci,
+            ..*hole
+        }
+    }
+}
+
+/// The hole frame's angles, their MD-rates and sines and cosines, and the aligned frame.
+struct Frames {
+    angles: SurveyAngles,
+    rates: [f64; 2],
+    trig: AngleTrig,
+    tool: ToolFrame,
 }
 
 /// Continuous-time kinematics at one instant (all but latitude and longitude).
@@ -36,6 +57,9 @@ pub(super) struct Kinematics {
     /// The vibration's part of `accel` (ENU; zero without vibration): the sensors' vibration
     /// effects take its mean square.
     pub(super) vibration_accel: Vector3<f64>,
+    /// The hole's inclination and azimuth rates along MD (rad/m).
+    pub(super) build: f64,
+    pub(super) turn: f64,
 }
 
 impl Trajectory {
@@ -66,8 +90,13 @@ impl Trajectory {
     /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
     pub(super) fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
         let depth = self.depth_at(t);
-        let (toolface, toolface_rate) = self.toolface(t);
-        let angles = self.angles(depth.md, toolface);
+        let (mut toolface, mut toolface_rate) = self.toolface(t);
+        if let Some(rot) = &self.rotation {
+            let (angle, rate) = self.rotary_turn(rot, &depth, &mut memo.stands);
+            toolface += angle;
+            toolface_rate += rate;
+        }
+        let (angles, rates) = self.hole(depth.md, toolface);
         let trig = AngleTrig::from_sin_cos(
             memo.inclination.sin_cos(angles.inclination),
             memo.azimuth.sin_cos(angles.azimuth),
@@ -75,16 +104,32 @@ impl Trajectory {
         );
         let tvd = self.tvd(depth.md, memo);
         let tool = self.tool_frame(&angles, &trig, |i| memo.tool_inclination.sin_cos(i));
-        self.kinematics_from(t, depth, angles, trig, tool, toolface_rate, tvd)
+        let frames = Frames {
+            angles,
+            rates,
+            trig,
+            tool,
+        };
+        self.kinematics_from(t, depth, frames, toolface_rate, tvd)
     }
 
     /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
     /// `end` closes): the angles' sines and cosines and the vertical depth from `end`'s by short
     /// series in the difference ([`AngleTrig::near`], [`tvd_step`]) instead of new trigonometry.
-    pub(super) fn kinematics_near(&self, t: f64, end: &Kinematics) -> Kinematics {
+    pub(super) fn kinematics_near(
+        &self,
+        t: f64,
+        end: &Kinematics,
+        stands: &mut StandMemo,
+    ) -> Kinematics {
         let depth = self.depth_at(t);
-        let (toolface, toolface_rate) = self.toolface(t);
-        let angles = self.angles(depth.md, toolface);
+        let (mut toolface, mut toolface_rate) = self.toolface(t);
+        if let Some(rot) = &self.rotation {
+            let (angle, rate) = self.rotary_turn(rot, &depth, stands);
+            toolface += angle;
+            toolface_rate += rate;
+        }
+        let (angles, rates) = self.hole(depth.md, toolface);
         let trig = end.trig.near(&end.angles, &angles);
         let tvd = end.tvd
             + tvd_step(
@@ -95,15 +140,22 @@ impl Trajectory {
                 depth.md - end.depth.md,
             );
         let tool = self.tool_frame(&angles, &trig, |i| {
-            sin_cos_near(end.tool.trig.si, end.tool.trig.ci, end.tool.inclination, i)
+            sin_cos_near(end.tool.si, end.tool.ci, end.tool.inclination, i)
         });
-        self.kinematics_from(t, depth, angles, trig, tool, toolface_rate, tvd)
+        let frames = Frames {
+            angles,
+            rates,
+            trig,
+            tool,
+        };
+        self.kinematics_from(t, depth, frames, toolface_rate, tvd)
     }
 
     /// The aligned frame of the hole frame `angles` (with its sines and cosines `trig`): the BHA
     /// sags by `sag·sin I` in the hole's vertical plane, the weight of the collar between the
     /// stabilisers across the hole (docs/field.md); `sin_cos` gives the sine and cosine of the
     /// lowered inclination. No trigonometry without sag.
+    #[inline]
     fn tool_frame(
         &self,
         angles: &SurveyAngles,
@@ -114,7 +166,8 @@ impl Trajectory {
         if sag == 0.0 {
             return ToolFrame {
                 inclination: angles.inclination,
-                trig: *trig,
+                si: trig.si,
+                ci: trig.ci,
                 inclination_rate_factor: 1.0,
             };
         }
@@ -122,38 +175,77 @@ impl Trajectory {
         let (si, ci) = sin_cos(inclination);
         ToolFrame {
             inclination,
-            trig: AngleTrig { si, ci, ..*trig },
+            si,
+            ci,
             inclination_rate_factor: 1.0 - sag * trig.ci,
         }
     }
 
-    fn angles(&self, md: f64, toolface: f64) -> SurveyAngles {
-        SurveyAngles::new(
-            self.inc0 + self.build * md,
-            self.azi0 + self.turn * md,
-            toolface,
-        )
+    /// The hole frame's angles at `md` with `toolface`, and the hole's inclination and azimuth
+    /// rates along MD (rad/m): the plan's arc, plus the tortuosity's wander if any.
+    #[inline]
+    fn hole(&self, md: f64, toolface: f64) -> (SurveyAngles, [f64; 2]) {
+        let inclination = self.inc0 + self.build * md;
+        let azimuth = self.azi0 + self.turn * md;
+        match &self.tortuosity {
+            None => (
+                SurveyAngles::new(inclination, azimuth, toolface),
+                [self.build, self.turn],
+            ),
+            Some(tort) => {
+                let w = tort.at(md, inclination, self.build);
+                (
+                    SurveyAngles::new(inclination + w.inclination, azimuth + w.azimuth, toolface),
+                    [self.build + w.inclination_rate, self.turn + w.azimuth_rate],
+                )
+            }
+        }
+    }
+
+    /// The rotary drilling's toolface turn (rad) and its rate (rad/s) at the depth `depth`.
+    fn rotary_turn(
+        &self,
+        rot: &Rotation,
+        depth: &DepthState,
+        stands: &mut StandMemo,
+    ) -> (f64, f64) {
+        let pipe = self.profile.pipe_length;
+        let stand = (depth.md / pipe).floor().max(0.0);
+        let (before, rotated) = stands.lookup(rot, stand as u64);
+        let mut rotated_md = before as f64 * pipe;
+        let mut turn_rate = 0.0;
+        if rotated {
+            rotated_md += depth.md - stand * pipe;
+            turn_rate = rot.rad_per_m * depth.speed;
+        }
+        (rot.rad_per_m * rotated_md, turn_rate)
     }
 
     fn kinematics_from(
         &self,
         t: f64,
         depth: DepthState,
-        angles: SurveyAngles,
-        trig: AngleTrig,
-        tool: ToolFrame,
+        frames: Frames,
         toolface_rate: f64,
         tvd: f64,
     ) -> Kinematics {
+        let Frames {
+            angles,
+            rates: [build, turn],
+            trig,
+            tool,
+        } = frames;
         let AngleTrig { si, ci, sa, ca, .. } = trig;
         let u = trig.hole_direction_enu();
-        let du_dmd = self.build * Vector3::new(ci * sa, ci * ca, si)
-            + self.turn * Vector3::new(si * ca, -si * sa, 0.0);
+        let du_dmd = build * Vector3::new(ci * sa, ci * ca, si)
+            + turn * Vector3::new(si * ca, -si * sa, 0.0);
         let mut k = Kinematics {
             depth,
             angles,
             trig,
             tool,
+            build,
+            turn,
             toolface_rate,
             velocity: depth.speed * u,
             accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
@@ -163,11 +255,14 @@ impl Trajectory {
         };
         if let Some(vib) = &self.vibration {
             let v = self.cruise_speed();
+            // With tortuosity the frame's second derivative leaves out the rates' own change
+            // along MD (the wander's curvature rate times the vibration's sub-millimetre
+            // displacement: below 1e-10 m/s²).
             let frame = HoleFrame::new(
                 angles.inclination,
                 angles.azimuth,
-                self.build,
-                self.turn,
+                build,
+                turn,
                 depth.speed,
                 depth.accel,
             );
@@ -179,6 +274,13 @@ impl Trajectory {
             k.height += d.displacement.z;
         }
         k
+    }
+
+    /// Sets the drilled path's vertical depth (integrated in a tortuous hole) and moves the
+    /// height with it (the vibration's part kept).
+    pub(super) fn set_tvd(k: &mut Kinematics, tvd: f64) {
+        k.height += k.tvd - tvd;
+        k.tvd = tvd;
     }
 
     /// `TVD(MD) = ∫₀^MD cos(I₀ + b s) ds = MD cos(I₀ + b MD/2) sinc(b MD/2)`, safe as `b → 0`.
@@ -211,13 +313,11 @@ impl Trajectory {
         let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
         // The sensors are in the (aligned) tool's axes; the misalignment's constant turn is
         // applied to the interval's means.
-        let c_nb = k.tool.trig.c_nb();
+        let tool_trig = k.tool.trig(&k.trig);
+        let c_nb = tool_trig.c_nb();
         let speed = k.depth.speed;
-        let inclination_rate = self.build * speed * k.tool.inclination_rate_factor;
-        let w_nb = k
-            .tool
-            .trig
-            .body_rate(inclination_rate, self.turn * speed, k.toolface_rate);
+        let inclination_rate = k.build * speed * k.tool.inclination_rate_factor;
+        let w_nb = tool_trig.body_rate(inclination_rate, k.turn * speed, k.toolface_rate);
         (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
     }
 }
@@ -288,4 +388,6 @@ pub(super) struct TrigMemo {
     pub(super) latitude: SinCosMemo,
     /// The aligned frame's inclination under sag.
     pub(super) tool_inclination: SinCosMemo,
+    /// The rotary drilling's stands.
+    pub(super) stands: StandMemo,
 }

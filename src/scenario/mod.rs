@@ -16,6 +16,12 @@
 //! `f^b = C_n^b(v̇ + (2ω_ie^n + ω_en^n) × v − g^n)` (paper Eq. 4 solved for the sensor outputs),
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
 //! the same rule.
+//!
+//! A field hole ([`field`], [`hole`]; docs/field.md) changes this: the tool's attitude is the
+//! hole frame turned by the misalignment and the sag (the sensors and `TruthSample::angles` are
+//! the tool's, `TruthSample::hole` the hole's), a tortuous hole's angles wander about the plan's
+//! (its height is then integrated with latitude and longitude), and rotary drilling adds the
+//! string's turn to the toolface. With every magnitude 0 the well is the ideal one bit for bit.
 
 pub mod depth;
 pub mod field;
@@ -261,6 +267,10 @@ pub struct Trajectory {
     draws: FieldDraws,
     /// `C_a^b` of the misalignment ([`hole`]), if any.
     misalignment: Option<Matrix3<f64>>,
+    /// The hole's wander about the plan, if any.
+    tortuosity: Option<hole::Tortuosity>,
+    /// Rotary drilling, if any.
+    rotation: Option<hole::Rotation>,
 }
 
 const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
@@ -303,6 +313,8 @@ impl Trajectory {
             trip: None,
             draws: FieldDraws::default(),
             misalignment: None,
+            tortuosity: None,
+            rotation: None,
         }
     }
 
@@ -310,6 +322,13 @@ impl Trajectory {
     fn redraw(&mut self) {
         self.draws = FieldDraws::draw(&self.field, self.field_seed);
         self.misalignment = self.draws.misalignment_matrix();
+        self.tortuosity = hole::Tortuosity::draw(&self.field, self.field_seed);
+        self.rotation = hole::Rotation::draw(&self.field, self.field_seed, self.profile.speed);
+    }
+
+    /// Whether stand `k` (0-based) is drilled rotating (`false` without rotary drilling).
+    pub fn stand_rotated(&self, stand: u64) -> bool {
+        self.rotation.is_some_and(|r| r.rotated(stand))
     }
 
     /// The same well in a field hole: `field`'s effects drawn from `seed` ([`field`]).
@@ -318,6 +337,7 @@ impl Trajectory {
     /// `seed`'s).
     pub fn with_field(mut self, field: FieldParams, seed: u64) -> Result<Self, ParamError> {
         field.validate()?;
+        hole::check_tortuosity(&field)?;
         if field.vibration_lateral_m_s != 0.0 || field.vibration_rest_m_s != 0.0 {
             let band = self
                 .vibration
@@ -455,10 +475,22 @@ impl Trajectory {
                 Self::position_rate(&k, &earth::Local::at(latitude, k.height))
             },
             next_stop: 1,
+            tvd: 0.0,
+            tvd_rate: {
+                let k = self.kinematics(0.0);
+                k.depth.speed * k.trig.ci
+            },
             memo: TrigMemo::default(),
         }
     }
 
+    /// The tool's angles: the aligned frame of `k` turned by `c_ab` (off the ideal hole's path).
+    #[inline(never)]
+    fn misaligned(c_ab: &Matrix3<f64>, k: &Kinematics, azimuth_hint: f64) -> SurveyAngles {
+        SurveyAngles::from_c_nb(&(c_ab * k.tool.trig(&k.trig).c_nb()), azimuth_hint)
+    }
+
+    #[inline]
     fn truth(&self, k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
         let hole = SurveyAngles::new(
             k.angles.inclination,
@@ -470,7 +502,7 @@ impl Trajectory {
             ..hole
         };
         let angles = match &self.misalignment {
-            Some(c_ab) => SurveyAngles::from_c_nb(&(c_ab * k.tool.trig.c_nb()), hole.azimuth),
+            Some(c_ab) => Self::misaligned(c_ab, k, hole.azimuth),
             None => aligned,
         };
         TruthSample {
@@ -506,6 +538,11 @@ pub struct EpochCursor {
     /// `(L̇, λ̇)` at the start of the next interval.
     rate_at_start: (f64, f64),
     next_stop: usize,
+    /// The drilled path's vertical depth and its rate at the start of the next interval: a
+    /// tortuous hole's height is integrated with latitude and longitude (the ideal one is closed
+    /// form).
+    tvd: f64,
+    tvd_rate: f64,
     #[serde(skip)]
     memo: TrigMemo,
 }
@@ -535,12 +572,19 @@ impl EpochCursor {
         let (rate0, _) = self.rate_at_start;
         let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
         let mut end = tr.kinematics_memo(t1, &mut self.memo);
+        let tortuous = tr.tortuosity.is_some();
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
         let mut vibration_mean_square = Vector3::zeros();
-        let (mut dl, mut dn) = (0.0, 0.0);
+        let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
-            let k = tr.kinematics_near(t0 + x * dt, &end);
+            let mut k = tr.kinematics_near(t0 + x * dt, &end, &mut self.memo.stands);
+            if tortuous {
+                // The node's height only sets its gravity and radii: extrapolated like its
+                // latitude; the sample's is the quadrature's.
+                Trajectory::set_tvd(&mut k, self.tvd + self.tvd_rate * x * dt);
+                dtvd += w * k.depth.speed * k.trig.ci;
+            }
             let (sin_l, cos_l) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
             let loc = earth::Local::with_trig(sin_l, cos_l, k.height);
             let (a, b) = Trajectory::position_rate(&k, &loc);
@@ -558,6 +602,11 @@ impl EpochCursor {
             // A constant turn of the body: ω_ib^b and f^b are the aligned frame's, turned.
             gyro = c_ab * gyro;
             accel = c_ab * accel;
+        }
+        if tortuous {
+            self.tvd += dtvd * dt;
+            self.tvd_rate = end.depth.speed * end.trig.ci;
+            Trajectory::set_tvd(&mut end, self.tvd);
         }
         let mut l1 = l0 + dl * dt;
         let mut n1 = n0 + dn * dt;

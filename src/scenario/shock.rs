@@ -23,6 +23,7 @@
 //! `v_p` (`v_p/R ≈ 1e-8 rad/s`) is left out.
 
 use super::field::{stream, FieldParams};
+use super::hole::StandMemo;
 use super::kinematics::Kinematics;
 use super::Trajectory;
 use crate::nav::angles::hole_frame_enu;
@@ -178,7 +179,7 @@ impl Trajectory {
                 let mid = a + (j as f64 + 0.5) * h;
                 for (x, w) in GL8_NODES.iter().zip(GL8_WEIGHTS) {
                     let t = mid + 0.5 * h * x;
-                    let k = self.kinematics_near(t, end);
+                    let k = self.kinematics_near(t, end, &mut StandMemo::default());
                     let [_, vp, ap] = shock.at(t);
                     let w_en = loc.transport_rate(&k.velocity);
                     let c_nb = k.trig.c_nb();
