@@ -78,7 +78,8 @@ def check_value(name, value, params, where):
         value = float(value)
         if not (math.isfinite(value) and lo <= value <= hi):
             raise GridError(f"{where}: `{name}` = {value!r} is out of range (accepted: {rng})")
-    elif ty == "Integer":
+    elif ty in ("Integer", "Enumeration"):
+        # An Enumeration (e.g. `scenario`) is set by its item's value, as fmi2SetInteger does.
         if isinstance(value, bool) or not isinstance(value, int):
             raise GridError(f"{where}: `{name}` = {value!r} is not an integer (accepted: {rng})")
         if not lo <= value <= hi:

@@ -2,6 +2,7 @@
 `fogmwd simulate --scenario field`: the same core code on the same draws, so bit for bit."""
 
 import json
+import sys
 
 import pytest
 
@@ -9,6 +10,8 @@ fmpy = pytest.importorskip("fmpy")
 from fmpy import read_model_description  # noqa: E402
 
 from conftest import REPO  # noqa: E402
+
+sys.path.insert(0, str(REPO))
 
 FMU = REPO / "target" / "fmu" / "FogMwd.fmu"
 DRILL = REPO / "target" / "fmu" / "DrillModel.fmu"
@@ -117,3 +120,17 @@ def test_the_drill_model_draws_the_same_depth_errors(run_fogmwd):
     # The depth errors: reference 0.35 m, scale 5.6e-4, stands 1 cm (1 sigma), so a few cm
     # to a metre, and not zero.
     assert 1e-4 < abs(field["tally.md"] - field["truth.md"]) < 2.0
+
+
+def test_campaign_grids_take_the_scenario_and_field_parameters(fmu_path):
+    import tomllib
+
+    from campaign import grid
+
+    md = read_model_description(fmu_path)
+    head = 'seeds = { first = 1, count = 2 }\n[parameters]\n'
+    parsed = grid.parse(tomllib.loads(head + 'scenario = 2\n"field.shocks.rate" = 60.0\n'), md)
+    assert parsed["parameters"] == {"scenario": 2, "field.shocks.rate": 60.0}
+    for bad, words in [('"field.shocks.rate" = -1.0', "0 to 3600"), ("scenario = 3", "0 to 2")]:
+        with pytest.raises(grid.GridError, match=words):
+            grid.parse(tomllib.loads(head + bad + "\n"), md)
