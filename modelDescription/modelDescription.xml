@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{13867f4b-7ab1-e215-56fa-1d5fb13c5549}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{4dc63b73-36fd-c657-b1cf-f91ec4478589}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FogMwd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -659,7 +659,7 @@
       <Integer min="1" max="100000000" start="1000000"/>
     </ScalarVariable>
     <!-- 145 -->
-    <ScalarVariable name="scenario" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); its draws come from sensor.seed (as fogmwd simulate --seed)">
+    <ScalarVariable name="scenario" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); FogMwd draws it from sensor.seed (as fogmwd simulate --seed), DrillModel from field.seed">
       <Enumeration declaredType="Scenario" min="0" max="2" start="0"/>
     </ScalarVariable>
     <!-- 146 -->

@@ -78,7 +78,7 @@ variables! {
     // Appended, so that the value references above stay what they were.
     // ---- the field hole (docs/field.md): the scenario and every field parameter ----
     SCENARIO = "scenario", Integer, Parameter, Fixed, "", I(0), [0.0, 2.0],
-        "The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); its draws come from field.seed";
+        "The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); FogMwd draws it from sensor.seed (as fogmwd simulate --seed), DrillModel from field.seed";
     FIELD_SEED = "field.seed", Integer, Parameter, Fixed, "", I(1), [0.0, 2147483647.0],
         "Seed of the field effects' draws (FogMwd's built-in trajectory draws them from its sensor.seed)";
     FIELD_DEPTH_SCALE = field F::DEPTH_SCALE, Parameter, Fixed;

@@ -226,7 +226,7 @@ variables! {
         "The most sensor samples one fmi2DoStep may integrate (default 1e6: 10000 s at 100 Hz, about 2 s of work); a longer step is refused with fmi2Error before anything is done";
     // ---- the field hole (docs/field.md): the scenario and every field parameter ----
     SCENARIO = "scenario", Integer, Parameter, Fixed, "", I(0), [0.0, 2.0],
-        "The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); its draws come from sensor.seed (as fogmwd simulate --seed)";
+        "The hole: an item of the Scenario type (Ideal, Field = the preset of fogmwd --scenario field, Custom = the field.* values); FogMwd draws it from sensor.seed (as fogmwd simulate --seed), DrillModel from field.seed";
     FIELD_DEPTH_SCALE = field F::DEPTH_SCALE, Parameter, Fixed;
     FIELD_DEPTH_STRETCH = field F::DEPTH_STRETCH, Parameter, Fixed;
     FIELD_DEPTH_REFERENCE = field F::DEPTH_REFERENCE, Parameter, Fixed;

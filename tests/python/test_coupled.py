@@ -141,10 +141,12 @@ def test_every_parameter_both_fmus_have_is_the_same_row_in_both(fmus):
     drill, fog = ({v.name: v for v in read_model_description(p).modelVariables
                    if v.causality == "parameter"} for p in fmus)
     shared = sorted(set(drill) & set(fog))
+    field = [n for n in fog if n.startswith("field.")]
+    assert len(field) == 19
     assert shared == sorted(["sampleRate", "initial.latitude", "initial.longitude",
                              "initial.height", "initial.inclination", "initial.azimuth",
                              "initial.toolface", "initial.md", "plan.standLength",
-                             "plan.duration"])
+                             "plan.duration", "scenario"] + field)
     for name in shared:
         a, b = drill[name], fog[name]
         assert (a.type, a.unit, a.min, a.max, a.start, a.description) == (
