@@ -20,6 +20,7 @@ use crate::nav::NavState;
 use crate::scenario::field::FieldParams;
 use crate::scenario::Trajectory;
 use crate::sensor::ImuSample;
+use crate::units;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// The field states' priors and the robust aiding's levels, from the run's declared field
@@ -150,6 +151,29 @@ impl super::FilterTuning {
         }
         if field.stand_tally_sigma_m > 0.0 {
             self.pipe_tally_sigma_m = field.stand_tally_sigma_m;
+        }
+        // FOG g-sensitivity: a gyro bias `G f^b` the constant-bias states take up. With f^b = g u
+        // (|u| = 1) axis i's variance is g²(G1² uᵢ² + G4² (1 − uᵢ²)), (G1² + 2 G4²) g²/3 on average
+        // over the axes; (1 − κ) of it is left by the DSP's compensation. It follows the tool's
+        // attitude: as the hole turns by Δθ over the run the bias moves by about σ·Δθ, allowed as
+        // a random walk spread over the run.
+        let (g1, g4) = (
+            field.gyro_g_sensitivity_deg_per_h_per_g,
+            field.gyro_g_quadrature_deg_per_h_per_g,
+        );
+        let g_sensitivity = units::deg_h_to_rad_s(
+            (1.0 - field.gyro_g_compensation) * ((g1 * g1 + 2.0 * g4 * g4) / 3.0).sqrt(),
+        );
+        if g_sensitivity > 0.0 {
+            self.initial.gyro_bias_rad_s = self.initial.gyro_bias_rad_s.hypot(g_sensitivity);
+            let p = trajectory.params();
+            let run_s = trajectory.len() as f64 * trajectory.dt();
+            let drilled_m = p.pipe_length_m * trajectory.connections().len().max(1) as f64;
+            let turn_rad = (p.build_rate_deg_per_30m.hypot(p.turn_rate_deg_per_30m) / 30.0
+                * drilled_m)
+                .to_radians();
+            let walk = g_sensitivity * turn_rad / run_s.sqrt();
+            self.process.gyro_bias_rw = self.process.gyro_bias_rw.hypot(walk);
         }
         self.field = Some(FieldTuning::for_field(field, trajectory));
         self
