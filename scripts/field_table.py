@@ -45,7 +45,8 @@ def field_args(effect: str | None) -> list[str]:
 
 
 def section_degradation(run: Runner, runs: int, runs_alone: int) -> tuple[list[str], dict]:
-    seeds = f"Seeds 1–{runs}" + (f" (each effect alone: seeds 1–{runs_alone})" if runs_alone != runs else "")
+    seeds = f"Seeds 1–{runs}" + (f" for the ideal hole and the preset with the states on; seeds 1–{runs_alone} for the other rows"
+                                 if runs_alone != runs else "")
     lines = [
         "## Degradation: each effect alone and all together",
         "",
@@ -54,20 +55,21 @@ def section_degradation(run: Runner, runs: int, runs_alone: int) -> tuple[list[s
         "estimator's field states and robust aiding (docs/field.md, \"The estimator under field",
         "effects\"); *off*: today's ideal-hole filter on the same runs.",
         "",
-        "| effect | field states | " + " | ".join(f"{m} {c}" for m in METHODS for _, c in COLUMNS) + " |",
-        "|---|---|" + "---|" * (len(METHODS) * len(COLUMNS)),
+        "| effect | field states | seeds | " + " | ".join(f"{m} {c}" for m in METHODS for _, c in COLUMNS) + " |",
+        "|---|---|---|" + "---|" * (len(METHODS) * len(COLUMNS)),
     ]
     stamps, results = [], {}
     cases = [(None, "off")] + [(e, s) for e in EFFECTS + ("all",) for s in ("on", "off")]
     for effect, states in cases:
-        n = runs if effect in (None, "all") else runs_alone
+        # The headline rows (the ideal hole, the preset with the states on) get every seed.
+        n = runs if effect is None or (effect == "all" and states == "on") else runs_alone
         data, stamp = run("simulate", "--runs", n, "--seed", 1, "--method", "m3,m4", "--smooth",
                           *field_args(effect), "--field-states", states, "--json")
         stamps.append(stamp)
         results[(effect, states)] = data["methods"]
         m = data["methods"]
         label = "none (ideal hole)" if effect is None else ("all (the field preset)" if effect == "all" else effect)
-        lines.append(f"| {label} | {states} | " + " | ".join(cell(m[name], key) for name in METHODS for key, _ in COLUMNS)
+        lines.append(f"| {label} | {states} | 1–{n} | " + " | ".join(cell(m[name], key) for name in METHODS for key, _ in COLUMNS)
                      + " |")
     alone = [(e, results[(e, "on")]["M4+smoother"]["horizontal_m"]) for e in EFFECTS]
     worst = max(alone, key=lambda x: x[1])
@@ -82,7 +84,7 @@ def section_degradation(run: Runner, runs: int, runs_alone: int) -> tuple[list[s
     return lines, results
 
 
-def section_consistency(run: Runner, runs: int) -> list[str]:
+def section_consistency(run: Runner, runs: int, runs_off: int) -> list[str]:
     lines = [
         "## Consistency under the field preset",
         "",
@@ -90,19 +92,19 @@ def section_consistency(run: Runner, runs: int) -> list[str]:
         "each pipe's tally error (`--consistency`). Average station NEES over the seeds (3 degrees of",
         "freedom each) against its 95 % χ² interval: the range over the stations and how many lie inside.",
         "",
-        "| field states | method | interval | position NEES | attitude NEES |",
-        "|---|---|---|---|---|",
+        "| field states | seeds | method | interval | position NEES | attitude NEES |",
+        "|---|---|---|---|---|---|",
     ]
     stamps = []
-    for states in ("on", "off"):
-        data, stamp = run("simulate", "--runs", runs, "--seed", 1, "--method", "m3,m4", "--smooth",
+    for states, n in (("on", runs), ("off", runs_off)):
+        data, stamp = run("simulate", "--runs", n, "--seed", 1, "--method", "m3,m4", "--smooth",
                           "--scenario", "field", "--field-states", states, "--consistency", "--json")
         stamps.append(stamp)
         for name in ("M3", "M4", "M4+smoother"):
             r = data["methods"][name]
             s = r["station_nees"][0]
             pos, att = nees_summary(r)
-            lines.append(f"| {states} | {name} | [{s['lower']:.2f}, {s['upper']:.2f}] | {pos} | {att} |")
+            lines.append(f"| {states} | 1–{n} | {name} | [{s['lower']:.2f}, {s['upper']:.2f}] | {pos} | {att} |")
     lines += ["", "Commands: " + "; ".join(map(str, stamps)) + ".", ""]
     return lines
 
@@ -150,7 +152,8 @@ def section_iscwsa(run: Runner) -> list[str]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", type=int, default=100, help="seeds per row (default 100)")
-    ap.add_argument("--runs-alone", type=int, help="seeds per row of an effect alone (default: --runs)")
+    ap.add_argument("--runs-alone", type=int,
+                    help="seeds per row other than the ideal hole and the preset with the states on (default: --runs)")
     ap.add_argument("--out", type=pathlib.Path, default=REPO / "docs" / "field-results.md")
     ap.add_argument("--quick", action="store_true", help="a smoke run: 2 seeds on the first two stands (710 s)")
     ap.add_argument("--fogmwd", type=pathlib.Path, default=REPO / "target" / "release" / "fogmwd")
@@ -167,7 +170,7 @@ def main() -> None:
     started, load_before, stamp = time.monotonic(), load_after(), commit()
     print(f"field_table: {runs} seeds per row at {stamp}", file=sys.stderr)
     body, _ = section_degradation(run, runs, runs_alone)
-    body += section_consistency(run, runs)
+    body += section_consistency(run, runs, runs_alone)
     body += section_iscwsa(run)
     total = time.monotonic() - started
     head = [

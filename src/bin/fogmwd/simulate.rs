@@ -4,7 +4,7 @@
 
 use crate::plot::{self, Figure, Series};
 use crate::sensor_args::{self, Noise, SensorArgs};
-use crate::well_args::{flag_error, WellArgs};
+use crate::well_args::{flag_error, FieldStatesArgs, WellArgs};
 use fogmwd::evaluate::{MaxErrors, NavError};
 use fogmwd::montecarlo::{maxima_percentile, monte_carlo, smoothed_runs, station_nees, RunOptions};
 use fogmwd::scenario::Trajectory;
@@ -43,11 +43,8 @@ pub struct SimulateArgs {
     /// tuning for a vibrating tool (5 mm/s, 1 mm/s)
     #[arg(long)]
     pub tune_to_tool: bool,
-    /// The filter's field states (tool-to-hole misalignment, depth scale) and robust aiding
-    /// (NHC/ZUPT on the epoch's mean velocity, shock gate): on | off; default on in a field
-    /// scenario, off in the ideal hole
-    #[arg(long, value_name = "on|off")]
-    pub field_states: Option<String>,
+    #[command(flatten)]
+    pub field_states: FieldStatesArgs,
     /// Print one JSON object instead of the tables
     #[arg(long)]
     pub json: bool,
@@ -101,22 +98,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let source = args.sensor.source()?;
     // The filter assumes the noise it is fed: the prototype's, or the recording's own.
     let tuning = sensor_args::tuning(&source, &trajectory, args.tune_to_tool)?;
-    let field = *trajectory.field().0;
-    let field_states = match args.field_states.as_deref() {
-        None => !field.is_ideal(),
-        Some("on") => true,
-        Some("off") => false,
-        Some(other) => {
-            return Err(format!(
-                "field_states `{other}`: expected on or off [flag --field-states]"
-            ))
-        }
-    };
-    let tuning = if field_states {
-        tuning.with_field_states(&field, &trajectory)
-    } else {
-        tuning
-    };
+    let tuning = args.field_states.apply(tuning, &trajectory)?;
     if args.consistency && !matches!(args.sensor.noise, Noise::Synthetic) {
         return Err("--consistency needs --noise synthetic (it draws the sensor's biases)".into());
     }

@@ -6,7 +6,7 @@
 
 use crate::plot::{self, Figure, Series};
 use crate::sensor_args::{self, SensorArgs};
-use crate::well_args::{flag_error, WellArgs};
+use crate::well_args::{flag_error, FieldStatesArgs, WellArgs};
 use fogmwd::error::check_positive;
 use fogmwd::listing::{covariance_nev, station_listing, ListedStation, StationEstimate};
 use fogmwd::simulation::{run_method_smoothed_on, Perturbations, StationCheck};
@@ -29,6 +29,8 @@ pub struct SurveyArgs {
     /// --tune-to-tool`)
     #[arg(long)]
     pub tune_to_tool: bool,
+    #[command(flatten)]
+    pub field_states: FieldStatesArgs,
     /// List the filter's real-time survey instead of the smoothed (definitive) one
     #[arg(long)]
     pub real_time: bool,
@@ -75,6 +77,7 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
     let trajectory = args.well.trajectory(args.seed)?;
     let source = args.sensor.source()?;
     let tuning = sensor_args::tuning(&source, &trajectory, args.tune_to_tool)?;
+    let tuning = args.field_states.apply(tuning, &trajectory)?;
     let rate = trajectory.params().sample_rate_hz;
     let mut sensor = args.sensor.sensor(&source, rate, args.seed)?;
     eprintln!(

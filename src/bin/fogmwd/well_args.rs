@@ -167,6 +167,42 @@ impl WellArgs {
     }
 }
 
+/// The filter's answer to a field hole, for the commands that run the filter on a generated well.
+#[derive(clap::Args, Debug, Clone)]
+pub struct FieldStatesArgs {
+    /// The filter's field states (tool-to-hole misalignment, depth scale) and robust aiding
+    /// (NHC/ZUPT on the epoch's mean velocity, shock gate, g-sensitivity in the gyro-bias prior):
+    /// on | off; default on in a field scenario, off in the ideal hole
+    #[arg(long, value_name = "on|off")]
+    pub field_states: Option<String>,
+}
+
+impl FieldStatesArgs {
+    /// `tuning` with the field states of the trajectory's field hole, if they are on.
+    pub fn apply(
+        &self,
+        tuning: fogmwd::survey::FilterTuning,
+        trajectory: &Trajectory,
+    ) -> Result<fogmwd::survey::FilterTuning, String> {
+        let field = *trajectory.field().0;
+        let on = match self.field_states.as_deref() {
+            None => !field.is_ideal(),
+            Some("on") => true,
+            Some("off") => false,
+            Some(other) => {
+                return Err(format!(
+                    "invalid field_states: {other} (accepted: on or off) [flag --field-states]"
+                ))
+            }
+        };
+        Ok(if on {
+            tuning.with_field_states(&field, trajectory)
+        } else {
+            tuning
+        })
+    }
+}
+
 /// Turns a core parameter error into a message that names the CLI flag too.
 pub fn flag_error(e: fogmwd::ParamError) -> String {
     format!("{e} [flag --{}]", e.name.replace('_', "-"))
