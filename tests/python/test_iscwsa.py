@@ -4,7 +4,8 @@ transform as an independent check of the listing's HLA covariances.
 
 The ISCWSA model describes a stationary gyrocompassing tool surveyed station by station; FogMwd
 surveys continuously with drilling-feature aiding, so its 1σ should be well inside ISCWSA's (docs/
-discussion.md says which terms each carries). These tests run the ideal hole of the standard well.
+discussion.md says which terms each carries). These tests run the standard well in the ideal hole
+and in the field hole (docs/field.md).
 """
 
 import json
@@ -22,7 +23,9 @@ def listing(run_fogmwd, tmp_path_factory):
     """`fogmwd survey --method m4 --seed 1 --json` (the definitive, smoothed listing) and the
     real-time M3 listing of the same well."""
     out = {}
-    for name, args in {"m4": ("--method", "m4"), "m3": ("--method", "m3", "--real-time")}.items():
+    for name, args in {"m4": ("--method", "m4"), "m3": ("--method", "m3", "--real-time"),
+                       "m4-field": ("--method", "m4", "--scenario", "field"),
+                       "m3-field": ("--method", "m3", "--real-time", "--scenario", "field")}.items():
         path = tmp_path_factory.mktemp("iscwsa") / f"{name}.json"
         run_fogmwd("survey", *args, "--seed", 1, "--json", path)
         out[name] = json.loads(path.read_text())
@@ -64,10 +67,12 @@ def test_the_reference_model_is_set_up_for_this_well(listing):
     assert 0.3 < h < 0.7 and 0.25 < a < 0.55, (h, a)
 
 
-@pytest.mark.parametrize("name", ["m4", "m3"])
+@pytest.mark.parametrize("name", ["m4", "m3", "m4-field", "m3-field"])
 def test_listing_1sigma_at_td_inside_the_industry_model(listing, name):
     """The aided continuous survey beats the stationary gyro model: lateral 1σ at TD at most
-    half of GYRO-MWD's, high-side and along-hole no larger than it."""
+    half of GYRO-MWD's, high-side and along-hole no larger than it; in the ideal hole and in the
+    field hole (`--scenario field`, the filter's field states on), whose 1σ carries the depth,
+    misalignment and g-sensitivity terms."""
     doc = listing[name]
     md, inc, azi = stations_with_tie_in(doc)
     reference = sigma(iscwsa(md, inc, azi).cov_hla[-1])
