@@ -209,7 +209,7 @@ impl Model {
                 Some(path) => format!("sensor.noiseFile {}: {e}", path.display()),
                 None => e,
             })?;
-        let tuning = FilterTuning {
+        let mut tuning = FilterTuning {
             filter_rate_hz: v.r(vr::FILTER_RATE),
             zupt_sigma_m_s: v.r(vr::FILTER_ZUPT_SIGMA),
             nhc_sigma_m_s: v.r(vr::FILTER_NHC_SIGMA),
@@ -251,6 +251,10 @@ impl Model {
             let initial = initial_state(&trajectory.initial());
             let cursor = trajectory.cursor();
             let (field, seed) = trajectory.field();
+            // A field hole gets the filter's field states, as `fogmwd simulate --scenario field`.
+            if !field.is_ideal() {
+                tuning = tuning.with_field_states(field, &trajectory);
+            }
             (
                 Source::BuiltIn {
                     tally: PipeTally::for_trajectory(&trajectory, tie_in_md),

@@ -23,6 +23,7 @@
 //! (its height is then integrated with latitude and longitude), and rotary drilling adds the
 //! string's turn to the toolface. With every magnitude 0 the well is the ideal one bit for bit.
 
+mod cursor;
 pub mod depth;
 pub mod field;
 #[cfg(test)]
@@ -40,9 +41,10 @@ pub mod turntable;
 pub mod vibration;
 
 use crate::error::{check_range, ParamError};
-use crate::nav::angles::{sin_cos_near, wrap_2pi, wrap_pi, SurveyAngles};
+use crate::nav::angles::{wrap_2pi, wrap_pi, SurveyAngles};
 use crate::nav::earth::{self, Position};
 use crate::sensor::ImuSample;
+pub use cursor::{EpochCursor, Epochs};
 use field::FieldParams;
 pub use hole::FieldDraws;
 use kinematics::{Kinematics, TrigMemo};
@@ -273,8 +275,8 @@ pub struct Trajectory {
     rotation: Option<hole::Rotation>,
 }
 
-const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
-const GAUSS_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
+pub(super) const GAUSS_NODES: [f64; 3] = [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7];
+pub(super) const GAUSS_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
 
 impl Trajectory {
     pub fn new(params: TrajectoryParams) -> Result<Self, ParamError> {
@@ -519,145 +521,5 @@ impl Trajectory {
             moving: self.is_moving(&k.depth),
             connection,
         }
-    }
-}
-
-/// Iterator over a [`Trajectory`]'s epochs; carries latitude and longitude between samples.
-pub struct Epochs<'a> {
-    trajectory: &'a Trajectory,
-    cursor: EpochCursor,
-}
-
-/// Where an iteration over a trajectory's epochs stands: the next sample index and the latitude
-/// and longitude integrated so far. [`EpochCursor::next_epoch`] is the iterator's step.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct EpochCursor {
-    k: usize,
-    latitude: f64,
-    longitude: f64,
-    /// `(L̇, λ̇)` at the start of the next interval.
-    rate_at_start: (f64, f64),
-    next_stop: usize,
-    /// The drilled path's vertical depth and its rate at the start of the next interval: a
-    /// tortuous hole's height is integrated with latitude and longitude (the ideal one is closed
-    /// form).
-    tvd: f64,
-    tvd_rate: f64,
-    #[serde(skip)]
-    memo: TrigMemo,
-}
-
-impl EpochCursor {
-    /// Samples produced so far.
-    pub fn samples_done(&self) -> usize {
-        self.k
-    }
-
-    /// The next epoch of `tr` (the trajectory this cursor was made by), or `None` at the end.
-    pub fn next_epoch(&mut self, tr: &Trajectory) -> Option<Epoch> {
-        if self.k >= tr.samples {
-            return None;
-        }
-        let dt = tr.dt;
-        let t0 = self.k as f64 * dt;
-        self.k += 1;
-        let t1 = self.k as f64 * dt;
-
-        // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
-        // order in time); within one interval the radii's dependence on latitude is held at the
-        // start value's neighbourhood (it changes the increment by ~1e-20 rad). The nodes take
-        // their sines and cosines from the interval's end (the angles) and start (the latitude)
-        // by short series: one set of trigonometry per sample instead of four.
-        let (l0, n0) = (self.latitude, self.longitude);
-        let (rate0, _) = self.rate_at_start;
-        let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
-        let mut end = tr.kinematics_memo(t1, &mut self.memo);
-        let tortuous = tr.tortuosity.is_some();
-        let mut gyro = Vector3::zeros();
-        let mut accel = Vector3::zeros();
-        let mut vibration_mean_square = Vector3::zeros();
-        let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
-        for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
-            let mut k = tr.kinematics_near(t0 + x * dt, &end, &mut self.memo.stands);
-            if tortuous {
-                // The node's height only sets its gravity and radii: extrapolated like its
-                // latitude; the sample's is the quadrature's.
-                Trajectory::set_tvd(&mut k, self.tvd + self.tvd_rate * x * dt);
-                dtvd += w * k.depth.speed * k.trig.ci;
-            }
-            let (sin_l, cos_l) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
-            let loc = earth::Local::with_trig(sin_l, cos_l, k.height);
-            let (a, b) = Trajectory::position_rate(&k, &loc);
-            dl += w * a;
-            dn += w * b;
-            let (g, f) = tr.sensors(&k, &loc);
-            gyro += w * g;
-            accel += w * f;
-            if tr.vibration.is_some() {
-                let a_b = k.trig.c_nb() * k.vibration_accel;
-                vibration_mean_square += w * a_b.component_mul(&a_b);
-            }
-        }
-        if let Some(c_ab) = &tr.misalignment {
-            // A constant turn of the body: ω_ib^b and f^b are the aligned frame's, turned.
-            gyro = c_ab * gyro;
-            accel = c_ab * accel;
-        }
-        if tortuous {
-            self.tvd += dtvd * dt;
-            self.tvd_rate = end.depth.speed * end.trig.ci;
-            Trajectory::set_tvd(&mut end, self.tvd);
-        }
-        let mut l1 = l0 + dl * dt;
-        let mut n1 = n0 + dn * dt;
-        let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
-        let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
-        self.rate_at_start = Trajectory::position_rate(&end, &loc1);
-        // Shocks (none in the ideal hole): their part of the sensors apart from the 3-point
-        // rule, their motion in closed form on top of the smooth path's ([`shock`]).
-        if shock::any(&tr.field) {
-            let loc0 = earth::Local::with_trig(sin_l0, cos_l0, end.height);
-            if let Some(s) = tr.shock_step(t0, t1, &end, &loc0) {
-                accel += s.accel_mean;
-                vibration_mean_square += s.mean_square;
-                let step = loc1.position_rate(&s.displacement_step);
-                l1 += step.x;
-                n1 += step.y;
-                end.velocity += s.velocity_end;
-                end.height += s.displacement_end.z;
-            }
-        }
-
-        let mut connection = false;
-        let (stop_start, _) = tr.stop_window(self.next_stop);
-        if stop_start <= t1 {
-            connection = true;
-            self.next_stop += 1;
-        }
-        self.latitude = l1;
-        self.longitude = n1;
-        Some(Epoch {
-            truth: tr.truth(&end, t1, l1, n1, connection),
-            imu: ImuSample {
-                time: t1,
-                dt,
-                gyro,
-                accel,
-            },
-            vibration_mean_square,
-        })
-    }
-}
-
-impl Iterator for Epochs<'_> {
-    type Item = Epoch;
-
-    fn next(&mut self) -> Option<Epoch> {
-        self.cursor.next_epoch(self.trajectory)
-    }
-
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        let left = self.trajectory.samples - self.cursor.k;
-        (left, Some(left))
     }
 }

@@ -98,7 +98,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let source = args.sensor.source()?;
     // The filter assumes the noise it is fed: the prototype's, or the recording's own.
     let tuning = sensor_args::tuning(&source, &trajectory, args.tune_to_tool)?;
-    let tuning = args.field_states.apply(tuning, &trajectory)?;
+    let tuning = args.field_states.apply(tuning, &trajectory, &args.well)?;
     if args.consistency && !matches!(args.sensor.noise, Noise::Synthetic) {
         return Err("--consistency needs --noise synthetic (it draws the sensor's biases)".into());
     }

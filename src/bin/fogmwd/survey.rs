@@ -77,7 +77,7 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
     let trajectory = args.well.trajectory(args.seed)?;
     let source = args.sensor.source()?;
     let tuning = sensor_args::tuning(&source, &trajectory, args.tune_to_tool)?;
-    let tuning = args.field_states.apply(tuning, &trajectory)?;
+    let tuning = args.field_states.apply(tuning, &trajectory, &args.well)?;
     let rate = trajectory.params().sample_rate_hz;
     let mut sensor = args.sensor.sensor(&source, rate, args.seed)?;
     eprintln!(

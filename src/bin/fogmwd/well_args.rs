@@ -178,15 +178,18 @@ pub struct FieldStatesArgs {
 }
 
 impl FieldStatesArgs {
-    /// `tuning` with the field states of the trajectory's field hole, if they are on.
+    /// `tuning` with the field states of the trajectory's field hole, if they are on (by
+    /// default under `--scenario field`; the `--vibration-*` flags alone do not make a field
+    /// hole of the ideal one).
     pub fn apply(
         &self,
         tuning: fogmwd::survey::FilterTuning,
         trajectory: &Trajectory,
+        well: &WellArgs,
     ) -> Result<fogmwd::survey::FilterTuning, String> {
         let field = *trajectory.field().0;
         let on = match self.field_states.as_deref() {
-            None => !field.is_ideal(),
+            None => well.scenario.parse::<Scenario>().map_err(flag_error)? == Scenario::Field,
             Some("on") => true,
             Some("off") => false,
             Some(other) => {

@@ -1,0 +1,150 @@
+//! The iteration over a [`Trajectory`]'s epochs: the cursor that carries latitude, longitude
+//! (and a tortuous hole's height) from sample to sample, and the per-interval quadrature of the
+//! sensors (the module docs of [`super`]).
+
+use super::kinematics::TrigMemo;
+use super::{shock, Epoch, Trajectory, GAUSS_NODES, GAUSS_WEIGHTS};
+use crate::nav::angles::sin_cos_near;
+use crate::nav::earth;
+use crate::sensor::ImuSample;
+use nalgebra::Vector3;
+
+/// Iterator over a [`Trajectory`]'s epochs; carries latitude and longitude between samples.
+pub struct Epochs<'a> {
+    pub(super) trajectory: &'a Trajectory,
+    pub(super) cursor: EpochCursor,
+}
+
+/// Where an iteration over a trajectory's epochs stands: the next sample index and the latitude
+/// and longitude integrated so far. [`EpochCursor::next_epoch`] is the iterator's step.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EpochCursor {
+    pub(super) k: usize,
+    pub(super) latitude: f64,
+    pub(super) longitude: f64,
+    /// `(L̇, λ̇)` at the start of the next interval.
+    pub(super) rate_at_start: (f64, f64),
+    pub(super) next_stop: usize,
+    /// The drilled path's vertical depth and its rate at the start of the next interval: a
+    /// tortuous hole's height is integrated with latitude and longitude (the ideal one is closed
+    /// form).
+    pub(super) tvd: f64,
+    pub(super) tvd_rate: f64,
+    #[serde(skip)]
+    pub(super) memo: TrigMemo,
+}
+
+impl EpochCursor {
+    /// Samples produced so far.
+    pub fn samples_done(&self) -> usize {
+        self.k
+    }
+
+    /// The next epoch of `tr` (the trajectory this cursor was made by), or `None` at the end.
+    pub fn next_epoch(&mut self, tr: &Trajectory) -> Option<Epoch> {
+        if self.k >= tr.samples {
+            return None;
+        }
+        let dt = tr.dt;
+        let t0 = self.k as f64 * dt;
+        self.k += 1;
+        let t1 = self.k as f64 * dt;
+
+        // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
+        // order in time); within one interval the radii's dependence on latitude is held at the
+        // start value's neighbourhood (it changes the increment by ~1e-20 rad). The nodes take
+        // their sines and cosines from the interval's end (the angles) and start (the latitude)
+        // by short series: one set of trigonometry per sample instead of four.
+        let (l0, n0) = (self.latitude, self.longitude);
+        let (rate0, _) = self.rate_at_start;
+        let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
+        let mut end = tr.kinematics_memo(t1, &mut self.memo);
+        let tortuous = tr.tortuosity.is_some();
+        let mut gyro = Vector3::zeros();
+        let mut accel = Vector3::zeros();
+        let mut vibration_mean_square = Vector3::zeros();
+        let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
+        for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
+            let mut k = tr.kinematics_near(t0 + x * dt, &end, &mut self.memo.stands);
+            if tortuous {
+                // The node's height only sets its gravity and radii: extrapolated like its
+                // latitude; the sample's is the quadrature's.
+                Trajectory::set_tvd(&mut k, self.tvd + self.tvd_rate * x * dt);
+                dtvd += w * k.depth.speed * k.trig.ci;
+            }
+            let (sin_l, cos_l) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
+            let loc = earth::Local::with_trig(sin_l, cos_l, k.height);
+            let (a, b) = Trajectory::position_rate(&k, &loc);
+            dl += w * a;
+            dn += w * b;
+            let (g, f) = tr.sensors(&k, &loc);
+            gyro += w * g;
+            accel += w * f;
+            if tr.vibration.is_some() {
+                let a_b = k.trig.c_nb() * k.vibration_accel;
+                vibration_mean_square += w * a_b.component_mul(&a_b);
+            }
+        }
+        if let Some(c_ab) = &tr.misalignment {
+            // A constant turn of the body: ω_ib^b and f^b are the aligned frame's, turned.
+            gyro = c_ab * gyro;
+            accel = c_ab * accel;
+        }
+        if tortuous {
+            self.tvd += dtvd * dt;
+            self.tvd_rate = end.depth.speed * end.trig.ci;
+            Trajectory::set_tvd(&mut end, self.tvd);
+        }
+        let mut l1 = l0 + dl * dt;
+        let mut n1 = n0 + dn * dt;
+        let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
+        let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
+        self.rate_at_start = Trajectory::position_rate(&end, &loc1);
+        // Shocks (none in the ideal hole): their part of the sensors apart from the 3-point
+        // rule, their motion in closed form on top of the smooth path's ([`shock`]).
+        if shock::any(&tr.field) {
+            let loc0 = earth::Local::with_trig(sin_l0, cos_l0, end.height);
+            if let Some(s) = tr.shock_step(t0, t1, &end, &loc0) {
+                accel += s.accel_mean;
+                vibration_mean_square += s.mean_square;
+                let step = loc1.position_rate(&s.displacement_step);
+                l1 += step.x;
+                n1 += step.y;
+                end.velocity += s.velocity_end;
+                end.height += s.displacement_end.z;
+            }
+        }
+
+        let mut connection = false;
+        let (stop_start, _) = tr.stop_window(self.next_stop);
+        if stop_start <= t1 {
+            connection = true;
+            self.next_stop += 1;
+        }
+        self.latitude = l1;
+        self.longitude = n1;
+        Some(Epoch {
+            truth: tr.truth(&end, t1, l1, n1, connection),
+            imu: ImuSample {
+                time: t1,
+                dt,
+                gyro,
+                accel,
+            },
+            vibration_mean_square,
+        })
+    }
+}
+
+impl Iterator for Epochs<'_> {
+    type Item = Epoch;
+
+    fn next(&mut self) -> Option<Epoch> {
+        self.cursor.next_epoch(self.trajectory)
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = self.trajectory.samples - self.cursor.k;
+        (left, Some(left))
+    }
+}
