@@ -128,8 +128,11 @@ def section_iscwsa(run: Runner) -> list[str]:
     with tempfile.TemporaryDirectory() as tmp:
         for hole, fargs in (("ideal", field_args(None)), ("field preset", field_args("all"))):
             for name, margs in (("M4 definitive", ["--method", "m4"]), ("M3 real-time", ["--method", "m3", "--real-time"])):
-                path = pathlib.Path(tmp) / "listing.json"
-                _, stamp = run("survey", *margs, "--seed", 1, *fargs, "--json", path, json_out=False)
+                # Relative to the repository root (the runner's working directory), so the stamp
+                # names no path outside it.
+                rel = "target/field-listing.json"
+                path = REPO / rel
+                _, stamp = run("survey", *margs, "--seed", 1, *fargs, "--json", rel, json_out=False)
                 stamps.append(stamp)
                 doc = json.loads(path.read_text())
                 st = [s["station"] for s in doc["stations"]]
