@@ -30,6 +30,15 @@ def run_fogmwd(fogmwd_bin):
     return run
 
 
+@pytest.fixture(scope="session")
+def fmu_path(run_fogmwd):
+    """The packed FogMwd FMU, packed from the built library if it is not there yet."""
+    fmu = REPO / "target" / "fmu" / "FogMwd.fmu"
+    if not fmu.exists():
+        run_fogmwd("fmu", "--no-build")
+    return str(fmu)
+
+
 @pytest.fixture(autouse=True)
 def _start_in_the_repository():
     """Every test starts in the repository. fmpy's FMU loader changes into the library's folder

@@ -37,13 +37,6 @@ def campaign(*args, timeout=3600):
 
 
 @pytest.fixture(scope="module")
-def fmu_path(run_fogmwd):
-    if not FMU.exists():
-        run_fogmwd("fmu", "--no-build")
-    return str(FMU)
-
-
-@pytest.fixture(scope="module")
 def model_description(fmu_path):
     from fmpy import read_model_description
 

@@ -32,7 +32,6 @@ from fmpy.validation import validate_fmu  # noqa: E402
 
 from conftest import REPO  # noqa: E402
 
-FMU = REPO / "target" / "fmu" / "FogMwd.fmu"
 
 # `simulate --json` keys → FMU running-maximum variables.
 MAXIMA = {
@@ -45,13 +44,6 @@ MAXIMA = {
     "horizontal_m": "horizontal",
     "velocity_m_s": "velocity",
 }
-
-
-@pytest.fixture(scope="module")
-def fmu_path(run_fogmwd):
-    if not FMU.exists():
-        run_fogmwd("fmu", "--no-build")
-    return str(FMU)
 
 
 @pytest.fixture(scope="module")

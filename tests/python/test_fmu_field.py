@@ -13,7 +13,6 @@ from conftest import REPO  # noqa: E402
 
 sys.path.insert(0, str(REPO))
 
-FMU = REPO / "target" / "fmu" / "FogMwd.fmu"
 DRILL = REPO / "target" / "fmu" / "DrillModel.fmu"
 MAXIMA = {
     "inclination_deg": "inclination",
@@ -27,13 +26,6 @@ MAXIMA = {
 }
 NAMES = [f"maxError.{v}" for v in MAXIMA.values()]
 DURATION = 700.0
-
-
-@pytest.fixture(scope="module")
-def fmu_path(run_fogmwd):
-    if not FMU.exists():
-        run_fogmwd("fmu", "--no-build")
-    return str(FMU)
 
 
 def run(fmu_path, **start):

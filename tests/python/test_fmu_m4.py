@@ -6,9 +6,6 @@ import pytest
 
 fmpy = pytest.importorskip("fmpy")
 
-from conftest import REPO  # noqa: E402
-
-FMU = REPO / "target" / "fmu" / "FogMwd.fmu"
 KEYS = {
     "horizontal_m": "horizontal",
     "vertical_m": "vertical",
@@ -17,14 +14,12 @@ KEYS = {
 }
 
 
-def test_builtin_m4_maxima_equal_the_cli(run_fogmwd):
-    if not FMU.exists():
-        run_fogmwd("fmu", "--no-build")
+def test_builtin_m4_maxima_equal_the_cli(run_fogmwd, fmu_path):
     native = json.loads(
         run_fogmwd("simulate", "--method", "m4", "--json", "--seed", "3", "--duration-s", 800).stdout
     )["methods"]["M4"]
     result = fmpy.simulate_fmu(
-        str(FMU),
+        fmu_path,
         stop_time=800.0,
         step_size=1.0,
         output_interval=1.0,
