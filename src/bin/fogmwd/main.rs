@@ -4,6 +4,7 @@ mod allan;
 mod can;
 mod fmu;
 mod frames;
+mod listing_args;
 mod noise;
 mod other_listing;
 mod plot;

@@ -2,6 +2,7 @@
 //! listing — definitive (smoothed) or real-time — as table, CSV, JSON, LAS 2.0 and plots, with
 //! the clock alignment and the QC report (src/recorded, docs/process.md).
 
+use crate::listing_args::ListingArgs;
 use crate::other_listing::{angles_of, read_listing, tie_in_stations};
 use crate::plot::{self, Figure, Series};
 use crate::well_args::flag_error;
@@ -32,16 +33,9 @@ pub struct ProcessArgs {
     /// Per-stand pipe tally (CSV: stand,length_m): connection depths from it instead of the log
     #[arg(long)]
     pub tally: Option<PathBuf>,
-    /// Method: m1, m2, m3 or m4
-    #[arg(long, default_value = "m4")]
-    pub method: String,
-    /// List the filter's real-time survey instead of the smoothed (definitive) one
-    #[arg(long)]
-    pub real_time: bool,
-    #[arg(long)]
-    pub json: Option<PathBuf>,
-    #[arg(long)]
-    pub csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub listing: ListingArgs,
+    /// Write the listing as LAS 2.0 here
     #[arg(long)]
     pub las: Option<PathBuf>,
     /// Write plan_view.png, section_view.png and qc_timeline.png into this folder
@@ -102,13 +96,7 @@ fn check(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
 }
 
 pub fn run(args: &ProcessArgs) -> Result<(), String> {
-    let method: Method = args
-        .method
-        .parse()
-        .map_err(|e: fogmwd::ParamError| format!("{e} [flag --method]"))?;
-    if method == Method::Ins {
-        return Err("invalid method: INS (accepted: m1, m2, m3, m4) [flag --method]".into());
-    }
+    let method = args.listing.method()?;
     // The tie-in's ranges are the well's start's (one spec each, src/scenario/spec.rs).
     for (spec, value) in [
         (spec::START_LATITUDE, args.start_latitude_deg),
@@ -173,7 +161,7 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
     };
     let opts = Options {
         method,
-        smooth: !args.real_time,
+        smooth: !args.listing.real_time,
         tuning: FilterTuning::default(),
         tie_in,
         tally,
@@ -191,12 +179,11 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         p.stations.reverse();
     }
     let listed = station_listing(&origin, 0.0, &p.stations);
-    let kind = match (args.real_time, p.trip) {
-        (true, Trip::In) => "real-time filter",
-        (false, Trip::In) => "definitive (smoothed)",
-        (true, Trip::Out) => "real-time filter, out-run",
-        (false, Trip::Out) => "definitive (smoothed), out-run",
+    let kind = match p.trip {
+        Trip::In => args.listing.kind().to_string(),
+        Trip::Out => format!("{}, out-run", args.listing.kind()),
     };
+    let kind = kind.as_str();
     print_table(&listed, &p, method, kind);
     let comparison = match &args.compare_with {
         Some(path) => {
@@ -208,10 +195,10 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         }
         None => None,
     };
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.listing.csv {
         write(path, &csv(&listed))?;
     }
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.listing.json {
         write(
             path,
             &json_text(&listed, &origin, &p, method, kind, comparison.as_ref()),

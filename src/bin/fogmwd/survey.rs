@@ -4,6 +4,7 @@
 //! (smoothed) survey or, with `--real-time`, the filter's; as a table, CSV, JSON, and plan- and
 //! section-view plots with uncertainty ellipses.
 
+use crate::listing_args::ListingArgs;
 use crate::plot::{self, Figure, Series};
 use crate::sensor_args::{self, SensorArgs};
 use crate::well_args::{flag_error, FieldStatesArgs, WellArgs};
@@ -18,9 +19,6 @@ use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct SurveyArgs {
-    /// Method: m1, m2, m3 or m4
-    #[arg(long, default_value = "m4")]
-    pub method: String,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     #[command(flatten)]
@@ -31,15 +29,8 @@ pub struct SurveyArgs {
     pub tune_to_tool: bool,
     #[command(flatten)]
     pub field_states: FieldStatesArgs,
-    /// List the filter's real-time survey instead of the smoothed (definitive) one
-    #[arg(long)]
-    pub real_time: bool,
-    /// Write the listing as CSV here
-    #[arg(long)]
-    pub csv: Option<PathBuf>,
-    /// Write the listing as JSON here
-    #[arg(long)]
-    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub listing: ListingArgs,
     /// Write plan_view.png and section_view.png into this folder
     #[arg(long)]
     pub plot: Option<PathBuf>,
@@ -60,16 +51,7 @@ struct Row {
 }
 
 pub fn run(args: &SurveyArgs) -> Result<(), String> {
-    let method: Method = args
-        .method
-        .parse()
-        .map_err(|e: fogmwd::ParamError| format!("{e} [flag --method]"))?;
-    if method == Method::Ins {
-        return Err(
-            "invalid method: INS (accepted: m1, m2, m3, m4: a survey needs aiding) [flag --method]"
-                .into(),
-        );
-    }
+    let method = args.listing.method()?;
     check_positive("ellipse_sigma", args.ellipse_sigma, 10.0, "").map_err(flag_error)?;
     if let Some(s) = args.ellipse_scale {
         check_positive("ellipse_scale", s, 1e6, "").map_err(flag_error)?;
@@ -84,7 +66,11 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
         "fogmwd: surveying {} s of drilling with {method}, seed {}{}…",
         trajectory.params().duration_s,
         args.seed,
-        if args.real_time { "" } else { " and smoothing" }
+        if args.listing.real_time {
+            ""
+        } else {
+            " and smoothing"
+        }
     );
     let run = run_method_smoothed_on(
         &trajectory,
@@ -94,7 +80,7 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
         |s: &fogmwd::sensor::ImuSample| sensor.apply(s),
         &Perturbations::none(),
         None,
-        !args.real_time,
+        !args.listing.real_time,
     )
     .map_err(|e| e.to_string())?;
     let stations: &[StationCheck] = match &run.smoothed {
@@ -140,17 +126,13 @@ pub fn run(args: &SurveyArgs) -> Result<(), String> {
         .map(|(listed, truth)| Row { listed, truth })
         .collect();
 
-    let kind = if args.real_time {
-        "real-time filter"
-    } else {
-        "definitive (smoothed)"
-    };
+    let kind = args.listing.kind();
     print_table(&rows, method, kind);
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.listing.csv {
         std::fs::write(path, csv(&rows)).map_err(|e| format!("writing {}: {e}", path.display()))?;
         eprintln!("fogmwd: wrote {}", path.display());
     }
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.listing.json {
         let out = json!({
             "method": method.name(),
             "survey": kind,
