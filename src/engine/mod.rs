@@ -131,6 +131,9 @@ pub struct Engine {
     pending: usize,
     pending_dt: f64,
     sum_f_n_dt: Vector3<f64>,
+    /// `∫C_b^n dt` over the epoch's samples (trapezoid per sample), for `Φ`'s sensor coupling.
+    #[serde(default)]
+    sum_c_bn_dt: Matrix3<f64>,
     last_sample: Option<ImuSample>,
     azimuth_hint: f64,
     stations: Vec<StationRecord>,
@@ -188,6 +191,7 @@ impl Engine {
             pending: 0,
             pending_dt: 0.0,
             sum_f_n_dt: Vector3::zeros(),
+            sum_c_bn_dt: Matrix3::zeros(),
             last_sample: None,
             azimuth_hint: angles.azimuth,
             stations: vec![StationRecord {
@@ -268,10 +272,16 @@ impl Engine {
                 accel: good.accel - self.accel_bias,
                 ..good
             };
-            // Mean specific force in n over the interval, for F (attitude at the interval start
-            // is plenty for the error model).
-            self.sum_f_n_dt += self.ins.state().attitude * corrected.delta_velocity();
+            // Mean specific force in n and mean attitude matrix over the interval, for Φ. The
+            // attitude is the mean of the sample's start and end: under string rotation (4.8° a
+            // sample at 80 rpm) the start's alone turns the rotating lateral specific force by
+            // half a sample, a constant error of ½|Δθ||f_lat|/Δt (0.3 m/s² at 50° inclination).
+            let c_start = self.ins.state().attitude.to_rotation_matrix().into_inner();
             self.ins.step(&corrected);
+            let c_mean =
+                0.5 * (c_start + self.ins.state().attitude.to_rotation_matrix().into_inner());
+            self.sum_f_n_dt += c_mean * corrected.delta_velocity();
+            self.sum_c_bn_dt += c_mean * corrected.dt;
             if let Some(f) = self.field.as_mut() {
                 f.sample(self.ins.state(), &corrected);
             }
@@ -303,7 +313,9 @@ impl Engine {
         let dt = self.pending_dt;
         let f_n = self.sum_f_n_dt / dt;
         let nav = *self.ins.state();
-        let (phi, c_bn) = model::Transition::at(&nav, &f_n, &self.tuning.process, dt);
+        let c_bn_mean = self.sum_c_bn_dt / dt;
+        let (phi, c_bn) =
+            model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
         let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
         self.kf.predict_blocks(&phi, &qd);
         if let Some(f) = self.field.as_mut() {
@@ -316,12 +328,19 @@ impl Engine {
             let estimates = self.estimates();
             let p = self.kf.p;
             if let Some(h) = self.history.as_mut() {
-                h.open_epoch(Propagation { nav, f_n, dt }, &p, &nav, &estimates);
+                let propagation = Propagation {
+                    nav,
+                    f_n,
+                    dt,
+                    c_bn_mean: Some(c_bn_mean),
+                };
+                h.open_epoch(propagation, &p, &nav, &estimates);
             }
         }
         self.pending = 0;
         self.pending_dt = 0.0;
         self.sum_f_n_dt = Vector3::zeros();
+        self.sum_c_bn_dt = Matrix3::zeros();
     }
 
     /// The method's updates at a filter epoch ([`Aiding`]: drilling or stopped).

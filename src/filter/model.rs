@@ -273,13 +273,29 @@ impl Transition {
         noise: &ProcessNoise,
         dt: f64,
     ) -> (Self, Matrix3<f64>) {
+        Self::over(nav, f_n, None, noise, dt)
+    }
+
+    /// [`Transition::at`] with the sensor errors coupled through the interval's mean attitude
+    /// matrix `(1/Δt)∫C_b^n dt` instead of the end's `C_b^n`: a constant sensor error integrates
+    /// into the navigation errors through that integral, and under string rotation (48° per
+    /// 0.1 s epoch at 80 rpm) the end's attitude misplaces the lateral axes by half the epoch's
+    /// turn. The returned matrix (for the noise) is still the end's rotation.
+    pub fn over(
+        nav: &NavState,
+        f_n: &Vector3<f64>,
+        c_bn_mean: Option<&Matrix3<f64>>,
+        noise: &ProcessNoise,
+        dt: f64,
+    ) -> (Self, Matrix3<f64>) {
         let (f1, c_bn) = navigation_system(nav, f_n);
+        let c_coupling = c_bn_mean.copied().unwrap_or(c_bn);
         let mut f3 = SVector::<f64, S>::zeros();
         for (k, r) in noise.gm_rate().into_iter().enumerate() {
             f3[GM - 9 + k] = -r;
         }
         let f1 = f1 * dt;
-        let c = c_bn * dt;
+        let c = c_coupling * dt;
         // `B = F₂Δt + ½(F₁Δt F₂Δt + F₂Δt F₃Δt)` on `F₂`'s three blocks (`C`, `−C`, `−C`, see
         // [`sensor_coupling`]): `F₁F₂` is `F₁`'s velocity columns times `C` and its attitude
         // columns times `−C` (the products `from_blocks` forms, without their zero terms).

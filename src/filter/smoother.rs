@@ -91,6 +91,9 @@ pub struct Propagation {
     pub nav: NavState,
     pub f_n: Vector3<f64>,
     pub dt: f64,
+    /// The interval's mean `C_b^n` the sensor errors couple through
+    /// ([`Transition::over`]); `None`: the end's.
+    pub c_bn_mean: Option<Matrix3<f64>>,
 }
 
 /// One recorded filter epoch.
@@ -257,7 +260,8 @@ impl History {
         let e = &self.epochs[k];
         let phi = match &e.propagation {
             Some(pr) => {
-                let (phi, c_bn) = Transition::at(&pr.nav, &pr.f_n, &self.noise, pr.dt);
+                let (phi, c_bn) =
+                    Transition::over(&pr.nav, &pr.f_n, pr.c_bn_mean.as_ref(), &self.noise, pr.dt);
                 if k % CHECKPOINT_EPOCHS == 0 {
                     kf.p = self.checkpoints[k / CHECKPOINT_EPOCHS];
                 } else {
@@ -504,7 +508,17 @@ mod tests {
             nav.time += 0.1;
             let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
             kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
-            h.open_epoch(Propagation { nav, f_n, dt: 0.1 }, &kf.p, &nav, &est);
+            h.open_epoch(
+                Propagation {
+                    nav,
+                    f_n,
+                    dt: 0.1,
+                    c_bn_mean: None,
+                },
+                &kf.p,
+                &nav,
+                &est,
+            );
             if k % 50 == 0 {
                 let q = Matrix3::from_diagonal_element(1e-4);
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
@@ -563,7 +577,17 @@ mod tests {
             let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
             kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
             aug.predict(&phi, 0.1);
-            h.open_epoch(Propagation { nav, f_n, dt: 0.1 }, &kf.p, &nav, &est);
+            h.open_epoch(
+                Propagation {
+                    nav,
+                    f_n,
+                    dt: 0.1,
+                    c_bn_mean: None,
+                },
+                &kf.p,
+                &nav,
+                &est,
+            );
             if k % 40 == 0 {
                 let g = Matrix3::new(5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0);
                 let rows = aug.chain_transition(&mut kf, &g);

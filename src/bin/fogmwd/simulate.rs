@@ -231,6 +231,17 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
                         "maxima": r.maxima,
                         "final_error_m": [r.final_error.east_m, r.final_error.north_m, r.final_error.vertical_m],
                     });
+                    // Each station's NEES of this run (position, attitude): which runs make the
+                    // averages of `station_nees`.
+                    if let Value::Object(o) = &mut run {
+                        let nees: Vec<[f64; 2]> = r
+                            .stations
+                            .iter()
+                            .map(|s| [s.nees_position, s.nees_attitude])
+                            .collect();
+                        o.insert("station_nees".into(), json!(nees));
+                        o.insert("event_counts".into(), json!(r.counts));
+                    }
                     if let (Some(f), Value::Object(o)) = (&r.field_states, &mut run) {
                         o.insert("field_states".into(), json!(f));
                     }
