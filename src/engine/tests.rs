@@ -70,3 +70,39 @@ fn the_covariance_is_propagated_once_per_filter_epoch() {
     // The 1σ outputs follow the epoch's covariance, not the one before it.
     assert_ne!(e.solution().position_sigma_m, sigma_before);
 }
+
+/// Under string rotation the sensor errors couple into the navigation errors through the epoch's
+/// `∫C_b^n dt`: the engine's trapezoid sum over 9 samples of an 80 rpm string equals the closed
+/// form `C₀ ∫₀ᵀ exp(ωt y×) dt`, and the end's `C_b^n T` (what `Φ` used before) does not.
+#[test]
+fn the_epochs_mean_attitude_is_the_integral_under_rotation() {
+    let init = at_rest();
+    let mut e = Engine::new(init, 0.0, Method::Ins, FilterTuning::default(), 100.0).unwrap();
+    let w = 480f64.to_radians();
+    let loc = crate::nav::earth::Local::at(init.position.latitude, init.position.height);
+    let c0 = init.attitude.to_rotation_matrix().into_inner();
+    let input = DrillingInput::default();
+    for k in 1..10 {
+        let sample = ImuSample {
+            time: k as f64 * 0.01,
+            dt: 0.01,
+            gyro: Vector3::new(0.0, w, 0.0),
+            accel: Vector3::new(0.0, 0.0, loc.g),
+        };
+        e.step(&sample, &input);
+    }
+    let t = e.pending_dt;
+    assert_eq!(e.pending, 9);
+    let y = Vector3::y().cross_matrix();
+    let exact = c0
+        * (Matrix3::identity() * t
+            + y * ((1.0 - (w * t).cos()) / w)
+            + y * y * (t - (w * t).sin() / w));
+    let mean_err = (e.sum_c_bn_dt - exact).abs().max() / t;
+    // The trapezoid's error per sample, (ω dt)²/12 ≈ 6e-4 of the rotating part (Earth rate adds
+    // about 1e-5 over the epoch).
+    assert!(mean_err < 1e-3, "mean attitude off by {mean_err}");
+    let end = e.ins.state().attitude.to_rotation_matrix().into_inner() * t;
+    let end_err = (end - exact).abs().max() / t;
+    assert!(end_err > 0.3, "the end's attitude off by only {end_err}");
+}
