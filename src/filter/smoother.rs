@@ -91,6 +91,9 @@ pub struct Propagation {
     pub nav: NavState,
     pub f_n: Vector3<f64>,
     pub dt: f64,
+    /// The interval's mean `C_b^n` the sensor errors couple through
+    /// ([`Transition::over`]); `None`: the end's.
+    pub c_bn_mean: Option<Matrix3<f64>>,
 }
 
 /// One recorded filter epoch.
@@ -257,7 +260,8 @@ impl History {
         let e = &self.epochs[k];
         let phi = match &e.propagation {
             Some(pr) => {
-                let (phi, c_bn) = Transition::at(&pr.nav, &pr.f_n, &self.noise, pr.dt);
+                let (phi, c_bn) =
+                    Transition::over(&pr.nav, &pr.f_n, pr.c_bn_mean.as_ref(), &self.noise, pr.dt);
                 if k % CHECKPOINT_EPOCHS == 0 {
                     kf.p = self.checkpoints[k / CHECKPOINT_EPOCHS];
                 } else {

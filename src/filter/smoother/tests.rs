@@ -40,7 +40,17 @@ fn recorded_run(epochs: usize) -> (History, Vec<StateMat>, Vec<StateMat>) {
         nav.time += 0.1;
         let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
         kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
-        h.open_epoch(Propagation { nav, f_n, dt: 0.1 }, &kf.p, &nav, &est);
+        h.open_epoch(
+            Propagation {
+                nav,
+                f_n,
+                dt: 0.1,
+                c_bn_mean: None,
+            },
+            &kf.p,
+            &nav,
+            &est,
+        );
         if k % 50 == 0 {
             let q = Matrix3::from_diagonal_element(1e-4);
             let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
@@ -99,7 +109,17 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
         let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
         kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
         aug.predict(&phi, 0.1);
-        h.open_epoch(Propagation { nav, f_n, dt: 0.1 }, &kf.p, &nav, &est);
+        h.open_epoch(
+            Propagation {
+                nav,
+                f_n,
+                dt: 0.1,
+                c_bn_mean: None,
+            },
+            &kf.p,
+            &nav,
+            &est,
+        );
         if k % 40 == 0 {
             let g = Matrix3::new(5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0);
             let rows = aug.chain_transition(&mut kf, &g);
