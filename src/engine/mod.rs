@@ -263,17 +263,23 @@ impl Engine {
             if self.last_sample.is_none() || good == *sample {
                 self.last_sample = Some(good);
             }
-            let corrected = ImuSample {
+            let mut corrected = ImuSample {
                 gyro: good.gyro - self.gyro_bias - self.gyro_gm,
                 accel: good.accel - self.accel_bias,
                 ..good
             };
+            if let Some(g) = self.field.as_ref() {
+                if let Some(g_f) = g.gyro_g_correction(&corrected.accel) {
+                    corrected.gyro -= g_f;
+                }
+            }
             // Mean specific force in n over the interval, for F (attitude at the interval start
             // is plenty for the error model).
-            self.sum_f_n_dt += self.ins.state().attitude * corrected.delta_velocity();
+            let start = self.ins.state().attitude;
+            self.sum_f_n_dt += start * corrected.delta_velocity();
             self.ins.step(&corrected);
             if let Some(f) = self.field.as_mut() {
-                f.sample(self.ins.state(), &corrected);
+                f.sample(self.ins.state(), &start, &corrected);
             }
             self.pending += 1;
             self.pending_dt += corrected.dt;
@@ -306,9 +312,10 @@ impl Engine {
         let (phi, c_bn) = model::Transition::at(&nav, &f_n, &self.tuning.process, dt);
         let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
         self.kf.predict_blocks(&phi, &qd);
-        if let Some(f) = self.field.as_mut() {
-            f.predict(&phi, dt);
-        }
+        let coupling = self
+            .field
+            .as_mut()
+            .and_then(|f| f.predict(&mut self.kf, &phi, dt));
         self.sigmas = None;
         // The estimate decays with its model, so the error state β follows Φ's decay too.
         self.gyro_gm.component_mul_assign(&phi.gm_decay());
@@ -317,6 +324,9 @@ impl Engine {
             let p = self.kf.p;
             if let Some(h) = self.history.as_mut() {
                 h.open_epoch(Propagation { nav, f_n, dt }, &p, &nav, &estimates);
+                if let Some(rows) = coupling.as_ref() {
+                    h.field_coupling(rows);
+                }
             }
         }
         self.pending = 0;

@@ -25,6 +25,7 @@
 //! pass replays one such segment at a time with the filter's own functions, so `Φ`, `P⁻` and
 //! `P⁺` are those the filter had, to the bit.
 
+use super::augmented::{add_coupling_rows, CouplingRows, COUPLED};
 use super::error_state::{ErrorState, SensorEstimates};
 use super::kalman::{Kalman, Observation};
 use super::model::{self, ProcessNoise, StateMat, StateVec, Transition, CHAIN, N};
@@ -114,6 +115,10 @@ const OP_UPDATE: f64 = 2.0;
 /// `S` (M × M), and the chain's rows of the covariance after a stand's `δc += G δa`.
 const OP_JOINT_UPDATE: f64 = 3.0;
 const OP_CHAIN_ROWS: f64 = 4.0;
+/// The field states' share of the epoch's prediction (their drive `Γ` of the 21 states), by
+/// its rows ([`super::augmented::add_coupling_rows`]); part of the checkpoint when the epoch
+/// has one.
+const OP_FIELD_COUPLING: f64 = 5.0;
 
 /// The filter's epochs as the smoother needs them, compact (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -230,6 +235,13 @@ impl History {
         last.estimates = *estimates;
     }
 
+    /// The field states' terms of the current epoch's prediction, right after
+    /// [`History::open_epoch`] (the covariance given there includes them).
+    pub fn field_coupling(&mut self, rows: &CouplingRows) {
+        self.ops.push(OP_FIELD_COUPLING);
+        self.ops.extend(rows.iter());
+    }
+
     /// The chain's rows of the covariance after a stand's field-state transition.
     pub fn chain_rows(&mut self, rows: &SMatrix<f64, 3, N>) {
         self.ops.push(OP_CHAIN_ROWS);
@@ -255,10 +267,11 @@ impl History {
     /// `P⁺_k`.
     fn replay(&self, k: usize, kf: &mut Kalman) -> (StateMat, StateMat) {
         let e = &self.epochs[k];
+        let checkpoint = k % CHECKPOINT_EPOCHS == 0;
         let phi = match &e.propagation {
             Some(pr) => {
                 let (phi, c_bn) = Transition::at(&pr.nav, &pr.f_n, &self.noise, pr.dt);
-                if k % CHECKPOINT_EPOCHS == 0 {
+                if checkpoint {
                     kf.p = self.checkpoints[k / CHECKPOINT_EPOCHS];
                 } else {
                     let qd = model::discrete_noise(&phi, &self.noise, &c_bn, pr.dt);
@@ -278,7 +291,14 @@ impl History {
         let mut i = e.ops_start;
         let mut p_predicted = None;
         while i < end {
-            if self.ops[i] == OP_CHAIN_NOISE {
+            if self.ops[i] == OP_FIELD_COUPLING {
+                let len = COUPLED * N;
+                if !checkpoint {
+                    let rows = CouplingRows::from_column_slice(&self.ops[i + 1..i + 1 + len]);
+                    add_coupling_rows(&mut kf.p, &rows);
+                }
+                i += 1 + len;
+            } else if self.ops[i] == OP_CHAIN_NOISE {
                 let q = Matrix3::from_column_slice(&self.ops[i + 1..i + 10]);
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
                 block += q;
@@ -544,7 +564,7 @@ mod tests {
 
     #[test]
     fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
-        use crate::filter::augmented::Augmented;
+        use crate::filter::augmented::{Augmented, FieldVec, GCoupling, A, GYRO_G};
         let mut nav = NavState {
             time: 0.0,
             position: Position::from_degrees(35.0, 116.0, -1000.0),
@@ -552,7 +572,13 @@ mod tests {
             attitude: SurveyAngles::from_degrees(30.0, 180.0, 0.0).q_bn(),
         };
         let mut kf = Kalman::new(StateMat::from_diagonal_element(1e-6));
-        let mut aug = Augmented::new(Vector3::new(2e-3, 2e-3, 5e-4), Vector3::repeat(1e-6));
+        // Misalignment, scale and g-sensitivity states, the last driving the attitude.
+        let sigma = FieldVec::from_fn(|i, _| match i {
+            0 | 1 => 2e-3,
+            2 => 5e-4,
+            _ => 1e-7,
+        });
+        let mut aug = Augmented::new(sigma, FieldVec::repeat(1e-6));
         let est = SensorEstimates::default();
         let mut h = History::new(noise(), &kf.p, &nav, &est);
         let mut upd = vec![kf.p];
@@ -562,17 +588,29 @@ mod tests {
             nav.time += 0.1;
             let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
             kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
-            aug.predict(&phi, 0.1);
+            let mut coupling = GCoupling::default();
+            for _ in 0..10 {
+                coupling.sample(&c_bn, &(0.01 * c_bn.transpose() * f_n));
+            }
+            let gamma = coupling.gamma(&phi);
+            assert!(gamma.fixed_columns::<9>(GYRO_G).abs().max() > 0.0);
+            let rows = aug.predict(&mut kf, &phi, Some(&gamma), 0.1).unwrap();
             h.open_epoch(Propagation { nav, f_n, dt: 0.1 }, &kf.p, &nav, &est);
+            h.field_coupling(&rows);
             if k % 40 == 0 {
-                let g = Matrix3::new(5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0);
+                let g = SMatrix::<f64, 3, A>::from_fn(|i, j| match (i, j) {
+                    (_, 0..=2) => [5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0][3 * i + j],
+                    _ => 0.0,
+                });
                 let rows = aug.chain_transition(&mut kf, &g);
                 h.chain_rows(&rows);
             }
             let mut hm = SMatrix::<f64, 2, N>::zeros();
             hm[(0, VEL)] = 1.0;
             hm[(1, VEL + 2)] = 0.9;
-            let h_a = SMatrix::<f64, 2, 3>::new(-0.03, 0.0, 0.0, 0.0, -0.03, 0.0);
+            let mut h_a = SMatrix::<f64, 2, A>::zeros();
+            h_a[(0, 0)] = -0.03;
+            h_a[(1, 1)] = -0.03;
             let obs = Observation {
                 z: nalgebra::Vector2::new(1e-3, -2e-3),
                 h: hm,
