@@ -12,7 +12,7 @@ use crate::aiding::field::{
 use crate::aiding::{StationAlongHole, StationPosition, Zupt};
 use crate::error::ParamError;
 use crate::filter::augmented::{
-    Augmented, CouplingRows, FieldVec, GCoupling, A, GYRO_G, MIS_X, MIS_Z, SCALE,
+    Augmented, Coupling, FieldVec, GCoupling, A, GYRO_G, MIS_X, MIS_Z, SCALE,
 };
 use crate::filter::error_state::LocalMetres;
 use crate::filter::kalman::{chi2_gate_9999, Kalman};
@@ -277,7 +277,7 @@ impl FieldFilter {
 
     /// The field states' prediction over the epoch (after `kf`'s own): the g-sensitivity's
     /// drive, when on, adds to `kf`'s covariance the rows returned.
-    pub fn predict(&mut self, kf: &mut Kalman, phi: &Transition, dt: f64) -> Option<CouplingRows> {
+    pub fn predict(&mut self, kf: &mut Kalman, phi: &Transition, dt: f64) -> Option<Coupling> {
         let gamma = self
             .tuning
             .gyro_g_states()

@@ -324,8 +324,8 @@ impl Engine {
             let p = self.kf.p;
             if let Some(h) = self.history.as_mut() {
                 h.open_epoch(Propagation { nav, f_n, dt }, &p, &nav, &estimates);
-                if let Some(rows) = coupling.as_ref() {
-                    h.field_coupling(rows);
+                if let Some(c) = coupling.as_ref() {
+                    h.field_coupling(c);
                 }
             }
         }

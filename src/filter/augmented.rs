@@ -35,6 +35,17 @@ pub type CrossMat = SMatrix<f64, N, A>;
 pub const COUPLED: usize = 6;
 pub type CouplingRows = SMatrix<f64, COUPLED, N>;
 
+/// What a prediction with the field states' drive `Γ` adds to the 21 states' marginal, by the
+/// rows `VEL..ATT + 3`: `added`, the covariance's terms `X Γᵀ + Γ Xᵀ + Γ P_aa Γᵀ`
+/// ([`add_coupling_rows`]), and `cross = Γ P_xaᵀ` (before the step), the field states' share of
+/// the covariance of the predicted error with the previous one, `Φ P + Γ P_xaᵀ`, which the
+/// smoother's gain needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    pub added: CouplingRows,
+    pub cross: CouplingRows,
+}
+
 /// The field states' estimate and their covariance blocks.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Augmented {
@@ -72,14 +83,14 @@ impl Augmented {
     /// own transition is the identity) and the field states' drive `Γ` of the 21 states (`None`:
     /// zero). Call it after `kf`'s own prediction (`Φ P Φᵀ + Q_d`): it adds the joint
     /// prediction's remaining terms `X Γᵀ + Γ Xᵀ + Γ P_aa Γᵀ` (`X = Φ P_xa`) to `kf.p` and
-    /// returns their non-zero rows ([`add_coupling_rows`] replays them).
+    /// returns them with the cross-covariance's share ([`Coupling`]).
     pub fn predict(
         &mut self,
         kf: &mut Kalman,
         phi: &Transition,
         gamma: Option<&CrossMat>,
         dt: f64,
-    ) -> Option<CouplingRows> {
+    ) -> Option<Coupling> {
         let p = &self.p_xa;
         let top = phi.a * p.fixed_rows::<9>(0) + phi.b * p.fixed_rows::<SENSOR>(9);
         let mut out = CrossMat::zeros();
@@ -90,6 +101,9 @@ impl Augmented {
             }
         }
         let rows = gamma.map(|g| {
+            let cross: CouplingRows = (g * self.p_xa.transpose())
+                .fixed_rows::<COUPLED>(VEL)
+                .into_owned();
             let g_paa = g * self.p_aa;
             let added = out * g.transpose() + g * out.transpose() + g_paa * g.transpose();
             let rows: CouplingRows = (0.5 * (added + added.transpose()))
@@ -97,7 +111,7 @@ impl Augmented {
                 .into_owned();
             add_coupling_rows(&mut kf.p, &rows);
             out += g_paa;
-            rows
+            Coupling { added: rows, cross }
         });
         self.p_xa = out;
         for k in 0..A {
@@ -366,7 +380,14 @@ mod tests {
         assert!(gamma.fixed_columns::<GYRO_G>(0).iter().all(|v| *v == 0.0));
         aug.random_walk = FieldVec::from_fn(|i, _| 1e-2 * (i % 3) as f64);
         kf.predict_blocks(&phi, &q);
-        let rows = aug.predict(&mut kf, &phi, Some(&gamma), 0.1).unwrap();
+        let p_xa0 = aug.p_xa;
+        let coupling = aug.predict(&mut kf, &phi, Some(&gamma), 0.1).unwrap();
+        let rows = coupling.added;
+        let cross = (gamma * p_xa0.transpose())
+            .fixed_rows::<COUPLED>(VEL)
+            .into_owned();
+        assert_eq!(coupling.cross, cross);
+        assert!(cross.abs().max() > 0.0);
         let mut phi_j = SMatrix::<f64, { N + A }, { N + A }>::identity();
         phi_j.fixed_view_mut::<N, N>(0, 0).copy_from(&phi.full());
         phi_j.fixed_view_mut::<N, A>(0, N).copy_from(&gamma);
