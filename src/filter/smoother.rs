@@ -24,6 +24,10 @@
 //! corrected state; the covariance itself only every [`CHECKPOINT_EPOCHS`] epochs. The backward
 //! pass replays one such segment at a time with the filter's own functions, so `Φ`, `P⁻` and
 //! `P⁺` are those the filter had, to the bit.
+//!
+//! With the field states' g-sensitivity on, each epoch also keeps their drive's share of `P⁻`
+//! and of the gain (two 6 × 21 blocks, [`super::augmented::Coupling`]: 2 KB per epoch), and the
+//! gain is `(Φ P⁺ + Γ P_xaᵀ)(P⁻)⁻¹` (docs/algorithms.md §10.6).
 
 use super::augmented::{add_coupling_rows, Coupling, CouplingRows, COUPLED};
 use super::error_state::{ErrorState, SensorEstimates};
