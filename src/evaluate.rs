@@ -4,6 +4,7 @@
 use crate::nav::angles::{angle_difference, SurveyAngles};
 use crate::nav::NavState;
 use crate::scenario::TruthSample;
+use nalgebra::UnitQuaternion;
 use serde::Serialize;
 
 /// Solution minus truth at one instant. Positions in metres on the local east/north/up axes;
@@ -28,12 +29,23 @@ impl NavError {
 
     /// As [`NavError::between`], with the solution's survey angles already extracted.
     pub fn with_angles(solution: &NavState, angles: &SurveyAngles, truth: &TruthSample) -> Self {
+        let [inclination, toolface, azimuth] = angle_errors(angles, &truth.angles);
+        NavError {
+            inclination_deg: inclination.to_degrees(),
+            toolface_deg: toolface.to_degrees(),
+            azimuth_deg: azimuth.to_degrees(),
+            ..Self::without_angles(solution, truth)
+        }
+    }
+
+    /// The position and velocity errors, the angle errors left at zero.
+    fn without_angles(solution: &NavState, truth: &TruthSample) -> Self {
         let offset = solution.position.enu_offset_from(&truth.position);
         let dv = solution.velocity - truth.velocity;
         NavError {
-            inclination_deg: (angles.inclination - truth.angles.inclination).to_degrees(),
-            toolface_deg: angle_difference(angles.toolface, truth.angles.toolface).to_degrees(),
-            azimuth_deg: angle_difference(angles.azimuth, truth.angles.azimuth).to_degrees(),
+            inclination_deg: 0.0,
+            toolface_deg: 0.0,
+            azimuth_deg: 0.0,
             east_m: offset.x,
             north_m: offset.y,
             vertical_m: offset.z,
@@ -78,6 +90,12 @@ impl MaxErrors {
     /// Folds one instant's error into the maxima; a NaN error makes the maximum NaN (never
     /// hidden by `f64::max`).
     pub fn include(&mut self, e: &NavError) {
+        self.include_with_horizontal(e, e.horizontal_m());
+    }
+
+    /// [`MaxErrors::include`] with `e`'s horizontal error given (or any value that leaves the
+    /// maximum as `e`'s would: see [`horizontal_or_zero`]).
+    fn include_with_horizontal(&mut self, e: &NavError, horizontal_m: f64) {
         fn fold(m: &mut f64, x: f64) {
             let a = x.abs();
             if a.is_nan() || a > *m {
@@ -90,9 +108,30 @@ impl MaxErrors {
         fold(&mut self.east_m, e.east_m);
         fold(&mut self.north_m, e.north_m);
         fold(&mut self.vertical_m, e.vertical_m);
-        fold(&mut self.horizontal_m, e.horizontal_m());
+        fold(&mut self.horizontal_m, horizontal_m);
         fold(&mut self.velocity_m_s, e.velocity_m_s);
     }
+}
+
+/// `e`'s horizontal error, or 0 where its square is clearly below `limit²` (then the
+/// `hypot` cannot raise a maximum of at least `limit`, and neither does 0): the `hypot` only
+/// where it may count. NaN and overflow fail the comparison and take the `hypot`.
+fn horizontal_or_zero(e: &NavError, limit: f64) -> f64 {
+    let square = e.east_m * e.east_m + e.north_m * e.north_m;
+    if square < limit * limit * (1.0 - 1e-9) {
+        0.0
+    } else {
+        e.horizontal_m()
+    }
+}
+
+/// Inclination, toolface and azimuth errors (rad) of `angles` against the truth's.
+fn angle_errors(angles: &SurveyAngles, truth: &SurveyAngles) -> [f64; 3] {
+    [
+        angles.inclination - truth.inclination,
+        angle_difference(angles.toolface, truth.toolface),
+        angle_difference(angles.azimuth, truth.azimuth),
+    ]
 }
 
 /// Maxima over the whole run and after the first pipe connection.
@@ -124,17 +163,194 @@ impl RunMaxima {
     /// Includes an error whose epoch is (`after_first_connection`) or is not after the first
     /// connection, for passes that do not run forwards (the smoother's).
     pub fn include_at(&mut self, e: &NavError, after_first_connection: bool) {
-        self.whole_run.include(e);
+        // The horizontal error once for both maxima (the smaller one, when both take it, is
+        // the one it may raise).
+        let limit = if after_first_connection {
+            self.after_first_connection.horizontal_m
+        } else {
+            self.whole_run.horizontal_m
+        };
+        let horizontal_m = horizontal_or_zero(e, limit);
+        self.whole_run.include_with_horizontal(e, horizontal_m);
         if after_first_connection {
-            self.after_first_connection.include(e);
+            self.after_first_connection
+                .include_with_horizontal(e, horizontal_m);
         }
     }
 
     pub fn include(&mut self, e: &NavError, truth: &TruthSample) {
         self.seen_connection |= truth.connection;
-        self.whole_run.include(e);
-        if self.seen_connection {
-            self.after_first_connection.include(e);
+        self.include_at(e, self.seen_connection);
+    }
+
+    /// The maxima a sample is folded into (the after-connection ones, when they run, are the
+    /// smaller): below them, an error changes nothing.
+    fn limits(&self, truth: &TruthSample) -> &MaxErrors {
+        if self.seen_connection || truth.connection {
+            &self.after_first_connection
+        } else {
+            &self.whole_run
         }
+    }
+}
+
+/// Running maxima of a solution against the truth, sample by sample, that derive the solution's
+/// survey angles (three `atan2` and a `hypot`) only where an angle maximum may change.
+///
+/// From the last sample whose angles were derived (the anchor: attitude `q_j`, errors `e_j`),
+/// the attitude `q_k` has turned by `θ` with `sin(θ/2) = |vec(q_j⁻¹ q_k)|`; the body `y` axis
+/// and the up direction in body axes then moved by at most the chord `2 sin(θ/2)`. So the
+/// inclination (the `y` axis' angle from the down direction) moved by at most `θ ≤ π sin(θ/2)`,
+/// and the azimuth and toolface (the angles of the `y` axis' horizontal part and of the up
+/// direction's part across the tool, of length `r_j ≈ sin I`) by at most
+/// `asin(2 sin(θ/2) / r_j) ≤ π sin(θ/2) / r_j` while the chord is below `r_j / 2`. With the
+/// truth's own change, `|e_k| ≤ |e_j| + (solution's change) + (truth's change)`; where all
+/// three bounds (with a margin for rounding) are below the maxima the sample is folded into,
+/// its angle errors cannot raise them and are not derived. The maxima are those of deriving
+/// every sample's angles, bit for bit.
+#[derive(Debug, Clone, Default)]
+pub struct LazyMaxima {
+    pub maxima: RunMaxima,
+    anchor: Option<AngleAnchor>,
+}
+
+/// The last sample whose survey angles were derived.
+#[derive(Debug, Clone, Copy)]
+struct AngleAnchor {
+    attitude: UnitQuaternion<f64>,
+    truth: SurveyAngles,
+    /// |inclination|, |toolface|, |azimuth| errors (rad).
+    error: [f64; 3],
+    /// The lengths of the body `y` axis' horizontal part (the azimuth's vector) and of the up
+    /// direction's part across the tool (the toolface's vector).
+    y_horizontal: f64,
+    up_across: f64,
+}
+
+/// Below this radius (and within twice the chord of it) the azimuth and toolface are derived:
+/// their rounding grows as its inverse.
+const MIN_RADIUS: f64 = 1e-3;
+
+impl AngleAnchor {
+    fn at(attitude: &UnitQuaternion<f64>, angles: &SurveyAngles, truth: &SurveyAngles) -> Self {
+        let c = attitude.to_rotation_matrix();
+        let c = c.matrix();
+        // `C_b^n`: its column 1 is the body y axis in n, its row 2 the up direction in b.
+        AngleAnchor {
+            attitude: *attitude,
+            truth: *truth,
+            error: angle_errors(angles, truth).map(f64::abs),
+            y_horizontal: c[(0, 1)].hypot(c[(1, 1)]),
+            up_across: c[(2, 0)].hypot(c[(2, 2)]),
+        }
+    }
+
+    /// Upper bounds (deg) of the inclination, toolface and azimuth errors at `attitude` against
+    /// `truth`, or `None` where the bound does not apply.
+    fn bounds_deg(&self, attitude: &UnitQuaternion<f64>, truth: &SurveyAngles) -> Option<[f64; 3]> {
+        use std::f64::consts::PI;
+        let half_sine = (self.attitude.quaternion().conjugate() * attitude.quaternion())
+            .imag()
+            .norm();
+        let radius = self.y_horizontal.min(self.up_across);
+        // NaN fails this too.
+        if !(radius >= MIN_RADIUS && 2.0 * half_sine <= 0.5 * radius) {
+            return None;
+        }
+        let turn = PI * half_sine;
+        let rad = [
+            self.error[0] + turn + (truth.inclination - self.truth.inclination).abs(),
+            self.error[1]
+                + turn / self.up_across
+                + angle_difference(truth.toolface, self.truth.toolface).abs(),
+            self.error[2]
+                + turn / self.y_horizontal
+                + angle_difference(truth.azimuth, self.truth.azimuth).abs(),
+        ];
+        Some(rad.map(|r| r.to_degrees() * (1.0 + 1e-9) + 1e-9))
+    }
+}
+
+impl LazyMaxima {
+    /// Folds the solution `nav` against `truth` into the maxima; `angles` gives the solution's
+    /// survey angles, called only where they may count. Returns the whole error where the
+    /// angles were derived.
+    pub fn include(
+        &mut self,
+        nav: &NavState,
+        truth: &TruthSample,
+        angles: impl FnOnce() -> SurveyAngles,
+    ) -> Option<NavError> {
+        if let Some(b) = self
+            .anchor
+            .as_ref()
+            .and_then(|a| a.bounds_deg(&nav.attitude, &truth.angles))
+        {
+            let m = self.maxima.limits(truth);
+            if b[0] < m.inclination_deg && b[1] < m.toolface_deg && b[2] < m.azimuth_deg {
+                self.maxima
+                    .include(&NavError::without_angles(nav, truth), truth);
+                return None;
+            }
+        }
+        let angles = angles();
+        let e = NavError::with_angles(nav, &angles, truth);
+        self.maxima.include(&e, truth);
+        self.anchor = Some(AngleAnchor::at(&nav.attitude, &angles, &truth.angles));
+        Some(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nav::earth::Position;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn lazy_maxima_equal_the_maxima_of_every_sample() {
+        // A solution whose attitude wanders about a slowly turning truth (and once through a
+        // large jump), with a connection half way: the maxima are the same bits, and the angles
+        // are derived at only some of the samples.
+        let mut lazy = LazyMaxima::default();
+        let mut every = RunMaxima::default();
+        let mut derived = 0;
+        for k in 0..5000 {
+            let t = k as f64;
+            let truth_angles = SurveyAngles::from_degrees(30.0 + 1e-3 * t, 120.0 - 2e-3 * t, 45.0);
+            let wobble = 1e-4 * (0.01 * t).sin() + if k == 3000 { 0.05 } else { 0.0 };
+            let nav = NavState {
+                time: t,
+                position: Position::from_degrees(35.0, 116.0 + 1e-9 * t, -1000.0 - 0.1 * t),
+                velocity: Vector3::new(0.0, 1e-3 * (0.003 * t).cos(), 0.0),
+                attitude: SurveyAngles {
+                    inclination: truth_angles.inclination + wobble,
+                    azimuth: truth_angles.azimuth - 0.5 * wobble,
+                    toolface: truth_angles.toolface + 2.0 * wobble,
+                }
+                .q_bn(),
+            };
+            let truth = TruthSample {
+                time: t,
+                position: Position::from_degrees(35.0, 116.0, -1000.0 - 0.1 * t),
+                velocity: Vector3::zeros(),
+                angles: truth_angles,
+                hole: truth_angles,
+                md: 0.1 * t,
+                moving: true,
+                connection: k == 2500,
+            };
+            let e = NavError::between(&nav, &truth);
+            every.include(&e, &truth);
+            let angles = || {
+                derived += 1;
+                SurveyAngles::from_q_bn(&nav.attitude, truth.angles.azimuth)
+            };
+            if let Some(full) = lazy.include(&nav, &truth, angles) {
+                assert_eq!(full, e);
+            }
+        }
+        assert_eq!(lazy.maxima, every);
+        assert!(derived < 4000, "{derived} of 5000 samples derived");
     }
 }

@@ -2,7 +2,7 @@
 //! the truth, for one method and one noise realisation.
 
 use crate::error::ParamError;
-use crate::evaluate::{NavError, RunMaxima};
+use crate::evaluate::{LazyMaxima, NavError, RunMaxima};
 use crate::filter::error_state::ErrorState;
 use crate::filter::model::{ATT, POS, VEL};
 use crate::nav::angles::SurveyAngles;
@@ -328,12 +328,11 @@ pub fn run_method_smoothed_on(
             SurveyAngles::from_q_bn(&engine.solution().nav.attitude, 0.0),
         ));
     }
-    let mut maxima = RunMaxima::default();
-    let mut final_error = NavError::default();
+    let mut maxima = LazyMaxima::default();
     let mut stations = Vec::new();
     let mut history = Vec::new();
     let mut connections = 0;
-    let mut last_truth = init;
+    let mut last_truth = None;
     // The rig's tally of this well (its field depth errors) under the perturbations' own.
     let mut rig = PipeTally::for_trajectory(trajectory, 0.0);
     let (field, field_seed) = trajectory.field();
@@ -357,41 +356,47 @@ pub fn run_method_smoothed_on(
             &epoch.vibration_mean_square,
             &mut corrupt,
         );
-        let sol = engine.step(&reading, &input);
-        last_truth = *t;
-        final_error = NavError::with_angles(&sol.nav, &sol.angles, t);
-        maxima.include(&final_error, t);
+        // The solution's survey angles only where something uses them (`Engine::advance`).
+        engine.advance(&reading, &input);
+        last_truth = Some(*t);
+        let nav = engine.nav();
+        let evaluated = maxima.include(nav, t, || engine.angles());
+        let new_epoch = smooth && engine.history_len() > epoch_truth.len();
+        let recorded = history_every.is_some_and(|n| k % n == 0);
+        if !(new_epoch || t.connection || recorded) {
+            continue;
+        }
+        let angles = engine.angles();
+        let error = evaluated.unwrap_or_else(|| NavError::with_angles(nav, &angles, t));
         if smooth {
-            if engine.history_len() > epoch_truth.len() {
-                epoch_truth.push((*t, sol.angles));
+            if new_epoch {
+                epoch_truth.push((*t, angles));
             } else if t.connection {
                 // A station update on an epoch boundary lands in the previous epoch's record,
                 // which then holds this sample's state.
                 if let Some(last) = epoch_truth.last_mut() {
-                    *last = (*t, sol.angles);
+                    *last = (*t, angles);
                 }
             }
         }
         if t.connection {
-            stations.push(station_check(
-                &sol.nav,
-                &sol.angles,
-                final_error,
-                t,
-                engine.covariance(),
-            ));
+            stations.push(station_check(nav, &angles, error, t, engine.covariance()));
         }
-        if let Some(n) = history_every {
-            if k % n == 0 {
-                history.push(HistoryPoint {
-                    time: t.time,
-                    md: t.md,
-                    error: final_error,
-                    position_sigma_m: sol.position_sigma_m,
-                });
-            }
+        if recorded {
+            history.push(HistoryPoint {
+                time: t.time,
+                md: t.md,
+                error,
+                position_sigma_m: engine.solution().position_sigma_m,
+            });
         }
     }
+    // The last sample's error (none before the first sample: the default, as before).
+    let final_error = last_truth.map_or_else(NavError::default, |t| {
+        NavError::with_angles(engine.nav(), &engine.angles(), &t)
+    });
+    let maxima = maxima.maxima;
+    let last_truth = last_truth.unwrap_or(init);
     let smoothed = if smooth {
         let history = engine.take_history().expect("recorded since the start");
         // The smoother hands its epochs from the last to the first; the maxima after the first

@@ -21,6 +21,7 @@
 pub mod chain;
 pub mod field;
 pub mod guard;
+mod hint;
 pub mod method;
 pub mod tuning;
 
@@ -46,6 +47,7 @@ use crate::nav::{NavState, Strapdown};
 use crate::sensor::ImuSample;
 use chain::McmChain;
 use guard::EventLog;
+use hint::AzimuthHint;
 use nalgebra::{Matrix3, Vector3};
 
 /// What the driller's side tells the engine with a sample.
@@ -132,7 +134,7 @@ pub struct Engine {
     pending_dt: f64,
     sum_f_n_dt: Vector3<f64>,
     last_sample: Option<ImuSample>,
-    azimuth_hint: f64,
+    azimuth_hint: AzimuthHint,
     stations: Vec<StationRecord>,
     #[serde(flatten)]
     chain: McmChain,
@@ -189,7 +191,7 @@ impl Engine {
             pending_dt: 0.0,
             sum_f_n_dt: Vector3::zeros(),
             last_sample: None,
-            azimuth_hint: angles.azimuth,
+            azimuth_hint: AzimuthHint::value(angles.azimuth),
             stations: vec![StationRecord {
                 time: initial.time,
                 md: tie_in_md,
@@ -259,6 +261,18 @@ impl Engine {
     /// One step: integrate the sample, propagate, aid, feed back. Bad input is refused with an
     /// event (see [`Engine::take_events`]) and the solution continues.
     pub fn step(&mut self, sample: &ImuSample, input: &DrillingInput) -> Solution {
+        self.advance(sample, input);
+        let solution = self.solution();
+        self.azimuth_hint = AzimuthHint::value(solution.angles.azimuth);
+        solution
+    }
+
+    /// [`Engine::step`] without forming its [`Solution`]: the state after it is the same, and
+    /// [`Engine::nav`], [`Engine::angles`] and [`Engine::solution`] give what `step` returns.
+    /// The survey angles (three `atan2` and a `hypot`) are derived only when asked for, so a
+    /// caller that needs them at a few samples (the simulation's evaluation) does not pay for
+    /// them at the others.
+    pub fn advance(&mut self, sample: &ImuSample, input: &DrillingInput) {
         if let Some(good) = self.admit(sample) {
             if self.last_sample.is_none() || good == *sample {
                 self.last_sample = Some(good);
@@ -291,9 +305,7 @@ impl Engine {
         if self.sigmas.is_none() {
             self.sigmas = Some(self.sigmas_now());
         }
-        let solution = self.solution();
-        self.azimuth_hint = solution.angles.azimuth;
-        solution
+        self.azimuth_hint = self.azimuth_hint.after(&self.ins.state().attitude);
     }
 
     fn propagate(&mut self) {
@@ -557,11 +569,22 @@ impl Engine {
         }
     }
 
+    /// The navigation state now (the solution's `nav`).
+    pub fn nav(&self) -> &NavState {
+        self.ins.state()
+    }
+
+    /// The survey angles now (the solution's `angles`).
+    pub fn angles(&self) -> SurveyAngles {
+        let attitude = &self.ins.state().attitude;
+        SurveyAngles::from_q_bn(attitude, self.azimuth_hint.for_attitude(attitude))
+    }
+
     /// The current solution (no state change). The 1σ outputs are those derived after the last
     /// filter epoch (or now, before the first step).
     pub fn solution(&self) -> Solution {
         let nav = *self.ins.state();
-        let angles = SurveyAngles::from_q_bn(&nav.attitude, self.azimuth_hint);
+        let angles = self.angles();
         let sigmas = self.sigmas.unwrap_or_else(|| self.sigmas_now());
         Solution {
             nav,

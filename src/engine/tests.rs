@@ -70,3 +70,43 @@ fn the_covariance_is_propagated_once_per_filter_epoch() {
     // The 1σ outputs follow the epoch's covariance, not the one before it.
     assert_ne!(e.solution().position_sigma_m, sigma_before);
 }
+
+#[test]
+fn advance_leaves_the_engine_as_step_does_through_the_vertical() {
+    // A tool turning from 2° inclination through the vertical and back (the azimuth hint is
+    // read there), with a connection on the way: `advance` with the angles asked for only now
+    // and then gives `step`'s solutions, and the saved hint is the same number.
+    let init = NavState {
+        attitude: SurveyAngles::from_degrees(2.0, 40.0, 10.0).q_bn(),
+        ..at_rest()
+    };
+    let loc = crate::nav::earth::Local::at(init.position.latitude, init.position.height);
+    let sample = |k: usize| {
+        let c_nb = SurveyAngles::from_degrees(2.0 - 0.01 * k as f64, 40.0, 10.0).c_nb();
+        ImuSample {
+            time: k as f64 * 0.01,
+            dt: 0.01,
+            gyro: c_nb * loc.earth_rate() + Vector3::new(-0.01f64.to_radians() / 0.01, 0.0, 0.0),
+            accel: c_nb * Vector3::new(0.0, 0.0, loc.g),
+        }
+    };
+    let mut stepped = Engine::new(init, 0.0, Method::M3, FilterTuning::default(), 100.0).unwrap();
+    let mut advanced = stepped.clone();
+    for k in 1..400 {
+        let input = DrillingInput {
+            drilling: true,
+            connection_md: (k == 250).then_some(9.0),
+            rop_m_s: Some(0.01),
+        };
+        let s = stepped.step(&sample(k), &input);
+        advanced.advance(&sample(k), &input);
+        if k % 7 == 0 || (190..210).contains(&k) {
+            assert_eq!(advanced.solution(), s, "sample {k}");
+            assert_eq!(advanced.angles(), s.angles);
+            assert_eq!(*advanced.nav(), s.nav);
+        }
+    }
+    assert_eq!(advanced.stations(), stepped.stations());
+    let saved = |e: &Engine| serde_json::to_value(e).unwrap()["azimuth_hint"].clone();
+    assert_eq!(saved(&advanced), saved(&stepped));
+}

@@ -1,7 +1,8 @@
 //! Covariance propagation and the Joseph-form measurement update with an innovation gate.
 
-use super::model::{DiscreteNoise, NavSensor, StateMat, StateVec, Transition, N, POS, SENSOR};
-use nalgebra::{Const, Matrix, SMatrix, SVector, Storage};
+use super::kernels;
+use super::model::{DiscreteNoise, StateMat, StateVec, Transition, N};
+use nalgebra::{SMatrix, SVector};
 
 /// One linearised observation `z = H x + v`, `v ~ N(0, R)`, of the error state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -10,57 +11,6 @@ pub struct Observation<const M: usize> {
     pub z: SVector<f64, M>,
     pub h: SMatrix<f64, M, N>,
     pub r: SMatrix<f64, M, M>,
-}
-
-/// `Φ`'s sensor-coupling block `B` with its structure: the sensor errors reach position only
-/// through velocity, so `B`'s position rows are zero outside the accelerometer-bias columns
-/// ([`crate::filter::model::Transition::at`]). Products with such a `B` leave those zero terms
-/// out (the same sums in the same order: equal to the dense products); any other `B` is
-/// multiplied in full.
-struct SparseB<'a> {
-    b: &'a NavSensor,
-    position_rows_accel_only: bool,
-}
-
-impl<'a> SparseB<'a> {
-    fn of(b: &'a NavSensor) -> Self {
-        SparseB {
-            b,
-            position_rows_accel_only: b
-                .fixed_view::<3, { SENSOR - 3 }>(POS, 3)
-                .iter()
-                .all(|x| *x == 0.0),
-        }
-    }
-
-    /// `B M`.
-    fn times<const C: usize, S: Storage<f64, Const<SENSOR>, Const<C>>>(
-        &self,
-        m: &Matrix<f64, Const<SENSOR>, Const<C>, S>,
-    ) -> SMatrix<f64, 9, C> {
-        if !self.position_rows_accel_only {
-            return self.b * m;
-        }
-        let mut out = SMatrix::<f64, 9, C>::zeros();
-        out.fixed_rows_mut::<3>(POS)
-            .copy_from(&(self.b.fixed_view::<3, 3>(POS, 0) * m.fixed_rows::<3>(0)));
-        out.fixed_rows_mut::<6>(3)
-            .copy_from(&(self.b.fixed_rows::<6>(3) * m));
-        out
-    }
-
-    /// `M Bᵀ`.
-    fn right_times_transpose(&self, m: &SMatrix<f64, 9, SENSOR>) -> SMatrix<f64, 9, 9> {
-        if !self.position_rows_accel_only {
-            return m * self.b.transpose();
-        }
-        let mut out = SMatrix::<f64, 9, 9>::zeros();
-        out.fixed_columns_mut::<3>(POS)
-            .copy_from(&(m.fixed_columns::<3>(0) * self.b.fixed_view::<3, 3>(POS, 0).transpose()));
-        out.fixed_columns_mut::<6>(3)
-            .copy_from(&(m * self.b.fixed_rows::<6>(3).transpose()));
-        out
-    }
 }
 
 /// What an update did.
@@ -94,45 +44,7 @@ impl Kalman {
     /// blocks are `M₁Aᵀ + M₂Bᵀ`, `M₂D`, `D P₂₂ D`, and the chain's cross-covariances
     /// `A P₁c + B P₂c`, `D P₂c` (its own block stands still). Written in place, nothing zeroed.
     pub fn predict_blocks(&mut self, phi: &Transition, q: &DiscreteNoise) {
-        const C: usize = 9 + SENSOR;
-        let p = &self.p;
-        let p11 = p.fixed_view::<9, 9>(0, 0);
-        let p12 = p.fixed_view::<9, SENSOR>(0, 9);
-        let p21 = p.fixed_view::<SENSOR, 9>(9, 0);
-        let p22 = p.fixed_view::<SENSOR, SENSOR>(9, 9);
-        let p1c = p.fixed_view::<9, { N - C }>(0, C);
-        let p2c = p.fixed_view::<SENSOR, { N - C }>(9, C);
-        let b = SparseB::of(&phi.b);
-        let m1 = phi.a * p11 + b.times(&p21);
-        let m2 = phi.a * p12 + b.times(&p22);
-        let tl = m1 * phi.a.transpose() + b.right_times_transpose(&m2) + q.nav;
-        let d = phi.d.fixed_rows::<SENSOR>(0);
-        let tr =
-            SMatrix::<f64, 9, SENSOR>::from_fn(|i, j| m2[(i, j)] * d[j] + q.nav_sensor[(i, j)]);
-        let br = SMatrix::<f64, SENSOR, SENSOR>::from_fn(|i, j| {
-            let x = d[i] * p22[(i, j)] * d[j];
-            if i == j {
-                x + q.sensor[i]
-            } else {
-                x
-            }
-        });
-        let nc = phi.a * p1c + b.times(&p2c);
-        let sc = SMatrix::<f64, SENSOR, { N - C }>::from_fn(|i, j| d[i] * p2c[(i, j)]);
-        let p = &mut self.p;
-        p.fixed_view_mut::<9, 9>(0, 0)
-            .copy_from(&(0.5 * (tl + tl.transpose())));
-        p.fixed_view_mut::<9, SENSOR>(0, 9).copy_from(&tr);
-        p.fixed_view_mut::<SENSOR, 9>(9, 0)
-            .copy_from(&tr.transpose());
-        p.fixed_view_mut::<SENSOR, SENSOR>(9, 9)
-            .copy_from(&(0.5 * (br + br.transpose())));
-        p.fixed_view_mut::<9, { N - C }>(0, C).copy_from(&nc);
-        p.fixed_view_mut::<{ N - C }, 9>(C, 0)
-            .copy_from(&nc.transpose());
-        p.fixed_view_mut::<SENSOR, { N - C }>(9, C).copy_from(&sc);
-        p.fixed_view_mut::<{ N - C }, SENSOR>(C, 9)
-            .copy_from(&sc.transpose());
+        kernels::predict_blocks(&mut self.p, phi, q);
     }
 
     /// Joseph-form update (Bucy & Joseph 1968; Groves Eq. 3.58). Returns the estimated error
@@ -198,28 +110,10 @@ impl Kalman {
     ) {
         // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ expanded with U = P Hᵀ and S = H U + R:
         // P − K Uᵀ − U Kᵀ + K S Kᵀ = P − K Uᵀ + (K S − U) Kᵀ, two rank-M products instead of the
-        // factored form's four (the second term is what rounding leaves of the optimal gain).
+        // factored form's four (the second term is what rounding leaves of the optimal gain),
+        // written in place and symmetrised pair by pair ([`kernels::joseph`]).
         let w = k * s - ph_t;
-        // In place, each pair (i, j) from both of its entries: the same sums, in the same order,
-        // as `½(p + pᵀ)` of the full `p = P − K Uᵀ + W Kᵀ`, without its three 21 × 21 temporaries.
-        let entry = |p: &StateMat, i: usize, j: usize| {
-            let mut ku = k[(i, 0)] * ph_t[(j, 0)];
-            let mut wk = w[(i, 0)] * k[(j, 0)];
-            for m in 1..M {
-                ku += k[(i, m)] * ph_t[(j, m)];
-                wk += w[(i, m)] * k[(j, m)];
-            }
-            (p[(i, j)] - ku) + wk
-        };
-        for j in 0..N {
-            for i in 0..j {
-                let v = 0.5 * (entry(&self.p, i, j) + entry(&self.p, j, i));
-                self.p[(i, j)] = v;
-                self.p[(j, i)] = v;
-            }
-            let v = entry(&self.p, j, j);
-            self.p[(j, j)] = 0.5 * (v + v);
-        }
+        kernels::joseph(&mut self.p, k, ph_t, &w);
     }
 }
 
@@ -237,6 +131,8 @@ pub fn chi2_gate_9999(m: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::filter::kernels::reference::SparseB;
+    use crate::filter::model::{POS, SENSOR};
     use nalgebra::SMatrix;
 
     #[test]

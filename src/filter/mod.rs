@@ -4,6 +4,7 @@
 pub mod augmented;
 pub mod error_state;
 pub mod kalman;
+pub mod kernels;
 pub mod model;
 pub mod smoother;
 
