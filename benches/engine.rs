@@ -39,8 +39,8 @@ fn benches(c: &mut Criterion) {
         })
     });
 
-    // The two covariance kernels against the nalgebra forms they replaced (bit-identical
-    // results; `fogmwd::filter::kernels::reference`), on the same operands.
+    // The prediction kernel against the nalgebra form it replaced (the same values;
+    // `fogmwd::filter::kernels::reference`), on the same operands.
     let (phi, c_bn) = model::Transition::at(&init, &f_n, &noise, 0.1);
     let qd = model::discrete_noise(&phi, &noise, &c_bn, 0.1);
     let p0: StateMat = tuning.initial_covariance(&init.position);
@@ -52,28 +52,6 @@ fn benches(c: &mut Criterion) {
     group.bench_function("reference", |b| {
         let mut p = p0;
         b.iter(|| kernels::reference::predict_blocks(black_box(&mut p), &phi, &qd))
-    });
-    group.finish();
-    // The Joseph step of an NHC update (M = 2) from its gain, as `Kalman::update` forms it.
-    let obs = NonHolonomic { sigma_m_s: 5e-3 }.observe(&init);
-    let u = p0 * obs.h.transpose();
-    let s = obs.h * u + obs.r;
-    let k = u * s.try_inverse().expect("S is positive definite");
-    let w = k * s - u;
-    let mut group = c.benchmark_group("joseph_nhc");
-    group.bench_function("kernel", |b| {
-        b.iter(|| {
-            let mut p = p0;
-            kernels::joseph(black_box(&mut p), &k, &u, &w);
-            p
-        })
-    });
-    group.bench_function("reference", |b| {
-        b.iter(|| {
-            let mut p = p0;
-            kernels::reference::joseph(black_box(&mut p), &k, &u, &w);
-            p
-        })
     });
     group.finish();
 

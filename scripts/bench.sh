@@ -39,16 +39,19 @@ if command -v valgrind > /dev/null; then
         "$bin" simulate --method m3 > /dev/null 2> "$tmp/cg.log"
     callgrind_annotate --inclusive=yes "$tmp/cg.out" > "$tmp/cg.txt" 2> /dev/null
     total=$(grep -E '^==[0-9]+== Collected : ' "$tmp/cg.log" | awk '{print $4}')
-    # The largest inclusive count of a function whose name ends as given.
+    # The largest inclusive count of a function whose name matches (an extended regex); none
+    # found prints nothing.
     inclusive() {
-        grep -E ":$1 \[" "$tmp/cg.txt" | awk '{gsub(",", "", $1); print $1}' | sort -n | tail -1
+        { grep -E ":$1 \[" "$tmp/cg.txt" || true; } | awk '{gsub(",", "", $1); print $1}' | sort -n | tail -1
     }
-    trajectory=$(inclusive 'fogmwd::scenario::EpochCursor::next_epoch')
-    engine=$(inclusive 'fogmwd::engine::Engine::step')
+    trajectory=$(inclusive 'fogmwd::scenario::(cursor::)?EpochCursor::next_epoch')
+    # The simulation steps the engine through `Engine::advance` (`step` without the solution's
+    # survey angles); the FMU through `Engine::step`.
+    engine=$(inclusive 'fogmwd::engine::Engine::(step|advance)')
     printf '%-44s %12s\n' "instructions, simulate --method m3" "count"
     printf '%-44s %12.3e\n' "  whole run" "$total"
     printf '%-44s %12.3e\n' "  trajectory (EpochCursor::next_epoch)" "${trajectory:-0}"
-    printf '%-44s %12.3e\n' "  engine (Engine::step)" "${engine:-0}"
+    printf '%-44s %12.3e\n' "  engine (Engine::step / advance)" "${engine:-0}"
     echo
 else
     echo "valgrind not found: no instruction counts"

@@ -1,5 +1,6 @@
-//! The covariance's two hot kernels on fixed arrays: the block prediction `Φ P Φᵀ + Q_d` and the
-//! Joseph update's `P − K Uᵀ + W Kᵀ`. Column-major (nalgebra's storage), each product summed as
+//! The covariance's hot kernels: the block prediction `Φ P Φᵀ + Q_d` on fixed arrays, and the
+//! Joseph update's `P − K Uᵀ + W Kᵀ` (still the nalgebra form: a column kernel of it took fewer
+//! instructions but twice the time, docs/performance.md). Column-major (nalgebra's storage), each product summed as
 //! a column update `out[:, j] += x[:, k] y[k, j]` over `k` in order: every entry is the same sum
 //! in the same order as nalgebra's product of the same operands (its `gemm` is that column
 //! loop), so the results are bit-identical to [`reference`], while the column loops run on
@@ -188,43 +189,8 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     }
 }
 
-/// `P ← ½(E + Eᵀ)` with `E = P − K Uᵀ + W Kᵀ` (see [`super::Kalman::joseph`]): `E` column by
-/// column, `K Uᵀ` and `W Kᵀ` summed over the `M` columns in order.
-pub fn joseph<const M: usize>(
-    pm: &mut StateMat,
-    k: &SMatrix<f64, N, M>,
-    u: &SMatrix<f64, N, M>,
-    w: &SMatrix<f64, N, M>,
-) {
-    if M == 0 {
-        return;
-    }
-    let (k, u, w) = (&k.data.0, &u.data.0, &w.data.0);
-    let p = &pm.data.0;
-    // Built column by column (no zeroed 21 × 21 array first).
-    let e: [[f64; N]; N] = std::array::from_fn(|j| {
-        let mut ku: [f64; N] = k[0].map(|v| v * u[0][j]);
-        let mut wk: [f64; N] = w[0].map(|v| v * k[0][j]);
-        for m in 1..M {
-            for i in 0..N {
-                ku[i] += k[m][i] * u[m][j];
-                wk[i] += w[m][i] * k[m][j];
-            }
-        }
-        std::array::from_fn(|i| (p[j][i] - ku[i]) + wk[i])
-    });
-    let p = &mut pm.data.0;
-    for j in 0..N {
-        for i in 0..j {
-            let v = 0.5 * (e[j][i] + e[i][j]);
-            p[j][i] = v;
-            p[i][j] = v;
-        }
-        p[j][j] = 0.5 * (e[j][j] + e[j][j]);
-    }
-}
-
-/// The nalgebra forms the kernels replaced: the tests' and the benchmark's reference.
+/// The nalgebra forms: the tests' and the benchmark's reference of the prediction, and the
+/// Joseph step the filter uses.
 pub mod reference {
     use super::*;
     use nalgebra::{Const, Matrix, Storage};
@@ -421,43 +387,6 @@ mod tests {
             let err = scaled_difference(&dense, &fast);
             assert!(err < 1e-13, "trial {trial}: {err:e}");
             assert_eq!(fast, fast.transpose());
-        }
-    }
-
-    #[test]
-    fn joseph_kernel_equals_the_reference_bit_for_bit_and_the_dense_joseph_form() {
-        let mut rng = ChaCha8Rng::seed_from_u64(18);
-        for trial in 0..30 {
-            let p0 = random_spd(&mut rng);
-            // A sparse H as the aiding's (a few velocity and attitude columns), 1–3 rows.
-            fn one<const M: usize>(rng: &mut ChaCha8Rng, p0: &StateMat, trial: usize) {
-                let h = SMatrix::<f64, M, N>::from_fn(|_, j| {
-                    if (3..9).contains(&j) {
-                        rng.random::<f64>() - 0.5
-                    } else {
-                        0.0
-                    }
-                });
-                let hph = h * p0 * h.transpose();
-                let r = SMatrix::<f64, M, M>::from_diagonal_element(hph.trace() / M as f64 + 1e-30);
-                let s = h * p0 * h.transpose() + r;
-                let u = p0 * h.transpose();
-                let k = u * s.try_inverse().unwrap();
-                let w = k * s - u;
-                let mut fast = *p0;
-                joseph(&mut fast, &k, &u, &w);
-                let mut slow = *p0;
-                reference::joseph(&mut slow, &k, &u, &w);
-                assert_eq!(fast.as_slice(), slow.as_slice(), "trial {trial}, M = {M}");
-                let i_kh = StateMat::identity() - k * h;
-                let dense = i_kh * p0 * i_kh.transpose() + k * r * k.transpose();
-                let err = scaled_difference(&dense, &fast);
-                assert!(err < 1e-12, "trial {trial}, M = {M}: {err:e}");
-                assert_eq!(fast, fast.transpose());
-            }
-            one::<1>(&mut rng, &p0, trial);
-            one::<2>(&mut rng, &p0, trial);
-            one::<3>(&mut rng, &p0, trial);
         }
     }
 }
