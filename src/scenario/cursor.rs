@@ -45,6 +45,17 @@ impl EpochCursor {
         if self.k >= tr.samples {
             return None;
         }
+        // The ideal hole (and any without the field's terms) takes the path compiled without
+        // them: the same numbers in the same order.
+        Some(if tr.field_free() {
+            self.step::<false>(tr)
+        } else {
+            self.step::<true>(tr)
+        })
+    }
+
+    /// One epoch; `FIELD` as in [`Trajectory::kinematics_memo`].
+    pub(super) fn step<const FIELD: bool>(&mut self, tr: &Trajectory) -> Epoch {
         let dt = tr.dt;
         let t0 = self.k as f64 * dt;
         self.k += 1;
@@ -58,14 +69,14 @@ impl EpochCursor {
         let (l0, n0) = (self.latitude, self.longitude);
         let (rate0, _) = self.rate_at_start;
         let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
-        let mut end = tr.kinematics_memo(t1, &mut self.memo);
-        let tortuous = tr.tortuosity.is_some();
+        let mut end = tr.kinematics_memo::<FIELD>(t1, &mut self.memo, None);
+        let tortuous = FIELD && tr.tortuosity.is_some();
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
         let mut vibration_mean_square = Vector3::zeros();
         let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
         for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
-            let mut k = tr.kinematics_near(t0 + x * dt, &end, &mut self.memo.stands);
+            let mut k = tr.kinematics_near::<FIELD>(t0 + x * dt, &end, &mut self.memo.stands, None);
             if tortuous {
                 // The node's height only sets its gravity and radii: extrapolated like its
                 // latitude; the sample's is the quadrature's.
@@ -85,7 +96,7 @@ impl EpochCursor {
                 vibration_mean_square += w * a_b.component_mul(&a_b);
             }
         }
-        if let Some(c_ab) = &tr.misalignment {
+        if let (true, Some(c_ab)) = (FIELD, &tr.misalignment) {
             // A constant turn of the body: ω_ib^b and f^b are the aligned frame's, turned.
             gyro = c_ab * gyro;
             accel = c_ab * accel;
@@ -102,7 +113,7 @@ impl EpochCursor {
         self.rate_at_start = Trajectory::position_rate(&end, &loc1);
         // Shocks (none in the ideal hole): their part of the sensors apart from the 3-point
         // rule, their motion in closed form on top of the smooth path's ([`shock`]).
-        if shock::any(&tr.field) {
+        if FIELD && shock::any(&tr.field) {
             let loc0 = earth::Local::with_trig(sin_l0, cos_l0, end.height);
             if let Some(s) = tr.shock_step(t0, t1, &end, &loc0) {
                 accel += s.accel_mean;
@@ -116,15 +127,19 @@ impl EpochCursor {
         }
 
         let mut connection = false;
-        let (stop_start, _) = tr.stop_window(self.next_stop);
+        let (stop_start, _) = if FIELD {
+            tr.stop_window(self.next_stop)
+        } else {
+            tr.profile.stop_window(self.next_stop)
+        };
         if stop_start <= t1 {
             connection = true;
             self.next_stop += 1;
         }
         self.latitude = l1;
         self.longitude = n1;
-        Some(Epoch {
-            truth: tr.truth(&end, t1, l1, n1, connection),
+        Epoch {
+            truth: tr.truth::<FIELD>(&end, t1, l1, n1, connection),
             imu: ImuSample {
                 time: t1,
                 dt,
@@ -132,7 +147,7 @@ impl EpochCursor {
                 accel,
             },
             vibration_mean_square,
-        })
+        }
     }
 }
 

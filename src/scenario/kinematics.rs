@@ -4,7 +4,8 @@
 
 use super::hole::{Rotation, StandMemo};
 use super::profile::{self, DepthState};
-use super::vibration::HoleFrame;
+use super::shock;
+use super::vibration::{HoleFrame, ToneSums};
 use super::Trajectory;
 use crate::nav::angles::{sin_cos_near, AngleTrig, SurveyAngles, NEAR_LIMIT_RAD};
 use crate::nav::earth;
@@ -71,7 +72,7 @@ impl Trajectory {
         if self.tool_index != 0.0 {
             let p = &self.profile;
             let period = p.cycle();
-            let cycle = (t / period).floor();
+            let cycle = profile::floor_fast(t / period);
             // The stop of this cycle is centred at move + stop/2 into it.
             let start = p.move_duration() + 0.5 * p.stop - 0.5 * self.tool_index_duration;
             let x = ((t - cycle * period - start) / self.tool_index_duration).clamp(0.0, 1.0);
@@ -84,52 +85,84 @@ impl Trajectory {
     }
 
     pub(super) fn kinematics(&self, t: f64) -> Kinematics {
-        self.kinematics_memo(t, &mut TrigMemo::default())
+        self.kinematics_memo::<true>(t, &mut TrigMemo::default(), None)
     }
 
-    /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time.
-    pub(super) fn kinematics_memo(&self, t: f64, memo: &mut TrigMemo) -> Kinematics {
-        let depth = self.depth_at(t);
+    /// Whether the field's terms (a trip out, the misalignment, the sag, the tortuosity, rotary
+    /// drilling, shocks) are all absent: the epoch cursor then takes the path compiled without
+    /// them (`FIELD = false` in the functions below), which computes the same numbers as the
+    /// general one in the same order, without its tests and copies.
+    pub(super) fn field_free(&self) -> bool {
+        self.trip.is_none()
+            && self.misalignment.is_none()
+            && self.tortuosity.is_none()
+            && self.rotation.is_none()
+            && self.draws.sag_rad == 0.0
+            && !shock::any(&self.field)
+    }
+
+    /// The measured depth and its rates at `t` (the trip's only with `FIELD`).
+    #[inline]
+    fn depth_of<const FIELD: bool>(&self, t: f64) -> DepthState {
+        if FIELD {
+            self.depth_at(t)
+        } else {
+            self.profile.at(t)
+        }
+    }
+
+    /// [`Trajectory::kinematics`] with the sines and cosines of the angles it met last time, and
+    /// the vibration's tone sums if the caller has them (else they are evaluated here). Without
+    /// `FIELD` the field's terms are left out: for a trajectory that is [`Self::field_free`].
+    pub(super) fn kinematics_memo<const FIELD: bool>(
+        &self,
+        t: f64,
+        memo: &mut TrigMemo,
+        tones: Option<&ToneSums>,
+    ) -> Kinematics {
+        let depth = self.depth_of::<FIELD>(t);
         let (mut toolface, mut toolface_rate) = self.toolface(t);
-        if let Some(rot) = &self.rotation {
+        if let (true, Some(rot)) = (FIELD, &self.rotation) {
             let (angle, rate) = self.rotary_turn(rot, &depth, &mut memo.stands);
             toolface += angle;
             toolface_rate += rate;
         }
-        let (angles, rates) = self.hole(depth.md, toolface);
+        let (angles, rates) = self.hole::<FIELD>(depth.md, toolface);
         let trig = AngleTrig::from_sin_cos(
             memo.inclination.sin_cos(angles.inclination),
             memo.azimuth.sin_cos(angles.azimuth),
             memo.toolface.sin_cos(angles.toolface),
         );
         let tvd = self.tvd(depth.md, memo);
-        let tool = self.tool_frame(&angles, &trig, |i| memo.tool_inclination.sin_cos(i));
+        let tool = self.tool_frame::<FIELD>(&angles, &trig, |i| memo.tool_inclination.sin_cos(i));
         let frames = Frames {
             angles,
             rates,
             trig,
             tool,
         };
-        self.kinematics_from(t, depth, frames, toolface_rate, tvd)
+        self.kinematics_from(t, depth, frames, toolface_rate, tvd, tones)
     }
 
     /// [`Trajectory::kinematics`] at an instant near `end`'s (a quadrature node of the interval
     /// `end` closes): the angles' sines and cosines and the vertical depth from `end`'s by short
     /// series in the difference ([`AngleTrig::near`], [`tvd_step`]) instead of new trigonometry.
-    pub(super) fn kinematics_near(
+    /// `FIELD` and `tones` as in [`Trajectory::kinematics_memo`].
+    pub(super) fn kinematics_near<const FIELD: bool>(
         &self,
         t: f64,
         end: &Kinematics,
         stands: &mut StandMemo,
+        tones: Option<&ToneSums>,
     ) -> Kinematics {
-        let depth = self.depth_at(t);
+        let depth = self.depth_of::<FIELD>(t);
         let (mut toolface, mut toolface_rate) = self.toolface(t);
-        if let Some(rot) = &self.rotation {
+        if let (true, Some(rot)) = (FIELD, &self.rotation) {
             let (angle, rate) = self.rotary_turn(rot, &depth, stands);
             toolface += angle;
             toolface_rate += rate;
         }
-        let (angles, rates) = self.hole(depth.md, toolface);
+        let (angles, rates) = self.hole::<FIELD>(depth.md, toolface);
         let trig = end.trig.near(&end.angles, &angles);
         let tvd = end.tvd
             + tvd_step(
@@ -139,7 +172,7 @@ impl Trajectory {
                 self.build,
                 depth.md - end.depth.md,
             );
-        let tool = self.tool_frame(&angles, &trig, |i| {
+        let tool = self.tool_frame::<FIELD>(&angles, &trig, |i| {
             sin_cos_near(end.tool.si, end.tool.ci, end.tool.inclination, i)
         });
         let frames = Frames {
@@ -148,7 +181,7 @@ impl Trajectory {
             trig,
             tool,
         };
-        self.kinematics_from(t, depth, frames, toolface_rate, tvd)
+        self.kinematics_from(t, depth, frames, toolface_rate, tvd, tones)
     }
 
     /// The aligned frame of the hole frame `angles` (with its sines and cosines `trig`): the BHA
@@ -156,14 +189,14 @@ impl Trajectory {
     /// stabilisers across the hole (docs/field.md); `sin_cos` gives the sine and cosine of the
     /// lowered inclination. No trigonometry without sag.
     #[inline]
-    fn tool_frame(
+    fn tool_frame<const FIELD: bool>(
         &self,
         angles: &SurveyAngles,
         trig: &AngleTrig,
         sin_cos: impl FnOnce(f64) -> (f64, f64),
     ) -> ToolFrame {
         let sag = self.draws.sag_rad;
-        if sag == 0.0 {
+        if !FIELD || sag == 0.0 {
             return ToolFrame {
                 inclination: angles.inclination,
                 si: trig.si,
@@ -184,10 +217,14 @@ impl Trajectory {
     /// The hole frame's angles at `md` with `toolface`, and the hole's inclination and azimuth
     /// rates along MD (rad/m): the plan's arc, plus the tortuosity's wander if any.
     #[inline]
-    fn hole(&self, md: f64, toolface: f64) -> (SurveyAngles, [f64; 2]) {
+    fn hole<const FIELD: bool>(&self, md: f64, toolface: f64) -> (SurveyAngles, [f64; 2]) {
         let inclination = self.inc0 + self.build * md;
         let azimuth = self.azi0 + self.turn * md;
-        match &self.tortuosity {
+        match if FIELD {
+            self.tortuosity.as_ref()
+        } else {
+            None
+        } {
             None => (
                 SurveyAngles::new(inclination, azimuth, toolface),
                 [self.build, self.turn],
@@ -228,6 +265,7 @@ impl Trajectory {
         frames: Frames,
         toolface_rate: f64,
         tvd: f64,
+        tones: Option<&ToneSums>,
     ) -> Kinematics {
         let Frames {
             angles,
@@ -267,7 +305,10 @@ impl Trajectory {
                 depth.accel,
             );
             let s = [depth.speed / v, depth.accel / v, depth.jerk / v];
-            let d = vib.at(t, s, &frame);
+            let d = match tones {
+                Some(sums) => vib.at_sums(sums, s, &frame),
+                None => vib.at(t, s, &frame),
+            };
             k.velocity += d.velocity;
             k.accel += d.accel;
             k.vibration_accel = d.accel;

@@ -434,7 +434,7 @@ impl Trajectory {
     /// The truth at `t = 0`, where the mechanization is initialised.
     pub fn initial(&self) -> TruthSample {
         let (latitude, longitude) = self.start_latitude_longitude();
-        self.truth(&self.kinematics(0.0), 0.0, latitude, longitude, false)
+        self.truth::<true>(&self.kinematics(0.0), 0.0, latitude, longitude, false)
     }
 
     /// The pipe connections inside the run, in order.
@@ -492,8 +492,16 @@ impl Trajectory {
         SurveyAngles::from_c_nb(&(c_ab * k.tool.trig(&k.trig).c_nb()), azimuth_hint)
     }
 
+    /// The truth of the kinematics `k`; `FIELD` as in [`Trajectory::kinematics_memo`].
     #[inline]
-    fn truth(&self, k: &Kinematics, t: f64, lat: f64, lon: f64, connection: bool) -> TruthSample {
+    fn truth<const FIELD: bool>(
+        &self,
+        k: &Kinematics,
+        t: f64,
+        lat: f64,
+        lon: f64,
+        connection: bool,
+    ) -> TruthSample {
         let hole = SurveyAngles::new(
             k.angles.inclination,
             wrap_2pi(k.angles.azimuth),
@@ -504,8 +512,8 @@ impl Trajectory {
             ..hole
         };
         let angles = match &self.misalignment {
-            Some(c_ab) => Self::misaligned(c_ab, k, hole.azimuth),
-            None => aligned,
+            Some(c_ab) if FIELD => Self::misaligned(c_ab, k, hole.azimuth),
+            _ => aligned,
         };
         TruthSample {
             time: t,
@@ -518,7 +526,11 @@ impl Trajectory {
             angles,
             hole,
             md: k.depth.md,
-            moving: self.is_moving(&k.depth),
+            moving: if FIELD {
+                self.is_moving(&k.depth)
+            } else {
+                k.depth.speed > 0.0
+            },
             connection,
         }
     }

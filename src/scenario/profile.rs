@@ -45,6 +45,17 @@ fn smoothstep_second(x: f64) -> f64 {
     60.0 * x * (1.0 - x) * (1.0 - 2.0 * x)
 }
 
+/// `x.floor()` bit for bit, by the integer conversion where that is exact (`0 < x < 2⁵²`):
+/// without SSE4.1 `floor` is a software routine, and the trajectory takes several per sample.
+#[inline]
+pub(crate) fn floor_fast(x: f64) -> f64 {
+    if x > 0.0 && x < 4.5e15 {
+        x as u64 as f64
+    } else {
+        x.floor()
+    }
+}
+
 /// `∫₀ˣ S(u) du = x⁶ − 3x⁵ + 2.5x⁴`.
 fn smoothstep_integral(x: f64) -> f64 {
     x * x * x * x * (2.5 + x * (-3.0 + x))
@@ -68,7 +79,7 @@ impl SpeedProfile {
         let half = 0.5 * r;
         let mv = self.move_duration();
         let period = self.cycle();
-        let cycle = (t / period).floor();
+        let cycle = floor_fast(t / period);
         let tau = t - cycle * period;
         let base = cycle * self.pipe_length;
         if tau < half && cycle >= 1.0 {
@@ -153,6 +164,33 @@ mod tests {
             }
         }
         assert!((p.at(5100.0).md - 142.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn fast_floor_is_floor_bit_for_bit() {
+        for x in [
+            0.0,
+            -0.0,
+            0.5,
+            1.0,
+            1.0 - 1e-16,
+            7.999_999_999,
+            1e15 + 0.5,
+            4.4e15,
+            4.6e15,
+            -0.5,
+            -3.0,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(floor_fast(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
+        assert!(floor_fast(f64::NAN).is_nan());
+        for k in 0..100_000 {
+            let x = k as f64 * 0.013_7;
+            assert_eq!(floor_fast(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
     }
 
     #[test]

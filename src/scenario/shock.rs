@@ -179,7 +179,7 @@ impl Trajectory {
                 let mid = a + (j as f64 + 0.5) * h;
                 for (x, w) in GL8_NODES.iter().zip(GL8_WEIGHTS) {
                     let t = mid + 0.5 * h * x;
-                    let k = self.kinematics_near(t, end, &mut StandMemo::default());
+                    let k = self.kinematics_near::<true>(t, end, &mut StandMemo::default(), None);
                     let [_, vp, ap] = shock.at(t);
                     let w_en = loc.transport_rate(&k.velocity);
                     let c_nb = k.trig.c_nb();

@@ -100,7 +100,7 @@ fn node_kinematics_from_the_interval_end_equal_the_full_ones() {
             let end = tr.kinematics(t1);
             for x in GAUSS_NODES {
                 let t = t1 - (1.0 - x) * dt;
-                let near = tr.kinematics_near(t, &end, &mut Default::default());
+                let near = tr.kinematics_near::<true>(t, &end, &mut Default::default(), None);
                 let full = tr.kinematics(t);
                 let at = format!("{p:?} t {t}");
                 assert!((near.tvd - full.tvd).abs() < 1e-12, "{at}");
@@ -218,4 +218,51 @@ fn bad_parameters_name_the_parameter_and_range() {
         assert_eq!(e.name, name, "{e}");
         assert!(e.to_string().contains("accepted"), "{e}");
     }
+}
+
+#[test]
+fn the_field_free_path_equals_the_general_one_bit_for_bit() {
+    // The cursor takes the path compiled without the field's terms when they are absent; with
+    // every field magnitude 0 the general path must give the very same epochs.
+    let wells = [
+        Trajectory::new(TrajectoryParams::default()).unwrap(),
+        Trajectory::new(TrajectoryParams {
+            turn_rate_deg_per_30m: -4.0,
+            toolface_rate_deg_per_s: 30.0,
+            toolface_index_deg: 90.0,
+            ..Default::default()
+        })
+        .unwrap(),
+        Trajectory::with_vibration(
+            TrajectoryParams::default(),
+            VibrationParams {
+                drilling_lateral_m_s: 5e-3,
+                rest_m_s: 1e-3,
+                seed: 3,
+                ..VibrationParams::none()
+            },
+        )
+        .unwrap(),
+        Trajectory::new(TrajectoryParams::default())
+            .unwrap()
+            .with_field(field::FieldParams::ideal(), 9)
+            .unwrap(),
+    ];
+    for tr in wells {
+        assert!(tr.field_free());
+        let (mut plain, mut general) = (tr.cursor(), tr.cursor());
+        // Drilling, the first stop's ramps and rest, the restart.
+        for _ in 0..36_000 {
+            let a = plain.step::<false>(&tr);
+            let b = general.step::<true>(&tr);
+            assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        }
+        assert_eq!(plain, general);
+    }
+    // A field hole is not field-free.
+    let field = Trajectory::new(TrajectoryParams::default())
+        .unwrap()
+        .with_field(field::FieldParams::field(), 1)
+        .unwrap();
+    assert!(!field.field_free());
 }

@@ -126,6 +126,9 @@ pub(crate) struct HoleFrame {
     pub axes: [[Vector3<f64>; 3]; 3],
 }
 
+/// `(ξ, ξ̇, ξ̈)` of each axis's sum of tones (high side, lateral, along hole) at one instant.
+pub(crate) type ToneSums = [(f64, f64, f64); 3];
+
 /// Vibration displacement, velocity and acceleration (ENU).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct VibrationState {
@@ -158,6 +161,21 @@ impl Vibration {
     /// The state at `t`, with the drilling fraction `s = speed/cruise` and its first two rates,
     /// and the hole frame `frame` (axes high side, lateral, along hole, each with its two rates).
     pub(crate) fn at(&self, t: f64, s: [f64; 3], frame: &HoleFrame) -> VibrationState {
+        self.at_sums(&self.sums_at(t), s, frame)
+    }
+
+    /// The tone sums at `t`, each tone's sine and cosine taken in full.
+    pub(crate) fn sums_at(&self, t: f64) -> ToneSums {
+        std::array::from_fn(|j| self.axes[j].at(t))
+    }
+
+    /// [`Vibration::at`] with the tone sums `sums` at its instant given.
+    pub(crate) fn at_sums(
+        &self,
+        sums: &ToneSums,
+        s: [f64; 3],
+        frame: &HoleFrame,
+    ) -> VibrationState {
         let p = &self.params;
         let lateral = p.drilling_lateral_m_s - p.rest_m_s;
         // Envelopes (RMS velocity) and their rates, per axis.
@@ -175,8 +193,7 @@ impl Vibration {
             velocity: Vector3::zeros(),
             accel: Vector3::zeros(),
         };
-        for ((tones, [e, ed, edd]), [n, nd, ndd]) in self.axes.iter().zip(env).zip(frame.axes) {
-            let (x, xd, xdd) = tones.at(t);
+        for ((&(x, xd, xdd), [e, ed, edd]), [n, nd, ndd]) in sums.iter().zip(env).zip(frame.axes) {
             // The scalar q = e·ξ along a moving unit axis n: d = q n.
             let q = e * x;
             let qd = ed * x + e * xd;
