@@ -197,6 +197,16 @@ impl AngleTrig {
         Vector3::new(self.si * self.sa, self.si * self.ca, -self.ci)
     }
 
+    /// The hole frame ([`hole_frame_enu`]) of these inclination and azimuth.
+    pub fn hole_frame_enu(&self) -> [Vector3<f64>; 3] {
+        let (si, ci, sa, ca, _, _) = self.values();
+        [
+            Vector3::new(ci * sa, ci * ca, si),
+            Vector3::new(ca, -sa, 0.0),
+            self.hole_direction_enu(),
+        ]
+    }
+
     /// `ω_nb^b` ([`SurveyAngles::body_rate`]). With `x, y, z` the body axes in ENU (the rows of
     /// `C_n^b`), `(ω×) = C_n^b Ċ_b^n` gives `ω = [z·ẏ, x·ż, y·ẋ]`; per angle rate, from the
     /// module's rows: `İ` turns about `[cos T, 0, sin T]`, `Ȧ` about `[sin T sin I, cos I,
@@ -254,6 +264,68 @@ pub fn sin_cos_near(sin_a: f64, cos_a: f64, a: f64, b: f64) -> (f64, f64) {
     )
 }
 
+/// The sine and cosine of an angle from these of the nearest lower multiple of [`GRID_RAD`]
+/// (toward zero) by [`sin_cos_near`]'s series: a pure function of the angle (no history, so a
+/// restored iteration continues bit for bit), within an ulp or two of `sin_cos` and about a
+/// fifth of its work once the grid point's own are held. The last angle asked for and the last
+/// grid point are kept.
+#[derive(Debug, Clone, Copy)]
+pub struct GridSinCos {
+    angle: f64,
+    sin: f64,
+    cos: f64,
+    node: f64,
+    node_sin: f64,
+    node_cos: f64,
+}
+
+/// The grid of [`GridSinCos`] (rad): a power of two, so the grid points are exact, and below
+/// [`NEAR_LIMIT_RAD`].
+pub const GRID_RAD: f64 = 1.0 / 128.0;
+
+impl Default for GridSinCos {
+    fn default() -> Self {
+        GridSinCos {
+            angle: f64::NAN,
+            sin: f64::NAN,
+            cos: f64::NAN,
+            node: f64::NAN,
+            node_sin: f64::NAN,
+            node_cos: f64::NAN,
+        }
+    }
+}
+
+impl PartialEq for GridSinCos {
+    /// A cache: any two are equal (it takes no part in its owner's equality).
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl GridSinCos {
+    /// Whether nothing was asked for yet (a restored owner's memo).
+    pub fn is_empty(&self) -> bool {
+        self.angle.is_nan()
+    }
+
+    pub fn sin_cos(&mut self, angle: f64) -> (f64, f64) {
+        if angle.to_bits() == self.angle.to_bits() {
+            return (self.sin, self.cos);
+        }
+        // Truncation toward zero, exact below 2⁶³ grid steps; beyond, `sin_cos_near` takes
+        // the far angle in full.
+        let node = ((angle * (1.0 / GRID_RAD)) as i64) as f64 * GRID_RAD;
+        if node.to_bits() != self.node.to_bits() {
+            (self.node_sin, self.node_cos) = node.sin_cos();
+            self.node = node;
+        }
+        (self.sin, self.cos) = sin_cos_near(self.node_sin, self.node_cos, node, angle);
+        self.angle = angle;
+        (self.sin, self.cos)
+    }
+}
+
 /// The unit hole direction in ENU for inclination `i` and azimuth `a` (radians):
 /// `[sin I sin A, sin I cos A, −cos I]` (docs/algorithms.md §1.1, the MCM direction of Eq. 8).
 pub fn hole_direction_enu(inclination: f64, azimuth: f64) -> Vector3<f64> {
@@ -266,13 +338,7 @@ pub fn hole_direction_enu(inclination: f64, azimuth: f64) -> Vector3<f64> {
 /// `∂u/∂I = [cos I sin A, cos I cos A, sin I]`, the lateral (right, looking down-hole)
 /// `[cos A, −sin A, 0]` and the hole direction `u` ([`hole_direction_enu`]); orthonormal.
 pub fn hole_frame_enu(inclination: f64, azimuth: f64) -> [Vector3<f64>; 3] {
-    let (si, ci) = inclination.sin_cos();
-    let (sa, ca) = azimuth.sin_cos();
-    [
-        Vector3::new(ci * sa, ci * ca, si),
-        Vector3::new(ca, -sa, 0.0),
-        hole_direction_enu(inclination, azimuth),
-    ]
+    AngleTrig::from_sin_cos(inclination.sin_cos(), azimuth.sin_cos(), (0.0, 1.0)).hole_frame_enu()
 }
 
 /// Wraps an angle to `[0, 2π)`.
@@ -469,6 +535,29 @@ mod tests {
         let full = AngleTrig::of(&b);
         assert!((near.c_nb() - full.c_nb()).abs().max() < 1e-15);
         assert_eq!((near.sa, near.ca), (full.sa, full.ca));
+    }
+
+    #[test]
+    fn grid_sines_and_cosines_agree_with_the_full_ones_whatever_came_before() {
+        let mut worst = 0.0f64;
+        let mut memo = GridSinCos::default();
+        let angles: Vec<f64> = (0..20_000)
+            .map(|k| -7.0 + k as f64 * 7.3e-4)
+            .chain([0.0, -0.0, 1e-300, GRID_RAD, -GRID_RAD, 1e6 + 0.3, 1e300])
+            .collect();
+        for &a in &angles {
+            let (s, c) = memo.sin_cos(a);
+            let (se, ce) = a.sin_cos();
+            worst = worst.max((s - se).abs()).max((c - ce).abs());
+            // The same angle from a fresh memo: bit for bit, so history does not matter.
+            let fresh = GridSinCos::default().sin_cos(a);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (fresh.0.to_bits(), fresh.1.to_bits())
+            );
+        }
+        assert!(worst < 4e-16, "{worst:e}");
+        assert!(GridSinCos::default().sin_cos(f64::NAN).0.is_nan());
     }
 
     #[test]

@@ -57,7 +57,8 @@ impl EpochCursor {
     /// One epoch; `FIELD` as in [`Trajectory::kinematics_memo`].
     pub(super) fn step<const FIELD: bool>(&mut self, tr: &Trajectory) -> Epoch {
         let dt = tr.dt;
-        let t0 = self.k as f64 * dt;
+        let k0 = self.k;
+        let t0 = k0 as f64 * dt;
         self.k += 1;
         let t1 = self.k as f64 * dt;
 
@@ -69,14 +70,21 @@ impl EpochCursor {
         let (l0, n0) = (self.latitude, self.longitude);
         let (rate0, _) = self.rate_at_start;
         let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
-        let mut end = tr.kinematics_memo::<FIELD>(t1, &mut self.memo, None);
+        // The vibration's tones by their phasors' recurrence ([`super::vibration::TonePhasors`]).
+        let tones = tr
+            .vibration
+            .as_ref()
+            .map(|v| v.interval_sums(&mut self.memo.tones, k0, dt, &GAUSS_NODES));
+        let mut end = tr.kinematics_memo::<FIELD>(t1, &mut self.memo, tones.as_ref().map(|s| &s.1));
         let tortuous = FIELD && tr.tortuosity.is_some();
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
         let mut vibration_mean_square = Vector3::zeros();
         let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
-        for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
-            let mut k = tr.kinematics_near::<FIELD>(t0 + x * dt, &end, &mut self.memo.stands, None);
+        for (j, (x, w)) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS).enumerate() {
+            let node_tones = tones.as_ref().map(|s| &s.0[j]);
+            let mut k =
+                tr.kinematics_near::<FIELD>(t0 + x * dt, &end, &mut self.memo.stands, node_tones);
             if tortuous {
                 // The node's height only sets its gravity and radii: extrapolated like its
                 // latitude; the sample's is the quadrature's.

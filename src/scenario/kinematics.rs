@@ -5,9 +5,9 @@
 use super::hole::{Rotation, StandMemo};
 use super::profile::{self, DepthState};
 use super::shock;
-use super::vibration::{HoleFrame, ToneSums};
+use super::vibration::{HoleFrame, TonePhasors, ToneSums};
 use super::Trajectory;
-use crate::nav::angles::{sin_cos_near, AngleTrig, SurveyAngles, NEAR_LIMIT_RAD};
+use crate::nav::angles::{sin_cos_near, AngleTrig, GridSinCos, SurveyAngles, NEAR_LIMIT_RAD};
 use crate::nav::earth;
 use nalgebra::Vector3;
 
@@ -296,14 +296,7 @@ impl Trajectory {
             // With tortuosity the frame's second derivative leaves out the rates' own change
             // along MD (the wander's curvature rate times the vibration's sub-millimetre
             // displacement: below 1e-10 m/s²).
-            let frame = HoleFrame::new(
-                angles.inclination,
-                angles.azimuth,
-                build,
-                turn,
-                depth.speed,
-                depth.accel,
-            );
+            let frame = HoleFrame::new(&trig, build, turn, depth.speed, depth.accel);
             let s = [depth.speed / v, depth.accel / v, depth.jerk / v];
             let d = match tones {
                 Some(sums) => vib.at_sums(sums, s, &frame),
@@ -379,56 +372,24 @@ pub(super) fn tvd_step(inclination: f64, sin_i: f64, cos_i: f64, build: f64, ste
     step * (cos_i * sinc - sin_i * one_minus_cos_over_d)
 }
 
-/// The sine and cosine of the last angle asked for. A sample's end often has the angles of the
-/// one before (a well that does not turn keeps its azimuth and toolface, a stop all of them,
-/// and each interval starts at the last one's latitude). Keyed on the angle's bits, so it gives
-/// exactly what `sin_cos` gives: it is not saved with a cursor (it refills itself) and takes no
-/// part in a cursor's equality.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct SinCosMemo {
-    pub(super) angle: f64,
-    pub(super) sin: f64,
-    pub(super) cos: f64,
-}
-
-impl Default for SinCosMemo {
-    fn default() -> Self {
-        SinCosMemo {
-            angle: f64::NAN,
-            sin: f64::NAN,
-            cos: f64::NAN,
-        }
-    }
-}
-
-impl PartialEq for SinCosMemo {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
-
-impl SinCosMemo {
-    pub(super) fn sin_cos(&mut self, angle: f64) -> (f64, f64) {
-        if angle.to_bits() != self.angle.to_bits() {
-            (self.sin, self.cos) = angle.sin_cos();
-            self.angle = angle;
-        }
-        (self.sin, self.cos)
-    }
-}
-
-/// The [`SinCosMemo`]s of an interval's end kinematics and latitude.
+/// The sines and cosines of an interval's end kinematics and latitude ([`GridSinCos`]: a
+/// pure function of the angle, so the memo is not saved with a cursor, refills itself and
+/// takes no part in a cursor's equality). A sample's end often has the angles of the one
+/// before (a well that does not turn keeps its azimuth and toolface, a stop all of them, and
+/// each interval starts at the last one's latitude): those are returned as they are.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(super) struct TrigMemo {
-    pub(super) inclination: SinCosMemo,
-    pub(super) azimuth: SinCosMemo,
-    pub(super) toolface: SinCosMemo,
+    pub(super) inclination: GridSinCos,
+    pub(super) azimuth: GridSinCos,
+    pub(super) toolface: GridSinCos,
     /// `b·MD/2` and `I₀ + b·MD/2` of [`Trajectory::tvd`].
-    pub(super) half_build: SinCosMemo,
-    pub(super) mid_inclination: SinCosMemo,
-    pub(super) latitude: SinCosMemo,
+    pub(super) half_build: GridSinCos,
+    pub(super) mid_inclination: GridSinCos,
+    pub(super) latitude: GridSinCos,
     /// The aligned frame's inclination under sag.
-    pub(super) tool_inclination: SinCosMemo,
+    pub(super) tool_inclination: GridSinCos,
     /// The rotary drilling's stands.
     pub(super) stands: StandMemo,
+    /// The vibration's tones at the cursor's samples and nodes.
+    pub(super) tones: TonePhasors,
 }

@@ -141,7 +141,7 @@ fn a_restored_cursor_continues_bit_for_bit() {
         ..cursor
     };
     assert_eq!(restored, cursor);
-    assert!(restored.memo.latitude.angle.is_nan() && !cursor.memo.latitude.angle.is_nan());
+    assert!(restored.memo.latitude.is_empty() && !cursor.memo.latitude.is_empty());
     for _ in 0..6_000 {
         let a = cursor.next_epoch(&tr).unwrap();
         let b = restored.next_epoch(&tr).unwrap();

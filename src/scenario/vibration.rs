@@ -20,7 +20,7 @@
 //! translation (no angular vibration).
 
 use crate::error::{check_range, ParamError};
-use crate::nav::angles::hole_frame_enu;
+use crate::nav::angles::AngleTrig;
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -129,6 +129,55 @@ pub(crate) struct HoleFrame {
 /// `(ξ, ξ̇, ξ̈)` of each axis's sum of tones (high side, lateral, along hole) at one instant.
 pub(crate) type ToneSums = [(f64, f64, f64); 3];
 
+/// Samples between two exact evaluations of [`TonePhasors`]: each step's rotation adds an ulp
+/// or two to a phasor, so it stays within ~1e-14 of the rotated value; the full evaluation's
+/// own argument `ω t + φ` is rounded by ~1e-10 rad late in a run.
+pub(crate) const TONE_ANCHOR_SAMPLES: usize = 64;
+
+/// `(sin, cos)` of every tone (axis by axis).
+type Phasors = [[(f64, f64); TONES]; 3];
+
+/// The epoch cursor's tones: each tone's phasor `(sin, cos)(ω t_k + φ)` at the sample instant
+/// `t_k = k·dt`, advanced one sample by the fixed rotation `ω dt` and taken to an interval's
+/// quadrature nodes `t_k + x_j dt` by the fixed rotations `ω x_j dt`: four complex products per
+/// tone and sample instead of four sines and cosines. Every [`TONE_ANCHOR_SAMPLES`] samples the
+/// phasor is evaluated in full (the rounding does not accumulate), and a memo that lost its
+/// state (a restored cursor) starts again from the last such sample: what it returns depends
+/// on `k` alone, not on the memo's history.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TonePhasors {
+    /// The sample of `now`; `usize::MAX`: empty.
+    k: usize,
+    now: Phasors,
+    step: Phasors,
+    nodes: [Phasors; 3],
+}
+
+impl Default for TonePhasors {
+    fn default() -> Self {
+        let zero = [[(0.0, 0.0); TONES]; 3];
+        TonePhasors {
+            k: usize::MAX,
+            now: zero,
+            step: zero,
+            nodes: [zero; 3],
+        }
+    }
+}
+
+impl PartialEq for TonePhasors {
+    /// A cache: any two are equal (it takes no part in its owner's equality).
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+/// `a·b` of two phasors `(sin, cos)`.
+#[inline]
+fn rotate((sa, ca): (f64, f64), (sb, cb): (f64, f64)) -> (f64, f64) {
+    (sa * cb + ca * sb, ca * cb - sa * sb)
+}
+
 /// Vibration displacement, velocity and acceleration (ENU).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct VibrationState {
@@ -169,6 +218,70 @@ impl Vibration {
         std::array::from_fn(|j| self.axes[j].at(t))
     }
 
+    /// Every tone's phasor at `t`, in full (as [`Tones::at`] takes it).
+    fn phasors_at(&self, t: f64) -> Phasors {
+        self.axes
+            .map(|tones| tones.0.map(|(_, w, phase)| (w * t + phase).sin_cos()))
+    }
+
+    /// The tone sums of the phasors `p`, summed as [`Tones::at`] sums.
+    fn sums_of(&self, p: &Phasors) -> ToneSums {
+        std::array::from_fn(|j| {
+            let (mut x, mut v, mut a) = (0.0, 0.0, 0.0);
+            for (&(amp, w, _), &(s, c)) in self.axes[j].0.iter().zip(&p[j]) {
+                x += amp * s;
+                v += amp * w * c;
+                a -= amp * w * w * s;
+            }
+            (x, v, a)
+        })
+    }
+
+    /// The tone sums over the interval `(k·dt, (k+1)·dt]`: at its quadrature nodes
+    /// `k·dt + x_j dt` (`nodes`) and at its end, by the recurrence of [`TonePhasors`] (`memo`;
+    /// within ~1e-10 of [`Vibration::sums_at`], the rounding of the latter's own argument).
+    pub(crate) fn interval_sums(
+        &self,
+        memo: &mut TonePhasors,
+        k: usize,
+        dt: f64,
+        nodes: &[f64; 3],
+    ) -> ([ToneSums; 3], ToneSums) {
+        if memo.k == usize::MAX {
+            memo.step = self.phasors_at_zero_phase(dt);
+            memo.nodes = nodes.map(|x| self.phasors_at_zero_phase(x * dt));
+        }
+        if memo.k != k {
+            let anchor = k - k % TONE_ANCHOR_SAMPLES;
+            memo.now = self.phasors_at(anchor as f64 * dt);
+            for _ in anchor..k {
+                memo.now = Self::rotated(&memo.now, &memo.step);
+            }
+            memo.k = k;
+        }
+        let at_nodes = memo
+            .nodes
+            .map(|offset| self.sums_of(&Self::rotated(&memo.now, &offset)));
+        let next = k + 1;
+        memo.now = if next % TONE_ANCHOR_SAMPLES == 0 {
+            self.phasors_at(next as f64 * dt)
+        } else {
+            Self::rotated(&memo.now, &memo.step)
+        };
+        memo.k = next;
+        (at_nodes, self.sums_of(&memo.now))
+    }
+
+    /// Every tone's rotation by `ω τ`.
+    fn phasors_at_zero_phase(&self, tau: f64) -> Phasors {
+        self.axes
+            .map(|tones| tones.0.map(|(_, w, _)| (w * tau).sin_cos()))
+    }
+
+    fn rotated(p: &Phasors, by: &Phasors) -> Phasors {
+        std::array::from_fn(|j| std::array::from_fn(|i| rotate(p[j][i], by[j][i])))
+    }
+
     /// [`Vibration::at`] with the tone sums `sums` at its instant given.
     pub(crate) fn at_sums(
         &self,
@@ -207,13 +320,13 @@ impl Vibration {
 }
 
 impl HoleFrame {
-    /// Axes at inclination `i`, azimuth `a`, with `di, da` their rates along MD (rad/m), the
-    /// speed `v` and acceleration `acc` along the hole (so `İ = di·v`, `Ï = di·acc`).
-    pub fn new(i: f64, a: f64, di: f64, da: f64, v: f64, acc: f64) -> Self {
-        let (si, ci) = i.sin_cos();
-        let (sa, ca) = a.sin_cos();
+    /// Axes at the inclination and azimuth whose sines and cosines `trig` holds, with `di, da`
+    /// their rates along MD (rad/m), the speed `v` and acceleration `acc` along the hole (so
+    /// `İ = di·v`, `Ï = di·acc`).
+    pub fn new(trig: &AngleTrig, di: f64, da: f64, v: f64, acc: f64) -> Self {
+        let AngleTrig { si, ci, sa, ca, .. } = *trig;
         // Values (nav::angles owns the frame) and partial derivatives in (I, A).
-        let [h, l, u] = hole_frame_enu(i, a);
+        let [h, l, u] = trig.hole_frame_enu();
         let h_i = Vector3::new(-si * sa, -si * ca, ci);
         let h_a = Vector3::new(ci * ca, -ci * sa, 0.0);
         let h_ii = -h;
@@ -249,6 +362,10 @@ impl HoleFrame {
 mod tests {
     use super::*;
 
+    fn trig(i: f64, a: f64) -> AngleTrig {
+        AngleTrig::of(&crate::nav::angles::SurveyAngles::new(i, a, 0.0))
+    }
+
     fn params() -> VibrationParams {
         VibrationParams {
             drilling_lateral_m_s: 5e-3,
@@ -268,7 +385,7 @@ mod tests {
             let v = 0.03 + 0.002 * t;
             let md = 0.03 * t + 0.001 * t * t;
             let (i, a) = (0.4 + 0.01 * md, 1.0 + 0.02 * md);
-            let frame = HoleFrame::new(i, a, 0.01, 0.02, v, 0.002);
+            let frame = HoleFrame::new(&trig(i, a), 0.01, 0.02, v, 0.002);
             vib.at(t, s, &frame)
         };
         // Tones up to 20 Hz: a small step keeps the central difference's truncation (h²·x⁽³⁾/6,
@@ -296,7 +413,13 @@ mod tests {
         let (di, da, v, acc) = (0.003, -0.002, 0.04, 0.01);
         let at = |t: f64| {
             let md = v * t + 0.5 * acc * t * t;
-            HoleFrame::new(0.5 + di * md, 2.0 + da * md, di, da, v + acc * t, acc)
+            HoleFrame::new(
+                &trig(0.5 + di * md, 2.0 + da * md),
+                di,
+                da,
+                v + acc * t,
+                acc,
+            )
         };
         let f = at(1.0);
         for j in 0..3 {
@@ -318,7 +441,7 @@ mod tests {
     #[test]
     fn rms_velocity_follows_the_envelope() {
         let vib = Vibration::new(params());
-        let frame = HoleFrame::new(0.5, 1.0, 0.0, 0.0, 0.0, 0.0);
+        let frame = HoleFrame::new(&trig(0.5, 1.0), 0.0, 0.0, 0.0, 0.0);
         let n = 200_000;
         let mut sq = [0.0; 3];
         for k in 0..n {
@@ -334,6 +457,48 @@ mod tests {
         assert!((rms[0] / 5e-3 - 1.0).abs() < 0.05, "{rms:?}");
         assert!((rms[1] / 5e-3 - 1.0).abs() < 0.05, "{rms:?}");
         assert!(rms[2] < 1e-12, "{rms:?}");
+    }
+
+    #[test]
+    fn the_tone_recurrence_stays_within_the_full_evaluations_rounding() {
+        let vib = Vibration::new(params());
+        let (dt, nodes) = (
+            0.01,
+            [0.112_701_665_379_258_31, 0.5, 0.887_298_334_620_741_7],
+        );
+        // The scale of each sum: Σ aᵢ ωᵢⁿ over an axis's tones (n = 0, 1, 2).
+        let scale =
+            |j: usize, n: i32| -> f64 { vib.axes[j].0.iter().map(|t| t.0 * t.1.powi(n)).sum() };
+        let mut memo = TonePhasors::default();
+        let mut worst = 0.0f64;
+        let mut check = |got: &ToneSums, t: f64| {
+            let exact = vib.sums_at(t);
+            for j in 0..3 {
+                let d = [
+                    (got[j].0 - exact[j].0).abs() / scale(j, 0),
+                    (got[j].1 - exact[j].1).abs() / scale(j, 1),
+                    (got[j].2 - exact[j].2).abs() / scale(j, 2),
+                ];
+                worst = worst.max(d[0]).max(d[1]).max(d[2]);
+            }
+        };
+        // 6000 s at 100 Hz: longer than the standard run.
+        for k in 0..600_000 {
+            let (at_nodes, end) = vib.interval_sums(&mut memo, k, dt, &nodes);
+            for (x, got) in nodes.iter().zip(&at_nodes) {
+                check(got, k as f64 * dt + x * dt);
+            }
+            check(&end, (k + 1) as f64 * dt);
+        }
+        // The full evaluation's own argument ω t + φ (up to 8e5 rad here) is rounded by up to
+        // 6e-11 rad, its node instants k dt + x dt by 5e-13 s: the two agree to that rounding.
+        assert!(worst < 3e-10, "{worst:e}");
+        // A memo that lost its state (a restored cursor) gives what the running one gives.
+        for k in [600_000, 600_001, 600_002, 600_003] {
+            let a = vib.interval_sums(&mut memo, k, dt, &nodes);
+            let b = vib.interval_sums(&mut TonePhasors::default(), k, dt, &nodes);
+            assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        }
     }
 
     #[test]
