@@ -40,10 +40,11 @@ if command -v valgrind > /dev/null; then
     callgrind_annotate --inclusive=yes "$tmp/cg.out" > "$tmp/cg.txt" 2> /dev/null
     total=$(grep -E '^==[0-9]+== Collected : ' "$tmp/cg.log" | awk '{print $4}')
     # The largest inclusive count of a function whose name ends as given.
+    # (None found prints nothing, and the table says 0.)
     inclusive() {
-        grep -E ":$1 \[" "$tmp/cg.txt" | awk '{gsub(",", "", $1); print $1}' | sort -n | tail -1
+        { grep -E ":$1 \[" "$tmp/cg.txt" || true; } | awk '{gsub(",", "", $1); print $1}' | sort -n | tail -1
     }
-    trajectory=$(inclusive 'fogmwd::scenario::EpochCursor::next_epoch')
+    trajectory=$(inclusive 'fogmwd::scenario::(cursor::)?EpochCursor::next_epoch')
     engine=$(inclusive 'fogmwd::engine::Engine::step')
     printf '%-44s %12s\n' "instructions, simulate --method m3" "count"
     printf '%-44s %12.3e\n' "  whole run" "$total"
