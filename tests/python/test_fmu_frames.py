@@ -4,7 +4,7 @@ injected; every frame is accounted for and the solution follows the truth."""
 import numpy as np
 import pytest
 
-from test_fmu import fmu_path, initialize, model, slave  # noqa: F401 (fixtures and helpers)
+from test_fmu import initialize, model, slave  # noqa: F401 (fixtures and helpers)
 
 FRAME = 58
 
