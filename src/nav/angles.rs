@@ -252,16 +252,37 @@ pub fn sin_cos_near(sin_a: f64, cos_a: f64, a: f64, b: f64) -> (f64, f64) {
     if d.abs() >= NEAR_LIMIT_RAD {
         return b.sin_cos();
     }
-    let d2 = d * d;
-    let sin_d =
-        d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
-    let cos_d_minus_1 = -0.5
-        * d2
-        * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-    (
-        sin_a + (sin_a * cos_d_minus_1 + cos_a * sin_d),
-        cos_a + (cos_a * cos_d_minus_1 - sin_a * sin_d),
-    )
+    NearStep::new(d).apply(sin_a, cos_a)
+}
+
+/// A turn by a small angle `d` (below [`NEAR_LIMIT_RAD`]) as [`sin_cos_near`] applies it: `sin d`
+/// and `cos d − 1` by their series, taken once where many angles turn by the same `d`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NearStep {
+    sin_d: f64,
+    cos_d_minus_1: f64,
+}
+
+impl NearStep {
+    pub fn new(d: f64) -> Self {
+        let d2 = d * d;
+        NearStep {
+            sin_d: d
+                * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)))),
+            cos_d_minus_1: -0.5
+                * d2
+                * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0)))),
+        }
+    }
+
+    /// `(sin(a + d), cos(a + d))` from `(sin a, cos a)`.
+    #[inline]
+    pub fn apply(&self, sin_a: f64, cos_a: f64) -> (f64, f64) {
+        (
+            sin_a + (sin_a * self.cos_d_minus_1 + cos_a * self.sin_d),
+            cos_a + (cos_a * self.cos_d_minus_1 - sin_a * self.sin_d),
+        )
+    }
 }
 
 /// The sine and cosine of an angle from these of the nearest lower multiple of [`GRID_RAD`]

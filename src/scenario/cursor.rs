@@ -2,6 +2,7 @@
 //! (and a tortuous hole's height) from sample to sample, and the per-interval quadrature of the
 //! sensors (the module docs of [`super`]).
 
+use super::fast::{FastPaths, Path};
 use super::kinematics::TrigMemo;
 use super::{shock, Epoch, Trajectory, GAUSS_NODES, GAUSS_WEIGHTS};
 use crate::nav::angles::sin_cos_near;
@@ -48,19 +49,38 @@ impl EpochCursor {
         // The ideal hole (and any without the field's terms) takes the path compiled without
         // them: the same numbers in the same order.
         Some(if tr.field_free() {
-            self.step::<false>(tr)
+            self.step::<false>(tr, FastPaths::ALL)
         } else {
-            self.step::<true>(tr)
+            self.step::<true>(tr, FastPaths::NONE)
         })
     }
 
-    /// One epoch; `FIELD` as in [`Trajectory::kinematics_memo`].
-    pub(super) fn step<const FIELD: bool>(&mut self, tr: &Trajectory) -> Epoch {
+    /// One epoch; `FIELD` as in [`Trajectory::kinematics_memo`]; `fast` the fast paths it may
+    /// take (only without `FIELD`).
+    pub(super) fn step<const FIELD: bool>(&mut self, tr: &Trajectory, fast: FastPaths) -> Epoch {
         let dt = tr.dt;
         let k0 = self.k;
         let t0 = k0 as f64 * dt;
         self.k += 1;
         let t1 = self.k as f64 * dt;
+        let path = match if FIELD {
+            Path::General
+        } else {
+            tr.interval_path(t0, t1)
+        } {
+            Path::Rest if fast.rest => Path::Rest,
+            Path::Cruise if fast.cruise => Path::Cruise,
+            _ => Path::General,
+        };
+        if path == Path::Rest {
+            if let Some(before) = self.memo.fast.rest_ending_at(k0) {
+                return self.repeat_rest(tr, before, t1);
+            }
+        }
+        let cruise = match path {
+            Path::Cruise => self.memo.fast.cruise_nodes(tr),
+            _ => None,
+        };
 
         // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
         // order in time); within one interval the radii's dependence on latitude is held at the
@@ -82,6 +102,15 @@ impl EpochCursor {
         let mut vibration_mean_square = Vector3::zeros();
         let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
         for (j, (x, w)) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS).enumerate() {
+            if let Some(nodes) = &cruise {
+                let lat = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
+                let ((a, b), g, f) = nodes.node(j, tr, &end, lat);
+                dl += w * a;
+                dn += w * b;
+                gyro += w * g;
+                accel += w * f;
+                continue;
+            }
             let node_tones = tones.as_ref().map(|s| &s.0[j]);
             let mut k =
                 tr.kinematics_near::<FIELD>(t0 + x * dt, &end, &mut self.memo.stands, node_tones);
@@ -134,19 +163,10 @@ impl EpochCursor {
             }
         }
 
-        let mut connection = false;
-        let (stop_start, _) = if FIELD {
-            tr.stop_window(self.next_stop)
-        } else {
-            tr.profile.stop_window(self.next_stop)
-        };
-        if stop_start <= t1 {
-            connection = true;
-            self.next_stop += 1;
-        }
+        let connection = self.connection::<FIELD>(tr, t1);
         self.latitude = l1;
         self.longitude = n1;
-        Epoch {
+        let epoch = Epoch {
             truth: tr.truth::<FIELD>(&end, t1, l1, n1, connection),
             imu: ImuSample {
                 time: t1,
@@ -155,7 +175,39 @@ impl EpochCursor {
                 accel,
             },
             vibration_mean_square,
+        };
+        if path == Path::Rest {
+            self.memo.fast.set_rest(self.k, epoch);
         }
+        epoch
+    }
+
+    /// Whether a pipe connection happens in the interval ending at `t1` (then the next stop is
+    /// the one after).
+    #[inline]
+    fn connection<const FIELD: bool>(&mut self, tr: &Trajectory, t1: f64) -> bool {
+        let (stop_start, _) = if FIELD {
+            tr.stop_window(self.next_stop)
+        } else {
+            tr.profile.stop_window(self.next_stop)
+        };
+        if stop_start <= t1 {
+            self.next_stop += 1;
+            return true;
+        }
+        false
+    }
+
+    /// The interval at rest ending at `t1` after the one at rest whose epoch was `before`: the
+    /// same epoch at the new instant ([`super::fast`]; latitude, longitude and the start's rate
+    /// stay as they are, as the general path leaves them at rest).
+    fn repeat_rest(&mut self, tr: &Trajectory, before: Epoch, t1: f64) -> Epoch {
+        let mut epoch = before;
+        epoch.truth.time = t1;
+        epoch.imu.time = t1;
+        epoch.truth.connection = self.connection::<false>(tr, t1);
+        self.memo.fast.set_rest(self.k, epoch);
+        epoch
     }
 }
 

@@ -2,6 +2,7 @@
 //! sines and cosines, velocity, acceleration and height, and the sensor outputs they imply
 //! (the module docs of [`super`]).
 
+use super::fast::FastMemo;
 use super::hole::{Rotation, StandMemo};
 use super::profile::{self, DepthState};
 use super::shock;
@@ -82,6 +83,31 @@ impl Trajectory {
             }
         }
         (angle, rate)
+    }
+
+    /// Whether the toolface stands still over `[t0, t1]`, every instant of it at the same
+    /// toolface bit for bit: no string rotation and no indexing turn in progress (the turn's
+    /// phase is monotone in time within a cycle, so both ends before it or both after it in the
+    /// same cycle leave it out of the whole interval).
+    pub(super) fn toolface_still(&self, t0: f64, t1: f64) -> bool {
+        if self.tool_rate != 0.0 {
+            return false;
+        }
+        if self.tool_index == 0.0 {
+            return true;
+        }
+        let p = &self.profile;
+        let period = p.cycle();
+        let start = p.move_duration() + 0.5 * p.stop - 0.5 * self.tool_index_duration;
+        let phase = |t: f64| {
+            let cycle = profile::floor_fast(t / period);
+            (
+                cycle,
+                (t - cycle * period - start) / self.tool_index_duration,
+            )
+        };
+        let ((c0, x0), (c1, x1)) = (phase(t0), phase(t1));
+        c0 == c1 && ((x0 <= 0.0 && x1 <= 0.0) || (x0 >= 1.0 && x1 >= 1.0))
     }
 
     pub(super) fn kinematics(&self, t: f64) -> Kinematics {
@@ -273,10 +299,7 @@ impl Trajectory {
             trig,
             tool,
         } = frames;
-        let AngleTrig { si, ci, sa, ca, .. } = trig;
-        let u = trig.hole_direction_enu();
-        let du_dmd = build * Vector3::new(ci * sa, ci * ca, si)
-            + turn * Vector3::new(si * ca, -si * sa, 0.0);
+        let (velocity, accel) = hole_motion(&trig, build, turn, &depth);
         let mut k = Kinematics {
             depth,
             angles,
@@ -285,8 +308,8 @@ impl Trajectory {
             build,
             turn,
             toolface_rate,
-            velocity: depth.speed * u,
-            accel: depth.accel * u + depth.speed * depth.speed * du_dmd,
+            velocity,
+            accel,
             tvd,
             height: self.start.height - tvd,
             vibration_accel: Vector3::zeros(),
@@ -341,19 +364,57 @@ impl Trajectory {
         k: &Kinematics,
         loc: &earth::Local,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let w_ie = loc.earth_rate();
-        let w_en = loc.transport_rate(&k.velocity);
-        let gravity = Vector3::new(0.0, 0.0, -loc.g);
-        let f_n = k.accel + (2.0 * w_ie + w_en).cross(&k.velocity) - gravity;
         // The sensors are in the (aligned) tool's axes; the misalignment's constant turn is
         // applied to the interval's means.
         let tool_trig = k.tool.trig(&k.trig);
-        let c_nb = tool_trig.c_nb();
         let speed = k.depth.speed;
-        let inclination_rate = k.build * speed * k.tool.inclination_rate_factor;
-        let w_nb = tool_trig.body_rate(inclination_rate, k.turn * speed, k.toolface_rate);
-        (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
+        let rates = [
+            k.build * speed * k.tool.inclination_rate_factor,
+            k.turn * speed,
+            k.toolface_rate,
+        ];
+        sensors_at(&tool_trig, &k.velocity, &k.accel, rates, loc)
     }
+}
+
+/// ENU velocity and acceleration of a point moving along the hole as `depth` says, where the
+/// hole's direction has the sines and cosines `trig` and turns at the MD-rates `build` and `turn`
+/// (rad/m).
+#[inline]
+pub(super) fn hole_motion(
+    trig: &AngleTrig,
+    build: f64,
+    turn: f64,
+    depth: &DepthState,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let AngleTrig { si, ci, sa, ca, .. } = *trig;
+    let u = trig.hole_direction_enu();
+    let du_dmd =
+        build * Vector3::new(ci * sa, ci * ca, si) + turn * Vector3::new(si * ca, -si * sa, 0.0);
+    (
+        depth.speed * u,
+        depth.accel * u + depth.speed * depth.speed * du_dmd,
+    )
+}
+
+/// `ω_ib^b` and `f^b` of a tool at the attitude `trig` turning at the angle rates `rates`
+/// (inclination, azimuth, toolface; rad/s), moving at the ENU `velocity` with the acceleration
+/// `accel`, at the point of `loc`.
+#[inline]
+pub(super) fn sensors_at(
+    trig: &AngleTrig,
+    velocity: &Vector3<f64>,
+    accel: &Vector3<f64>,
+    [inclination_rate, azimuth_rate, toolface_rate]: [f64; 3],
+    loc: &earth::Local,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let w_ie = loc.earth_rate();
+    let w_en = loc.transport_rate(velocity);
+    let gravity = Vector3::new(0.0, 0.0, -loc.g);
+    let f_n = accel + (2.0 * w_ie + w_en).cross(velocity) - gravity;
+    let c_nb = trig.c_nb();
+    let w_nb = trig.body_rate(inclination_rate, azimuth_rate, toolface_rate);
+    (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
 }
 
 /// `∫₀^Δ cos(I + b s) ds`: the vertical depth drilled over `Δ` (m) of measured depth from the
@@ -361,15 +422,42 @@ impl Trajectory {
 /// (`|bΔ|` below [`NEAR_LIMIT_RAD`]) `Δ(cos I sinc(bΔ) − sin I (1 − cos bΔ)/(bΔ))` by series,
 /// with no cancellation between two nearly equal depths (and none as `b → 0`).
 pub(super) fn tvd_step(inclination: f64, sin_i: f64, cos_i: f64, build: f64, step: f64) -> f64 {
-    let d = build * step;
-    if d.abs() >= NEAR_LIMIT_RAD {
-        return ((inclination + d).sin() - sin_i) / build;
+    match TvdStep::new(build, step) {
+        Some(s) => s.apply(sin_i, cos_i),
+        None => ((inclination + build * step).sin() - sin_i) / build,
     }
-    let d2 = d * d;
-    let sinc = 1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)));
-    let one_minus_cos_over_d =
-        0.5 * d * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-    step * (cos_i * sinc - sin_i * one_minus_cos_over_d)
+}
+
+/// [`tvd_step`]'s series for one short step (`|bΔ|` below [`NEAR_LIMIT_RAD`]), taken once where
+/// many inclinations step by the same `Δ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct TvdStep {
+    step: f64,
+    sinc: f64,
+    one_minus_cos_over_d: f64,
+}
+
+impl TvdStep {
+    pub(super) fn new(build: f64, step: f64) -> Option<Self> {
+        let d = build * step;
+        if d.abs() >= NEAR_LIMIT_RAD {
+            return None;
+        }
+        let d2 = d * d;
+        Some(TvdStep {
+            step,
+            sinc: 1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))),
+            one_minus_cos_over_d: 0.5
+                * d
+                * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0)))),
+        })
+    }
+
+    /// The vertical depth drilled from an inclination of sine `sin_i` and cosine `cos_i`.
+    #[inline]
+    pub(super) fn apply(&self, sin_i: f64, cos_i: f64) -> f64 {
+        self.step * (cos_i * self.sinc - sin_i * self.one_minus_cos_over_d)
+    }
 }
 
 /// The sines and cosines of an interval's end kinematics and latitude ([`GridSinCos`]: a
@@ -392,4 +480,6 @@ pub(super) struct TrigMemo {
     pub(super) stands: StandMemo,
     /// The vibration's tones at the cursor's samples and nodes.
     pub(super) tones: TonePhasors,
+    /// The standard well's fast paths ([`super::fast`]).
+    pub(super) fast: FastMemo,
 }

@@ -25,6 +25,7 @@
 
 mod cursor;
 pub mod depth;
+mod fast;
 pub mod field;
 #[cfg(test)]
 mod field_tests;

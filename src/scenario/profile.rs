@@ -20,6 +20,15 @@ pub struct SpeedProfile {
     pub ramp: f64,
 }
 
+/// The pieces of [`SpeedProfile::at`]: the cruise at constant speed, a speed change, the
+/// zero-speed part of a stop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Piece {
+    Cruise,
+    Ramp,
+    Rest,
+}
+
 /// Measured depth and its rates at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DepthState {
@@ -123,6 +132,29 @@ impl SpeedProfile {
                 jerk: v * smoothstep_second(x) / (r * r),
             }
         }
+    }
+
+    /// Which of the profile's pieces `t` falls in, with its cycle: the epoch cursor's fast
+    /// paths take an interval whose two ends are in the same piece of the same cycle (a piece
+    /// is an interval of time, so every instant between is in it too).
+    pub(crate) fn piece(&self, t: f64) -> (Piece, f64) {
+        let half = 0.5 * self.ramp;
+        let mv = self.move_duration();
+        let period = self.cycle();
+        let cycle = floor_fast(t / period);
+        let tau = t - cycle * period;
+        let piece = if tau < half && cycle >= 1.0 {
+            Piece::Ramp
+        } else if tau < mv - half {
+            Piece::Cruise
+        } else if tau < mv + half {
+            Piece::Ramp
+        } else if tau < period - half {
+            Piece::Rest
+        } else {
+            Piece::Ramp
+        };
+        (piece, cycle)
     }
 
     /// Start and end of the zero-speed part of stop `k` (k = 1, 2, …).

@@ -1,5 +1,6 @@
 //! Tests of the trajectory generator.
 
+use super::fast::{FastPaths, Path};
 use super::kinematics::{tvd_step, TrigMemo};
 use super::*;
 use crate::nav::angles::angle_difference;
@@ -253,8 +254,8 @@ fn the_field_free_path_equals_the_general_one_bit_for_bit() {
         let (mut plain, mut general) = (tr.cursor(), tr.cursor());
         // Drilling, the first stop's ramps and rest, the restart.
         for _ in 0..36_000 {
-            let a = plain.step::<false>(&tr);
-            let b = general.step::<true>(&tr);
+            let a = plain.step::<false>(&tr, FastPaths::NONE);
+            let b = general.step::<true>(&tr, FastPaths::NONE);
             assert_eq!(format!("{a:?}"), format!("{b:?}"));
         }
         assert_eq!(plain, general);
@@ -265,4 +266,120 @@ fn the_field_free_path_equals_the_general_one_bit_for_bit() {
         .with_field(field::FieldParams::field(), 1)
         .unwrap();
     assert!(!field.field_free());
+}
+
+/// The wells of the fast paths' tests: the standard one, one turning with string rotation and
+/// indexing (cruise with all three angles moving, no rest path), one indexing without rotation
+/// (rest around the turns), and a fast build at a low sample rate.
+fn fast_path_wells() -> Vec<Trajectory> {
+    [
+        TrajectoryParams::default(),
+        TrajectoryParams {
+            turn_rate_deg_per_30m: -4.0,
+            toolface_rate_deg_per_s: 30.0,
+            toolface_index_deg: 90.0,
+            duration_s: 1500.0,
+            ..Default::default()
+        },
+        TrajectoryParams {
+            turn_rate_deg_per_30m: 3.0,
+            toolface_index_deg: -120.0,
+            duration_s: 1500.0,
+            ..Default::default()
+        },
+        TrajectoryParams {
+            build_rate_deg_per_30m: 12.0,
+            start_inclination_deg: 5.0,
+            sample_rate_hz: 20.0,
+            speed_m_per_min: 6.0,
+            ..Default::default()
+        },
+    ]
+    .into_iter()
+    .map(|p| Trajectory::new(p).unwrap())
+    .collect()
+}
+
+#[test]
+fn the_rest_path_is_the_general_one_bit_for_bit() {
+    let rest_only = FastPaths {
+        rest: true,
+        cruise: false,
+    };
+    for (w, tr) in fast_path_wells().into_iter().enumerate() {
+        let (mut fast, mut general) = (tr.cursor(), tr.cursor());
+        let mut rests = 0;
+        for k in 0..tr.len() {
+            let (t0, t1) = (k as f64 * tr.dt, (k + 1) as f64 * tr.dt);
+            rests += usize::from(tr.interval_path(t0, t1) == Path::Rest);
+            let a = fast.step::<false>(&tr, rest_only);
+            let b = general.step::<false>(&tr, FastPaths::NONE);
+            assert_eq!(format!("{a:?}"), format!("{b:?}"), "well {w}, sample {k}");
+        }
+        assert_eq!(fast, general);
+        // Every stop's zero-speed part (16 % of the standard well's samples) but for the
+        // indexing turns' samples in well 2; none in well 1, whose string rotates.
+        if w == 1 {
+            assert_eq!(rests, 0);
+        } else {
+            assert!(rests > tr.len() / 10, "well {w}: {rests} samples at rest");
+        }
+    }
+}
+
+#[test]
+fn the_cruise_path_agrees_with_the_general_one_to_rounding() {
+    for (w, tr) in fast_path_wells().into_iter().enumerate() {
+        let (mut fast, mut general) = (tr.cursor(), tr.cursor());
+        let (mut cruises, mut boundaries) = (0, 0);
+        let mut worst = [0.0f64; 5];
+        let mut was_cruise = false;
+        for k in 0..tr.len() {
+            let (t0, t1) = (k as f64 * tr.dt, (k + 1) as f64 * tr.dt);
+            let cruise = tr.interval_path(t0, t1) == Path::Cruise;
+            cruises += usize::from(cruise);
+            boundaries += usize::from(cruise != was_cruise);
+            was_cruise = cruise;
+            let a = fast.step::<false>(&tr, FastPaths::ALL);
+            let b = general.step::<false>(&tr, FastPaths::NONE);
+            // Relative to each quantity's scale: the body rate's (the Earth's rate, the angle
+            // rates), the specific force's (gravity), the position's (rad, m).
+            let rate_scale = 7.3e-5 + b.imu.gyro.norm();
+            let errors = [
+                (a.imu.gyro - b.imu.gyro).norm() / rate_scale,
+                (a.imu.accel - b.imu.accel).norm() / 9.8,
+                (a.truth.position.latitude - b.truth.position.latitude).abs()
+                    + (a.truth.position.longitude - b.truth.position.longitude).abs(),
+                (a.truth.position.height - b.truth.position.height).abs(),
+                (a.truth.velocity - b.truth.velocity).norm(),
+            ];
+            for (w, e) in worst.iter_mut().zip(errors) {
+                *w = w.max(e);
+            }
+            assert_eq!(a.truth.angles, b.truth.angles, "well {w}, sample {k}");
+            assert_eq!(a.truth.connection, b.truth.connection);
+        }
+        assert!(cruises > tr.len() / 2, "well {w}: {cruises} cruise samples");
+        assert!(boundaries >= 4, "well {w}: {boundaries} boundaries");
+        println!("well {w}: {worst:?}");
+        // A few ulps: the nodes' attitude differs by the rounding of the general path's angle
+        // differences, an ulp of the angle (1e-16 rad), or of the rotating toolface, which
+        // reaches `ω_T t` (785 rad in well 1, an ulp of 1.1e-13 rad); the position by the sum
+        // of such roundings over the run.
+        let toolface_ulp = f64::EPSILON * (tr.tool_rate * tr.len() as f64 * tr.dt).abs();
+        let tolerance = 10.0 * (2e-16 + toolface_ulp);
+        assert!(worst[0] < tolerance, "well {w}: body rate {}", worst[0]);
+        assert!(
+            worst[1] < tolerance,
+            "well {w}: specific force {}",
+            worst[1]
+        );
+        assert!(
+            worst[2] < 1e-17,
+            "well {w}: latitude and longitude {} rad",
+            worst[2]
+        );
+        assert!(worst[3] < 1e-11, "well {w}: height {} m", worst[3]);
+        assert!(worst[4] < 1e-16, "well {w}: velocity {} m/s", worst[4]);
+    }
 }
