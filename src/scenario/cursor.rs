@@ -96,15 +96,19 @@ impl EpochCursor {
             .as_ref()
             .map(|v| v.interval_sums(&mut self.memo.tones, k0, dt, &GAUSS_NODES));
         let mut end = tr.kinematics_memo::<FIELD>(t1, &mut self.memo, tones.as_ref().map(|s| &s.1));
+        let cruise = cruise.map(|nodes| {
+            let mid = l0 + rate0 * GAUSS_NODES[1] * dt;
+            let earth = nodes.earth(tr, &end, sin_cos_near(sin_l0, cos_l0, l0, mid));
+            (nodes, earth)
+        });
         let tortuous = FIELD && tr.tortuosity.is_some();
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
         let mut vibration_mean_square = Vector3::zeros();
         let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
         for (j, (x, w)) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS).enumerate() {
-            if let Some(nodes) = &cruise {
-                let lat = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0 * x * dt);
-                let ((a, b), g, f) = nodes.node(j, tr, &end, lat);
+            if let Some((nodes, earth)) = &cruise {
+                let ((a, b), g, f) = nodes.node(j, tr, &end, earth);
                 dl += w * a;
                 dn += w * b;
                 gyro += w * g;

@@ -11,10 +11,11 @@
 //!   The nodes' sines and cosines are then the end's turned by fixed small angles
 //!   ([`NearStep`], taken once per run) and their vertical depths the end's plus fixed series
 //!   ([`TvdStep`]), instead of a speed profile, a toolface and series in new differences per node.
-//!   Everything after (the hole's motion, the Earth quantities, the sensors) is the general
-//!   path's own functions. The offsets differ from the general path's differences of rounded
-//!   depths and angles by their rounding (an ulp of the MD is 3e-14 m), so the samples agree to
-//!   a few ulps (tested against the general path over whole wells).
+//!   The three nodes share the middle one's Earth quantities but gravity ([`CruiseNodes::earth`]).
+//!   Everything after (the hole's motion, the sensors) is the general path's own functions. The
+//!   offsets differ from the general path's differences of rounded depths and angles by their
+//!   rounding (an ulp of the MD is 3e-14 m), so the samples agree to a few ulps (tested against
+//!   the general path over whole wells).
 
 use super::kinematics::{hole_motion, sensors_at, Kinematics, TvdStep};
 use super::profile::Piece;
@@ -85,6 +86,13 @@ impl FastMemo {
     }
 }
 
+/// The Earth quantities of a cruise interval ([`CruiseNodes::earth`]).
+pub(super) struct CruiseEarth {
+    local: earth::Local,
+    /// Normal gravity at each node's height.
+    gravity: [f64; 3],
+}
+
 /// One quadrature node's offsets from its interval's end in a cruise.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct CruiseNode {
@@ -128,17 +136,48 @@ impl CruiseNodes {
         })
     }
 
-    /// Node `j` of the cruise interval ending at `end`, with its latitude's sine and cosine:
-    /// `(L̇, λ̇)`, `ω_ib^b` and `f^b` there.
+    /// The Earth quantities of the cruise interval ending at `end`, shared by its three nodes:
+    /// the middle node's (latitude `(sin_l, cos_l)` there), with each node's gravity moved to
+    /// its height by the vertical gradient. At the outer nodes the height differs by
+    /// `±0.39 v dt cos I` (1e-4 m in the standard well, 2e-3 m at 6 m/min and 20 Hz) and the
+    /// latitude by as little; the gravity's change with height is taken to first order (its
+    /// second-order term is below 1e-18 m/s²), the latitude's effect on the radii and the
+    /// Earth's rate is left out: linear over the interval with symmetric weights, it moves the
+    /// means only by its product with the attitude's turn over the interval (tested against the
+    /// general path).
+    #[inline]
+    pub(super) fn earth(
+        &self,
+        tr: &Trajectory,
+        end: &Kinematics,
+        (sin_l, cos_l): (f64, f64),
+    ) -> CruiseEarth {
+        let (si, ci) = (end.trig.si, end.trig.ci);
+        let tvd = self.nodes.map(|n| end.tvd + n.tvd.apply(si, ci));
+        let height = tr.start.height - tvd[1];
+        let local = earth::Local::with_trig(sin_l, cos_l, height);
+        let gradient = local.gravity_height_gradient(height);
+        CruiseEarth {
+            local,
+            gravity: tvd.map(|d| local.g + gradient * (tvd[1] - d)),
+        }
+    }
+
+    /// Node `j` of the cruise interval ending at `end`, with the interval's Earth quantities
+    /// ([`Self::earth`]): `(L̇, λ̇)`, `ω_ib^b` and `f^b` there.
     #[inline]
     pub(super) fn node(
         &self,
         j: usize,
         tr: &Trajectory,
         end: &Kinematics,
-        (sin_l, cos_l): (f64, f64),
+        earth: &CruiseEarth,
     ) -> ((f64, f64), Vector3<f64>, Vector3<f64>) {
         let n = &self.nodes[j];
+        let loc = &earth::Local {
+            g: earth.gravity[j],
+            ..earth.local
+        };
         let e = &end.trig;
         let trig = AngleTrig::from_sin_cos(
             n.inclination.apply(e.si, e.ci),
@@ -146,13 +185,11 @@ impl CruiseNodes {
             n.toolface.apply(e.st, e.ct),
         );
         let (velocity, accel) = hole_motion(&trig, tr.build, tr.turn, &end.depth);
-        let height = tr.start.height - (end.tvd + n.tvd.apply(e.si, e.ci));
-        let loc = earth::Local::with_trig(sin_l, cos_l, height);
         let rate = loc.position_rate(&velocity);
         let speed = end.depth.speed;
         // (The general path's `· 1`, the sag's rate factor, changes no bit.)
         let rates = [tr.build * speed, tr.turn * speed, end.toolface_rate];
-        let (gyro, f) = sensors_at(&trig, &velocity, &accel, rates, &loc);
+        let (gyro, f) = sensors_at(&trig, &velocity, &accel, rates, loc);
         ((rate.x, rate.y), gyro, f)
     }
 }
