@@ -77,10 +77,9 @@ impl EpochCursor {
                 return self.repeat_rest(tr, before, t1);
             }
         }
-        let cruise = match path {
-            Path::Cruise => self.memo.fast.cruise_nodes(tr),
-            _ => None,
-        };
+        if path == Path::Cruise {
+            self.memo.fast.prepare_cruise(tr);
+        }
 
         // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
         // order in time); within one interval the radii's dependence on latitude is held at the
@@ -96,11 +95,15 @@ impl EpochCursor {
             .as_ref()
             .map(|v| v.interval_sums(&mut self.memo.tones, k0, dt, &GAUSS_NODES));
         let mut end = tr.kinematics_memo::<FIELD>(t1, &mut self.memo, tones.as_ref().map(|s| &s.1));
-        let cruise = cruise.map(|nodes| {
-            let mid = l0 + rate0 * GAUSS_NODES[1] * dt;
-            let earth = nodes.earth(tr, &end, sin_cos_near(sin_l0, cos_l0, l0, mid));
-            (nodes, earth)
-        });
+        // (Borrowed, not copied: the offsets are 27 numbers.)
+        let cruise = match path {
+            Path::Cruise => self.memo.fast.cruise_nodes().map(|nodes| {
+                let mid = l0 + rate0 * GAUSS_NODES[1] * dt;
+                let earth = nodes.earth(tr, &end, sin_cos_near(sin_l0, cos_l0, l0, mid));
+                (nodes, earth)
+            }),
+            _ => None,
+        };
         let tortuous = FIELD && tr.tortuosity.is_some();
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();

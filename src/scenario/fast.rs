@@ -80,9 +80,16 @@ impl FastMemo {
         self.rest = Some((k, epoch));
     }
 
-    /// The cruise's node offsets for `tr` (taken on first use).
-    pub(super) fn cruise_nodes(&mut self, tr: &Trajectory) -> Option<CruiseNodes> {
-        *self.cruise.get_or_insert_with(|| CruiseNodes::new(tr))
+    /// Takes the cruise's node offsets for `tr` if not yet taken.
+    pub(super) fn prepare_cruise(&mut self, tr: &Trajectory) {
+        if self.cruise.is_none() {
+            self.cruise = Some(CruiseNodes::new(tr));
+        }
+    }
+
+    /// The cruise's node offsets ([`Self::prepare_cruise`]), if the series cover them.
+    pub(super) fn cruise_nodes(&self) -> Option<&CruiseNodes> {
+        self.cruise.as_ref().and_then(Option::as_ref)
     }
 }
 
