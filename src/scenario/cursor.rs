@@ -66,7 +66,7 @@ impl EpochCursor {
         let path = match if FIELD {
             Path::General
         } else {
-            tr.interval_path(t0, t1)
+            tr.interval_path_memo(t0, t1, &mut self.memo.fast, self.k)
         } {
             Path::Rest if fast.rest => Path::Rest,
             Path::Cruise if fast.cruise => Path::Cruise,

@@ -59,6 +59,9 @@ pub(super) struct FastMemo {
     rest: Option<(usize, Epoch)>,
     /// The cruise's node offsets, once taken (`Some(None)`: too large for the series).
     cruise: Option<Option<CruiseNodes>>,
+    /// The profile's piece at the last sample index asked for (an interval's end is the next
+    /// one's start, `k dt` both).
+    piece: Option<(usize, (Piece, f64))>,
 }
 
 impl PartialEq for FastMemo {
@@ -203,12 +206,29 @@ impl CruiseNodes {
 
 impl Trajectory {
     /// The path of the interval `[t0, t1]` of a field-free trajectory.
+    #[cfg(test)]
     pub(super) fn interval_path(&self, t0: f64, t1: f64) -> Path {
+        self.interval_path_memo(t0, t1, &mut FastMemo::default(), 0)
+    }
+
+    /// [`Self::interval_path`] of the interval ending at sample `k` (`t1 = k dt`), with the
+    /// piece of its start from `memo` when the interval before it was asked for.
+    pub(super) fn interval_path_memo(
+        &self,
+        t0: f64,
+        t1: f64,
+        memo: &mut FastMemo,
+        k: usize,
+    ) -> Path {
         if self.vibration.is_some() {
             return Path::General;
         }
-        let (p0, c0) = self.profile.piece(t0);
+        let (p0, c0) = match memo.piece {
+            Some((j, piece)) if j + 1 == k => piece,
+            _ => self.profile.piece(t0),
+        };
         let (p1, c1) = self.profile.piece(t1);
+        memo.piece = Some((k, (p1, c1)));
         if p0 != p1 || c0 != c1 {
             return Path::General;
         }
