@@ -111,9 +111,9 @@ impl Kalman {
         // Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ expanded with U = P Hᵀ and S = H U + R:
         // P − K Uᵀ − U Kᵀ + K S Kᵀ = P − K Uᵀ + (K S − U) Kᵀ, two rank-M products instead of the
         // factored form's four (the second term is what rounding leaves of the optimal gain),
-        // written in place and symmetrised pair by pair ([`kernels::reference::joseph`]).
+        // written in place on the upper triangle and mirrored ([`kernels::joseph`]).
         let w = k * s - ph_t;
-        kernels::reference::joseph(&mut self.p, k, ph_t, &w);
+        kernels::joseph(&mut self.p, k, ph_t, &w);
     }
 }
 

@@ -1,10 +1,10 @@
 //! The covariance's hot kernels: the block prediction `Φ P Φᵀ + Q_d` on fixed arrays, and the
-//! Joseph update's `P − K Uᵀ + W Kᵀ` (still the nalgebra form: a column kernel of it took fewer
-//! instructions but twice the time, docs/performance.md). Column-major (nalgebra's storage), each product summed as
-//! a column update `out[:, j] += x[:, k] y[k, j]` over `k` in order: every entry is the same sum
-//! in the same order as nalgebra's product of the same operands (its `gemm` is that column
-//! loop), so the results are bit-identical to [`reference`], while the column loops run on
-//! whole columns (vectorised) instead of strided views and their temporaries.
+//! Joseph update's `P − K Uᵀ + W Kᵀ` on the upper triangle ([`joseph`]). Column-major
+//! (nalgebra's storage). The prediction sums each product as a column update
+//! `out[:, j] += x[:, k] y[k, j]` over `k` in order: every entry is the same sum in the same
+//! order as nalgebra's product of the same operands (its `gemm` is that column loop), so the
+//! results are bit-identical to [`reference`], while the column loops run on whole columns
+//! (vectorised) instead of strided views and their temporaries.
 //!
 //! [`reference`] keeps the nalgebra forms they replaced, for the tests and the benchmark.
 
@@ -189,8 +189,77 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     }
 }
 
-/// The nalgebra forms: the tests' and the benchmark's reference of the prediction, and the
-/// Joseph step the filter uses.
+/// The Joseph step `P ← P − K Uᵀ + W Kᵀ` (see [`super::Kalman::joseph`]) on the upper triangle:
+/// entry `(i, j)`, `i ≤ j`, is [`reference::joseph`]'s `E_ij` and is mirrored to `(j, i)`.
+/// The reference averages `E_ij` and `E_ji`, which differ only by rounding (the exact
+/// expression is symmetric), so the two agree to rounding of the entries' terms; this runs
+/// column by column on whole contiguous columns, without the reference's strided pairs.
+pub fn joseph<const M: usize>(
+    pm: &mut StateMat,
+    k: &SMatrix<f64, N, M>,
+    ph_t: &SMatrix<f64, N, M>,
+    w: &SMatrix<f64, N, M>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX (checked just above).
+        unsafe { joseph_avx(pm, k, ph_t, w) };
+        return;
+    }
+    joseph_any(pm, k, ph_t, w);
+}
+
+/// [`joseph_any`] compiled for AVX (the same IEEE operations lane by lane, no fused
+/// multiply-add), so the same results as without.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn joseph_avx<const M: usize>(
+    pm: &mut StateMat,
+    k: &SMatrix<f64, N, M>,
+    ph_t: &SMatrix<f64, N, M>,
+    w: &SMatrix<f64, N, M>,
+) {
+    joseph_any(pm, k, ph_t, w);
+}
+
+#[inline(always)]
+fn joseph_any<const M: usize>(
+    pm: &mut StateMat,
+    k: &SMatrix<f64, N, M>,
+    ph_t: &SMatrix<f64, N, M>,
+    w: &SMatrix<f64, N, M>,
+) {
+    let (kc, uc, wc) = (&k.data.0, &ph_t.data.0, &w.data.0);
+    let p = &mut pm.data.0;
+    for j in 0..N {
+        // Column `j` in full (fixed length: vectorised): it is still the prior's, as only
+        // columns left of it were written so far. Of it, rows `i ≤ j` are kept, mirrored to
+        // row `j`; the rows below are written when their own column comes.
+        let mut ku = [0.0; N];
+        let mut wk = [0.0; N];
+        for i in 0..N {
+            ku[i] = kc[0][i] * uc[0][j];
+            wk[i] = wc[0][i] * kc[0][j];
+        }
+        for m in 1..M {
+            for i in 0..N {
+                ku[i] += kc[m][i] * uc[m][j];
+                wk[i] += wc[m][i] * kc[m][j];
+            }
+        }
+        let col = &mut p[j];
+        for i in 0..N {
+            col[i] = (col[i] - ku[i]) + wk[i];
+        }
+        let e = *col;
+        for i in 0..j {
+            p[i][j] = e[i];
+        }
+    }
+}
+
+/// The nalgebra forms: the tests' and the benchmark's references of the prediction and of the
+/// Joseph step.
 pub mod reference {
     use super::*;
     use nalgebra::{Const, Matrix, Storage};
@@ -363,6 +432,62 @@ mod tests {
     fn scaled_difference(a: &StateMat, b: &StateMat) -> f64 {
         let d = a.diagonal().map(|x| x.abs().sqrt());
         StateMat::from_fn(|i, j| (a[(i, j)] - b[(i, j)]).abs() / (d[i] * d[j]).max(1e-300)).max()
+    }
+
+    #[test]
+    fn joseph_triangle_equals_the_reference_to_rounding() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        for trial in 0..40 {
+            let p0 = random_spd(&mut rng);
+            // A sparse H of one to three rows (velocity and attitude columns, or an identity
+            // block), the filter's shapes, and an R of the innovation's scale.
+            let m_rows = 1 + trial % 3;
+            let cols: Vec<usize> = if trial % 2 == 0 {
+                (3..9).collect()
+            } else {
+                (0..3).collect()
+            };
+            let mut h = SMatrix::<f64, 3, N>::zeros();
+            for r in 0..m_rows {
+                for &c in &cols {
+                    h[(r, c)] = rng.random::<f64>() - 0.5;
+                }
+            }
+            let h = h.rows(0, m_rows).into_owned();
+            let hph = &h * p0 * h.transpose();
+            let r = nalgebra::DMatrix::<f64>::from_diagonal_element(m_rows, m_rows, 1e-3)
+                * hph.diagonal().max();
+            let s = &hph + r;
+            let u = p0 * h.transpose();
+            let k = &u * s.clone().try_inverse().unwrap();
+            let w = &k * &s - &u;
+            let (mut fast, mut slow) = (p0, p0);
+            macro_rules! run {
+                ($m:literal) => {{
+                    let k = SMatrix::<f64, N, $m>::from_iterator(k.iter().copied());
+                    let u = SMatrix::<f64, N, $m>::from_iterator(u.iter().copied());
+                    let w = SMatrix::<f64, N, $m>::from_iterator(w.iter().copied());
+                    joseph(&mut fast, &k, &u, &w);
+                    reference::joseph(&mut slow, &k, &u, &w);
+                    let mut portable = p0;
+                    joseph_any(&mut portable, &k, &u, &w);
+                    assert_eq!(portable.as_slice(), fast.as_slice(), "trial {trial}");
+                }};
+            }
+            match m_rows {
+                1 => run!(1),
+                2 => run!(2),
+                _ => run!(3),
+            }
+            assert_eq!(fast, fast.transpose(), "trial {trial}");
+            // The reference's average of E_ij and E_ji against E_ij: rounding of the terms (of
+            // the prior's scale `√(P_ii P_jj)`; the update may cancel most of them).
+            let d = p0.diagonal().map(f64::sqrt);
+            let err =
+                StateMat::from_fn(|i, j| (fast[(i, j)] - slow[(i, j)]).abs() / (d[i] * d[j])).max();
+            assert!(err < 1e-13, "trial {trial}: {err:e}");
+            assert_eq!(fast.diagonal(), slow.diagonal(), "trial {trial}");
+        }
     }
 
     #[test]
