@@ -290,10 +290,10 @@ impl Engine {
             // attitude is the mean of the sample's start and end: under string rotation (4.8° a
             // sample at 80 rpm) the start's alone turns the rotating lateral specific force by
             // half a sample, a constant error of ½|Δθ||f_lat|/Δt (0.3 m/s² at 50° inclination).
-            let c_start = self.ins.state().attitude.to_rotation_matrix().into_inner();
+            // The start's matrix is the strapdown's (and the last sample's end's).
+            let c_start = self.ins.attitude_matrix();
             self.ins.step(&corrected);
-            let c_mean =
-                0.5 * (c_start + self.ins.state().attitude.to_rotation_matrix().into_inner());
+            let c_mean = 0.5 * (c_start + self.ins.attitude_matrix());
             self.sum_f_n_dt += c_mean * corrected.delta_velocity();
             self.sum_c_bn_dt += c_mean * corrected.dt;
             if let Some(f) = self.field.as_mut() {

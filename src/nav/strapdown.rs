@@ -20,10 +20,10 @@
 //!   `(g^n − (2ω_ie^n + ω_en^n) × v^n) dt` at the mid-point;
 //! * position: mid-point rule with the mean of the old and new velocity.
 
-use super::angles::sin_cos_near;
+use super::angles::{sin_cos_near, GridSinCos};
 use super::earth::{self, Position};
 use crate::sensor::ImuSample;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// The navigation solution: where the tool is, how it moves, how it is oriented.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -43,6 +43,24 @@ pub struct NavState {
 pub struct Strapdown {
     state: NavState,
     previous: Option<PreviousIncrements>,
+    /// Caches of pure functions of the state (not saved: a restored integrator recomputes
+    /// them and continues bit for bit): the start latitude's sine and cosine, and `C_b^n` of
+    /// the attitude, which the next step starts from and the engine's mean attitude reads.
+    #[serde(skip)]
+    latitude_trig: GridSinCos,
+    #[serde(skip)]
+    c_bn: AttitudeMatrix,
+}
+
+/// `C_b^n` of the state's attitude once derived; `None` until then or after a correction.
+#[derive(Debug, Clone, Copy, Default)]
+struct AttitudeMatrix(Option<Matrix3<f64>>);
+
+impl PartialEq for AttitudeMatrix {
+    /// A cache: any two are equal (it takes no part in its owner's equality).
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -58,6 +76,8 @@ impl Strapdown {
         Strapdown {
             state: initial,
             previous: None,
+            latitude_trig: GridSinCos::default(),
+            c_bn: AttitudeMatrix::default(),
         }
     }
 
@@ -67,7 +87,20 @@ impl Strapdown {
 
     /// Mutable access for closed-loop corrections (the filter's feedback).
     pub fn state_mut(&mut self) -> &mut NavState {
+        self.c_bn = AttitudeMatrix(None);
         &mut self.state
+    }
+
+    /// `C_b^n` of the current attitude (`to_rotation_matrix`), derived once per attitude.
+    pub fn attitude_matrix(&mut self) -> Matrix3<f64> {
+        match self.c_bn.0 {
+            Some(c) => c,
+            None => {
+                let c = self.state.attitude.to_rotation_matrix().into_inner();
+                self.c_bn = AttitudeMatrix(Some(c));
+                c
+            }
+        }
     }
 
     /// Integrates one sample: advances the state from `sample.time − sample.dt` to `sample.time`.
@@ -80,9 +113,11 @@ impl Strapdown {
             None => (Vector3::zeros(), Vector3::zeros(), Vector3::zeros()),
         };
 
+        let c_bn = self.attitude_matrix();
         let s = self.state;
         let vel_mid = s.velocity + 0.5 * prev_dv_enu;
-        let start = earth::Local::at(s.position.latitude, s.position.height);
+        let (sin_lat, cos_lat) = self.latitude_trig.sin_cos(s.position.latitude);
+        let start = earth::Local::with_trig(sin_lat, cos_lat, s.position.height);
         let half_step = start.position_rate(&vel_mid) * (0.5 * dt);
         // The mid-point latitude is within ~1e-10 rad of the start's: its sine and cosine from
         // the start's by short series.
@@ -97,7 +132,6 @@ impl Strapdown {
         let w_en = mid.transport_rate(&vel_mid);
         let zeta = (w_ie + w_en) * dt;
 
-        let c_bn = s.attitude.to_rotation_matrix().into_inner();
         // Series of the rotation compensation, exact to third order in Δθ together with the
         // two-sample sculling term for constant rate and constant inertial specific force.
         let t_v = d_theta.cross(&d_vel);
@@ -112,8 +146,8 @@ impl Strapdown {
         let velocity = s.velocity + dv_sf + (gravity - coriolis) * dt;
 
         let phi = d_theta + prev_theta.cross(&d_theta) / 12.0;
-        let q_body = UnitQuaternion::from_scaled_axis(phi);
-        let q_nav = UnitQuaternion::from_scaled_axis(-zeta);
+        let q_body = small_rotation(&phi);
+        let q_nav = small_rotation(&-zeta);
         let mut attitude = q_nav * s.attitude * q_body;
         attitude.renormalize();
 
@@ -138,13 +172,85 @@ impl Strapdown {
             velocity,
             attitude,
         };
+        self.c_bn = AttitudeMatrix(None);
     }
+}
+
+/// Below this rotation angle (rad) [`small_rotation`] takes its series: the first terms left
+/// out are below 3e-21 here. A sample turns by at most
+/// 0.084 rad at 80 rpm (10 ms), the navigation frame by about 1e-6 rad.
+const SMALL_ROTATION_RAD: f64 = 0.1;
+
+/// `UnitQuaternion::from_scaled_axis(v)`: `[cos(θ/2), sin(θ/2)/θ · v]`, `θ = |v|`, by the
+/// series in `(θ/2)²` below [`SMALL_ROTATION_RAD`] (no square root, division or `sin_cos`;
+/// within rounding of the exact form, tested).
+fn small_rotation(v: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let t2 = v.norm_squared();
+    if t2 >= SMALL_ROTATION_RAD * SMALL_ROTATION_RAD {
+        return UnitQuaternion::from_scaled_axis(*v);
+    }
+    let x = 0.25 * t2;
+    let cos_half =
+        1.0 - x * 0.5 * (1.0 - x / 12.0 * (1.0 - x / 30.0 * (1.0 - x / 56.0 * (1.0 - x / 90.0))));
+    let sinc_half = 0.5 * (1.0 - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0))));
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        cos_half,
+        sinc_half * v.x,
+        sinc_half * v.y,
+        sinc_half * v.z,
+    ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::nav::angles::SurveyAngles;
+
+    #[test]
+    fn small_rotation_equals_the_exact_quaternion() {
+        // Angles from the navigation frame's 1e-9 rad to beyond the series' limit, on several
+        // axes; the quaternions agree to a few ulps (and are unit to rounding).
+        for (k, angle) in [
+            0.0, 1e-9, 7e-7, 1e-4, 0.003, 0.02, 0.084, 0.099_999, 0.1, 0.3,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let axis = Vector3::new(0.3 - 0.1 * k as f64, 0.7, -0.2 + 0.05 * k as f64).normalize();
+            let v = axis * angle;
+            let exact = UnitQuaternion::from_scaled_axis(v);
+            let series = small_rotation(&v);
+            let d = (exact.coords - series.coords).amax();
+            assert!(d < 4e-16, "angle {angle}: {d:e}");
+            assert!((series.coords.norm() - 1.0).abs() < 4e-16, "angle {angle}");
+        }
+    }
+
+    #[test]
+    fn the_attitude_matrix_is_that_of_the_attitude_after_steps_and_corrections() {
+        let position = Position::from_degrees(35.0, 116.0, -1000.0);
+        let mut ins = Strapdown::new(NavState {
+            time: 0.0,
+            position,
+            velocity: Vector3::zeros(),
+            attitude: SurveyAngles::from_degrees(20.0, 180.0, 0.0).q_bn(),
+        });
+        let exact = |ins: &Strapdown| ins.state().attitude.to_rotation_matrix().into_inner();
+        for k in 1..=3 {
+            assert_eq!(ins.attitude_matrix(), exact(&ins));
+            ins.step(&ImuSample {
+                time: k as f64 * 0.01,
+                dt: 0.01,
+                gyro: Vector3::new(0.1, -0.2, 8.0),
+                accel: Vector3::new(0.0, 9.8, 0.1),
+            });
+            assert_eq!(ins.attitude_matrix(), exact(&ins));
+            ins.state_mut().attitude =
+                UnitQuaternion::from_scaled_axis(Vector3::new(1e-3, 0.0, 0.0))
+                    * ins.state().attitude;
+            assert_eq!(ins.attitude_matrix(), exact(&ins));
+        }
+    }
 
     /// A tool at rest senses gravity up and Earth rate; integrating that for an hour keeps it
     /// at rest to rounding.
