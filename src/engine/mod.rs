@@ -13,7 +13,7 @@
 //! | M1 | ZUPT at every filter epoch while stopped |
 //! | M2 | body velocity `[0, v̄, 0]` at every filter epoch after the first connection, `v̄` = last stand's length / time between its connections |
 //! | M3 | NHC at every filter epoch while drilling, and the MCM station position at each connection |
-//! | M4 | NHC, the MCM station's along-hole position at each connection against the chain's error state (see [`StationAlongHole`], [`crate::filter::model`]), ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
+//! | M4 | NHC, the MCM station's along-hole position at each connection against the chain's error state (see [`crate::aiding::StationAlongHole`], [`crate::filter::model`]), ZUPT at every filter epoch while stopped, and while drilling the axial speed with the NHC as one body-velocity update `[0, v̄_d, 0]`; `v̄_d` = last stand's tally length / its drilling time (before the first connection: the rig's reported ROP) |
 //!
 //! After every accepted update the estimated errors are fed back into the INS and the bias
 //! estimates (closed loop).
@@ -23,6 +23,7 @@ pub mod field;
 pub mod guard;
 mod hint;
 pub mod method;
+mod station;
 pub mod tuning;
 
 pub use crate::filter::error_state::correct;
@@ -34,21 +35,22 @@ pub use tuning::{
     VIBRATING_TOOL_ACCEL_BIAS_RW, VIBRATING_TOOL_GYRO_BIAS_RW, ZUPT_FLOOR_M_S,
 };
 
-use crate::aiding::{NonHolonomic, PipeSpeed, StationAlongHole, StationPosition, Zupt};
+use crate::aiding::{NonHolonomic, PipeSpeed, Zupt};
 use crate::error::ParamError;
 use crate::filter::error_state::{ErrorState, LocalMetres, SensorEstimates};
 use crate::filter::kalman::chi2_gate_9999;
-use crate::filter::model::{StateMat, ATT, CHAIN, POS};
+use crate::filter::model::{StateMat, ATT, POS};
 use crate::filter::smoother::{History, Propagation};
 use crate::filter::{model, Kalman, Observation};
-use crate::nav::angles::{hole_direction_enu, SurveyAngles};
-use crate::nav::earth::Position;
+use crate::nav::angles::SurveyAngles;
 use crate::nav::{NavState, Strapdown};
 use crate::sensor::ImuSample;
 use chain::McmChain;
 use guard::EventLog;
 use hint::AzimuthHint;
 use nalgebra::{Matrix3, Vector3};
+pub use station::StationRecord;
+use station::{chain_starts_at_the_tie_in, MCM_ARC_MISFIT_M};
 
 /// What the driller's side tells the engine with a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -83,35 +85,6 @@ pub struct Solution {
 struct Sigmas {
     position_m: Vector3<f64>,
     attitude_rad: Vector3<f64>,
-}
-
-/// A survey station the engine has taken (M3's MCM chain, and what `survey` reports).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct StationRecord {
-    pub time: f64,
-    pub md: f64,
-    pub angles: SurveyAngles,
-    /// The minimum-curvature position of the station (M4: corrected by the estimate of the
-    /// chain's error after the station's update).
-    pub mcm_position: Position,
-}
-
-/// The minimum-curvature arc's misfit to the hole along it over one stand (m, 1σ): the tally
-/// measures the hole's length, so along the hole this is second order in the hole's departure
-/// from a circular arc. The chain's accumulated errors are its state, not this.
-const MCM_ARC_MISFIT_M: f64 = 1e-3;
-
-/// `P₀`'s chain block: the chain starts at the tie-in the INS starts from, so its error is the
-/// INS's initial position error (in ENU metres).
-fn chain_starts_at_the_tie_in(p0: &mut StateMat, tie_in: &Position) {
-    let t = LocalMetres::at(tie_in).matrix();
-    let pp = p0.fixed_view::<3, 3>(POS, POS).into_owned();
-    let cross = t * pp;
-    p0.fixed_view_mut::<3, 3>(CHAIN, POS).copy_from(&cross);
-    p0.fixed_view_mut::<3, 3>(POS, CHAIN)
-        .copy_from(&cross.transpose());
-    p0.fixed_view_mut::<3, 3>(CHAIN, CHAIN)
-        .copy_from(&(t * pp * t.transpose()));
 }
 
 /// The surveying engine.
@@ -404,92 +377,6 @@ impl Engine {
                     self.apply(&obs, "NHC");
                 }
             }
-        }
-    }
-
-    /// A pipe connection: checks the tally, takes the station by minimum curvature, and aids
-    /// as the method's row says ([`StationAid`]).
-    fn connection(&mut self, md: f64) {
-        let now = self.ins.state().time;
-        let last = *self.stations.last().expect("the tie-in is always present");
-        let sign = if self.tripping_out { -1.0 } else { 1.0 };
-        if let Some(reason) = guard::connection_fault(md, last.md, sign) {
-            self.counts.connections_rejected += 1;
-            self.events.push(EngineEvent::ConnectionRejected {
-                time: now,
-                md,
-                reason,
-            });
-            return;
-        }
-        let tally_course = md - last.md;
-        self.propagate();
-        let angles = self.hole_angles_now();
-        let course = self.field_course(tally_course);
-        let station = self
-            .chain
-            .next_station(&last.angles, &angles, course, now - last.time);
-        if self.method.aiding().chain_state {
-            let q = self.chain.stand_noise(
-                &last.angles,
-                &angles,
-                course,
-                self.tuning.pipe_tally_sigma_m,
-                self.tuning.process.gyro_arw,
-                angle_var(&self.kf.p),
-            );
-            self.add_chain_noise(&q);
-        }
-        if self.field.is_some() {
-            self.field_stand(tally_course);
-        }
-        self.chain.end_stand();
-        let p = &self.kf.p;
-        let mean_inc = 0.5 * (last.angles.inclination + angles.inclination);
-        let angle_sigma = (0.5 * (p[(ATT, ATT)] + p[(ATT + 1, ATT + 1)])
-            + mean_inc.sin().powi(2) * p[(ATT + 2, ATT + 2)])
-            .sqrt();
-        let sigma_m = self
-            .chain
-            .station_sigma(course, self.tuning.pipe_tally_sigma_m, angle_sigma);
-        match self.method.aiding().connection {
-            _ if self.field.is_some() => self.field_station(station, sigma_m),
-            StationAid::None => {}
-            StationAid::Position => {
-                let obs = StationPosition { station, sigma_m }.observe(self.ins.state());
-                self.apply(&obs, "MCM station");
-            }
-            StationAid::AlongHole => {
-                // Along the hole the chain and the INS agree but for the chain's error state
-                // (the tallies and the angle errors the INS's path does not share) and the
-                // arc's misfit to the hole over the stand.
-                let obs = StationAlongHole {
-                    station,
-                    axis_enu: hole_direction_enu(angles.inclination, angles.azimuth),
-                    sigma_m: MCM_ARC_MISFIT_M,
-                }
-                .observe(self.ins.state());
-                self.apply(&obs, "MCM station (along hole)");
-            }
-        }
-        let angles = self.hole_angles_now();
-        self.stations.push(StationRecord {
-            time: now,
-            md,
-            angles,
-            mcm_position: self.chain.chain,
-        });
-    }
-
-    /// Process noise `q` (ENU, m²) on the chain's error state at a connection. The epoch record
-    /// for the smoother gets it as part of this epoch's prediction: the connection's own
-    /// propagation has just opened that record, and no update has touched it yet.
-    fn add_chain_noise(&mut self, q: &Matrix3<f64>) {
-        let mut block = self.kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
-        block += q;
-        self.sigmas = None;
-        if let Some(h) = self.history.as_mut() {
-            h.chain_noise(q);
         }
     }
 

@@ -1,8 +1,9 @@
 //! Unit tests of the engine's own parts (the integration tests drive whole runs).
 
 use super::*;
-use crate::filter::model::VEL;
+use crate::filter::model::{CHAIN, VEL};
 use crate::nav::angles::SurveyAngles;
+use crate::nav::earth::Position;
 
 fn at_rest() -> NavState {
     NavState {
