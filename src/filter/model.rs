@@ -288,6 +288,35 @@ impl Transition {
         noise: &ProcessNoise,
         dt: f64,
     ) -> (Self, Matrix3<f64>) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above).
+            return unsafe { Self::over_avx(nav, f_n, c_bn_mean, noise, dt) };
+        }
+        Self::over_any(nav, f_n, c_bn_mean, noise, dt)
+    }
+
+    /// [`Transition::over_any`] compiled for AVX (the same values, as [`discrete_noise`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn over_avx(
+        nav: &NavState,
+        f_n: &Vector3<f64>,
+        c_bn_mean: Option<&Matrix3<f64>>,
+        noise: &ProcessNoise,
+        dt: f64,
+    ) -> (Self, Matrix3<f64>) {
+        Self::over_any(nav, f_n, c_bn_mean, noise, dt)
+    }
+
+    #[inline(always)]
+    fn over_any(
+        nav: &NavState,
+        f_n: &Vector3<f64>,
+        c_bn_mean: Option<&Matrix3<f64>>,
+        noise: &ProcessNoise,
+        dt: f64,
+    ) -> (Self, Matrix3<f64>) {
         let (f1, c_bn) = navigation_system(nav, f_n);
         let c_coupling = c_bn_mean.copied().unwrap_or(c_bn);
         let mut f3 = SVector::<f64, S>::zeros();
@@ -406,6 +435,34 @@ pub fn discrete_noise(
     c_bn: &Matrix3<f64>,
     dt: f64,
 ) -> DiscreteNoise {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX (checked just above).
+        return unsafe { discrete_noise_avx(phi, noise, c_bn, dt) };
+    }
+    discrete_noise_any(phi, noise, c_bn, dt)
+}
+
+/// [`discrete_noise_any`] compiled for AVX: the same IEEE operations lane by lane (no fused
+/// multiply-add), so the same values as without (tested), in fewer instructions.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn discrete_noise_avx(
+    phi: &Transition,
+    noise: &ProcessNoise,
+    c_bn: &Matrix3<f64>,
+    dt: f64,
+) -> DiscreteNoise {
+    discrete_noise_any(phi, noise, c_bn, dt)
+}
+
+#[inline(always)]
+fn discrete_noise_any(
+    phi: &Transition,
+    noise: &ProcessNoise,
+    c_bn: &Matrix3<f64>,
+    dt: f64,
+) -> DiscreteNoise {
     let d = noise_diagonal(noise);
     let mut nav = SMatrix::<f64, 9, 9>::from_diagonal(&d.fixed_rows::<9>(0).into_owned());
     if !noise.is_isotropic() {
@@ -519,6 +576,39 @@ mod tests {
             let d = StateMat::from_diagonal(&noise_diagonal(&noise));
             let old = 0.5 * (t.full() * d + d * t.full().transpose()) * 0.1;
             assert!(old.symmetric_eigenvalues().min() < -1e-6 * max);
+        }
+    }
+
+    #[test]
+    fn the_avx_builds_equal_the_portable_ones() {
+        let nav = NavState {
+            time: 0.0,
+            position: Position::from_degrees(35.0, 116.0, -1000.0),
+            velocity: Vector3::new(0.01, -0.03, -0.02),
+            attitude: SurveyAngles::from_degrees(33.0, 150.0, 20.0).q_bn(),
+        };
+        let c_mean = SurveyAngles::from_degrees(33.1, 150.2, 40.0)
+            .c_nb()
+            .transpose();
+        let f_n = Vector3::new(0.01, -0.02, 9.8);
+        for gs in [[1.0; 3], [0.8, 1.0, 0.6]] {
+            let noise = ProcessNoise {
+                gyro_arw: 1e-5,
+                accel_vrw: 1e-4,
+                gyro_bias_rw: 1e-8,
+                accel_bias_rw: 1e-6,
+                gyro_axis_scale: gs,
+                accel_axis_scale: [1.0; 3],
+                gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
+                gyro_gm_time_s: [30.0, 50.0, 20.0],
+            };
+            let (phi, c_bn) = Transition::over(&nav, &f_n, Some(&c_mean), &noise, 0.1);
+            let (phi_any, c_any) = Transition::over_any(&nav, &f_n, Some(&c_mean), &noise, 0.1);
+            assert_eq!((phi, c_bn), (phi_any, c_any));
+            assert_eq!(
+                discrete_noise(&phi, &noise, &c_bn, 0.1),
+                discrete_noise_any(&phi, &noise, &c_bn, 0.1)
+            );
         }
     }
 
