@@ -74,21 +74,14 @@ pub fn sample_fault(sample: &ImuSample, now: f64) -> Option<String> {
             sample.time
         ));
     }
-    if !sample
-        .gyro
-        .iter()
-        .all(|v| v.is_finite() && v.abs() <= MAX_RATE_RAD_S)
-    {
+    // `|v| ≤ max` is false for NaN and ±∞: finite and in range in one comparison.
+    if !sample.gyro.iter().all(|v| v.abs() <= MAX_RATE_RAD_S) {
         return Some(format!(
             "gyro {:?} rad/s not finite or beyond ±{MAX_RATE_RAD_S} rad/s",
             sample.gyro.as_slice()
         ));
     }
-    if !sample
-        .accel
-        .iter()
-        .all(|v| v.is_finite() && v.abs() <= MAX_SPECIFIC_FORCE)
-    {
+    if !sample.accel.iter().all(|v| v.abs() <= MAX_SPECIFIC_FORCE) {
         return Some(format!(
             "accelerometer {:?} m/s² not finite or beyond ±{MAX_SPECIFIC_FORCE:.1} m/s²",
             sample.accel.as_slice()
@@ -99,11 +92,8 @@ pub fn sample_fault(sample: &ImuSample, now: f64) -> Option<String> {
 
 /// The sample's interval is usable: `dt` in (0, 1] s and its time after `now`.
 pub fn timing_ok(sample: &ImuSample, now: f64) -> bool {
-    sample.dt.is_finite()
-        && sample.dt > 0.0
-        && sample.dt <= 1.0
-        && sample.time.is_finite()
-        && sample.time > now
+    // `0 < dt ≤ 1` is false for NaN and ±∞.
+    sample.dt > 0.0 && sample.dt <= 1.0 && sample.time.is_finite() && sample.time > now
 }
 
 /// Why a connection at tally depth `md` is refused, `course` metres after the last station at
@@ -174,6 +164,19 @@ mod tests {
         assert!(sample_fault(&sample(1.01, 0.01, 25.0), 1.0)
             .unwrap()
             .contains("gyro"));
+        // Non-finite values fail the range comparisons themselves.
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
+            assert!(sample_fault(&sample(1.01, 0.01, bad), 1.0)
+                .unwrap()
+                .contains("gyro"));
+            let mut s = sample(1.01, 0.01, 0.0);
+            s.accel.z = bad;
+            assert!(sample_fault(&s, 1.0).unwrap().contains("accelerometer"));
+            assert!(sample_fault(&sample(1.01, bad, 0.0), 1.0)
+                .unwrap()
+                .contains("dt"));
+            assert!(!timing_ok(&sample(bad, 0.01, 0.0), 1.0));
+        }
     }
 
     #[test]
