@@ -189,6 +189,44 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     }
 }
 
+/// The padded columns back as a 9 × `C` matrix.
+#[inline(always)]
+fn unpadded<const C: usize>(m: &Cols<C>) -> SMatrix<f64, 9, C> {
+    SMatrix::from_fn(|i, j| m[j][i])
+}
+
+/// `F F` for a 9 × 9 `F` on the padded columns (`Φ`'s second-order term, [`Transition::over`]):
+/// the same sums in the same order as nalgebra's product. Inlined into its caller's build
+/// (AVX there).
+#[inline(always)]
+pub(super) fn square(f: &SMatrix<f64, 9, 9>) -> SMatrix<f64, 9, 9> {
+    let f = padded(&f.data.0);
+    unpadded(&times(&f, &f))
+}
+
+/// `X₁ Y₁ᵀ + X₂ Bᵀ` (9 × 9) on the padded columns, with `X₁`, `Y₁` 9 × 6 and `X₂`, `B`
+/// 9 × [`SENSOR`] (`B` of the error model's shape or any): `Q_d`'s navigation block before
+/// its trapezoid ([`super::model::discrete_noise`]). The same sums in the same order as
+/// nalgebra's products (`B`'s zero position entries add exact zeros there).
+#[inline(always)]
+pub(super) fn two_products_transposed(
+    x1: &SMatrix<f64, 9, 6>,
+    y1: &SMatrix<f64, 9, 6>,
+    x2: &NavSensor,
+    b: &NavSensor,
+) -> SMatrix<f64, 9, 9> {
+    let sparse = position_rows_accel_only(b);
+    let t1 = times_transpose(&padded(&x1.data.0), &padded(&y1.data.0), |_| 6);
+    let t2 = times_transpose(&padded(&x2.data.0), &padded(&b.data.0), |j| {
+        if sparse && j < 3 {
+            3
+        } else {
+            9
+        }
+    });
+    unpadded(&add(&t1, &t2))
+}
+
 /// The Joseph step `P ← P − K Uᵀ + W Kᵀ` (see [`super::Kalman::joseph`]) on the upper triangle:
 /// entry `(i, j)`, `i ≤ j`, is [`reference::joseph`]'s `E_ij` and is mirrored to `(j, i)`.
 /// The reference averages `E_ij` and `E_ji`, which differ only by rounding (the exact

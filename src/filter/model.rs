@@ -342,7 +342,7 @@ impl Transition {
         let f2_f3 = NavSensor::from_fn(|i, j| f2[(i, j)] * f3[j]);
         (
             Transition {
-                a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * f1 * f1,
+                a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * super::kernels::square(&f1),
                 b: f2 + 0.5 * (f1_f2 + f2_f3),
                 d: f3.map(|x| 1.0 + x + 0.5 * x * x),
             },
@@ -486,7 +486,12 @@ fn discrete_noise_any(
     } else {
         a_driven * nav_driven
     };
-    let top_left = a_scaled * a_driven.transpose() + b_scaled * phi.b.transpose();
+    let top_left = super::kernels::two_products_transposed(
+        &a_scaled,
+        &a_driven.into_owned(),
+        &b_scaled,
+        &phi.b,
+    );
     let top_right = NavSensor::from_fn(|i, j| b_scaled[(i, j)] * phi.d[j]);
     let q11 = 0.5 * (top_left + nav) * dt;
     DiscreteNoise {
