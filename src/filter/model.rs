@@ -288,6 +288,35 @@ impl Transition {
         noise: &ProcessNoise,
         dt: f64,
     ) -> (Self, Matrix3<f64>) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above).
+            return unsafe { Self::over_avx(nav, f_n, c_bn_mean, noise, dt) };
+        }
+        Self::over_any(nav, f_n, c_bn_mean, noise, dt)
+    }
+
+    /// [`Transition::over_any`] compiled for AVX (the same values, as [`discrete_noise`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn over_avx(
+        nav: &NavState,
+        f_n: &Vector3<f64>,
+        c_bn_mean: Option<&Matrix3<f64>>,
+        noise: &ProcessNoise,
+        dt: f64,
+    ) -> (Self, Matrix3<f64>) {
+        Self::over_any(nav, f_n, c_bn_mean, noise, dt)
+    }
+
+    #[inline(always)]
+    fn over_any(
+        nav: &NavState,
+        f_n: &Vector3<f64>,
+        c_bn_mean: Option<&Matrix3<f64>>,
+        noise: &ProcessNoise,
+        dt: f64,
+    ) -> (Self, Matrix3<f64>) {
         let (f1, c_bn) = navigation_system(nav, f_n);
         let c_coupling = c_bn_mean.copied().unwrap_or(c_bn);
         let mut f3 = SVector::<f64, S>::zeros();
@@ -313,7 +342,7 @@ impl Transition {
         let f2_f3 = NavSensor::from_fn(|i, j| f2[(i, j)] * f3[j]);
         (
             Transition {
-                a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * f1 * f1,
+                a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * super::kernels::square(&f1),
                 b: f2 + 0.5 * (f1_f2 + f2_f3),
                 d: f3.map(|x| 1.0 + x + 0.5 * x * x),
             },
@@ -406,6 +435,34 @@ pub fn discrete_noise(
     c_bn: &Matrix3<f64>,
     dt: f64,
 ) -> DiscreteNoise {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX (checked just above).
+        return unsafe { discrete_noise_avx(phi, noise, c_bn, dt) };
+    }
+    discrete_noise_any(phi, noise, c_bn, dt)
+}
+
+/// [`discrete_noise_any`] compiled for AVX: the same IEEE operations lane by lane (no fused
+/// multiply-add), so the same values as without (tested), in fewer instructions.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn discrete_noise_avx(
+    phi: &Transition,
+    noise: &ProcessNoise,
+    c_bn: &Matrix3<f64>,
+    dt: f64,
+) -> DiscreteNoise {
+    discrete_noise_any(phi, noise, c_bn, dt)
+}
+
+#[inline(always)]
+fn discrete_noise_any(
+    phi: &Transition,
+    noise: &ProcessNoise,
+    c_bn: &Matrix3<f64>,
+    dt: f64,
+) -> DiscreteNoise {
     let d = noise_diagonal(noise);
     let mut nav = SMatrix::<f64, 9, 9>::from_diagonal(&d.fixed_rows::<9>(0).into_owned());
     if !noise.is_isotropic() {
@@ -429,7 +486,12 @@ pub fn discrete_noise(
     } else {
         a_driven * nav_driven
     };
-    let top_left = a_scaled * a_driven.transpose() + b_scaled * phi.b.transpose();
+    let top_left = super::kernels::two_products_transposed(
+        &a_scaled,
+        &a_driven.into_owned(),
+        &b_scaled,
+        &phi.b,
+    );
     let top_right = NavSensor::from_fn(|i, j| b_scaled[(i, j)] * phi.d[j]);
     let q11 = 0.5 * (top_left + nav) * dt;
     DiscreteNoise {
@@ -466,96 +528,4 @@ pub fn discretize(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::nav::angles::SurveyAngles;
-    use crate::nav::earth::Position;
-
-    #[test]
-    fn block_discretization_equals_the_full_one() {
-        let nav = NavState {
-            time: 0.0,
-            position: Position::from_degrees(35.0, 116.0, -1000.0),
-            velocity: Vector3::new(0.01, -0.03, -0.02),
-            attitude: SurveyAngles::from_degrees(33.0, 150.0, 20.0).q_bn(),
-        };
-        let f_n = Vector3::new(0.01, -0.02, 9.8);
-        let noise = ProcessNoise {
-            gyro_arw: 1e-5,
-            accel_vrw: 1e-4,
-            gyro_bias_rw: 1e-8,
-            accel_bias_rw: 1e-6,
-            gyro_axis_scale: [1.0; 3],
-            accel_axis_scale: [1.0; 3],
-            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
-            gyro_gm_time_s: [30.0, 50.0, 20.0],
-        };
-        let f = system_matrix(&nav, &f_n, &noise);
-        let c_bn = nav.attitude.to_rotation_matrix().into_inner();
-        let t = Transition::from_system(&f, 0.1);
-        // The engine's block construction equals the one from the dense F.
-        let (at, at_c_bn) = Transition::at(&nav, &f_n, &noise, 0.1);
-        assert!((at.full() - t.full()).abs().max() < 1e-18);
-        assert_eq!(at_c_bn, c_bn);
-        // Isotropic (the diagonal path) and per-axis densities (the rotated blocks).
-        for (gs, acs) in [([1.0; 3], [1.0; 3]), ([0.8, 1.0, 0.6], [0.45, 0.8, 1.0])] {
-            let noise = ProcessNoise {
-                gyro_axis_scale: gs,
-                accel_axis_scale: acs,
-                ..noise
-            };
-            let (phi, qd) = discretize(&f, &noise_input(&nav), &noise, 0.1);
-            assert!((t.full() - phi).abs().max() < 1e-15);
-            let block = discrete_noise(&t, &noise, &c_bn, 0.1).full();
-            assert!((block - qd).abs().max() < 1e-20, "{gs:?} {acs:?}");
-            // Positive semidefinite, as a covariance must be (the ½(ΦD + DΦᵀ)Δt form is not:
-            // it has position–velocity terms without position ones).
-            let eig = block.symmetric_eigenvalues();
-            let (min, max) = (eig.min(), eig.max());
-            assert!(
-                min >= -1e-12 * max,
-                "{gs:?} {acs:?}: eigenvalues {min:e} … {max:e}"
-            );
-            let d = StateMat::from_diagonal(&noise_diagonal(&noise));
-            let old = 0.5 * (t.full() * d + d * t.full().transpose()) * 0.1;
-            assert!(old.symmetric_eigenvalues().min() < -1e-6 * max);
-        }
-    }
-
-    #[test]
-    fn bias_instability_states_settle_at_their_sigma_and_forget_at_their_time() {
-        // Alone (no coupling in), a β state's variance from zero reaches σ² with time constant
-        // T/2 and its correlation with its own past decays as e^(−t/T).
-        let nav = NavState {
-            time: 0.0,
-            position: Position::from_degrees(35.0, 116.0, -1000.0),
-            velocity: Vector3::zeros(),
-            attitude: SurveyAngles::from_degrees(30.0, 180.0, 0.0).q_bn(),
-        };
-        let noise = ProcessNoise {
-            gyro_arw: 0.0,
-            accel_vrw: 0.0,
-            gyro_bias_rw: 0.0,
-            accel_bias_rw: 0.0,
-            gyro_axis_scale: [1.0; 3],
-            accel_axis_scale: [1.0; 3],
-            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
-            gyro_gm_time_s: [30.0, 50.0, 20.0],
-        };
-        let f = system_matrix(&nav, &Vector3::new(0.0, 0.0, 9.8), &noise);
-        let t = Transition::from_system(&f, 0.1);
-        let c_bn = nav.attitude.to_rotation_matrix().into_inner();
-        let qd = discrete_noise(&t, &noise, &c_bn, 0.1);
-        let mut p = crate::filter::Kalman::new(StateMat::zeros());
-        for _ in 0..5000 {
-            p.predict_blocks(&t, &qd);
-        }
-        for k in 0..3 {
-            let v = p.p[(GM + k, GM + k)];
-            let s2 = noise.gyro_gm_sigma[k].powi(2);
-            assert!((v / s2 - 1.0).abs() < 0.01, "axis {k}: {v} against {s2}");
-            let decay = t.gm_decay()[k].powi(10 * noise.gyro_gm_time_s[k] as i32);
-            assert!((decay - (-1.0f64).exp()).abs() < 1e-3, "axis {k}: {decay}");
-        }
-    }
-}
+mod tests;
