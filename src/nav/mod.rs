@@ -4,6 +4,7 @@ pub mod alignment;
 pub mod angles;
 pub mod earth;
 pub mod strapdown;
+pub mod trig;
 
 pub use angles::SurveyAngles;
 pub use earth::Position;

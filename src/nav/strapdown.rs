@@ -20,8 +20,8 @@
 //!   `(g^n − (2ω_ie^n + ω_en^n) × v^n) dt` at the mid-point;
 //! * position: mid-point rule with the mean of the old and new velocity.
 
-use super::angles::{sin_cos_near, GridSinCos};
 use super::earth::{self, Position};
+use super::trig::{sin_cos_near, GridSinCos};
 use crate::sensor::ImuSample;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 

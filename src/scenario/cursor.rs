@@ -5,8 +5,8 @@
 use super::fast::{FastPaths, Path};
 use super::kinematics::TrigMemo;
 use super::{shock, Epoch, Trajectory, GAUSS_NODES, GAUSS_WEIGHTS};
-use crate::nav::angles::sin_cos_near;
 use crate::nav::earth;
+use crate::nav::trig::sin_cos_near;
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 

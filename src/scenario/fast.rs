@@ -20,8 +20,9 @@
 use super::kinematics::{hole_motion, sensors_at, Kinematics, TvdStep};
 use super::profile::Piece;
 use super::{Epoch, Trajectory, GAUSS_NODES};
-use crate::nav::angles::{AngleTrig, NearStep, NEAR_LIMIT_RAD};
+use crate::nav::angles::AngleTrig;
 use crate::nav::earth;
+use crate::nav::trig::{NearStep, NEAR_LIMIT_RAD};
 use nalgebra::Vector3;
 
 /// Which path an interval takes.

@@ -8,8 +8,9 @@ use super::profile::{self, DepthState};
 use super::shock;
 use super::vibration::{HoleFrame, TonePhasors, ToneSums};
 use super::Trajectory;
-use crate::nav::angles::{sin_cos_near, AngleTrig, GridSinCos, SurveyAngles, NEAR_LIMIT_RAD};
+use crate::nav::angles::{AngleTrig, SurveyAngles};
 use crate::nav::earth;
+use crate::nav::trig::{sin_cos_near, GridSinCos, NEAR_LIMIT_RAD};
 use nalgebra::Vector3;
 
 /// The aligned frame's inclination (the hole's less the sag), the sines and cosines of its

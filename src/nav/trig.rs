@@ -1,0 +1,157 @@
+//! Sines and cosines without calling `sin_cos` at every angle: from a nearby angle's by series
+//! ([`sin_cos_near`], [`NearStep`]) and from a fixed grid's ([`GridSinCos`]). The trajectory and
+//! the strapdown take their per-sample trigonometry here; each form is a pure function of its
+//! inputs, so a restored run continues bit for bit.
+
+/// Below this angle difference (rad) [`sin_cos_near`] uses its series: their first omitted terms
+/// are `δ⁹/9!` and `δ¹⁰/10!`, below 3e-24 here.
+pub const NEAR_LIMIT_RAD: f64 = 1e-2;
+
+/// `(sin b, cos b)` at the angle `b` from `(sin a, cos a)` at a nearby angle `a` (see
+/// [`AngleTrig::near`](crate::nav::angles::AngleTrig::near)); equal angles return the given values unchanged.
+pub fn sin_cos_near(sin_a: f64, cos_a: f64, a: f64, b: f64) -> (f64, f64) {
+    let d = b - a;
+    if d == 0.0 {
+        return (sin_a, cos_a);
+    }
+    if d.abs() >= NEAR_LIMIT_RAD {
+        return b.sin_cos();
+    }
+    NearStep::new(d).apply(sin_a, cos_a)
+}
+
+/// A turn by a small angle `d` (below [`NEAR_LIMIT_RAD`]) as [`sin_cos_near`] applies it: `sin d`
+/// and `cos d − 1` by their series, taken once where many angles turn by the same `d`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NearStep {
+    sin_d: f64,
+    cos_d_minus_1: f64,
+}
+
+impl NearStep {
+    pub fn new(d: f64) -> Self {
+        let d2 = d * d;
+        NearStep {
+            sin_d: d
+                * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)))),
+            cos_d_minus_1: -0.5
+                * d2
+                * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0)))),
+        }
+    }
+
+    /// `(sin(a + d), cos(a + d))` from `(sin a, cos a)`.
+    #[inline]
+    pub fn apply(&self, sin_a: f64, cos_a: f64) -> (f64, f64) {
+        (
+            sin_a + (sin_a * self.cos_d_minus_1 + cos_a * self.sin_d),
+            cos_a + (cos_a * self.cos_d_minus_1 - sin_a * self.sin_d),
+        )
+    }
+}
+
+/// The sine and cosine of an angle from these of the nearest lower multiple of [`GRID_RAD`]
+/// (toward zero) by [`sin_cos_near`]'s series: a pure function of the angle (no history, so a
+/// restored iteration continues bit for bit), within an ulp or two of `sin_cos` and about a
+/// fifth of its work once the grid point's own are held. The last angle asked for and the last
+/// grid point are kept.
+#[derive(Debug, Clone, Copy)]
+pub struct GridSinCos {
+    angle: f64,
+    sin: f64,
+    cos: f64,
+    node: f64,
+    node_sin: f64,
+    node_cos: f64,
+}
+
+/// The grid of [`GridSinCos`] (rad): a power of two, so the grid points are exact, and below
+/// [`NEAR_LIMIT_RAD`].
+pub const GRID_RAD: f64 = 1.0 / 128.0;
+
+impl Default for GridSinCos {
+    fn default() -> Self {
+        GridSinCos {
+            angle: f64::NAN,
+            sin: f64::NAN,
+            cos: f64::NAN,
+            node: f64::NAN,
+            node_sin: f64::NAN,
+            node_cos: f64::NAN,
+        }
+    }
+}
+
+impl PartialEq for GridSinCos {
+    /// A cache: any two are equal (it takes no part in its owner's equality).
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl GridSinCos {
+    /// Whether nothing was asked for yet (a restored owner's memo).
+    pub fn is_empty(&self) -> bool {
+        self.angle.is_nan()
+    }
+
+    pub fn sin_cos(&mut self, angle: f64) -> (f64, f64) {
+        if angle.to_bits() == self.angle.to_bits() {
+            return (self.sin, self.cos);
+        }
+        // Truncation toward zero, exact below 2⁶³ grid steps; beyond, `sin_cos_near` takes
+        // the far angle in full.
+        let node = ((angle * (1.0 / GRID_RAD)) as i64) as f64 * GRID_RAD;
+        if node.to_bits() != self.node.to_bits() {
+            (self.node_sin, self.node_cos) = node.sin_cos();
+            self.node = node;
+        }
+        (self.sin, self.cos) = sin_cos_near(self.node_sin, self.node_cos, node, angle);
+        self.angle = angle;
+        (self.sin, self.cos)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearby_sines_and_cosines_agree_with_the_full_ones() {
+        let mut worst = 0.0f64;
+        for base in [0.3, 0.61, 1.2, 2.9, -2.0, 3.1] {
+            let (s, c) = f64::sin_cos(base);
+            for k in -40..=40 {
+                let d = (k as f64 / 40.0).powi(3) * 1.2 * NEAR_LIMIT_RAD;
+                let (sn, cn) = sin_cos_near(s, c, base, base + d);
+                let (se, ce) = (base + d).sin_cos();
+                worst = worst.max((sn - se).abs()).max((cn - ce).abs());
+            }
+            assert_eq!(sin_cos_near(s, c, base, base), (s, c));
+        }
+        assert!(worst < 4e-16, "{worst:e}");
+    }
+
+    #[test]
+    fn grid_sines_and_cosines_agree_with_the_full_ones_whatever_came_before() {
+        let mut worst = 0.0f64;
+        let mut memo = GridSinCos::default();
+        let angles: Vec<f64> = (0..20_000)
+            .map(|k| -7.0 + k as f64 * 7.3e-4)
+            .chain([0.0, -0.0, 1e-300, GRID_RAD, -GRID_RAD, 1e6 + 0.3, 1e300])
+            .collect();
+        for &a in &angles {
+            let (s, c) = memo.sin_cos(a);
+            let (se, ce) = a.sin_cos();
+            worst = worst.max((s - se).abs()).max((c - ce).abs());
+            // The same angle from a fresh memo: bit for bit, so history does not matter.
+            let fresh = GridSinCos::default().sin_cos(a);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (fresh.0.to_bits(), fresh.1.to_bits())
+            );
+        }
+        assert!(worst < 4e-16, "{worst:e}");
+        assert!(GridSinCos::default().sin_cos(f64::NAN).0.is_nan());
+    }
+}
