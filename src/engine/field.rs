@@ -287,6 +287,12 @@ impl Engine {
         };
         let (mean_n, mean_b, shock) = field.close_epoch(&nav);
         let a = field.aug.estimate;
+        // The first course runs from the exact tie-in depth to the first tally depth, which
+        // carries the depth reference error: its speed would carry `e_ref/T` over the whole next
+        // stand, a bias the axial speed's white noise does not describe (M4's along-hole NEES
+        // 8.7 at the second station). The rig's rate serves until a course lies between two
+        // tally depths.
+        let course_speed_ok = field.stands >= 2 || field.tuning.depth_reference_sigma_m == 0.0;
         let aid = if drilling {
             self.method.aiding().drilling
         } else {
@@ -316,7 +322,10 @@ impl Engine {
                     (self.chain.stand_speed, t.pipe_speed_axial_sigma_m_s)
                 } else {
                     (
-                        self.chain.stand_drilling_speed.or(rop_m_s),
+                        self.chain
+                            .stand_drilling_speed
+                            .filter(|_| course_speed_ok)
+                            .or(rop_m_s),
                         t.axial_speed_sigma_m_s,
                     )
                 };

@@ -1,0 +1,61 @@
+//! The field states' position consistency under the depth errors (issue 21): M4's station NEES
+//! over 20 seeds with the field hole's depth effect alone (`--scenario field --field-effects
+//! depth --consistency`). The first course from the exact tie-in depth carries the depth
+//! reference error (0.35 m at the preset); a drilling speed taken from it biased the next stand's
+//! axial speed by `e_ref/T`, which the filter's white speed noise does not describe: the
+//! along-hole error at the second station was three times its 1σ (average NEES 5.6 against the
+//! interval's 4.17).
+
+use fogmwd::montecarlo::{monte_carlo, station_nees, RunOptions};
+use fogmwd::scenario::field::{FieldEffect, Scenario};
+use fogmwd::scenario::{Trajectory, TrajectoryParams};
+use fogmwd::sensor::SensorErrorParams;
+use fogmwd::simulation::Perturbations;
+use fogmwd::source::SensorSource;
+use fogmwd::survey::Method;
+
+#[test]
+fn m4_position_nees_under_the_depth_errors_is_never_above_the_95_percent_interval() {
+    let field = Scenario::Field.params().only(&[FieldEffect::Depth]);
+    let tr = Trajectory::new(TrajectoryParams::default())
+        .unwrap()
+        .with_field(field, 1)
+        .unwrap();
+    let source = SensorSource::Synthetic {
+        params: SensorErrorParams::paper(),
+        random_constant_biases: true,
+    };
+    let tuning = source.tuning(None).unwrap().with_field_states(&field, &tr);
+    let rate = tr.params().sample_rate_hz;
+    let pipes = tr.connections().len();
+    let seeds: Vec<u64> = (1..=20).collect();
+    let runs = monte_carlo(
+        &tr,
+        &[Method::M4],
+        &tuning,
+        &seeds,
+        |seed| {
+            let mut sensor = source.sensor(rate, seed).unwrap();
+            move |s: &fogmwd::sensor::ImuSample| sensor.apply(s)
+        },
+        |seed| Perturbations::draw(&tuning, &tr.initial().position, pipes, seed),
+        RunOptions::default(),
+        &|| {},
+    )
+    .unwrap();
+    let nees = station_nees(&runs[0]);
+    let hi = nees[0].upper;
+    for s in &nees {
+        println!("MD {:>5.1} m: position {:.3}", s.md_m, s.position);
+    }
+    assert_eq!(nees.len(), 14);
+    let over: Vec<_> = nees
+        .iter()
+        .filter(|s| s.position > hi || !s.position.is_finite())
+        .map(|s| s.md_m)
+        .collect();
+    assert!(
+        over.is_empty(),
+        "position NEES above {hi:.3} at MD {over:?}"
+    );
+}
