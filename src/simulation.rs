@@ -97,6 +97,19 @@ impl Perturbations {
         }
     }
 
+    /// [`Perturbations::draw`] for a run on `trajectory`. Where its depth effect already draws
+    /// a per-stand tally error the pipes' own are zero, so the truth's tally carries the one
+    /// error the filter's tuning describes, not two of it (the draws are made all the same, so
+    /// the initial errors do not change).
+    pub fn for_run(tuning: &FilterTuning, trajectory: &Trajectory, seed: u64) -> Self {
+        let pipes = trajectory.connections().len();
+        let mut p = Self::draw(tuning, &trajectory.initial().position, pipes, seed);
+        if trajectory.field().0.stand_tally_sigma_m > 0.0 {
+            p.pipe_errors_m.iter_mut().for_each(|e| *e = 0.0);
+        }
+        p
+    }
+
     /// The INS's initial state: the truth with the initial error applied.
     pub fn initial_state(&self, truth: &TruthSample) -> NavState {
         self.initial_error.apply_to(&initial_state(truth))

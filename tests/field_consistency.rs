@@ -27,7 +27,6 @@ fn m4_position_nees_under_the_depth_errors_is_never_above_the_95_percent_interva
     };
     let tuning = source.tuning(None).unwrap().with_field_states(&field, &tr);
     let rate = tr.params().sample_rate_hz;
-    let pipes = tr.connections().len();
     let seeds: Vec<u64> = (1..=20).collect();
     let runs = monte_carlo(
         &tr,
@@ -38,7 +37,7 @@ fn m4_position_nees_under_the_depth_errors_is_never_above_the_95_percent_interva
             let mut sensor = source.sensor(rate, seed).unwrap();
             move |s: &fogmwd::sensor::ImuSample| sensor.apply(s)
         },
-        |seed| Perturbations::draw(&tuning, &tr.initial().position, pipes, seed),
+        |seed| Perturbations::for_run(&tuning, &tr, seed),
         RunOptions::default(),
         &|| {},
     )

@@ -123,7 +123,6 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     );
     bar.set_message("simulating");
     let history_every = args.plot.as_ref().map(|_| 100);
-    let pipes = trajectory.connections().len();
     let results = monte_carlo(
         &trajectory,
         &methods,
@@ -135,7 +134,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         },
         |seed| {
             if args.consistency {
-                Perturbations::draw(&tuning, &trajectory.initial().position, pipes, seed)
+                Perturbations::for_run(&tuning, &trajectory, seed)
             } else {
                 Perturbations::none()
             }
