@@ -1,5 +1,6 @@
 //! The drilling features' observations with the field states ([`crate::filter::augmented`]): the
-//! tool-to-hole misalignment `μ = (μ_x, μ_z)` and the depth scale `s`. Each returns the 21-state
+//! tool-to-hole misalignment `μ = (μ_x, μ_z)` and the depth scale `s` (the g-sensitivity states
+//! enter no observation: their columns of `H_a` are zero). Each returns the 21-state
 //! [`Observation`] and its `H_a` rows; `predict` is the nonlinear model the tests differentiate.
 //!
 //! The hole's direction in the tool's body axes is `h(μ) = (μ_x, 1, μ_z)/‖·‖` (body `y` is the
@@ -7,15 +8,15 @@
 //! listing's hole direction is `C_b^n h(μ̂)`, the tool attitude corrected by the estimate.
 
 use super::body_velocity;
-use crate::filter::augmented::{A, MIS_X, MIS_Z, SCALE};
+use crate::filter::augmented::{FieldVec, A, MIS_X, MIS_Z, SCALE};
 use crate::filter::model::{ATT, N, VEL};
 use crate::filter::Observation;
 use crate::nav::angles::SurveyAngles;
 use crate::nav::NavState;
 use nalgebra::{Matrix3, SMatrix, Vector2, Vector3};
 
-/// The field states' estimate `[μ̂_x, μ̂_z, ŝ]`.
-pub type FieldEstimate = Vector3<f64>;
+/// The field states' estimate `[μ̂_x, μ̂_z, ŝ, Ĝ]` ([`crate::filter::augmented`]'s layout).
+pub type FieldEstimate = FieldVec;
 
 fn body_velocity_rows(nav: &NavState) -> (Matrix3<f64>, Matrix3<f64>) {
     let c_nb = nav.attitude.to_rotation_matrix().into_inner().transpose();
@@ -157,7 +158,7 @@ pub fn stand_sensitivity(
     course: f64,
     a: &FieldEstimate,
     displacement: &Vector3<f64>,
-) -> Matrix3<f64> {
+) -> SMatrix<f64, 3, A> {
     let h = Vector3::new(a[MIS_X], 1.0, a[MIS_Z]);
     let n = h.norm();
     // ∂(h/‖h‖)/∂h = (I − ĥĥᵀ)/‖h‖.
@@ -165,7 +166,7 @@ pub fn stand_sensitivity(
     let c = course / (1.0 + a[SCALE]);
     let dir = |nav: &NavState| nav.attitude.to_rotation_matrix().into_inner() * dh;
     let m = 0.5 * c * (dir(from) + dir(to));
-    let mut g = Matrix3::zeros();
+    let mut g = SMatrix::<f64, 3, A>::zeros();
     g.set_column(MIS_X, &m.column(0));
     g.set_column(MIS_Z, &m.column(2));
     g.set_column(SCALE, &(-displacement / (1.0 + a[SCALE])));
@@ -189,7 +190,10 @@ mod tests {
     }
 
     fn estimate() -> FieldEstimate {
-        Vector3::new(2e-3, -1.5e-3, 4e-4)
+        let mut a = FieldEstimate::zeros();
+        a.fixed_rows_mut::<3>(0)
+            .copy_from(&Vector3::new(2e-3, -1.5e-3, 4e-4));
+        a
     }
 
     fn perturb(nav: &NavState, x: &StateVec) -> NavState {
@@ -226,7 +230,7 @@ mod tests {
         }
         for j in 0..A {
             let step = 1e-6;
-            let mut da = Vector3::zeros();
+            let mut da = FieldEstimate::zeros();
             da[j] = step;
             let fd = (predict(&base, &(a + da)) - predict(&base, &(a - da))) / (2.0 * step);
             let err = (fd - h_a.column(j)).abs().max();
@@ -273,7 +277,7 @@ mod tests {
         let g = stand_sensitivity(&from, &to, course, &a, &d);
         for j in 0..A {
             let step = 1e-6;
-            let mut da = Vector3::zeros();
+            let mut da = FieldEstimate::zeros();
             da[j] = step;
             let fd = (stand_displacement(&from, &to, course, &(a + da))
                 - stand_displacement(&from, &to, course, &(a - da)))

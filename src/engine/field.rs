@@ -1,6 +1,7 @@
 //! The engine under field effects (docs/algorithms.md, "The estimator under field effects"):
-//! the field states ([`crate::filter::augmented`]: tool-to-hole misalignment, depth scale), the
-//! NHC and ZUPT on the filter epoch's mean velocity, and the shock gate. Off
+//! the field states ([`crate::filter::augmented`]: tool-to-hole misalignment, depth scale, the
+//! FOGs' g-sensitivity), the NHC and ZUPT on the filter epoch's mean velocity, and the shock
+//! gate. Off
 //! ([`FilterTuning::field`] `None`), none of this runs and the engine is the ideal hole's.
 
 use super::{Engine, EpochAid, StationAid, MCM_ARC_MISFIT_M};
@@ -10,9 +11,11 @@ use crate::aiding::field::{
 };
 use crate::aiding::{StationAlongHole, StationPosition, Zupt};
 use crate::error::ParamError;
-use crate::filter::augmented::{Augmented, A, MIS_X, MIS_Z, SCALE};
+use crate::filter::augmented::{
+    Augmented, Coupling, FieldVec, GCoupling, A, GYRO_G, MIS_X, MIS_Z, SCALE,
+};
 use crate::filter::error_state::LocalMetres;
-use crate::filter::kalman::chi2_gate_9999;
+use crate::filter::kalman::{chi2_gate_9999, Kalman};
 use crate::filter::model::Transition;
 use crate::filter::Observation;
 use crate::nav::angles::{hole_direction_enu, SurveyAngles};
@@ -21,7 +24,7 @@ use crate::scenario::field::FieldParams;
 use crate::scenario::Trajectory;
 use crate::sensor::ImuSample;
 use crate::units;
-use nalgebra::{Matrix3, SMatrix, Vector3};
+use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 
 /// The field states' priors and the robust aiding's levels, from the run's declared field
 /// effects ([`FieldTuning::for_field`]).
@@ -44,6 +47,11 @@ pub struct FieldTuning {
     /// An epoch whose specific force departs from its mean by more than this (m/s²) is a shock:
     /// its velocity aiding is skipped.
     pub shock_threshold_m_s2: f64,
+    /// 1σ of the FOGs' g-sensitivity left after the DSP's compensation (rad/s per m/s²): of each
+    /// gyro's coefficient to the specific force along its own axis (in-phase) and of the six
+    /// cross-axis ones (quadrature). Both zero: no g-sensitivity states.
+    #[serde(default)]
+    pub gyro_g_sigma: [f64; 2],
 }
 
 /// Standard gravity (m/s²), for the field parameters given in g.
@@ -92,7 +100,17 @@ impl FieldTuning {
             stand_lateral_sigma_m: p.pipe_length_m * tilt,
             depth_reference_sigma_m: field.depth_reference_sigma_m,
             shock_threshold_m_s2: shock_threshold,
+            gyro_g_sigma: [
+                field.gyro_g_sensitivity_deg_per_h_per_g,
+                field.gyro_g_quadrature_deg_per_h_per_g,
+            ]
+            .map(|g| units::deg_h_to_rad_s(g) / G0 * (1.0 - field.gyro_g_compensation)),
         }
+    }
+
+    /// The g-sensitivity states are on (a g-sensitivity is declared and not all compensated).
+    pub fn gyro_g_states(&self) -> bool {
+        self.gyro_g_sigma.iter().any(|s| *s > 0.0)
     }
 
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -118,6 +136,13 @@ impl FieldTuning {
             10.0,
             "m",
         )?;
+        for (name, sigma) in ["field.gyro_g_sigma[0]", "field.gyro_g_sigma[1]"]
+            .into_iter()
+            .zip(self.gyro_g_sigma)
+        {
+            // 10 °/h per g, the field parameters' upper limit.
+            check_range(name, sigma, 0.0, 5e-6, "rad/s per m/s²")?;
+        }
         if self.shock_threshold_m_s2.is_nan() || self.shock_threshold_m_s2 <= 0.0 {
             return Err(ParamError::new(
                 "field.shock_threshold_m_s2",
@@ -152,29 +177,8 @@ impl super::FilterTuning {
         if field.stand_tally_sigma_m > 0.0 {
             self.pipe_tally_sigma_m = field.stand_tally_sigma_m;
         }
-        // FOG g-sensitivity: a gyro bias `G f^b` the constant-bias states take up. With f^b = g u
-        // (|u| = 1) axis i's variance is g²(G1² uᵢ² + G4² (1 − uᵢ²)), (G1² + 2 G4²) g²/3 on average
-        // over the axes; (1 − κ) of it is left by the DSP's compensation. It follows the tool's
-        // attitude: as the hole turns by Δθ over the run the bias moves by about σ·Δθ, allowed as
-        // a random walk spread over the run.
-        let (g1, g4) = (
-            field.gyro_g_sensitivity_deg_per_h_per_g,
-            field.gyro_g_quadrature_deg_per_h_per_g,
-        );
-        let g_sensitivity = units::deg_h_to_rad_s(
-            (1.0 - field.gyro_g_compensation) * ((g1 * g1 + 2.0 * g4 * g4) / 3.0).sqrt(),
-        );
-        if g_sensitivity > 0.0 {
-            self.initial.gyro_bias_rad_s = self.initial.gyro_bias_rad_s.hypot(g_sensitivity);
-            let p = trajectory.params();
-            let run_s = trajectory.len() as f64 * trajectory.dt();
-            let drilled_m = p.pipe_length_m * trajectory.connections().len().max(1) as f64;
-            let turn_rad = (p.build_rate_deg_per_30m.hypot(p.turn_rate_deg_per_30m) / 30.0
-                * drilled_m)
-                .to_radians();
-            let walk = g_sensitivity * turn_rad / run_s.sqrt();
-            self.process.gyro_bias_rw = self.process.gyro_bias_rw.hypot(walk);
-        }
+        // The FOGs' g-sensitivity is carried by its own states (`FieldTuning::gyro_g_sigma`):
+        // the gyro-bias prior and random walk stay the sensor's own.
         self.field = Some(FieldTuning::for_field(field, trajectory));
         self
     }
@@ -192,6 +196,10 @@ pub struct FieldCounts {
 pub struct FieldFilter {
     pub tuning: FieldTuning,
     pub aug: Augmented,
+    /// The g-sensitivity's drive of the navigation errors over the epoch so far (summed only
+    /// when its states are on).
+    #[serde(default)]
+    coupling: GCoupling,
     /// Sums over the epoch's samples: navigation-frame and body velocity, and the specific
     /// force's largest departure from the previous epoch's mean.
     sum_v_n: Vector3<f64>,
@@ -202,7 +210,7 @@ pub struct FieldFilter {
     peak_f_dev: f64,
     /// M3: `∂(chain position ENU)/∂a`, the chain's error being `J δa` (the chain is corrected
     /// by `J δâ` at each feedback).
-    sensitivity: Matrix3<f64>,
+    sensitivity: SMatrix<f64, 3, A>,
     /// The attitude at the last station (the stand's start, for `G`).
     station_nav: NavState,
     /// Stands completed.
@@ -212,30 +220,52 @@ pub struct FieldFilter {
 
 impl FieldFilter {
     pub fn new(tuning: FieldTuning, initial: &NavState) -> Self {
-        let m = tuning.misalignment_sigma_rad;
-        let mut rw = Vector3::zeros();
+        let mut rw = FieldVec::zeros();
         rw[MIS_X] = tuning.misalignment_rw;
         rw[MIS_Z] = tuning.misalignment_rw;
-        let mut sigma = Vector3::repeat(m);
+        let mut sigma = FieldVec::zeros();
+        sigma[MIS_X] = tuning.misalignment_sigma_rad;
+        sigma[MIS_Z] = tuning.misalignment_sigma_rad;
         sigma[SCALE] = tuning.scale_sigma;
+        let [in_phase, quadrature] = tuning.gyro_g_sigma;
+        for i in 0..3 {
+            for j in 0..3 {
+                sigma[GYRO_G + 3 * i + j] = if i == j { in_phase } else { quadrature };
+            }
+        }
         FieldFilter {
             tuning,
             aug: Augmented::new(sigma, rw),
+            coupling: GCoupling::default(),
             sum_v_n: Vector3::zeros(),
             sum_v_b: Vector3::zeros(),
             samples: 0,
             sum_f_b: Vector3::zeros(),
             mean_f_b: None,
             peak_f_dev: 0.0,
-            sensitivity: Matrix3::zeros(),
+            sensitivity: SMatrix::zeros(),
             station_nav: *initial,
             stands: 0,
             counts: FieldCounts::default(),
         }
     }
 
-    /// One integrated sample (the INS state after it, the bias-corrected sample).
-    pub fn sample(&mut self, nav: &NavState, corrected: &ImuSample) {
+    /// The g-sensitivity estimate's share of a gyro reading, `Ĝ f̃` (rad/s), with the reading's
+    /// bias-corrected specific force; `None` without the g-sensitivity states.
+    pub fn gyro_g_correction(&self, accel: &Vector3<f64>) -> Option<Vector3<f64>> {
+        self.tuning
+            .gyro_g_states()
+            .then(|| self.aug.gyro_g() * accel)
+    }
+
+    /// One integrated sample: the INS state after it, its attitude `start` before it, the
+    /// corrected sample.
+    pub fn sample(&mut self, nav: &NavState, start: &UnitQuaternion<f64>, corrected: &ImuSample) {
+        if self.tuning.gyro_g_states() {
+            let rotation = |q: &UnitQuaternion<f64>| q.to_rotation_matrix().into_inner();
+            let mean = 0.5 * (rotation(start) + rotation(&nav.attitude));
+            self.coupling.sample(&mean, &corrected.delta_velocity());
+        }
         self.sum_v_n += nav.velocity;
         self.sum_v_b += nav.attitude.inverse_transform_vector(&nav.velocity);
         self.samples += 1;
@@ -245,8 +275,15 @@ impl FieldFilter {
         }
     }
 
-    pub fn predict(&mut self, phi: &Transition, dt: f64) {
-        self.aug.predict(phi, dt);
+    /// The field states' prediction over the epoch (after `kf`'s own): the g-sensitivity's
+    /// drive, when on, adds to `kf`'s covariance the rows returned.
+    pub fn predict(&mut self, kf: &mut Kalman, phi: &Transition, dt: f64) -> Option<Coupling> {
+        let gamma = self
+            .tuning
+            .gyro_g_states()
+            .then(|| self.coupling.gamma(phi));
+        self.coupling = GCoupling::default();
+        self.aug.predict(kf, phi, gamma.as_ref(), dt)
     }
 
     /// The epoch's mean velocity as navigation states: `(n-frame mean, body mean)` (the body
@@ -483,7 +520,23 @@ impl Engine {
 
     /// The field states' estimate `[μ̂_x, μ̂_z, ŝ]` and 1σ, when they are on.
     pub fn field_states(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
-        self.field.as_ref().map(|f| (f.aug.estimate, f.aug.sigma()))
+        self.field.as_ref().map(|f| {
+            (
+                f.aug.estimate.fixed_rows::<3>(0).into_owned(),
+                f.aug.sigma().fixed_rows::<3>(0).into_owned(),
+            )
+        })
+    }
+
+    /// The g-sensitivity estimate `Ĝ` and its 1σ (row = gyro, column = specific-force axis,
+    /// rad/s per m/s²), when its states are on.
+    pub fn field_gyro_g(&self) -> Option<(Matrix3<f64>, Matrix3<f64>)> {
+        let f = self.field.as_ref().filter(|f| f.tuning.gyro_g_states())?;
+        let sigma = f.aug.sigma();
+        Some((
+            f.aug.gyro_g(),
+            Matrix3::from_fn(|i, j| sigma[GYRO_G + 3 * i + j]),
+        ))
     }
 
     /// The shock gate's count, when the field states are on.

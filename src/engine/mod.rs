@@ -281,23 +281,29 @@ impl Engine {
             if self.last_sample.is_none() || good == *sample {
                 self.last_sample = Some(good);
             }
-            let corrected = ImuSample {
+            let mut corrected = ImuSample {
                 gyro: good.gyro - self.gyro_bias - self.gyro_gm,
                 accel: good.accel - self.accel_bias,
                 ..good
             };
+            if let Some(g) = self.field.as_ref() {
+                if let Some(g_f) = g.gyro_g_correction(&corrected.accel) {
+                    corrected.gyro -= g_f;
+                }
+            }
             // Mean specific force in n and mean attitude matrix over the interval, for Φ. The
             // attitude is the mean of the sample's start and end: under string rotation (4.8° a
             // sample at 80 rpm) the start's alone turns the rotating lateral specific force by
             // half a sample, a constant error of ½|Δθ||f_lat|/Δt (0.3 m/s² at 50° inclination).
-            let c_start = self.ins.state().attitude.to_rotation_matrix().into_inner();
+            let start = self.ins.state().attitude;
+            let c_start = start.to_rotation_matrix().into_inner();
             self.ins.step(&corrected);
             let c_mean =
                 0.5 * (c_start + self.ins.state().attitude.to_rotation_matrix().into_inner());
             self.sum_f_n_dt += c_mean * corrected.delta_velocity();
             self.sum_c_bn_dt += c_mean * corrected.dt;
             if let Some(f) = self.field.as_mut() {
-                f.sample(self.ins.state(), &corrected);
+                f.sample(self.ins.state(), &start, &corrected);
             }
             self.pending += 1;
             self.pending_dt += corrected.dt;
@@ -330,9 +336,10 @@ impl Engine {
             model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
         let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
         self.kf.predict_blocks(&phi, &qd);
-        if let Some(f) = self.field.as_mut() {
-            f.predict(&phi, dt);
-        }
+        let coupling = self
+            .field
+            .as_mut()
+            .and_then(|f| f.predict(&mut self.kf, &phi, dt));
         self.sigmas = None;
         // The estimate decays with its model, so the error state β follows Φ's decay too.
         self.gyro_gm.component_mul_assign(&phi.gm_decay());
@@ -347,6 +354,9 @@ impl Engine {
                     c_bn_mean: Some(c_bn_mean),
                 };
                 h.open_epoch(propagation, &p, &nav, &estimates);
+                if let Some(c) = coupling.as_ref() {
+                    h.field_coupling(c);
+                }
             }
         }
         self.pending = 0;

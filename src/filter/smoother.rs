@@ -24,9 +24,15 @@
 //! corrected state; the covariance itself only every [`CHECKPOINT_EPOCHS`] epochs. The backward
 //! pass replays one such segment at a time with the filter's own functions, so `Φ`, `P⁻` and
 //! `P⁺` are those the filter had, to the bit.
+//!
+//! With the field states' g-sensitivity on, each epoch also keeps their drive's share of `P⁻`
+//! and of the gain (two 6 × 21 blocks, [`super::augmented::Coupling`]: 2 KB per epoch), and the
+//! gain is `(Φ P⁺ + Γ P_xaᵀ)(P⁻)⁻¹` (docs/algorithms.md §10.6).
 
+use super::augmented::{add_coupling_rows, Coupling, CouplingRows, COUPLED};
 use super::error_state::{ErrorState, SensorEstimates};
 use super::kalman::{Kalman, Observation};
+use super::model::VEL;
 use super::model::{self, ProcessNoise, StateMat, StateVec, Transition, CHAIN, N};
 use crate::nav::NavState;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -117,6 +123,10 @@ const OP_UPDATE: f64 = 2.0;
 /// `S` (M × M), and the chain's rows of the covariance after a stand's `δc += G δa`.
 const OP_JOINT_UPDATE: f64 = 3.0;
 const OP_CHAIN_ROWS: f64 = 4.0;
+/// The field states' share of the epoch's prediction (their drive `Γ` of the 21 states): the
+/// covariance's added rows ([`super::augmented::add_coupling_rows`]; part of the checkpoint
+/// when the epoch has one) and the cross-covariance's ([`Coupling`]).
+const OP_FIELD_COUPLING: f64 = 5.0;
 
 /// The filter's epochs as the smoother needs them, compact (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -233,6 +243,14 @@ impl History {
         last.estimates = *estimates;
     }
 
+    /// The field states' terms of the current epoch's prediction, right after
+    /// [`History::open_epoch`] (the covariance given there includes them).
+    pub fn field_coupling(&mut self, coupling: &Coupling) {
+        self.ops.push(OP_FIELD_COUPLING);
+        self.ops.extend(coupling.added.iter());
+        self.ops.extend(coupling.cross.iter());
+    }
+
     /// The chain's rows of the covariance after a stand's field-state transition.
     pub fn chain_rows(&mut self, rows: &SMatrix<f64, 3, N>) {
         self.ops.push(OP_CHAIN_ROWS);
@@ -256,13 +274,14 @@ impl History {
     /// Replays epoch `k`'s covariance on `kf` (which holds `P⁺_{k−1}`, or anything when `k`
     /// starts a segment: the checkpoint is loaded). Returns `Φ_k` and `P⁻_k`; `kf` then holds
     /// `P⁺_k`.
-    fn replay(&self, k: usize, kf: &mut Kalman) -> (StateMat, StateMat) {
+    fn replay(&self, k: usize, kf: &mut Kalman) -> (StateMat, StateMat, Option<CouplingRows>) {
         let e = &self.epochs[k];
+        let checkpoint = k % CHECKPOINT_EPOCHS == 0;
         let phi = match &e.propagation {
             Some(pr) => {
                 let (phi, c_bn) =
                     Transition::over(&pr.nav, &pr.f_n, pr.c_bn_mean.as_ref(), &self.noise, pr.dt);
-                if k % CHECKPOINT_EPOCHS == 0 {
+                if checkpoint {
                     kf.p = self.checkpoints[k / CHECKPOINT_EPOCHS];
                 } else {
                     let qd = model::discrete_noise(&phi, &self.noise, &c_bn, pr.dt);
@@ -281,8 +300,18 @@ impl History {
             .map_or(self.ops.len(), |n| n.ops_start);
         let mut i = e.ops_start;
         let mut p_predicted = None;
+        let mut cross = None;
         while i < end {
-            if self.ops[i] == OP_CHAIN_NOISE {
+            if self.ops[i] == OP_FIELD_COUPLING {
+                let len = COUPLED * N;
+                if !checkpoint {
+                    let rows = CouplingRows::from_column_slice(&self.ops[i + 1..i + 1 + len]);
+                    add_coupling_rows(&mut kf.p, &rows);
+                }
+                let at = i + 1 + len;
+                cross = Some(CouplingRows::from_column_slice(&self.ops[at..at + len]));
+                i += 1 + 2 * len;
+            } else if self.ops[i] == OP_CHAIN_NOISE {
                 let q = Matrix3::from_column_slice(&self.ops[i + 1..i + 10]);
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
                 block += q;
@@ -314,7 +343,7 @@ impl History {
                 };
             }
         }
-        (phi, p_predicted.unwrap_or(kf.p))
+        (phi, p_predicted.unwrap_or(kf.p), cross)
     }
 
     /// Replays the joint update recorded at `ops[i]` on `kf` (as
@@ -359,7 +388,15 @@ impl History {
 /// `P⁺ Φᵀ (P⁻)⁻¹`, solved through the Cholesky factor of the diagonally equilibrated `P⁻`. A
 /// state of zero variance (the `β` of a gyro without bias instability) is uncorrelated with
 /// everything, so its gain column is zero; a unit diagonal there keeps the factor defined.
-fn gain(p_updated: &StateMat, phi: &StateMat, p_predicted: &StateMat) -> Option<StateMat> {
+/// With the field states' drive (`cross`, [`Coupling::cross`]) the covariance of the predicted
+/// error with the previous one is `Φ P⁺ + Γ P_xaᵀ`, not `Φ P⁺`: the gain is that times `(P⁻)⁻¹`
+/// (the RTS step of the pair, the field states marginalised).
+fn gain(
+    p_updated: &StateMat,
+    phi: &StateMat,
+    p_predicted: &StateMat,
+    cross: Option<&CouplingRows>,
+) -> Option<StateMat> {
     let diag = p_predicted.diagonal();
     let d = diag.map(|v| if v > 0.0 { 1.0 / v.sqrt() } else { 1.0 });
     let mut scaled = StateMat::from_fn(|i, j| p_predicted[(i, j)] * d[i] * d[j]);
@@ -370,7 +407,11 @@ fn gain(p_updated: &StateMat, phi: &StateMat, p_predicted: &StateMat) -> Option<
     }
     let chol = scaled.cholesky()?;
     // Aᵀ = (P⁻)⁻¹ Φ P⁺ = D (D P⁻ D)⁻¹ D Φ P⁺.
-    let m = phi * p_updated;
+    let mut m = phi * p_updated;
+    if let Some(c) = cross {
+        let mut rows = m.fixed_rows_mut::<COUPLED>(VEL);
+        rows += c;
+    }
     let rhs = StateMat::from_fn(|i, j| d[i] * m[(i, j)]);
     let at = chol.solve(&rhs);
     Some(StateMat::from_fn(|i, j| at[(j, i)] * d[j]))
@@ -379,6 +420,7 @@ fn gain(p_updated: &StateMat, phi: &StateMat, p_predicted: &StateMat) -> Option<
 /// What the recursion carries from epoch `k+1` down to `k`.
 struct Later {
     phi: StateMat,
+    cross: Option<CouplingRows>,
     p_predicted: StateMat,
     correction: StateVec,
     time: f64,
@@ -398,21 +440,22 @@ pub fn smooth_each(
     }
     let mut later: Option<Later> = None;
     let mut kf = Kalman::new(StateMat::zeros());
-    let mut segment: Vec<(StateMat, StateMat, StateMat)> = Vec::with_capacity(CHECKPOINT_EPOCHS);
+    type Replayed = (StateMat, StateMat, StateMat, Option<CouplingRows>);
+    let mut segment: Vec<Replayed> = Vec::with_capacity(CHECKPOINT_EPOCHS);
     for start in (0..n).step_by(CHECKPOINT_EPOCHS).rev() {
         let end = (start + CHECKPOINT_EPOCHS).min(n);
         segment.clear();
         for k in start..end {
-            let (phi, p_predicted) = history.replay(k, &mut kf);
-            segment.push((phi, p_predicted, kf.p));
+            let (phi, p_predicted, cross) = history.replay(k, &mut kf);
+            segment.push((phi, p_predicted, kf.p, cross));
         }
         for k in (start..end).rev() {
             let cur = &history.epochs[k];
-            let (phi, p_predicted, p_updated) = &segment[k - start];
+            let (phi, p_predicted, p_updated, cross) = &segment[k - start];
             let (e, p) = match &later {
                 None => (StateVec::zeros(), *p_updated),
                 Some(l) => {
-                    let a = gain(p_updated, &l.phi, &l.p_predicted).ok_or(
+                    let a = gain(p_updated, &l.phi, &l.p_predicted, l.cross.as_ref()).ok_or(
                         SmootherError::NotPositiveDefinite {
                             epoch: k + 1,
                             time: l.time,
@@ -447,6 +490,7 @@ pub fn smooth_each(
             );
             later = Some(Later {
                 phi: *phi,
+                cross: *cross,
                 p_predicted: *p_predicted,
                 correction: cur.correction,
                 time: cur.nav.time,

@@ -82,7 +82,7 @@ fn the_replay_gives_the_filters_covariances_to_the_bit() {
     let (h, pred, upd) = recorded_run(n);
     let mut kf = Kalman::new(StateMat::zeros());
     for k in 0..n {
-        let (_, p_predicted) = h.replay(k, &mut kf);
+        let (_, p_predicted, _) = h.replay(k, &mut kf);
         assert_eq!(p_predicted, pred[k], "P⁻ at epoch {k}");
         assert_eq!(kf.p, upd[k], "P⁺ at epoch {k}");
     }
@@ -90,7 +90,7 @@ fn the_replay_gives_the_filters_covariances_to_the_bit() {
 
 #[test]
 fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
-    use crate::filter::augmented::Augmented;
+    use crate::filter::augmented::{Augmented, FieldVec, GCoupling, A, GYRO_G};
     let mut nav = NavState {
         time: 0.0,
         position: Position::from_degrees(35.0, 116.0, -1000.0),
@@ -98,7 +98,13 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
         attitude: SurveyAngles::from_degrees(30.0, 180.0, 0.0).q_bn(),
     };
     let mut kf = Kalman::new(StateMat::from_diagonal_element(1e-6));
-    let mut aug = Augmented::new(Vector3::new(2e-3, 2e-3, 5e-4), Vector3::repeat(1e-6));
+    // Misalignment, scale and g-sensitivity states, the last driving the attitude.
+    let sigma = FieldVec::from_fn(|i, _| match i {
+        0 | 1 => 2e-3,
+        2 => 5e-4,
+        _ => 1e-7,
+    });
+    let mut aug = Augmented::new(sigma, FieldVec::repeat(1e-6));
     let est = SensorEstimates::default();
     let mut h = History::new(noise(), &kf.p, &nav, &est);
     let mut upd = vec![kf.p];
@@ -108,7 +114,13 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
         nav.time += 0.1;
         let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
         kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
-        aug.predict(&phi, 0.1);
+        let mut coupling = GCoupling::default();
+        for _ in 0..10 {
+            coupling.sample(&c_bn, &(0.01 * c_bn.transpose() * f_n));
+        }
+        let gamma = coupling.gamma(&phi);
+        assert!(gamma.fixed_columns::<9>(GYRO_G).abs().max() > 0.0);
+        let coupling = aug.predict(&mut kf, &phi, Some(&gamma), 0.1).unwrap();
         h.open_epoch(
             Propagation {
                 nav,
@@ -120,15 +132,21 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
             &nav,
             &est,
         );
+        h.field_coupling(&coupling);
         if k % 40 == 0 {
-            let g = Matrix3::new(5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0);
+            let g = SMatrix::<f64, 3, A>::from_fn(|i, j| match (i, j) {
+                (_, 0..=2) => [5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0][3 * i + j],
+                _ => 0.0,
+            });
             let rows = aug.chain_transition(&mut kf, &g);
             h.chain_rows(&rows);
         }
         let mut hm = SMatrix::<f64, 2, N>::zeros();
         hm[(0, VEL)] = 1.0;
         hm[(1, VEL + 2)] = 0.9;
-        let h_a = SMatrix::<f64, 2, 3>::new(-0.03, 0.0, 0.0, 0.0, -0.03, 0.0);
+        let mut h_a = SMatrix::<f64, 2, A>::zeros();
+        h_a[(0, 0)] = -0.03;
+        h_a[(1, 1)] = -0.03;
         let obs = Observation {
             z: nalgebra::Vector2::new(1e-3, -2e-3),
             h: hm,
@@ -144,7 +162,19 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
         h.replay(k, &mut replay);
         assert_eq!(replay.p, *p, "P⁺ at epoch {k}");
     }
-    assert!(smooth(&h).is_ok());
+    // With the field states' drive the smoothed covariance is still no larger than the
+    // filter's.
+    let out = smooth(&h).unwrap();
+    for (k, s) in out.iter().enumerate() {
+        for i in 0..N {
+            assert!(
+                s.p[(i, i)] <= upd[k][(i, i)] * (1.0 + 1e-9) + 1e-30,
+                "epoch {k} state {i}: {} > {}",
+                s.p[(i, i)],
+                upd[k][(i, i)]
+            );
+        }
+    }
 }
 
 #[test]
