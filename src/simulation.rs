@@ -165,6 +165,18 @@ pub struct FieldStateCheck {
     pub sigma: [f64; 3],
     pub truth: [f64; 3],
     pub shock_epochs: u64,
+    /// With the g-sensitivity states on: their estimate, 1σ and truth (row-major, gyro by
+    /// specific-force axis, °/h per g).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gyro_g: Option<GyroGCheck>,
+}
+
+/// The g-sensitivity states at the end of a run (row-major `G_ij`, °/h per g).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct GyroGCheck {
+    pub estimate: [f64; 9],
+    pub sigma: [f64; 9],
+    pub truth: [f64; 9],
 }
 
 /// The truth of the depth-scale state at a sample: the tally's `d(tally)/d(MD) − 1` there
@@ -444,6 +456,22 @@ pub fn run_method_smoothed_on(
             sigma: sigma.into(),
             truth: [mx, mz, true_depth_scale(trajectory, &init, &last_truth)],
             shock_epochs: engine.field_counts().map_or(0, |c| c.shock_epochs),
+            gyro_g: engine.field_gyro_g().map(|(est, sigma)| {
+                // rad/s per m/s² → °/h per g.
+                let unit = crate::sensor::params::STANDARD_GRAVITY_M_S2
+                    / crate::units::deg_h_to_rad_s(1.0);
+                let truth = sensitivity.as_ref().map_or_else(Matrix3::zeros, |s| {
+                    s.gyro_g - s.gyro_g_compensation
+                });
+                let row_major = |m: &Matrix3<f64>| {
+                    std::array::from_fn(|k| m[(k / 3, k % 3)] * unit)
+                };
+                GyroGCheck {
+                    estimate: row_major(&est),
+                    sigma: row_major(&sigma),
+                    truth: row_major(&truth),
+                }
+            }),
         }
     });
     Ok(MethodRun {

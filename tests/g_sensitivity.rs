@@ -136,3 +136,42 @@ fn in_a_rotating_string_the_drive_is_summed_over_the_samples() {
     assert!(ra < 2e-3, "attitude relative error {ra}");
     assert!(r_end > 20.0 * ra, "{r_end} against {ra}");
 }
+
+/// The rectification of the vibration under string rotation (docs/field.md, "The g-sensitivity
+/// states"): a tool vibrating laterally in a rotating string, sensors error-free, the field
+/// states on. With the vibration's specific force in `Φ`'s velocity–attitude block the NHC's
+/// updates drifted the heading (−0.74 °/h while rotating at 15 mm/s: M4 azimuth 0.63°; with the
+/// g-sensitivity states and its coefficients' share of gravity, 1.2° at 5 mm/s); with the
+/// low-passed specific force (`FieldFilter::phi_specific_force`) it is what the vibration-free
+/// tool has.
+fn rotating_vibrating_tool(sensor_vibration: bool, lateral_m_s: f64) -> f64 {
+    use fogmwd::scenario::field::{FieldEffect, FieldParams};
+    use fogmwd::simulation::run_method;
+    use fogmwd::survey::{FilterTuning, Method};
+    let mut effects = vec![FieldEffect::Vibration, FieldEffect::Rotation];
+    if sensor_vibration {
+        effects.push(FieldEffect::SensorVibration);
+    }
+    let mut field = FieldParams::field().only(&effects);
+    field.vibration_lateral_m_s = lateral_m_s;
+    field.accel_vre_ug_per_g2 = 0.0;
+    let tr = Trajectory::new(TrajectoryParams::default())
+        .unwrap()
+        .with_field(field, 1)
+        .unwrap();
+    let tuning = FilterTuning::default().with_field_states(&field, &tr);
+    let run = run_method(&tr, Method::M4, &tuning, |s| *s, None).unwrap();
+    run.maxima.whole_run.azimuth_deg
+}
+
+#[test]
+fn a_rotating_vibrating_tool_keeps_its_heading() {
+    let still = rotating_vibrating_tool(false, 0.0);
+    let vibrating = rotating_vibrating_tool(false, 0.015);
+    println!("M4 azimuth, rotation: still {still:.4}°, vibrating at 15 mm/s {vibrating:.4}°");
+    assert!(vibrating < 0.05, "{vibrating}° (0.63° with the vibration in Φ)");
+    // The g-sensitivity states: error-free but for `G f`, at the preset's vibration.
+    let g_states = rotating_vibrating_tool(true, 0.005);
+    println!("with the g-sensitivity: {g_states:.4}°");
+    assert!(g_states < 0.15, "{g_states}° (1.2° with the vibration in Φ)");
+}

@@ -191,6 +191,10 @@ pub struct FieldCounts {
     pub shock_epochs: u64,
 }
 
+/// Time constant (s) of the low-pass of the navigation-frame specific force that `Φ`'s
+/// velocity–attitude block takes under the field states ([`FieldFilter::phi_specific_force`]).
+pub const PHI_FORCE_TIME_S: f64 = 1.0;
+
 /// The engine's field-state part.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FieldFilter {
@@ -216,6 +220,10 @@ pub struct FieldFilter {
     /// Stands completed.
     stands: usize,
     pub counts: FieldCounts,
+    /// The low-passed specific force of [`FieldFilter::phi_specific_force`] (ENU, m/s²); `None`
+    /// before the first epoch.
+    #[serde(default)]
+    phi_f_n: Option<Vector3<f64>>,
 }
 
 impl FieldFilter {
@@ -247,7 +255,25 @@ impl FieldFilter {
             station_nav: *initial,
             stands: 0,
             counts: FieldCounts::default(),
+            phi_f_n: None,
         }
+    }
+
+    /// The specific force `Φ` takes for the epoch whose mean is `f_n` (ENU, m/s²), over `dt`:
+    /// its first-order low-pass of time constant [`PHI_FORCE_TIME_S`]. The vibration's part of
+    /// `−[f^n×] φ` moves the velocity error by `−[Δv_vib×] φ`, micrometres per second, nothing
+    /// against the NHC's noise; but the NHC's noise *is* the vibration's velocity, so with it in
+    /// `Φ` the gain (through `P_vφ`) correlates with the noise it weighs, and under string
+    /// rotation the updates rectify that into a heading drift (docs/field.md, "The g-sensitivity
+    /// states"). The low-pass passes gravity and the drilled path's slow accelerations and takes
+    /// the vibration's band (2 Hz up) down to 1/(2π f τ) ≤ 0.08.
+    pub fn phi_specific_force(&mut self, f_n: &Vector3<f64>, dt: f64) -> Vector3<f64> {
+        let low_pass = match self.phi_f_n {
+            None => *f_n,
+            Some(prev) => prev + (f_n - prev) * (dt / (PHI_FORCE_TIME_S + dt)),
+        };
+        self.phi_f_n = Some(low_pass);
+        low_pass
     }
 
     /// The g-sensitivity estimate's share of a gyro reading, `Ĝ f̃` (rad/s), with the reading's

@@ -330,6 +330,10 @@ impl Engine {
         }
         let dt = self.pending_dt;
         let f_n = self.sum_f_n_dt / dt;
+        let f_n = match self.field.as_mut() {
+            Some(f) => f.phi_specific_force(&f_n, dt),
+            None => f_n,
+        };
         let nav = *self.ins.state();
         let c_bn_mean = self.sum_c_bn_dt / dt;
         let (phi, c_bn) =
