@@ -460,12 +460,11 @@ pub fn run_method_smoothed_on(
                 // rad/s per m/s² → °/h per g.
                 let unit = crate::sensor::params::STANDARD_GRAVITY_M_S2
                     / crate::units::deg_h_to_rad_s(1.0);
-                let truth = sensitivity.as_ref().map_or_else(Matrix3::zeros, |s| {
-                    s.gyro_g - s.gyro_g_compensation
-                });
-                let row_major = |m: &Matrix3<f64>| {
-                    std::array::from_fn(|k| m[(k / 3, k % 3)] * unit)
-                };
+                let truth = sensitivity
+                    .as_ref()
+                    .map_or_else(Matrix3::zeros, |s| s.gyro_g - s.gyro_g_compensation);
+                let row_major =
+                    |m: &Matrix3<f64>| std::array::from_fn(|k| m[(k / 3, k % 3)] * unit);
                 GyroGCheck {
                     estimate: row_major(&est),
                     sigma: row_major(&sigma),

@@ -169,9 +169,15 @@ fn a_rotating_vibrating_tool_keeps_its_heading() {
     let still = rotating_vibrating_tool(false, 0.0);
     let vibrating = rotating_vibrating_tool(false, 0.015);
     println!("M4 azimuth, rotation: still {still:.4}°, vibrating at 15 mm/s {vibrating:.4}°");
-    assert!(vibrating < 0.05, "{vibrating}° (0.63° with the vibration in Φ)");
+    assert!(
+        vibrating < 0.05,
+        "{vibrating}° (0.63° with the vibration in Φ)"
+    );
     // The g-sensitivity states: error-free but for `G f`, at the preset's vibration.
     let g_states = rotating_vibrating_tool(true, 0.005);
     println!("with the g-sensitivity: {g_states:.4}°");
-    assert!(g_states < 0.15, "{g_states}° (1.2° with the vibration in Φ)");
+    assert!(
+        g_states < 0.15,
+        "{g_states}° (1.2° with the vibration in Φ)"
+    );
 }
