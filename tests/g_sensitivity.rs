@@ -140,10 +140,10 @@ fn in_a_rotating_string_the_drive_is_summed_over_the_samples() {
 /// The rectification of the vibration under string rotation (docs/field.md, "The g-sensitivity
 /// states"): a tool vibrating laterally in a rotating string, sensors error-free, the field
 /// states on. With the vibration's specific force in `Φ`'s velocity–attitude block the NHC's
-/// updates drifted the heading (−0.74 °/h while rotating at 15 mm/s: M4 azimuth 0.63°; with the
-/// g-sensitivity states and its coefficients' share of gravity, 1.2° at 5 mm/s); with the
-/// low-passed specific force (`FieldFilter::phi_specific_force`) it is what the vibration-free
-/// tool has.
+/// updates drifted the heading (at 15 mm/s, the NHC's σ with it: M4 azimuth 0.078°, against
+/// 0.003° for the still tool; with the g-sensitivity states at 5 mm/s, 1.2° in the CLI's same
+/// run); with the low-passed specific force (`FieldFilter::phi_specific_force`) it is what the
+/// vibration-free tool has.
 fn rotating_vibrating_tool(sensor_vibration: bool, lateral_m_s: f64) -> f64 {
     use fogmwd::scenario::field::{FieldEffect, FieldParams};
     use fogmwd::simulation::run_method;
@@ -170,8 +170,8 @@ fn a_rotating_vibrating_tool_keeps_its_heading() {
     let vibrating = rotating_vibrating_tool(false, 0.015);
     println!("M4 azimuth, rotation: still {still:.4}°, vibrating at 15 mm/s {vibrating:.4}°");
     assert!(
-        vibrating < 0.05,
-        "{vibrating}° (0.63° with the vibration in Φ)"
+        vibrating < 0.02,
+        "{vibrating}° (0.078° with the vibration in Φ)"
     );
     // The g-sensitivity states: error-free but for `G f`, at the preset's vibration.
     let g_states = rotating_vibrating_tool(true, 0.005);

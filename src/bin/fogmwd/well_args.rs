@@ -170,8 +170,8 @@ impl WellArgs {
 /// The filter's answer to a field hole, for the commands that run the filter on a generated well.
 #[derive(clap::Args, Debug, Clone)]
 pub struct FieldStatesArgs {
-    /// The filter's field states (tool-to-hole misalignment, depth scale) and robust aiding
-    /// (NHC/ZUPT on the epoch's mean velocity, shock gate, g-sensitivity in the gyro-bias prior):
+    /// The filter's field states (tool-to-hole misalignment, depth scale, FOG g-sensitivity) and
+    /// robust aiding (NHC/ZUPT on the epoch's mean velocity, shock gate):
     /// on | off; default on in a field scenario, off in the ideal hole
     #[arg(long, value_name = "on|off")]
     pub field_states: Option<String>,
