@@ -21,6 +21,24 @@ fn noise() -> ProcessNoise {
 
 /// A filter run by hand (propagations, updates, chain noise) recorded into a history, and
 /// the covariances it had, to compare the replay with.
+/// Opens an epoch of 0.1 s propagated at `nav` with `f_n`, the end's attitude coupling the
+/// sensor errors (no mean attitude).
+fn open_tenth(
+    h: &mut History,
+    nav: &NavState,
+    f_n: &Vector3<f64>,
+    p: &StateMat,
+    est: &SensorEstimates,
+) {
+    let propagation = Propagation {
+        nav: *nav,
+        f_n: *f_n,
+        dt: 0.1,
+        c_bn_mean: None,
+    };
+    h.open_epoch(propagation, p, nav, est);
+}
+
 fn recorded_run(epochs: usize) -> (History, Vec<StateMat>, Vec<StateMat>) {
     let mut nav = NavState {
         time: 0.0,
@@ -40,17 +58,7 @@ fn recorded_run(epochs: usize) -> (History, Vec<StateMat>, Vec<StateMat>) {
         nav.time += 0.1;
         let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
         kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
-        h.open_epoch(
-            Propagation {
-                nav,
-                f_n,
-                dt: 0.1,
-                c_bn_mean: None,
-            },
-            &kf.p,
-            &nav,
-            &est,
-        );
+        open_tenth(&mut h, &nav, &f_n, &kf.p, &est);
         if k % 50 == 0 {
             let q = Matrix3::from_diagonal_element(1e-4);
             let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
@@ -121,17 +129,7 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
         let gamma = coupling.gamma(&phi);
         assert!(gamma.fixed_columns::<9>(GYRO_G).abs().max() > 0.0);
         let coupling = aug.predict(&mut kf, &phi, Some(&gamma), 0.1).unwrap();
-        h.open_epoch(
-            Propagation {
-                nav,
-                f_n,
-                dt: 0.1,
-                c_bn_mean: None,
-            },
-            &kf.p,
-            &nav,
-            &est,
-        );
+        open_tenth(&mut h, &nav, &f_n, &kf.p, &est);
         h.field_coupling(&coupling);
         if k % 40 == 0 {
             let g = SMatrix::<f64, 3, A>::from_fn(|i, j| match (i, j) {
