@@ -34,8 +34,8 @@ fn benches(c: &mut Criterion) {
         let mut kf = Kalman::new(tuning.initial_covariance(&init.position));
         b.iter(|| {
             let (phi, c_bn) = model::Transition::at(black_box(&init), &f_n, &noise, 0.1);
-            let qd = model::discrete_noise(&phi, &noise, &c_bn, 0.1);
-            kf.predict_blocks(&phi, &qd);
+            let half = model::half_noise(&noise, &c_bn, 0.1);
+            kf.predict_trapezoid(&phi, &half);
         })
     });
 

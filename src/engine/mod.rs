@@ -311,8 +311,8 @@ impl Engine {
         let c_bn_mean = self.sum_c_bn_dt / dt;
         let (phi, c_bn) =
             model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
-        let qd = model::discrete_noise(&phi, &self.tuning.process, &c_bn, dt);
-        self.kf.predict_blocks(&phi, &qd);
+        let half = model::half_noise(&self.tuning.process, &c_bn, dt);
+        self.kf.predict_trapezoid(&phi, &half);
         let coupling = self
             .field
             .as_mut()

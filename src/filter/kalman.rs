@@ -47,6 +47,24 @@ impl Kalman {
         kernels::predict_blocks(&mut self.p, phi, q);
     }
 
+    /// `P ← Φ P Φᵀ + Q_d` with the trapezoid `Q_d = ½(Φ D Φᵀ + D) Δt` of
+    /// [`super::model::discrete_noise`], as `Φ (P + ½DΔt) Φᵀ + ½DΔt`
+    /// ([`super::model::half_noise`]): `D` lies on the velocity and attitude block and the
+    /// sensor states' diagonal, so the addition is a few entries and `Φ D Φᵀ` is never formed.
+    /// Equal to [`Kalman::predict_blocks`] with that `Q_d` to rounding (tested).
+    pub fn predict_trapezoid(&mut self, phi: &Transition, half: &DiscreteNoise) {
+        let p = &mut self.p;
+        for j in 0..9 {
+            for i in 0..9 {
+                p[(i, j)] += half.nav[(i, j)];
+            }
+        }
+        for k in 0..half.sensor.len() {
+            p[(9 + k, 9 + k)] += half.sensor[k];
+        }
+        kernels::predict_blocks(p, phi, half);
+    }
+
     /// Joseph-form update (Bucy & Joseph 1968; Groves Eq. 3.58). Returns the estimated error
     /// state to feed back, or `None` (P unchanged) when the innovation fails the gate
     /// `νᵀS⁻¹ν > gate` or `S` is not positive definite.

@@ -503,6 +503,44 @@ fn discrete_noise_any(
     }
 }
 
+/// `½ D Δt` with `D = G Q Gᵀ` in [`DiscreteNoise`]'s blocks (its cross block zero): the
+/// trapezoid's half of the noise at each end of the step. `Φ P Φᵀ + Q_d` with
+/// [`discrete_noise`]'s `Q_d = ½(Φ D Φᵀ + D) Δt` is `Φ (P + ½DΔt) Φᵀ + ½DΔt`, the same sum
+/// without `Φ D Φᵀ`'s own products ([`super::Kalman::predict_trapezoid`]); the two differ by
+/// rounding only. `D₁`'s per-axis blocks `C_b^n diag(q) C_n^b` are formed entry by entry and
+/// exactly symmetric.
+pub fn half_noise(noise: &ProcessNoise, c_bn: &Matrix3<f64>, dt: f64) -> DiscreteNoise {
+    let d = noise_diagonal(noise);
+    let h = 0.5 * dt;
+    let mut nav = SMatrix::<f64, 9, 9>::zeros();
+    for i in 0..9 {
+        nav[(i, i)] = d[i] * h;
+    }
+    if !noise.is_isotropic() {
+        let block = |density: f64, scale: &[f64; 3]| {
+            let q = scale.map(|s| (density * s).powi(2) * h);
+            let mut m = Matrix3::zeros();
+            for j in 0..3 {
+                for i in 0..=j {
+                    let v = (0..3).map(|k| c_bn[(i, k)] * q[k] * c_bn[(j, k)]).sum::<f64>();
+                    m[(i, j)] = v;
+                    m[(j, i)] = v;
+                }
+            }
+            m
+        };
+        nav.fixed_view_mut::<3, 3>(ATT, ATT)
+            .copy_from(&block(noise.gyro_arw, &noise.gyro_axis_scale));
+        nav.fixed_view_mut::<3, 3>(VEL, VEL)
+            .copy_from(&block(noise.accel_vrw, &noise.accel_axis_scale));
+    }
+    DiscreteNoise {
+        nav,
+        nav_sensor: NavSensor::zeros(),
+        sensor: SVector::<f64, SENSOR>::from_fn(|k, _| d[9 + k] * h),
+    }
+}
+
 /// `Φ ≈ I + FΔt + (FΔt)²/2` and `Q_d ≈ ½(Φ G Q Gᵀ Φᵀ + G Q Gᵀ) Δt` in full (the reference the
 /// block form is tested against).
 pub fn discretize(

@@ -284,8 +284,8 @@ impl History {
                 if checkpoint {
                     kf.p = self.checkpoints[k / CHECKPOINT_EPOCHS];
                 } else {
-                    let qd = model::discrete_noise(&phi, &self.noise, &c_bn, pr.dt);
-                    kf.predict_blocks(&phi, &qd);
+                    let half = model::half_noise(&self.noise, &c_bn, pr.dt);
+                    kf.predict_trapezoid(&phi, &half);
                 }
                 phi.full()
             }

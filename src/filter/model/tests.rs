@@ -124,3 +124,71 @@ fn bias_instability_states_settle_at_their_sigma_and_forget_at_their_time() {
         assert!((decay - (-1.0f64).exp()).abs() < 1e-3, "axis {k}: {decay}");
     }
 }
+
+/// The prediction with the trapezoid folded in, `Φ (P + ½DΔt) Φᵀ + ½DΔt`, against the block
+/// prediction with `Q_d` of [`discrete_noise`]: equal to rounding of the entries' scale, for
+/// isotropic and per-axis densities, from a `P` spread over orders of magnitude as the
+/// filter's is; and `½DΔt` is `½ G Q Gᵀ Δt` of the dense noise input.
+#[test]
+fn the_folded_trapezoid_equals_the_prediction_with_discrete_noise() {
+    let nav = NavState {
+        time: 0.0,
+        position: Position::from_degrees(35.0, 116.0, -1000.0),
+        velocity: Vector3::new(0.01, -0.03, -0.02),
+        attitude: SurveyAngles::from_degrees(33.0, 150.0, 20.0).q_bn(),
+    };
+    let f_n = Vector3::new(0.01, -0.02, 9.8);
+    let scale = StateVec::from_fn(|i, _| match i {
+        0..=1 => 1e-7,
+        2 => 1.0,
+        3..=5 => 1e-2,
+        6..=8 => 1e-3,
+        9..=11 => 1e-3,
+        12..=17 => 1e-7,
+        _ => 1.0,
+    });
+    let l = StateMat::from_fn(|i, j| (((i * 7 + j * 13) % 11) as f64 - 5.0) * 0.1);
+    let p = l * l.transpose() + StateMat::identity();
+    let p0 = StateMat::from_fn(|i, j| {
+        let (i, j) = (i.min(j), i.max(j));
+        scale[i] * p[(i, j)] * scale[j]
+    });
+    for (gs, acs) in [([1.0; 3], [1.0; 3]), ([0.8, 1.0, 0.6], [0.45, 0.8, 1.0])] {
+        let noise = ProcessNoise {
+            gyro_arw: 1e-5,
+            accel_vrw: 1e-4,
+            gyro_bias_rw: 1e-8,
+            accel_bias_rw: 1e-6,
+            gyro_axis_scale: gs,
+            accel_axis_scale: acs,
+            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
+            gyro_gm_time_s: [30.0, 50.0, 20.0],
+        };
+        let (phi, c_bn) = Transition::over(&nav, &f_n, None, &noise, 0.1);
+        let half = half_noise(&noise, &c_bn, 0.1);
+        let g = noise_input(&nav);
+        let mut q = SVector::<f64, 15>::zeros();
+        let gm_drive = noise.gm_drive();
+        for i in 0..3 {
+            q[i] = (noise.gyro_arw * gs[i]).powi(2);
+            q[3 + i] = (noise.accel_vrw * acs[i]).powi(2);
+            q[6 + i] = noise.gyro_bias_rw.powi(2);
+            q[9 + i] = noise.accel_bias_rw.powi(2);
+            q[12 + i] = gm_drive[i];
+        }
+        let gqg = g * SMatrix::<f64, 15, 15>::from_diagonal(&q) * g.transpose() * 0.05;
+        assert!((half.full() - gqg).abs().max() < 1e-24, "{gs:?} {acs:?}");
+        assert_eq!(half.nav, half.nav.transpose());
+        let mut folded = crate::filter::Kalman::new(p0);
+        folded.predict_trapezoid(&phi, &half);
+        let mut blocks = crate::filter::Kalman::new(p0);
+        blocks.predict_blocks(&phi, &discrete_noise(&phi, &noise, &c_bn, 0.1));
+        let d = blocks.p.diagonal().map(f64::sqrt);
+        let err = StateMat::from_fn(|i, j| {
+            (folded.p[(i, j)] - blocks.p[(i, j)]).abs() / (d[i] * d[j]).max(1e-300)
+        })
+        .max();
+        assert!(err < 1e-14, "{gs:?} {acs:?}: {err:e}");
+        assert_eq!(folded.p, folded.p.transpose());
+    }
+}
