@@ -57,7 +57,7 @@ fn recorded_run(epochs: usize) -> (History, Vec<StateMat>, Vec<StateMat>) {
     for k in 1..epochs {
         nav.time += 0.1;
         let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
-        kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
+        kf.predict_trapezoid(&phi, &model::half_noise(&noise(), &c_bn, 0.1));
         open_tenth(&mut h, &nav, &f_n, &kf.p, &est);
         if k % 50 == 0 {
             let q = Matrix3::from_diagonal_element(1e-4);
@@ -121,7 +121,7 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
     for k in 1..n {
         nav.time += 0.1;
         let (phi, c_bn) = Transition::at(&nav, &f_n, &noise(), 0.1);
-        kf.predict_blocks(&phi, &model::discrete_noise(&phi, &noise(), &c_bn, 0.1));
+        kf.predict_trapezoid(&phi, &model::half_noise(&noise(), &c_bn, 0.1));
         let mut coupling = GCoupling::default();
         for _ in 0..10 {
             coupling.sample(&c_bn, &(0.01 * c_bn.transpose() * f_n));
