@@ -105,6 +105,26 @@ impl Strapdown {
 
     /// Integrates one sample: advances the state from `sample.time − sample.dt` to `sample.time`.
     pub fn step(&mut self, sample: &ImuSample) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above).
+            unsafe { self.step_avx(sample) };
+            return;
+        }
+        self.step_any(sample);
+    }
+
+    /// [`Strapdown::step_any`] compiled for AVX: the same IEEE operations (no fused
+    /// multiply-add: Rust never contracts), so the same state bit for bit (tested), in fewer
+    /// instructions for the 3-vector and quaternion arithmetic.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn step_avx(&mut self, sample: &ImuSample) {
+        self.step_any(sample);
+    }
+
+    #[inline(always)]
+    fn step_any(&mut self, sample: &ImuSample) {
         let dt = sample.dt;
         let d_theta = sample.delta_angle();
         let d_vel = sample.delta_velocity();
@@ -249,6 +269,36 @@ mod tests {
                 UnitQuaternion::from_scaled_axis(Vector3::new(1e-3, 0.0, 0.0))
                     * ins.state().attitude;
             assert_eq!(ins.attitude_matrix(), exact(&ins));
+        }
+    }
+
+    #[test]
+    fn the_avx_build_steps_as_the_portable_one() {
+        let start = NavState {
+            time: 0.0,
+            position: Position::from_degrees(35.0, 116.0, -1000.0),
+            velocity: Vector3::new(0.01, -0.02, 0.03),
+            attitude: SurveyAngles::from_degrees(50.0, 120.0, 10.0).q_bn(),
+        };
+        let (mut fast, mut portable) = (Strapdown::new(start), Strapdown::new(start));
+        for k in 1..=200 {
+            let t = k as f64 * 0.01;
+            let sample = ImuSample {
+                time: t,
+                dt: 0.01,
+                gyro: Vector3::new(0.1 * t.sin(), -0.2, 8.4 + 0.3 * t.cos()),
+                accel: Vector3::new(0.4 * (7.0 * t).sin(), 7.5, 6.3 + 0.1 * t),
+            };
+            fast.step(&sample);
+            portable.step_any(&sample);
+            let (f, p) = (fast.state(), portable.state());
+            assert_eq!(f.attitude.coords.as_slice(), p.attitude.coords.as_slice(), "{k}");
+            assert_eq!(f.velocity.as_slice(), p.velocity.as_slice(), "{k}");
+            assert_eq!(
+                [f.position.latitude, f.position.longitude, f.position.height],
+                [p.position.latitude, p.position.longitude, p.position.height],
+                "{k}"
+            );
         }
     }
 
