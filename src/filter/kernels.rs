@@ -58,6 +58,66 @@ fn times_transpose<const K: usize>(
     out
 }
 
+/// Rows `0..R` of column `j` of `M Xᵀ` (`X` 9 × `K`, the first `cols` entries of its row `j`
+/// taken), into `o`: [`times_transpose`]'s sum for those rows, in the same order.
+#[inline(always)]
+fn times_transpose_rows<const R: usize, const K: usize>(
+    o: &mut [f64; ROWS],
+    m: &Cols<K>,
+    x: &Cols<K>,
+    j: usize,
+    cols: usize,
+) {
+    for i in 0..R {
+        o[i] = m[0][i] * x[0][j];
+    }
+    for k in 1..cols {
+        for i in 0..R {
+            o[i] += m[k][i] * x[k][j];
+        }
+    }
+}
+
+/// The upper triangle of `M₁ Aᵀ + M₂ Bᵀ + Q` (symmetric: `Φ P Φᵀ`'s navigation block): of column
+/// `j` only rows `i ≤ j` are used, so each column is summed over the whole vectors that hold
+/// them (4, 8 or 12 rows) instead of 12. Each entry is [`times_transpose`]'s and [`add`]'s sum
+/// in their order; the rows below the diagonal hold partial or no sums and are not read.
+#[inline(always)]
+fn upper_product_sum(
+    m1: &Cols<9>,
+    a: &Cols<9>,
+    m2: &Cols<9>,
+    b: &Cols<9>,
+    bt_cols: impl Fn(usize) -> usize,
+    q: &Cols<9>,
+) -> Cols<9> {
+    #[inline(always)]
+    fn column<const R: usize>(
+        o: &mut [f64; ROWS],
+        t: &mut [f64; ROWS],
+        (m1, a, m2, b, q): (&Cols<9>, &Cols<9>, &Cols<9>, &Cols<9>, &Cols<9>),
+        j: usize,
+        b_cols: usize,
+    ) {
+        times_transpose_rows::<R, 9>(o, m1, a, j, 9);
+        times_transpose_rows::<R, 9>(t, m2, b, j, b_cols);
+        for i in 0..R {
+            o[i] = (o[i] + t[i]) + q[j][i];
+        }
+    }
+    let mut out = [[0.0; ROWS]; 9];
+    let mut t = [0.0; ROWS];
+    let ops = (m1, a, m2, b, q);
+    for (j, o) in out.iter_mut().enumerate() {
+        match j {
+            0..=3 => column::<4>(o, &mut t, ops, j, bt_cols(j)),
+            4..=7 => column::<8>(o, &mut t, ops, j, bt_cols(j)),
+            _ => column::<ROWS>(o, &mut t, ops, j, bt_cols(j)),
+        }
+    }
+    out
+}
+
 #[inline(always)]
 fn add<const C: usize>(a: &Cols<C>, b: &Cols<C>) -> Cols<C> {
     let mut out = *a;
@@ -145,21 +205,15 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     let p2c = load::<{ N - C }>(p, 9, C);
     let m1 = add(&times(&a, &p11), &times(&b, &p21));
     let m2 = add(&times(&a, &p12), &times(&b, &p22));
-    let tl = add(
-        &add(
-            &times_transpose(&m1, &a, |_| 9),
-            &times_transpose(&m2, &b, bt_cols),
-        ),
-        &padded(&q.nav.data.0),
-    );
+    // Symmetric: its upper triangle only, mirrored below.
+    let tl = upper_product_sum(&m1, &a, &m2, &b, bt_cols, &padded(&q.nav.data.0));
     let nc = add(&times(&a, &p1c), &times(&b, &p2c));
     let d: [f64; SENSOR] = std::array::from_fn(|k| phi.d[k]);
     let qs = &q.nav_sensor.data.0;
     let s = &mut pm.data.0;
     for j in 0..9 {
         for i in 0..9 {
-            let v = 0.5 * (tl[j][i] + tl[i][j]);
-            s[j][i] = v;
+            s[j][i] = if i <= j { tl[j][i] } else { tl[i][j] };
             let tr = m2[j][i] * d[j] + qs[j][i];
             s[9 + j][i] = tr;
             s[i][9 + j] = tr;
@@ -270,29 +324,50 @@ fn joseph_any<const M: usize>(
     let (kc, uc, wc) = (&k.data.0, &ph_t.data.0, &w.data.0);
     let p = &mut pm.data.0;
     for j in 0..N {
-        // Column `j` in full (fixed length: vectorised): it is still the prior's, as only
-        // columns left of it were written so far. Of it, rows `i ≤ j` are kept, mirrored to
-        // row `j`; the rows below are written when their own column comes.
-        let mut ku = [0.0; N];
-        let mut wk = [0.0; N];
-        for i in 0..N {
-            ku[i] = kc[0][i] * uc[0][j];
-            wk[i] = wc[0][i] * kc[0][j];
+        // Column `j`'s rows `i ≤ j`, summed over the whole vectors that hold them (4, 8, …, 20
+        // rows, then all 21): the column is still the prior's, as only columns left of it were
+        // written so far. The rows kept are mirrored to row `j`; the rows below are written
+        // when their own column comes.
+        match j {
+            0..=3 => joseph_column::<4, M>(p, kc, uc, wc, j),
+            4..=7 => joseph_column::<8, M>(p, kc, uc, wc, j),
+            8..=11 => joseph_column::<12, M>(p, kc, uc, wc, j),
+            12..=15 => joseph_column::<16, M>(p, kc, uc, wc, j),
+            16..=19 => joseph_column::<20, M>(p, kc, uc, wc, j),
+            _ => joseph_column::<N, M>(p, kc, uc, wc, j),
         }
-        for m in 1..M {
-            for i in 0..N {
-                ku[i] += kc[m][i] * uc[m][j];
-                wk[i] += wc[m][i] * kc[m][j];
-            }
+    }
+}
+
+/// Rows `0..R` (`R > j`) of the Joseph step's column `j`, `(P − K Uᵀ) + W Kᵀ` with each
+/// product summed over `m` in order; rows `i ≤ j` are mirrored to row `j`.
+#[inline(always)]
+fn joseph_column<const R: usize, const M: usize>(
+    p: &mut [[f64; N]; N],
+    kc: &[[f64; N]; M],
+    uc: &[[f64; N]; M],
+    wc: &[[f64; N]; M],
+    j: usize,
+) {
+    let mut ku = [0.0; R];
+    let mut wk = [0.0; R];
+    for i in 0..R {
+        ku[i] = kc[0][i] * uc[0][j];
+        wk[i] = wc[0][i] * kc[0][j];
+    }
+    for m in 1..M {
+        for i in 0..R {
+            ku[i] += kc[m][i] * uc[m][j];
+            wk[i] += wc[m][i] * kc[m][j];
         }
-        let col = &mut p[j];
-        for i in 0..N {
-            col[i] = (col[i] - ku[i]) + wk[i];
-        }
-        let e = *col;
-        for i in 0..j {
-            p[i][j] = e[i];
-        }
+    }
+    let col = &mut p[j];
+    for i in 0..R {
+        col[i] = (col[i] - ku[i]) + wk[i];
+    }
+    let e = *col;
+    for i in 0..j {
+        p[i][j] = e[i];
     }
 }
 
@@ -351,7 +426,8 @@ pub mod reference {
         }
     }
 
-    /// The block prediction on nalgebra views and products.
+    /// The block prediction on nalgebra views and products, its symmetric navigation block
+    /// taken from the upper triangle (as the kernel does).
     pub fn predict_blocks(pm: &mut StateMat, phi: &Transition, q: &DiscreteNoise) {
         const C: usize = 9 + SENSOR;
         let p = &*pm;
@@ -380,7 +456,7 @@ pub mod reference {
         let sc = SMatrix::<f64, SENSOR, { N - C }>::from_fn(|i, j| d[i] * p2c[(i, j)]);
         let p = pm;
         p.fixed_view_mut::<9, 9>(0, 0)
-            .copy_from(&(0.5 * (tl + tl.transpose())));
+            .copy_from(&SMatrix::<f64, 9, 9>::from_fn(|i, j| tl[(i.min(j), i.max(j))]));
         p.fixed_view_mut::<9, SENSOR>(0, 9).copy_from(&tr);
         p.fixed_view_mut::<SENSOR, 9>(9, 0)
             .copy_from(&tr.transpose());
@@ -423,133 +499,4 @@ pub mod reference {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::filter::model::{StateVec, S};
-    use nalgebra::SVector;
-    use rand::{RngExt, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
-
-    /// A random symmetric positive definite `P` spread over many orders of magnitude, as the
-    /// filter's is (position in rad², biases in (rad/s)²).
-    fn random_spd(rng: &mut ChaCha8Rng) -> StateMat {
-        let l = StateMat::from_fn(|_, _| rng.random::<f64>() - 0.5);
-        let scale = StateVec::from_fn(|_, _| 10f64.powf(-12.0 * rng.random::<f64>()));
-        let p = l * l.transpose() + StateMat::identity() * 0.1;
-        // Exactly symmetric, as the filter keeps it.
-        StateMat::from_fn(|i, j| {
-            let (i, j) = (i.min(j), i.max(j));
-            scale[i] * p[(i, j)] * scale[j]
-        })
-    }
-
-    /// A random `Φ`, its `B` with the error model's zero position rows or dense.
-    fn random_transition(rng: &mut ChaCha8Rng, sparse: bool) -> Transition {
-        let a = SMatrix::<f64, 9, 9>::from_fn(|i, j| {
-            0.1 * (rng.random::<f64>() - 0.5) + if i == j { 1.0 } else { 0.0 }
-        });
-        let mut b = NavSensor::from_fn(|_, _| 0.1 * (rng.random::<f64>() - 0.5));
-        if sparse {
-            b.fixed_view_mut::<3, { SENSOR - 3 }>(POS, 3).fill(0.0);
-        }
-        let d = SVector::<f64, S>::from_fn(|i, _| if (6..9).contains(&i) { 0.99 } else { 1.0 });
-        Transition { a, b, d }
-    }
-
-    fn random_noise(rng: &mut ChaCha8Rng) -> DiscreteNoise {
-        let g = SMatrix::<f64, 9, 9>::from_fn(|_, _| 1e-4 * (rng.random::<f64>() - 0.5));
-        DiscreteNoise {
-            nav: g * g.transpose(),
-            nav_sensor: NavSensor::from_fn(|_, _| 1e-9 * (rng.random::<f64>() - 0.5)),
-            sensor: SVector::<f64, SENSOR>::from_fn(|_, _| 1e-10 * rng.random::<f64>()),
-        }
-    }
-
-    /// Largest entry difference relative to the largest entry of its row and column (the
-    /// entries of `P` span many orders of magnitude).
-    fn scaled_difference(a: &StateMat, b: &StateMat) -> f64 {
-        let d = a.diagonal().map(|x| x.abs().sqrt());
-        StateMat::from_fn(|i, j| (a[(i, j)] - b[(i, j)]).abs() / (d[i] * d[j]).max(1e-300)).max()
-    }
-
-    #[test]
-    fn joseph_triangle_equals_the_reference_to_rounding() {
-        let mut rng = ChaCha8Rng::seed_from_u64(21);
-        for trial in 0..40 {
-            let p0 = random_spd(&mut rng);
-            // A sparse H of one to three rows (velocity and attitude columns, or an identity
-            // block), the filter's shapes, and an R of the innovation's scale.
-            let m_rows = 1 + trial % 3;
-            let cols: Vec<usize> = if trial % 2 == 0 {
-                (3..9).collect()
-            } else {
-                (0..3).collect()
-            };
-            let mut h = SMatrix::<f64, 3, N>::zeros();
-            for r in 0..m_rows {
-                for &c in &cols {
-                    h[(r, c)] = rng.random::<f64>() - 0.5;
-                }
-            }
-            let h = h.rows(0, m_rows).into_owned();
-            let hph = &h * p0 * h.transpose();
-            let r = nalgebra::DMatrix::<f64>::from_diagonal_element(m_rows, m_rows, 1e-3)
-                * hph.diagonal().max();
-            let s = &hph + r;
-            let u = p0 * h.transpose();
-            let k = &u * s.clone().try_inverse().unwrap();
-            let w = &k * &s - &u;
-            let (mut fast, mut slow) = (p0, p0);
-            macro_rules! run {
-                ($m:literal) => {{
-                    let k = SMatrix::<f64, N, $m>::from_iterator(k.iter().copied());
-                    let u = SMatrix::<f64, N, $m>::from_iterator(u.iter().copied());
-                    let w = SMatrix::<f64, N, $m>::from_iterator(w.iter().copied());
-                    joseph(&mut fast, &k, &u, &w);
-                    reference::joseph(&mut slow, &k, &u, &w);
-                    let mut portable = p0;
-                    joseph_any(&mut portable, &k, &u, &w);
-                    assert_eq!(portable.as_slice(), fast.as_slice(), "trial {trial}");
-                }};
-            }
-            match m_rows {
-                1 => run!(1),
-                2 => run!(2),
-                _ => run!(3),
-            }
-            assert_eq!(fast, fast.transpose(), "trial {trial}");
-            // The reference's average of E_ij and E_ji against E_ij: rounding of the terms (of
-            // the prior's scale `√(P_ii P_jj)`; the update may cancel most of them).
-            let d = p0.diagonal().map(f64::sqrt);
-            let err =
-                StateMat::from_fn(|i, j| (fast[(i, j)] - slow[(i, j)]).abs() / (d[i] * d[j])).max();
-            assert!(err < 1e-13, "trial {trial}: {err:e}");
-            assert_eq!(fast.diagonal(), slow.diagonal(), "trial {trial}");
-        }
-    }
-
-    #[test]
-    fn block_prediction_equals_the_reference_bit_for_bit_and_the_dense_product() {
-        let mut rng = ChaCha8Rng::seed_from_u64(17);
-        for trial in 0..40 {
-            let phi = random_transition(&mut rng, trial % 2 == 0);
-            let q = random_noise(&mut rng);
-            let p0 = random_spd(&mut rng);
-            let mut fast = p0;
-            predict_blocks(&mut fast, &phi, &q);
-            let mut portable = p0;
-            predict_blocks_any(&mut portable, &phi, &q);
-            let mut slow = p0;
-            reference::predict_blocks(&mut slow, &phi, &q);
-            // Same sums in the same order: equal values (`==`: a zero sum may differ in sign).
-            assert_eq!(fast.as_slice(), slow.as_slice(), "trial {trial}");
-            assert_eq!(portable.as_slice(), slow.as_slice(), "trial {trial}");
-            // And ΦPΦᵀ + Q_d in full, to rounding (1e-13 of the entries' scale).
-            let f = phi.full();
-            let dense = f * p0 * f.transpose() + q.full();
-            let err = scaled_difference(&dense, &fast);
-            assert!(err < 1e-13, "trial {trial}: {err:e}");
-            assert_eq!(fast, fast.transpose());
-        }
-    }
-}
+mod tests;
