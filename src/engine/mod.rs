@@ -250,6 +250,25 @@ impl Engine {
     /// caller that needs them at a few samples (the simulation's evaluation) does not pay for
     /// them at the others.
     pub fn advance(&mut self, sample: &ImuSample, input: &DrillingInput) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above).
+            unsafe { self.advance_avx(sample, input) };
+            return;
+        }
+        self.advance_any(sample, input);
+    }
+
+    /// [`Engine::advance_any`] compiled for AVX (the same IEEE operations, no fused
+    /// multiply-add: the same state bit for bit) for the per-sample sums and what inlines.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn advance_avx(&mut self, sample: &ImuSample, input: &DrillingInput) {
+        self.advance_any(sample, input);
+    }
+
+    #[inline(always)]
+    fn advance_any(&mut self, sample: &ImuSample, input: &DrillingInput) {
         if let Some(good) = self.admit(sample) {
             if self.last_sample.is_none() || good == *sample {
                 self.last_sample = Some(good);

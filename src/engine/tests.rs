@@ -147,3 +147,38 @@ fn advance_leaves_the_engine_as_step_does_through_the_vertical() {
     let saved = |e: &Engine| serde_json::to_value(e).unwrap()["azimuth_hint"].clone();
     assert_eq!(saved(&advanced), saved(&stepped));
 }
+
+#[test]
+fn the_avx_build_of_advance_leaves_the_engine_as_the_portable_one() {
+    // A tool at 30° with small sensor errors, NHC updates and a connection: the engine after
+    // each sample, its navigation state and covariance bit for bit.
+    let init = NavState {
+        attitude: SurveyAngles::from_degrees(30.0, 120.0, 0.0).q_bn(),
+        ..at_rest()
+    };
+    let loc = crate::nav::earth::Local::at(init.position.latitude, init.position.height);
+    let sample = |k: usize| {
+        let c_nb = SurveyAngles::from_degrees(30.0, 120.0, 0.0).c_nb();
+        ImuSample {
+            time: k as f64 * 0.01,
+            dt: 0.01,
+            gyro: c_nb * loc.earth_rate() + Vector3::new(1e-7, 0.0, 2e-7 * (k % 5) as f64),
+            accel: c_nb * Vector3::new(0.0, 0.0, loc.g) + Vector3::new(2e-4, -1e-4, 0.0),
+        }
+    };
+    let mut fast = Engine::new(init, 0.0, Method::M3, FilterTuning::default(), 100.0).unwrap();
+    let mut portable = fast.clone();
+    for k in 1..300 {
+        let input = DrillingInput {
+            drilling: true,
+            connection_md: (k == 150).then_some(9.0),
+            rop_m_s: Some(0.01),
+        };
+        fast.advance(&sample(k), &input);
+        portable.advance_any(&sample(k), &input);
+        assert_eq!(fast.covariance().as_slice(), portable.covariance().as_slice(), "{k}");
+        assert_eq!(*fast.nav(), *portable.nav(), "{k}");
+    }
+    assert!(fast.counts().updates_accepted > 0);
+    assert_eq!(fast.stations(), portable.stations());
+}

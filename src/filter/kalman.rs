@@ -73,6 +73,32 @@ impl Kalman {
         obs: &Observation<M>,
         gate: f64,
     ) -> (UpdateOutcome, Option<StateVec>) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above).
+            return unsafe { self.update_avx(obs, gate) };
+        }
+        self.update_any(obs, gate)
+    }
+
+    /// [`Kalman::update_any`] compiled for AVX: the same IEEE operations lane by lane (no fused
+    /// multiply-add), so the same values (tested), for `P Hᵀ`, `S`, the gain and the state.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn update_avx<const M: usize>(
+        &mut self,
+        obs: &Observation<M>,
+        gate: f64,
+    ) -> (UpdateOutcome, Option<StateVec>) {
+        self.update_any(obs, gate)
+    }
+
+    #[inline(always)]
+    fn update_any<const M: usize>(
+        &mut self,
+        obs: &Observation<M>,
+        gate: f64,
+    ) -> (UpdateOutcome, Option<StateVec>) {
         // H is sparse (an identity block, or a few velocity and attitude columns): P Hᵀ and
         // H P Hᵀ from its non-zero columns only.
         let mut ph_t = SMatrix::<f64, N, M>::zeros();
@@ -177,6 +203,38 @@ mod tests {
         let dense = i_kh * p0 * i_kh.transpose() + k * obs.r * k.transpose();
         assert!((kf.p - dense).abs().max() < 1e-12 * dense.abs().max());
         assert!((x.unwrap() - k * obs.z).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn the_avx_build_of_the_update_equals_the_portable_one() {
+        let l = StateMat::from_fn(|i, j| {
+            if j <= i {
+                ((i * 5 + j) % 9) as f64 * 0.1 + 0.3
+            } else {
+                0.0
+            }
+        });
+        let p0 = l * l.transpose();
+        // NHC-like: two rows on the velocity and attitude columns.
+        let h = SMatrix::<f64, 2, N>::from_fn(|i, j| {
+            if (3..9).contains(&j) {
+                ((i * 3 + j * 7) % 5) as f64 * 0.3 - 0.6
+            } else {
+                0.0
+            }
+        });
+        let obs = Observation {
+            z: nalgebra::Vector2::new(0.03, -0.02),
+            h,
+            r: SMatrix::<f64, 2, 2>::new(0.5, 0.1, 0.1, 0.4),
+        };
+        let (mut fast, mut portable) = (Kalman::new(p0), Kalman::new(p0));
+        let (a, xa) = fast.update(&obs, f64::INFINITY);
+        let (b, xb) = portable.update_any(&obs, f64::INFINITY);
+        assert_eq!(a, b);
+        assert!(a.accepted);
+        assert_eq!(xa.unwrap().as_slice(), xb.unwrap().as_slice());
+        assert_eq!(fast.p.as_slice(), portable.p.as_slice());
     }
 
     #[test]

@@ -17,12 +17,32 @@ use nalgebra::SMatrix;
 type Cols<const C: usize> = [[f64; ROWS]; C];
 const ROWS: usize = 12;
 
+/// A 9 × `C` block of `P` as the right operand of [`times`], read in place: only its entries
+/// are read (as scalars), never whole columns, so it needs no padded copy.
+type Block<'a, const C: usize> = [&'a [f64; 9]; C];
+
+/// The 9 × `C` block of `p` at rows `r`…`r + 8`, columns `c`…, in place.
+#[inline(always)]
+fn block<const C: usize>(p: &[[f64; N]; N], r: usize, c: usize) -> Block<'_, C> {
+    // Rows `r..r + 9` of a 21-row column: the length is known, so the conversion cannot fail.
+    std::array::from_fn(|j| p[c + j][r..r + 9].try_into().expect("nine rows"))
+}
+
 /// `X Y` with `X` 9 × 9: column `j` is `Σ_k X[:, k] Y[k, j]`, `k` in order. With `SPARSE`, `X`
 /// is a `B` of the error model's shape (position rows zero outside the accelerometer-bias
 /// columns `k < 3`, [`Transition::at`]): its products there are zero, and adding them gives what
 /// leaving them out gives (the same values, up to the sign of a zero sum).
 #[inline(always)]
 fn times<const C: usize>(x: &Cols<9>, y: &Cols<C>) -> Cols<C> {
+    times_block(
+        x,
+        &std::array::from_fn(|j| y[j][..9].try_into().expect("nine rows")),
+    )
+}
+
+/// [`times`] with `Y` a block of `P` in place.
+#[inline(always)]
+fn times_block<const C: usize>(x: &Cols<9>, y: &Block<'_, C>) -> Cols<C> {
     let mut out = [[0.0; ROWS]; C];
     for (o, yj) in out.iter_mut().zip(y) {
         for i in 0..ROWS {
@@ -197,17 +217,15 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     // first three.
     let bt_cols = |j: usize| if SPARSE && j < 3 { 3 } else { 9 };
     let p = &pm.data.0;
-    let p11 = load::<9>(p, 0, 0);
-    let p21 = load::<9>(p, 9, 0);
-    let p12 = load::<9>(p, 0, 9);
+    // `P`'s blocks as right operands are read in place; the two the output's writes overlap
+    // are copied.
     let p22 = load::<9>(p, 9, 9);
-    let p1c = load::<{ N - C }>(p, 0, C);
     let p2c = load::<{ N - C }>(p, 9, C);
-    let m1 = add(&times(&a, &p11), &times(&b, &p21));
-    let m2 = add(&times(&a, &p12), &times(&b, &p22));
+    let m1 = add(&times_block(&a, &block(p, 0, 0)), &times_block(&b, &block(p, 9, 0)));
+    let m2 = add(&times_block(&a, &block(p, 0, 9)), &times(&b, &p22));
     // Symmetric: its upper triangle only, mirrored below.
     let tl = upper_product_sum(&m1, &a, &m2, &b, bt_cols, &padded(&q.nav.data.0));
-    let nc = add(&times(&a, &p1c), &times(&b, &p2c));
+    let nc = add(&times_block(&a, &block(p, 0, C)), &times(&b, &p2c));
     let d: [f64; SENSOR] = std::array::from_fn(|k| phi.d[k]);
     let qs = &q.nav_sensor.data.0;
     let s = &mut pm.data.0;
