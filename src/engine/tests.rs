@@ -176,7 +176,11 @@ fn the_avx_build_of_advance_leaves_the_engine_as_the_portable_one() {
         };
         fast.advance(&sample(k), &input);
         portable.advance_any(&sample(k), &input);
-        assert_eq!(fast.covariance().as_slice(), portable.covariance().as_slice(), "{k}");
+        assert_eq!(
+            fast.covariance().as_slice(),
+            portable.covariance().as_slice(),
+            "{k}"
+        );
         assert_eq!(*fast.nav(), *portable.nav(), "{k}");
     }
     assert!(fast.counts().updates_accepted > 0);

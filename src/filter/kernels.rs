@@ -221,7 +221,10 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     // are copied.
     let p22 = load::<9>(p, 9, 9);
     let p2c = load::<{ N - C }>(p, 9, C);
-    let m1 = add(&times_block(&a, &block(p, 0, 0)), &times_block(&b, &block(p, 9, 0)));
+    let m1 = add(
+        &times_block(&a, &block(p, 0, 0)),
+        &times_block(&b, &block(p, 9, 0)),
+    );
     let m2 = add(&times_block(&a, &block(p, 0, 9)), &times(&b, &p22));
     // Symmetric: its upper triangle only, mirrored below.
     let tl = upper_product_sum(&m1, &a, &m2, &b, bt_cols, &padded(&q.nav.data.0));
@@ -474,7 +477,9 @@ pub mod reference {
         let sc = SMatrix::<f64, SENSOR, { N - C }>::from_fn(|i, j| d[i] * p2c[(i, j)]);
         let p = pm;
         p.fixed_view_mut::<9, 9>(0, 0)
-            .copy_from(&SMatrix::<f64, 9, 9>::from_fn(|i, j| tl[(i.min(j), i.max(j))]));
+            .copy_from(&SMatrix::<f64, 9, 9>::from_fn(|i, j| {
+                tl[(i.min(j), i.max(j))]
+            }));
         p.fixed_view_mut::<9, SENSOR>(0, 9).copy_from(&tr);
         p.fixed_view_mut::<SENSOR, 9>(9, 0)
             .copy_from(&tr.transpose());

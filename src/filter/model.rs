@@ -522,7 +522,9 @@ pub fn half_noise(noise: &ProcessNoise, c_bn: &Matrix3<f64>, dt: f64) -> Discret
             let mut m = Matrix3::zeros();
             for j in 0..3 {
                 for i in 0..=j {
-                    let v = (0..3).map(|k| c_bn[(i, k)] * q[k] * c_bn[(j, k)]).sum::<f64>();
+                    let v = (0..3)
+                        .map(|k| c_bn[(i, k)] * q[k] * c_bn[(j, k)])
+                        .sum::<f64>();
                     m[(i, j)] = v;
                     m[(j, i)] = v;
                 }

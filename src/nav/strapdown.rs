@@ -292,7 +292,11 @@ mod tests {
             fast.step(&sample);
             portable.step_any(&sample);
             let (f, p) = (fast.state(), portable.state());
-            assert_eq!(f.attitude.coords.as_slice(), p.attitude.coords.as_slice(), "{k}");
+            assert_eq!(
+                f.attitude.coords.as_slice(),
+                p.attitude.coords.as_slice(),
+                "{k}"
+            );
             assert_eq!(f.velocity.as_slice(), p.velocity.as_slice(), "{k}");
             assert_eq!(
                 [f.position.latitude, f.position.longitude, f.position.height],
