@@ -306,7 +306,8 @@ pub(super) fn two_products_transposed(
 /// entry `(i, j)`, `i ≤ j`, is [`reference::joseph`]'s `E_ij` and is mirrored to `(j, i)`.
 /// The reference averages `E_ij` and `E_ji`, which differ only by rounding (the exact
 /// expression is symmetric), so the two agree to rounding of the entries' terms; this runs
-/// column by column on whole contiguous columns, without the reference's strided pairs.
+/// column by column on each contiguous column's rows up to the diagonal, without the
+/// reference's strided pairs.
 pub fn joseph<const M: usize>(
     pm: &mut StateMat,
     k: &SMatrix<f64, N, M>,
