@@ -170,8 +170,9 @@ pub struct MethodRun {
 }
 
 /// The field states at the end of a run: estimate, 1σ and truth of `[μ_x, μ_z, s]` (the hole's
-/// direction in the tool's body axes `(μ_x, 1, μ_z)`, the depth scale), and the shock gate's
-/// count.
+/// direction in the tool's body axes `(μ_x + g u_x, 1, μ_z + g u_z)`, `u` the upward vertical in
+/// body axes, the depth scale), and the shock gate's count. Without the sag state the `μ`
+/// truth is the whole offset (the sag's share included).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct FieldStateCheck {
     pub estimate: [f64; 3],
@@ -182,6 +183,9 @@ pub struct FieldStateCheck {
     /// specific-force axis, °/h per g).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gyro_g: Option<GyroGCheck>,
+    /// With the sag state on: `[estimate, 1σ, truth]` of the sag at 90° inclination (rad).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sag: Option<[f64; 3]>,
 }
 
 /// The g-sensitivity states at the end of a run (row-major `G_ij`, °/h per g).
@@ -462,13 +466,23 @@ pub fn run_method_smoothed_on(
     } else {
         None
     };
+    let sag = engine
+        .field_sag()
+        .map(|(est, sigma)| [est, sigma, trajectory.field_draws().sag_rad]);
     let field_states = engine.field_states().map(|(est, sigma)| {
-        let [mx, mz] = true_misalignment(&last_truth);
+        let [mut mx, mut mz] = true_misalignment(&last_truth);
+        if let Some([_, _, g]) = sag {
+            // The body-fixed part: the offset less the sag's, `g (u_x, u_z)`.
+            let up = last_truth.angles.q_bn().inverse_transform_vector(&Vector3::z());
+            mx -= g * up.x;
+            mz -= g * up.z;
+        }
         FieldStateCheck {
             estimate: est.into(),
             sigma: sigma.into(),
             truth: [mx, mz, true_depth_scale(trajectory, &init, &last_truth)],
             shock_epochs: engine.field_counts().map_or(0, |c| c.shock_epochs),
+            sag,
             gyro_g: engine.field_gyro_g().map(|(est, sigma)| {
                 // rad/s per m/s² → °/h per g.
                 let unit = crate::sensor::params::STANDARD_GRAVITY_M_S2

@@ -1,21 +1,26 @@
 //! The drilling features' observations with the field states ([`crate::filter::augmented`]): the
-//! tool-to-hole misalignment `μ = (μ_x, μ_z)` and the depth scale `s` (the g-sensitivity states
-//! enter no observation: their columns of `H_a` are zero). Each returns the 21-state
-//! [`Observation`] and its `H_a` rows; `predict` is the nonlinear model the tests differentiate.
+//! tool-to-hole misalignment `μ = (μ_x, μ_z)`, the BHA's sag `g` and the depth scale `s` (the
+//! g-sensitivity states enter no observation: their columns of `H_a` are zero). Each returns the
+//! 21-state [`Observation`] and its `H_a` rows; `predict` is the nonlinear model the tests
+//! differentiate.
 //!
-//! The hole's direction in the tool's body axes is `h(μ) = (μ_x, 1, μ_z)/‖·‖` (body `y` is the
-//! tool axis): the tool moves along the hole, so its body velocity is `‖v‖ h(μ)`, and the
-//! listing's hole direction is `C_b^n h(μ̂)`, the tool attitude corrected by the estimate.
+//! The hole's direction in the tool's body axes is `h = (m_x, 1, m_z)/‖·‖` (body `y` is the tool
+//! axis) with the offset `m = (μ_x + g u_x, μ_z + g u_z)`, `u = C_n^b e_U` the upward vertical in
+//! body axes: the misalignment is fixed in the body, the sag in the hole's vertical plane (the
+//! tool axis droops `g sin I` below the hole, so the hole lies `g sin I` toward the high side,
+//! whose body direction is `(−sin T, 0, cos T)`, and `(u_x, u_z) = sin I (−sin T, cos T)`;
+//! docs/algorithms.md §10.3). The tool moves along the hole, so its body velocity is `‖v‖ h`,
+//! and the listing's hole direction is `C_b^n ĥ`, the tool attitude corrected by the estimate.
 
 use super::body_velocity;
-use crate::filter::augmented::{FieldVec, A, MIS_X, MIS_Z, SCALE};
+use crate::filter::augmented::{FieldVec, A, MIS_X, MIS_Z, SAG, SCALE};
 use crate::filter::model::{ATT, N, VEL};
 use crate::filter::Observation;
 use crate::nav::angles::SurveyAngles;
 use crate::nav::NavState;
 use nalgebra::{Matrix3, SMatrix, Vector2, Vector3};
 
-/// The field states' estimate `[μ̂_x, μ̂_z, ŝ, Ĝ]` ([`crate::filter::augmented`]'s layout).
+/// The field states' estimate `[μ̂_x, μ̂_z, ŝ, Ĝ, ĝ]` ([`crate::filter::augmented`]'s layout).
 pub type FieldEstimate = FieldVec;
 
 fn body_velocity_rows(nav: &NavState) -> (Matrix3<f64>, Matrix3<f64>) {
@@ -23,16 +28,48 @@ fn body_velocity_rows(nav: &NavState) -> (Matrix3<f64>, Matrix3<f64>) {
     (c_nb, -c_nb * nav.velocity.cross_matrix())
 }
 
-/// The hole's direction in body axes for a misalignment `(μ_x, μ_z)`.
-pub fn hole_in_body(a: &FieldEstimate) -> Vector3<f64> {
-    Vector3::new(a[MIS_X], 1.0, a[MIS_Z]).normalize()
+/// Where the sag points in body axes: the upward vertical `turn · C_n^b e_U` and its
+/// derivative by the attitude error, `−turn · C_n^b [e_U×]` (`φ` as in the 21-state model, the
+/// estimate's `C_n^b` being the truth's times `I + [φ×]`). `turn` takes the last attitude's body
+/// axes to the epoch's mean ones (`C̄_n^b (C_n^b)ᵀ`, the identity at an instant): under string
+/// rotation the toolface turns by tens of degrees in a filter epoch, and the epoch's mean body
+/// velocity carries the sag's mean direction over it, not its last.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SagDirection {
+    pub up: Vector3<f64>,
+    pub d_up: Matrix3<f64>,
 }
 
-/// The hole's survey angles: the tool attitude's direction corrected by the misalignment; the
-/// toolface stays the tool's.
+impl SagDirection {
+    pub fn at(nav: &NavState, turn: &Matrix3<f64>) -> Self {
+        let c_nb = nav.attitude.to_rotation_matrix().into_inner().transpose();
+        let up = turn * c_nb * Vector3::z();
+        SagDirection {
+            up,
+            d_up: -turn * c_nb * Vector3::z().cross_matrix(),
+        }
+    }
+
+    /// The hole's offset `(m_x, m_z)` from the tool axis in body axes.
+    pub fn offset(&self, a: &FieldEstimate) -> Vector2<f64> {
+        Vector2::new(
+            a[MIS_X] + a[SAG] * self.up.x,
+            a[MIS_Z] + a[SAG] * self.up.z,
+        )
+    }
+}
+
+/// The hole's direction in body axes for the misalignment and sag `a` at the attitude `nav`.
+pub fn hole_in_body(nav: &NavState, a: &FieldEstimate) -> Vector3<f64> {
+    let m = SagDirection::at(nav, &Matrix3::identity()).offset(a);
+    Vector3::new(m.x, 1.0, m.y).normalize()
+}
+
+/// The hole's survey angles: the tool attitude's direction corrected by the misalignment and the
+/// sag; the toolface stays the tool's.
 pub fn hole_angles(nav: &NavState, a: &FieldEstimate, azimuth_hint: f64) -> SurveyAngles {
     let tool = SurveyAngles::from_q_bn(&nav.attitude, azimuth_hint);
-    let u = nav.attitude * hole_in_body(a);
+    let u = nav.attitude * hole_in_body(nav, a);
     let inclination = u.xy().norm().atan2(-u.z);
     let azimuth = if u.xy().norm() > 1e-9 {
         crate::nav::angles::wrap_2pi(u.x.atan2(u.y))
@@ -46,16 +83,20 @@ pub fn hole_angles(nav: &NavState, a: &FieldEstimate, azimuth_hint: f64) -> Surv
     }
 }
 
-/// The NHC with the misalignment: `[v_x − μ̂_x v_y, v_z − μ̂_z v_y] = 0 + w` in body axes.
+/// The NHC with the misalignment and the sag: `[v_x − m̂_x v_y, v_z − m̂_z v_y] = 0 + w` in body
+/// axes (`m̂` the hole's offset, [`SagDirection::offset`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MisalignedNhc {
     pub sigma_m_s: f64,
+    /// The epoch's mean body axes from its last ([`SagDirection::at`]).
+    pub turn: Matrix3<f64>,
 }
 
 impl MisalignedNhc {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector2<f64> {
         let v = body_velocity(nav);
-        Vector2::new(v.x - a[MIS_X] * v.y, v.z - a[MIS_Z] * v.y)
+        let m = SagDirection::at(nav, &self.turn).offset(a);
+        Vector2::new(v.x - m.x * v.y, v.z - m.y * v.y)
     }
 
     pub fn observe(
@@ -65,14 +106,17 @@ impl MisalignedNhc {
     ) -> (Observation<2>, SMatrix<f64, 2, A>) {
         let (h_v, h_phi) = body_velocity_rows(nav);
         let v = body_velocity(nav);
+        let sag = SagDirection::at(nav, &self.turn);
+        let m = sag.offset(a);
         let mut h = SMatrix::<f64, 2, N>::zeros();
         let mut h_a = SMatrix::<f64, 2, A>::zeros();
         for (row, axis, mis) in [(0, 0, MIS_X), (1, 2, MIS_Z)] {
-            let rv = h_v.row(axis) - a[mis] * h_v.row(1);
-            let rp = h_phi.row(axis) - a[mis] * h_phi.row(1);
+            let rv = h_v.row(axis) - m[row] * h_v.row(1);
+            let rp = h_phi.row(axis) - m[row] * h_phi.row(1) - a[SAG] * v.y * sag.d_up.row(axis);
             h.fixed_view_mut::<1, 3>(row, VEL).copy_from(&rv);
             h.fixed_view_mut::<1, 3>(row, ATT).copy_from(&rp);
             h_a[(row, mis)] = -v.y;
+            h_a[(row, SAG)] = -v.y * sag.up[axis];
         }
         (
             Observation {
@@ -85,19 +129,22 @@ impl MisalignedNhc {
     }
 }
 
-/// M4's axial speed with the field states: body velocity `v̄ (1+ŝ)⁻¹ (μ̂_x, 1, μ̂_z)`, `v̄` the
-/// tally's speed (scaled by the depth scale error), the hole's direction in body axes.
+/// M4's axial speed with the field states: body velocity `v̄ (1+ŝ)⁻¹ (m̂_x, 1, m̂_z)`, `v̄` the
+/// tally's speed (scaled by the depth scale error), `m̂` the hole's offset in body axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MisalignedAxialSpeed {
     pub speed_m_s: f64,
     pub lateral_sigma_m_s: f64,
     pub axial_sigma_m_s: f64,
+    /// The epoch's mean body axes from its last ([`SagDirection::at`]).
+    pub turn: Matrix3<f64>,
 }
 
 impl MisalignedAxialSpeed {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector3<f64> {
         let speed = self.speed_m_s / (1.0 + a[SCALE]);
-        body_velocity(nav) - speed * Vector3::new(a[MIS_X], 1.0, a[MIS_Z])
+        let m = SagDirection::at(nav, &self.turn).offset(a);
+        body_velocity(nav) - speed * Vector3::new(m.x, 1.0, m.y)
     }
 
     pub fn observe(
@@ -106,17 +153,26 @@ impl MisalignedAxialSpeed {
         a: &FieldEstimate,
     ) -> (Observation<3>, SMatrix<f64, 3, A>) {
         let (h_v, h_phi) = body_velocity_rows(nav);
-        let mut h = SMatrix::<f64, 3, N>::zeros();
-        h.fixed_view_mut::<3, 3>(0, VEL).copy_from(&h_v);
-        h.fixed_view_mut::<3, 3>(0, ATT).copy_from(&h_phi);
+        let sag = SagDirection::at(nav, &self.turn);
+        let m = sag.offset(a);
         let speed = self.speed_m_s / (1.0 + a[SCALE]);
         let d_speed = self.speed_m_s / (1.0 + a[SCALE]).powi(2);
+        let mut h = SMatrix::<f64, 3, N>::zeros();
+        h.fixed_view_mut::<3, 3>(0, VEL).copy_from(&h_v);
+        let mut h_att = h_phi;
+        for axis in [0, 2] {
+            let row = h_att.row(axis) - speed * a[SAG] * sag.d_up.row(axis);
+            h_att.set_row(axis, &row);
+        }
+        h.fixed_view_mut::<3, 3>(0, ATT).copy_from(&h_att);
         let mut h_a = SMatrix::<f64, 3, A>::zeros();
         h_a[(0, MIS_X)] = -speed;
         h_a[(2, MIS_Z)] = -speed;
-        h_a[(0, SCALE)] = d_speed * a[MIS_X];
+        h_a[(0, SAG)] = -speed * sag.up.x;
+        h_a[(2, SAG)] = -speed * sag.up.z;
+        h_a[(0, SCALE)] = d_speed * m.x;
         h_a[(1, SCALE)] = d_speed;
-        h_a[(2, SCALE)] = d_speed * a[MIS_Z];
+        h_a[(2, SCALE)] = d_speed * m.y;
         let lat = self.lateral_sigma_m_s.powi(2);
         (
             Observation {
@@ -151,7 +207,8 @@ pub fn stand_displacement(
 /// `G = ∂d/∂a` of a stand's displacement `d` ([`stand_displacement`]) at the estimate: the
 /// chain's error grows by `G δa` per stand. To first order in the stand's dogleg the arc is
 /// the chord of the two directions, `d ≈ c/(1+ŝ) · ½(u₀ + u₁)`, and each direction moves with
-/// `μ` by `C_b^n ∂h/∂μ`.
+/// the offset `m` by `C_b^n ∂h/∂m`, `m` with `μ` by the identity and with `g` by `(u_x, u_z)`
+/// of its station.
 pub fn stand_sensitivity(
     from: &NavState,
     to: &NavState,
@@ -159,16 +216,24 @@ pub fn stand_sensitivity(
     a: &FieldEstimate,
     displacement: &Vector3<f64>,
 ) -> SMatrix<f64, 3, A> {
-    let h = Vector3::new(a[MIS_X], 1.0, a[MIS_Z]);
-    let n = h.norm();
-    // ∂(h/‖h‖)/∂h = (I − ĥĥᵀ)/‖h‖.
-    let dh = (Matrix3::identity() - (h / n) * (h / n).transpose()) / n;
     let c = course / (1.0 + a[SCALE]);
-    let dir = |nav: &NavState| nav.attitude.to_rotation_matrix().into_inner() * dh;
-    let m = 0.5 * c * (dir(from) + dir(to));
+    // Per station: `C_b^n ∂ĥ/∂h` (∂(h/‖h‖)/∂h = (I − ĥĥᵀ)/‖h‖) and the sag's direction.
+    let dir = |nav: &NavState| {
+        let sag = SagDirection::at(nav, &Matrix3::identity());
+        let m = sag.offset(a);
+        let h = Vector3::new(m.x, 1.0, m.y);
+        let n = h.norm();
+        let dh = (Matrix3::identity() - (h / n) * (h / n).transpose()) / n;
+        let d = nav.attitude.to_rotation_matrix().into_inner() * dh;
+        let d_sag = d.column(0) * sag.up.x + d.column(2) * sag.up.z;
+        (d, d_sag)
+    };
+    let ((d0, s0), (d1, s1)) = (dir(from), dir(to));
+    let m = 0.5 * c * (d0 + d1);
     let mut g = SMatrix::<f64, 3, A>::zeros();
     g.set_column(MIS_X, &m.column(0));
     g.set_column(MIS_Z, &m.column(2));
+    g.set_column(SAG, &(0.5 * c * (s0 + s1)));
     g.set_column(SCALE, &(-displacement / (1.0 + a[SCALE])));
     g
 }
@@ -193,7 +258,15 @@ mod tests {
         let mut a = FieldEstimate::zeros();
         a.fixed_rows_mut::<3>(0)
             .copy_from(&Vector3::new(2e-3, -1.5e-3, 4e-4));
+        a[SAG] = 3e-3;
         a
+    }
+
+    /// The epoch-mean turns the tests use: none, and a string turning 40° about the tool axis
+    /// over the epoch (mean body axes 20° behind the last).
+    fn turns() -> [Matrix3<f64>; 2] {
+        let turn = nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians());
+        [Matrix3::identity(), turn.into_inner()]
     }
 
     fn perturb(nav: &NavState, x: &StateVec) -> NavState {
@@ -246,25 +319,39 @@ mod tests {
 
     #[test]
     fn misaligned_nhc_jacobian_matches_finite_differences() {
-        let m = MisalignedNhc { sigma_m_s: 0.01 };
-        let (obs, h_a) = m.observe(&nav(), &estimate());
-        check(&obs.h, &h_a, |n, a| m.predict(n, a));
-        // A tool moving exactly along the misaligned hole satisfies it.
+        for turn in turns() {
+            let m = MisalignedNhc {
+                sigma_m_s: 0.01,
+                turn,
+            };
+            let (obs, h_a) = m.observe(&nav(), &estimate());
+            assert!(h_a.column(SAG).abs().max() > 0.0);
+            check(&obs.h, &h_a, |n, a| m.predict(n, a));
+        }
+        // A tool moving exactly along the misaligned, sagging hole satisfies it.
+        let m = MisalignedNhc {
+            sigma_m_s: 0.01,
+            turn: Matrix3::identity(),
+        };
         let mut moving = nav();
         let a = estimate();
-        moving.velocity = moving.attitude * (0.03 * Vector3::new(a[MIS_X], 1.0, a[MIS_Z]));
+        moving.velocity = moving.attitude * (0.03 * hole_in_body(&moving, &a));
         assert!(m.predict(&moving, &a).norm() < 1e-15);
     }
 
     #[test]
     fn misaligned_axial_speed_jacobian_matches_finite_differences() {
-        let m = MisalignedAxialSpeed {
-            speed_m_s: 0.033,
-            lateral_sigma_m_s: 0.01,
-            axial_sigma_m_s: 0.02,
-        };
-        let (obs, h_a) = m.observe(&nav(), &estimate());
-        check(&obs.h, &h_a, |n, a| m.predict(n, a));
+        for turn in turns() {
+            let m = MisalignedAxialSpeed {
+                speed_m_s: 0.033,
+                lateral_sigma_m_s: 0.01,
+                axial_sigma_m_s: 0.02,
+                turn,
+            };
+            let (obs, h_a) = m.observe(&nav(), &estimate());
+            assert!(h_a.column(SAG).abs().max() > 0.0);
+            check(&obs.h, &h_a, |n, a| m.predict(n, a));
+        }
     }
 
     #[test]
@@ -296,5 +383,33 @@ mod tests {
         let hole = hole_angles(&from, &zero, 0.0);
         assert!((hole.inclination - tool.inclination).abs() < 1e-12);
         assert!((hole.azimuth - tool.azimuth).abs() < 1e-12);
+    }
+
+    /// The truth's sag ([`crate::scenario`]'s hole frame): the tool reads the inclination
+    /// `I_h − sag · sin I_h` at the hole's azimuth and the toolface. The sag state at the drawn
+    /// value gives back the hole's direction, at every toolface, to second order in the sag; the
+    /// opposite sign misses it by twice the droop.
+    #[test]
+    fn the_sag_state_gives_back_the_hole_above_the_drooping_tool() {
+        let (inc, azi, sag) = (40f64.to_radians(), 170f64.to_radians(), 3.5e-3);
+        let droop = sag * inc.sin();
+        for toolface_deg in [-150.0, -90.0, -20.0, 0.0, 45.0, 90.0, 135.0, 180.0] {
+            let tool = SurveyAngles::new(inc - droop, azi, f64::to_radians(toolface_deg));
+            let nav = NavState {
+                attitude: tool.q_bn(),
+                ..nav()
+            };
+            let mut a = FieldEstimate::zeros();
+            a[SAG] = sag;
+            let hole = hole_angles(&nav, &a, azi);
+            assert!((hole.inclination - inc).abs() < 1e-5, "T {toolface_deg}: {hole:?}");
+            assert!((hole.azimuth - azi).abs() * inc.sin() < 1e-5, "T {toolface_deg}: {hole:?}");
+            let u = crate::nav::angles::hole_direction_enu(inc, azi);
+            let h = nav.attitude.inverse_transform_vector(&u);
+            assert!((hole_in_body(&nav, &a) - h).norm() < 1e-5, "T {toolface_deg}");
+            a[SAG] = -sag;
+            let wrong = hole_angles(&nav, &a, azi);
+            assert!((wrong.inclination - (inc - 2.0 * droop)).abs() < 1e-5);
+        }
     }
 }

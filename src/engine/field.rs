@@ -1,6 +1,6 @@
 //! The engine under field effects (docs/algorithms.md, "The estimator under field effects"):
-//! the field states ([`crate::filter::augmented`]: tool-to-hole misalignment, depth scale, the
-//! FOGs' g-sensitivity), the NHC and ZUPT on the filter epoch's mean velocity, and the shock
+//! the field states ([`crate::filter::augmented`]: tool-to-hole misalignment, the BHA's sag,
+//! depth scale, the FOGs' g-sensitivity), the NHC and ZUPT on the filter epoch's mean velocity, and the shock
 //! gate. Off
 //! ([`FilterTuning::field`] `None`), none of this runs and the engine is the ideal hole's.
 
@@ -12,7 +12,7 @@ use crate::aiding::field::{
 use crate::aiding::{StationAlongHole, StationPosition, Zupt};
 use crate::error::ParamError;
 use crate::filter::augmented::{
-    Augmented, Coupling, FieldVec, GCoupling, A, GYRO_G, MIS_X, MIS_Z, SCALE,
+    Augmented, Coupling, FieldVec, GCoupling, A, GYRO_G, MIS_X, MIS_Z, SAG, SCALE,
 };
 use crate::filter::error_state::LocalMetres;
 use crate::filter::kalman::{chi2_gate_9999, Kalman};
@@ -30,13 +30,13 @@ use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 /// effects ([`FieldTuning::for_field`]).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FieldTuning {
-    /// 1σ of each misalignment angle (rad): the misalignment and, since a sag fixed in the
-    /// hole's vertical plane looks the same to a tool that does not turn, the sag at the run's
-    /// deepest inclination.
+    /// 1σ of each misalignment angle (rad), a constant of the tool in its collar: no random
+    /// walk (the sag, whose share of the tool axis grows with inclination, has its own state).
     pub misalignment_sigma_rad: f64,
-    /// Random-walk density of the misalignment angles (rad/√s): the sag's change with
-    /// inclination over the run.
-    pub misalignment_rw: f64,
+    /// 1σ of the BHA's sag at 90° inclination (rad), fixed in the hole's vertical plane
+    /// (`sag_sigma_deg`); 0: the sag state stays at 0.
+    #[serde(default)]
+    pub sag_sigma_rad: f64,
     /// 1σ of the depth scale factor: the scale error and the pipe stretch's share per metre.
     pub scale_sigma: f64,
     /// The minimum-curvature arc's misfit across the hole per stand (m, 1σ): tortuosity.
@@ -63,15 +63,6 @@ impl FieldTuning {
     pub fn for_field(field: &FieldParams, trajectory: &Trajectory) -> Self {
         let p = trajectory.params();
         let md_end = trajectory.connections().last().map_or(0.0, |c| c.md);
-        let inc0 = p.start_inclination_deg.to_radians();
-        let inc1 = inc0 + (p.build_rate_deg_per_30m / 30.0 * md_end).to_radians();
-        let (sin_lo, sin_hi) = {
-            let (a, b) = (inc0.sin(), inc1.clamp(0.0, std::f64::consts::PI).sin());
-            (a.min(b), a.max(b))
-        };
-        let sag = field.sag_sigma_deg.to_radians();
-        let mis = field.misalignment_sigma_deg.to_radians();
-        let duration = p.duration_s.max(1.0);
         // The stretch k·MD·TVD grows by at most 2k·MD per metre of MD (TVD ≤ MD).
         let stretch = 2.0 * field.depth_stretch_sigma_per_m * md_end;
         // A wander of RMS curvature κ and wavelength λ tilts the hole by κλ/2π about its mean:
@@ -92,8 +83,8 @@ impl FieldTuning {
             f64::INFINITY
         };
         FieldTuning {
-            misalignment_sigma_rad: (mis.powi(2) + (sag * sin_hi).powi(2)).sqrt().max(1e-5),
-            misalignment_rw: sag * (sin_hi - sin_lo) / duration.sqrt(),
+            misalignment_sigma_rad: field.misalignment_sigma_deg.to_radians().max(1e-5),
+            sag_sigma_rad: field.sag_sigma_deg.to_radians(),
             scale_sigma: (field.depth_scale_sigma.powi(2) + stretch.powi(2))
                 .sqrt()
                 .max(1e-6),
@@ -106,6 +97,11 @@ impl FieldTuning {
             ]
             .map(|g| units::deg_h_to_rad_s(g) / G0 * (1.0 - field.gyro_g_compensation)),
         }
+    }
+
+    /// The sag state can move (a sag is declared).
+    pub fn sag_state(&self) -> bool {
+        self.sag_sigma_rad > 0.0
     }
 
     /// The g-sensitivity states are on (a g-sensitivity is declared and not all compensated).
@@ -121,13 +117,7 @@ impl FieldTuning {
             0.1,
             "rad",
         )?;
-        check_range(
-            "field.misalignment_rw",
-            self.misalignment_rw,
-            0.0,
-            1e-2,
-            "rad/sqrt(s)",
-        )?;
+        check_range("field.sag_sigma_rad", self.sag_sigma_rad, 0.0, 0.1, "rad")?;
         check_positive("field.scale_sigma", self.scale_sigma, 0.1, "")?;
         check_range(
             "field.stand_lateral_sigma_m",
@@ -210,6 +200,10 @@ pub struct FieldFilter {
     sum_v_b: Vector3<f64>,
     samples: usize,
     sum_f_b: Vector3<f64>,
+    /// The sum of the epoch's `C_n^b` (summed only with the sag state): the sag's mean direction
+    /// in body axes over the epoch.
+    #[serde(default)]
+    sum_c_nb: Matrix3<f64>,
     mean_f_b: Option<Vector3<f64>>,
     peak_f_dev: f64,
     /// M3: `∂(chain position ENU)/∂a`, the chain's error being `J δa` (the chain is corrected
@@ -228,13 +222,11 @@ pub struct FieldFilter {
 
 impl FieldFilter {
     pub fn new(tuning: FieldTuning, initial: &NavState) -> Self {
-        let mut rw = FieldVec::zeros();
-        rw[MIS_X] = tuning.misalignment_rw;
-        rw[MIS_Z] = tuning.misalignment_rw;
         let mut sigma = FieldVec::zeros();
         sigma[MIS_X] = tuning.misalignment_sigma_rad;
         sigma[MIS_Z] = tuning.misalignment_sigma_rad;
         sigma[SCALE] = tuning.scale_sigma;
+        sigma[SAG] = tuning.sag_sigma_rad;
         let [in_phase, quadrature] = tuning.gyro_g_sigma;
         for i in 0..3 {
             for j in 0..3 {
@@ -243,12 +235,13 @@ impl FieldFilter {
         }
         FieldFilter {
             tuning,
-            aug: Augmented::new(sigma, rw),
+            aug: Augmented::new(sigma, FieldVec::zeros()),
             coupling: GCoupling::default(),
             sum_v_n: Vector3::zeros(),
             sum_v_b: Vector3::zeros(),
             samples: 0,
             sum_f_b: Vector3::zeros(),
+            sum_c_nb: Matrix3::zeros(),
             mean_f_b: None,
             peak_f_dev: 0.0,
             sensitivity: SMatrix::zeros(),
@@ -294,6 +287,9 @@ impl FieldFilter {
         }
         self.sum_v_n += nav.velocity;
         self.sum_v_b += nav.attitude.inverse_transform_vector(&nav.velocity);
+        if self.tuning.sag_state() {
+            self.sum_c_nb += nav.attitude.to_rotation_matrix().into_inner().transpose();
+        }
         self.samples += 1;
         self.sum_f_b += corrected.accel;
         if let Some(mean) = self.mean_f_b {
@@ -313,9 +309,10 @@ impl FieldFilter {
     }
 
     /// The epoch's mean velocity as navigation states: `(n-frame mean, body mean)` (the body
-    /// mean expressed through the epoch's last attitude), and whether a shock hit it. Resets
+    /// mean expressed through the epoch's last attitude), the epoch's mean body axes from its
+    /// last ([`crate::aiding::field::SagDirection::at`]), and whether a shock hit it. Resets
     /// the sums.
-    fn close_epoch(&mut self, nav: &NavState) -> (NavState, NavState, bool) {
+    fn close_epoch(&mut self, nav: &NavState) -> (NavState, NavState, Matrix3<f64>, bool) {
         let n = self.samples.max(1) as f64;
         let mean_n = NavState {
             velocity: self.sum_v_n / n,
@@ -324,6 +321,12 @@ impl FieldFilter {
         let mean_b = NavState {
             velocity: nav.attitude * (self.sum_v_b / n),
             ..*nav
+        };
+        let turn = if self.tuning.sag_state() && self.samples > 0 {
+            let c_nb = nav.attitude.to_rotation_matrix().into_inner().transpose();
+            self.sum_c_nb / n * c_nb.transpose()
+        } else {
+            Matrix3::identity()
         };
         let shock = self.peak_f_dev > self.tuning.shock_threshold_m_s2;
         let mean_f = self.sum_f_b / n;
@@ -334,9 +337,10 @@ impl FieldFilter {
         self.sum_v_n = Vector3::zeros();
         self.sum_v_b = Vector3::zeros();
         self.sum_f_b = Vector3::zeros();
+        self.sum_c_nb = Matrix3::zeros();
         self.samples = 0;
         self.peak_f_dev = 0.0;
-        (mean_n, mean_b, shock)
+        (mean_n, mean_b, turn, shock)
     }
 }
 
@@ -348,7 +352,7 @@ impl Engine {
         let Some(field) = self.field.as_mut() else {
             return;
         };
-        let (mean_n, mean_b, shock) = field.close_epoch(&nav);
+        let (mean_n, mean_b, turn, shock) = field.close_epoch(&nav);
         let a = field.aug.estimate;
         // The first course runs from the exact tie-in depth to the first tally depth, which
         // carries the depth reference error: its speed would carry `e_ref/T` over the whole next
@@ -367,8 +371,13 @@ impl Engine {
         }
         let t = &self.tuning;
         let lateral = t.nhc_sigma_m_s * self.rate_scale;
-        let nhc =
-            |e: &Self| MisalignedNhc { sigma_m_s: lateral }.observe(&mean_b, &e.field_estimate());
+        let nhc = |e: &Self| {
+            MisalignedNhc {
+                sigma_m_s: lateral,
+                turn,
+            }
+            .observe(&mean_b, &e.field_estimate())
+        };
         match aid {
             EpochAid::None => {}
             EpochAid::Zupt => {
@@ -398,6 +407,7 @@ impl Engine {
                             speed_m_s,
                             lateral_sigma_m_s: lateral,
                             axial_sigma_m_s: axial * self.rate_scale,
+                            turn,
                         }
                         .observe(&mean_b, &a);
                         self.apply_joint(&obs, &h_a, "axial speed");
@@ -572,6 +582,12 @@ impl Engine {
             f.aug.gyro_g(),
             Matrix3::from_fn(|i, j| sigma[GYRO_G + 3 * i + j]),
         ))
+    }
+
+    /// The sag estimate `ĝ` and its 1σ (rad at 90° inclination), when the sag state is on.
+    pub fn field_sag(&self) -> Option<(f64, f64)> {
+        let f = self.field.as_ref().filter(|f| f.tuning.sag_state())?;
+        Some((f.aug.estimate[SAG], f.aug.sigma()[SAG]))
     }
 
     /// The shock gate's count, when the field states are on.

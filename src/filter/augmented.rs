@@ -3,22 +3,24 @@
 //! grow (`Φ` of the augmented block is the identity, so only `P_xa ← Φ P_xa` is added there, and
 //! nothing at all when the states are off).
 //!
-//! `a = [μ_x, μ_z, s, G_xx, G_xy, G_xz, G_yx, …, G_zz]` (index [`MIS_X`], [`MIS_Z`], [`SCALE`],
-//! then [`GYRO_G`] `+ 3i + j`): the tool-to-hole misalignment, the hole's direction in the
-//! tool's body axes being `(μ_x, 1, μ_z)` (normalised; body `y` is the tool axis), the depth
+//! `a = [μ_x, μ_z, s, G_xx, G_xy, G_xz, G_yx, …, G_zz, g]` (index [`MIS_X`], [`MIS_Z`],
+//! [`SCALE`], [`GYRO_G`] `+ 3i + j`, [`SAG`]): the tool-to-hole misalignment fixed in the body
+//! and the BHA's sag `g` (at 90° inclination) fixed in the hole's vertical plane, the hole's
+//! direction in the tool's body axes being `(μ_x + g u_x, 1, μ_z + g u_z)` (normalised; body `y`
+//! is the tool axis, `u` the upward vertical in body axes, [`crate::aiding::field`]), the depth
 //! scale factor, the tally's course being `(1 + s)` times the hole's, and the FOGs'
 //! g-sensitivity left after the DSP's compensation, gyro `i`'s bias being `Σ_j G_ij f^b_j`.
 //! Errors are estimate − truth. The joint covariance is `[[P, P_xa], [P_xaᵀ, P_aa]]`; an update
-//! with `H = [H_x, H_a]` is the 33-state Joseph update written on the blocks, and the
+//! with `H = [H_x, H_a]` is the 34-state Joseph update written on the blocks, and the
 //! g-sensitivity drives the attitude error through `Γ` ([`GCoupling`]): the prediction is the
-//! 33-state one, `[[Φ, Γ], [0, I]]` (docs/algorithms.md, "The estimator under field effects").
+//! 34-state one, `[[Φ, Γ], [0, I]]` (docs/algorithms.md, "The estimator under field effects").
 
 use super::kalman::{Kalman, Observation, UpdateOutcome};
 use super::model::{StateMat, StateVec, Transition, ATT, CHAIN, N, SENSOR, VEL};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// Number of field states.
-pub const A: usize = 12;
+pub const A: usize = 13;
 /// Index of the misalignment's body-`x` and body-`z` angles and of the depth scale in `a`.
 pub const MIS_X: usize = 0;
 pub const MIS_Z: usize = 1;
@@ -26,6 +28,8 @@ pub const SCALE: usize = 2;
 /// Index of `G_00` in `a`; `G_ij` (gyro `i`, specific-force axis `j`, rad/s per m/s²) is at
 /// `GYRO_G + 3i + j`.
 pub const GYRO_G: usize = 3;
+/// Index of the BHA's sag at 90° inclination (rad) in `a`.
+pub const SAG: usize = 12;
 
 pub type FieldVec = SVector<f64, A>;
 pub type FieldMat = SMatrix<f64, A, A>;
@@ -49,12 +53,11 @@ pub struct Coupling {
 /// The field states' estimate and their covariance blocks.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Augmented {
-    /// `â = [μ̂_x, μ̂_z, ŝ, Ĝ (row-major)]` (rad, rad, 1, rad/s per m/s²).
+    /// `â = [μ̂_x, μ̂_z, ŝ, Ĝ (row-major), ĝ]` (rad, rad, 1, rad/s per m/s², rad).
     pub estimate: FieldVec,
     pub p_xa: CrossMat,
     pub p_aa: FieldMat,
-    /// Random-walk density of each state (per √s): the sag's change with inclination on the
-    /// misalignment, zero for the scale and the g-sensitivity.
+    /// Random-walk density of each state (per √s); zero for the random constants.
     pub random_walk: FieldVec,
 }
 
@@ -266,7 +269,7 @@ impl GCoupling {
     }
 
     /// `Γ` (rad or m/s per unit of each field state) of the epoch summed so far, with the
-    /// epoch's `Φ`; the misalignment's and the scale's columns are zero.
+    /// epoch's `Φ`; the misalignment's, the scale's and the sag's columns are zero.
     pub fn gamma(&self, phi: &Transition) -> CrossMat {
         let mut half = SMatrix::<f64, COUPLED, 3>::zeros();
         half.copy_from(&phi.a.fixed_view::<COUPLED, 3>(VEL, ATT));
@@ -285,7 +288,7 @@ pub fn no_field_rows<const M: usize>() -> SMatrix<f64, M, A> {
     SMatrix::<f64, M, A>::zeros()
 }
 
-/// The joint covariance (33 × 33) of a filter and its field states, for tests.
+/// The joint covariance (34 × 34) of a filter and its field states, for tests.
 pub fn joint(kf: &Kalman, aug: &Augmented) -> SMatrix<f64, { N + A }, { N + A }> {
     let mut p = SMatrix::<f64, { N + A }, { N + A }>::zeros();
     p.fixed_view_mut::<N, N>(0, 0).copy_from(&kf.p);
@@ -378,6 +381,7 @@ mod tests {
         assert!(gamma.fixed_rows::<3>(0).iter().all(|v| *v == 0.0));
         assert!(gamma.fixed_rows::<{ N - 9 }>(9).iter().all(|v| *v == 0.0));
         assert!(gamma.fixed_columns::<GYRO_G>(0).iter().all(|v| *v == 0.0));
+        assert!(gamma.column(SAG).iter().all(|v| *v == 0.0));
         aug.random_walk = FieldVec::from_fn(|i, _| 1e-2 * (i % 3) as f64);
         kf.predict_blocks(&phi, &q);
         let p_xa0 = aug.p_xa;
