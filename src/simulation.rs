@@ -473,7 +473,10 @@ pub fn run_method_smoothed_on(
         let [mut mx, mut mz] = true_misalignment(&last_truth);
         if let Some([_, _, g]) = sag {
             // The body-fixed part: the offset less the sag's, `g (u_x, u_z)`.
-            let up = last_truth.angles.q_bn().inverse_transform_vector(&Vector3::z());
+            let up = last_truth
+                .angles
+                .q_bn()
+                .inverse_transform_vector(&Vector3::z());
             mx -= g * up.x;
             mz -= g * up.z;
         }

@@ -70,7 +70,10 @@ fn check_converges(field: FieldParams) {
     let rms_error = (sags.iter().map(|s| (s[0] - s[2]).powi(2)).sum::<f64>() / n).sqrt();
     let rms_truth = (sags.iter().map(|s| s[2].powi(2)).sum::<f64>() / n).sqrt();
     println!("RMS error {rms_error:.3e}, RMS truth {rms_truth:.3e}, prior {prior:.3e}");
-    assert!(rms_error < 0.85 * rms_truth, "{rms_error} vs truth {rms_truth}");
+    assert!(
+        rms_error < 0.85 * rms_truth,
+        "{rms_error} vs truth {rms_truth}"
+    );
     for s in &sags {
         assert!(s[1] < prior, "{s:?}");
         assert!((s[0] - s[2]).abs() < 3.0 * s[1], "{s:?}");

@@ -52,10 +52,7 @@ impl SagDirection {
 
     /// The hole's offset `(m_x, m_z)` from the tool axis in body axes.
     pub fn offset(&self, a: &FieldEstimate) -> Vector2<f64> {
-        Vector2::new(
-            a[MIS_X] + a[SAG] * self.up.x,
-            a[MIS_Z] + a[SAG] * self.up.z,
-        )
+        Vector2::new(a[MIS_X] + a[SAG] * self.up.x, a[MIS_Z] + a[SAG] * self.up.z)
     }
 }
 
@@ -402,11 +399,20 @@ mod tests {
             let mut a = FieldEstimate::zeros();
             a[SAG] = sag;
             let hole = hole_angles(&nav, &a, azi);
-            assert!((hole.inclination - inc).abs() < 1e-5, "T {toolface_deg}: {hole:?}");
-            assert!((hole.azimuth - azi).abs() * inc.sin() < 1e-5, "T {toolface_deg}: {hole:?}");
+            assert!(
+                (hole.inclination - inc).abs() < 1e-5,
+                "T {toolface_deg}: {hole:?}"
+            );
+            assert!(
+                (hole.azimuth - azi).abs() * inc.sin() < 1e-5,
+                "T {toolface_deg}: {hole:?}"
+            );
             let u = crate::nav::angles::hole_direction_enu(inc, azi);
             let h = nav.attitude.inverse_transform_vector(&u);
-            assert!((hole_in_body(&nav, &a) - h).norm() < 1e-5, "T {toolface_deg}");
+            assert!(
+                (hole_in_body(&nav, &a) - h).norm() < 1e-5,
+                "T {toolface_deg}"
+            );
             a[SAG] = -sag;
             let wrong = hole_angles(&nav, &a, azi);
             assert!((wrong.inclination - (inc - 2.0 * droop)).abs() < 1e-5);
