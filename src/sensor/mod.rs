@@ -25,6 +25,7 @@ pub mod process;
 pub mod recorded;
 pub mod temperature;
 pub mod vibration;
+mod ziggurat;
 
 pub use model::{SampleFlags, SensorModel};
 pub use params::{

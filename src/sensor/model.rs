@@ -87,6 +87,8 @@ struct Synthetic {
     accel_bias: Vector3<f64>,
     accel_scale_factor_error: Vector3<f64>,
     gyro_scale_factor_error: Vector3<f64>,
+    #[serde(skip, default = "Terms::stale")]
+    terms: Terms,
 }
 
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -207,6 +209,7 @@ impl SensorModel {
             accel_bias: accel_fixed_bias,
             accel_scale_factor_error: Vector3::zeros(),
             gyro_scale_factor_error: Vector3::zeros(),
+            terms: Terms::stale(),
         };
         Ok(SensorModel {
             params,
@@ -391,7 +394,115 @@ impl SensorModel {
     }
 }
 
+/// What the per-sample path needs that changes only with the temperature tick or with Δt: the
+/// temperature terms and the constants of the parameters. Each is computed by the operations,
+/// in the order, that computed it per sample, so the samples are the same to the bit. Not
+/// saved with the model (FMU state): stale (Δt NaN) until the first sample after a restore.
+#[derive(Debug, Clone)]
+struct Terms {
+    dt_s: f64,
+    /// FOG temperature bias (rad/s).
+    gyro_temperature_bias: Vector3<f64>,
+    /// `I + M_g + diag(s_g + s_T·ΔT)`.
+    gyro_matrix: Matrix3<f64>,
+    gyro_quantum_rad: f64,
+    /// Constant, turn-on and temperature accelerometer bias (m/s²).
+    accel_fixed_and_temperature_bias: Vector3<f64>,
+    /// `K_true(T)/K_cal`.
+    accel_sf_ratio: Vector3<f64>,
+    /// Channel `k`'s multiplexer lag over Δt.
+    mux_lag_over_dt: Vector3<f64>,
+    accel_range_m_s2: f64,
+    /// The calibrated chain (V per m/s²), the A/D step (V) and the largest word.
+    chain_v_per_m_s2: Vector3<f64>,
+    adc_lsb_v: f64,
+    adc_max_word: f64,
+}
+
+impl Terms {
+    fn stale() -> Terms {
+        Terms {
+            dt_s: f64::NAN,
+            gyro_temperature_bias: Vector3::zeros(),
+            gyro_matrix: Matrix3::identity(),
+            gyro_quantum_rad: 0.0,
+            accel_fixed_and_temperature_bias: Vector3::zeros(),
+            accel_sf_ratio: Vector3::zeros(),
+            mux_lag_over_dt: Vector3::zeros(),
+            accel_range_m_s2: 0.0,
+            chain_v_per_m_s2: Vector3::zeros(),
+            adc_lsb_v: 0.0,
+            adc_max_word: 0.0,
+        }
+    }
+}
+
 impl Synthetic {
+    /// The terms at Δt `dt` and the current temperatures; also sets the scale-factor truths.
+    fn compute_terms(&mut self, p: &SensorErrorParams, dt: f64) -> Terms {
+        // ΔT per sensor from the reference.
+        let (gyro_dt_c, accel_dt_c) = match &self.temperature {
+            Some(t) => {
+                let c = t.true_c();
+                let r = t.params().reference_c;
+                (
+                    Vector3::new(c[0] - r, c[1] - r, c[2] - r),
+                    Vector3::new(c[3] - r, c[4] - r, c[5] - r),
+                )
+            }
+            None => (Vector3::zeros(), Vector3::zeros()),
+        };
+        let mut gyro_temperature_bias = Vector3::zeros();
+        for k in 0..3 {
+            let g = &p.gyro[k];
+            gyro_temperature_bias[k] =
+                deg_h_to_rad_s(g.bias_temperature_coefficient_deg_per_h_per_c * gyro_dt_c[k]);
+            self.gyro_scale_factor_error[k] = 1e-6
+                * (g.scale_factor_error_ppm
+                    + g.scale_factor_temperature_coefficient_ppm_per_c * gyro_dt_c[k]);
+        }
+        let gyro_matrix = self.gyro_misalignment
+            + Matrix3::from_diagonal(&self.gyro_scale_factor_error)
+            + Matrix3::identity();
+        let mut t = Terms {
+            dt_s: dt,
+            gyro_temperature_bias,
+            gyro_matrix,
+            gyro_quantum_rad: arcsec_to_rad(p.gyro_angle_quantum_arcsec),
+            accel_fixed_and_temperature_bias: Vector3::zeros(),
+            accel_sf_ratio: Vector3::zeros(),
+            mux_lag_over_dt: Vector3::zeros(),
+            accel_range_m_s2: p.accel_range_g * STANDARD_GRAVITY_M_S2,
+            chain_v_per_m_s2: Vector3::zeros(),
+            adc_lsb_v: 0.0,
+            adc_max_word: 0.0,
+        };
+        for k in 0..3 {
+            let a = &p.accel[k];
+            t.accel_fixed_and_temperature_bias[k] = self.accel_fixed_bias[k]
+                + a.bias_temperature_coefficient_ug_per_c
+                    * 1e-6
+                    * STANDARD_GRAVITY_M_S2
+                    * accel_dt_c[k];
+            // K_true(T)/K_cal with K_cal = K/(1 + error): Table 1's sensitivity coefficient.
+            t.accel_sf_ratio[k] = (1.0 + 1e-6 * a.scale_factor_error_ppm)
+                * (1.0 + 1e-6 * a.scale_factor_temperature_coefficient_ppm_per_c * accel_dt_c[k]);
+            self.accel_scale_factor_error[k] = t.accel_sf_ratio[k] - 1.0;
+            if let Some(acq) = &p.acquisition {
+                let lag = (2 - k) as f64 * acq.mux_channel_offset_s;
+                t.mux_lag_over_dt[k] = lag / dt;
+                // Fig. 3: I = K_true·a/g → V = I·R·G → A/D word → the DSP divides by the
+                // calibrated chain, K_cal = K_true/(K_true/K_cal) (mA/g, Table 1).
+                t.chain_v_per_m_s2[k] = 1e-3 * a.scale_factor_ma_per_g / STANDARD_GRAVITY_M_S2
+                    * acq.sampling_resistor_ohm
+                    * acq.amplifier_gain;
+                t.adc_lsb_v = 2.0 * acq.adc_full_scale_v / (1u64 << acq.adc_bits) as f64;
+                t.adc_max_word = ((1u64 << (acq.adc_bits - 1)) - 1) as f64;
+            }
+        }
+        t
+    }
+
     #[inline]
     fn apply(&mut self, p: &SensorErrorParams, ideal: &ImuSample) -> (ImuSample, SampleFlags) {
         let dt = ideal.dt;
@@ -403,38 +514,26 @@ impl Synthetic {
         let sqrt_dt = dt * isd;
         let mut flags = SampleFlags::default();
 
-        // 1. Temperatures: ΔT per sensor from the reference.
-        let (gyro_dt_c, accel_dt_c) = match &mut self.temperature {
-            Some(t) => {
-                t.update(ideal.time);
-                let c = t.true_c();
-                let r = t.params().reference_c;
-                (
-                    Vector3::new(c[0] - r, c[1] - r, c[2] - r),
-                    Vector3::new(c[3] - r, c[4] - r, c[5] - r),
-                )
-            }
-            None => (Vector3::zeros(), Vector3::zeros()),
+        // 1. Temperatures; the terms that follow them change only when they are read.
+        let ticked = match &mut self.temperature {
+            Some(t) => t.update(ideal.time),
+            None => false,
         };
+        if ticked || self.terms.dt_s != dt {
+            self.terms = self.compute_terms(p, dt);
+        }
+        let t = &self.terms;
 
         // 2. FOG (IEEE 952 §6): scale factor and misalignment, then the biases and noise.
         let mut gyro_bias = self.gyro_fixed_bias;
         let mut gyro = ideal.gyro;
         for k in 0..3 {
-            let g = &p.gyro[k];
-            gyro_bias[k] +=
-                deg_h_to_rad_s(g.bias_temperature_coefficient_deg_per_h_per_c * gyro_dt_c[k])
-                    + self.gyro_gm[k].step(dt)
-                    + self.gyro_random_walk[k].step(sqrt_dt);
-            self.gyro_scale_factor_error[k] = 1e-6
-                * (g.scale_factor_error_ppm
-                    + g.scale_factor_temperature_coefficient_ppm_per_c * gyro_dt_c[k]);
+            gyro_bias[k] += t.gyro_temperature_bias[k]
+                + self.gyro_gm[k].step(dt)
+                + self.gyro_random_walk[k].step(sqrt_dt);
         }
         if self.has_gyro_matrix {
-            let m = self.gyro_misalignment
-                + Matrix3::from_diagonal(&self.gyro_scale_factor_error)
-                + Matrix3::identity();
-            gyro = m * gyro;
+            gyro = t.gyro_matrix * gyro;
         }
         for k in 0..3 {
             gyro[k] += gyro_bias[k] + self.gyro_white[k].sample(isd);
@@ -443,7 +542,7 @@ impl Synthetic {
         if p.gyro_angle_quantum_arcsec > 0.0 {
             // Integrating read-out: the quantum is taken off the accumulated angle, the rest
             // carried to the next sample.
-            let q = arcsec_to_rad(p.gyro_angle_quantum_arcsec);
+            let q = t.gyro_quantum_rad;
             for k in 0..3 {
                 let angle = self.gyro_residual_rad[k] + gyro[k] * dt;
                 let counts = (angle / q).round();
@@ -455,49 +554,34 @@ impl Synthetic {
         // 3. Accelerometer. Multiplexer skew: channel k is read (2 − k)·offset before the frame
         // time; the interval means are treated as samples of a piecewise-linear signal.
         let mut f = ideal.accel;
-        if let Some(acq) = &p.acquisition {
+        if p.acquisition.is_some() {
             let prev = self.prev_accel.unwrap_or(ideal.accel);
             for k in 0..3 {
-                let lag = (2 - k) as f64 * acq.mux_channel_offset_s;
-                f[k] -= lag / dt * (ideal.accel[k] - prev[k]);
+                f[k] -= t.mux_lag_over_dt[k] * (ideal.accel[k] - prev[k]);
             }
             self.prev_accel = Some(ideal.accel);
         }
         if self.has_accel_matrix {
             f += self.accel_misalignment * f;
         }
-        let range = p.accel_range_g * STANDARD_GRAVITY_M_S2;
+        let range = t.accel_range_m_s2;
         let mut accel = Vector3::zeros();
         for k in 0..3 {
-            let a = &p.accel[k];
-            let bias = self.accel_fixed_bias[k]
-                + a.bias_temperature_coefficient_ug_per_c
-                    * 1e-6
-                    * STANDARD_GRAVITY_M_S2
-                    * accel_dt_c[k]
+            let bias = t.accel_fixed_and_temperature_bias[k]
                 + self.accel_gm[k].step(dt)
                 + self.accel_random_walk[k].step(sqrt_dt);
             self.accel_bias[k] = bias;
-            // K_true(T)/K_cal with K_cal = K/(1 + error): Table 1's sensitivity coefficient.
-            let sf_ratio = (1.0 + 1e-6 * a.scale_factor_error_ppm)
-                * (1.0 + 1e-6 * a.scale_factor_temperature_coefficient_ppm_per_c * accel_dt_c[k]);
-            self.accel_scale_factor_error[k] = sf_ratio - 1.0;
             // The proof mass stops at the range: the sensor's input is clipped there.
             let mut input = f[k] + bias + self.accel_white[k].sample(isd);
             if input.abs() > range {
                 input = input.clamp(-range, range);
                 flags.accel_saturated[k] = true;
             }
-            let mut out = sf_ratio * input;
-            if let Some(acq) = &p.acquisition {
-                // Fig. 3: I = K_true·a/g → V = I·R·G → A/D word → the DSP divides by the
-                // calibrated chain, K_cal = K_true/(K_true/K_cal) (mA/g, Table 1).
-                let chain_v_per_m_s2 = 1e-3 * a.scale_factor_ma_per_g / STANDARD_GRAVITY_M_S2
-                    * acq.sampling_resistor_ohm
-                    * acq.amplifier_gain;
+            let mut out = t.accel_sf_ratio[k] * input;
+            if p.acquisition.is_some() {
+                let chain_v_per_m_s2 = t.chain_v_per_m_s2[k];
+                let (lsb, max_word) = (t.adc_lsb_v, t.adc_max_word);
                 let volts = out * chain_v_per_m_s2;
-                let lsb = 2.0 * acq.adc_full_scale_v / (1u64 << acq.adc_bits) as f64;
-                let max_word = ((1u64 << (acq.adc_bits - 1)) - 1) as f64;
                 let mut word = (volts / lsb).round();
                 if word > max_word || word < -max_word - 1.0 {
                     word = word.clamp(-max_word - 1.0, max_word);

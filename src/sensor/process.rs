@@ -4,9 +4,12 @@
 //! on or off, or adding a sensor, never changes the numbers any other process sees. ChaCha gives
 //! the same stream on every platform and crate version, hence bit-identical runs for one seed.
 
-use rand::{RngExt, SeedableRng};
+use rand::rand_core::Infallible;
+use rand::{Rng, RngExt, SeedableRng, TryRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
+
+use super::ziggurat::fast_normal;
 
 /// Draws generated per refill of a [`NormalStream`]: filling a block in a tight loop is about
 /// twice as fast as drawing one number at a time through several interleaved generators.
@@ -57,10 +60,101 @@ impl NormalStream {
 
     #[inline(never)]
     fn refill(&mut self) {
+        // A ziggurat draw takes one 64-bit word, rarely more (rejections), never less: a block
+        // takes at least NORMAL_BLOCK words, so they are copied out in one call and the few
+        // extra words come from the generator where the copy ended. The words, their order and
+        // the generator's position after the block are those of drawing one by one.
+        let mut bytes = [0u8; 8 * NORMAL_BLOCK];
+        self.rng.fill_bytes(&mut bytes);
+        let mut words = Words {
+            words: std::array::from_fn(|i| {
+                let mut w = [0u8; 8];
+                w.copy_from_slice(&bytes[8 * i..8 * i + 8]);
+                u64::from_le_bytes(w)
+            }),
+            next: 0,
+            rng: &mut self.rng,
+        };
         for v in self.block.iter_mut() {
-            *v = self.rng.sample(StandardNormal);
+            let w = words.next_u64();
+            *v = match fast_normal(w) {
+                Some(x) => x,
+                None => Replay {
+                    first: Some(w),
+                    rest: &mut words,
+                }
+                .sample(StandardNormal),
+            };
         }
         self.next = 0;
+    }
+}
+
+/// A word the ziggurat's fast path turned down, given again, then the words after it: what
+/// `rand_distr` reads when it draws from that word on (see [`super::ziggurat`]).
+struct Replay<'a, 'b> {
+    first: Option<u64>,
+    rest: &'a mut Words<'b>,
+}
+
+impl TryRng for Replay<'_, '_> {
+    type Error = Infallible;
+
+    fn try_next_u64(&mut self) -> Result<u64, Infallible> {
+        match self.first.take() {
+            Some(w) => Ok(w),
+            None => self.rest.try_next_u64(),
+        }
+    }
+
+    fn try_next_u32(&mut self) -> Result<u32, Infallible> {
+        self.try_next_u64().map(|w| w as u32)
+    }
+
+    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Infallible> {
+        for chunk in dst.chunks_mut(8) {
+            let w = self.try_next_u64()?.to_le_bytes();
+            chunk.copy_from_slice(&w[..chunk.len()]);
+        }
+        Ok(())
+    }
+}
+
+/// The 64-bit words of one block, read ahead, then the generator itself (see
+/// `NormalStream::refill`). A ChaCha 64-bit word is two consecutive 32-bit words, low first,
+/// which is also how `fill_bytes` lays them out, so the words are the generator's `next_u64`s.
+struct Words<'a> {
+    words: [u64; NORMAL_BLOCK],
+    next: usize,
+    rng: &'a mut ChaCha8Rng,
+}
+
+impl TryRng for Words<'_> {
+    type Error = Infallible;
+
+    #[inline(always)]
+    fn try_next_u64(&mut self) -> Result<u64, Infallible> {
+        Ok(match self.words.get(self.next) {
+            Some(&w) => {
+                self.next += 1;
+                w
+            }
+            None => self.rng.next_u64(),
+        })
+    }
+
+    // The normal distribution reads whole 64-bit words only; these two keep the trait whole
+    // (a half word would not follow the generator's order, hence the full word; also below).
+    fn try_next_u32(&mut self) -> Result<u32, Infallible> {
+        self.try_next_u64().map(|w| w as u32)
+    }
+
+    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Infallible> {
+        for chunk in dst.chunks_mut(8) {
+            let w = self.try_next_u64()?.to_le_bytes();
+            chunk.copy_from_slice(&w[..chunk.len()]);
+        }
+        Ok(())
     }
 }
 
@@ -201,5 +295,31 @@ impl RandomWalk {
             self.state += self.density_per_sqrt_s * sqrt_dt_s * self.noise.draw();
         }
         self.state
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The block refill gives the draws of `rng.sample(StandardNormal)` one by one, bit for bit,
+    /// and leaves the generator where they leave it. 100 000 draws per stream take the
+    /// ziggurat's wedge and tail branches (their extra words) about 1 200 times.
+    #[test]
+    fn blocks_are_the_one_by_one_draws() {
+        for (seed, stream) in [(1, 0x10), (7, 0x21), (12345, 0x90)] {
+            let mut blocks = NormalStream::new(seed, stream);
+            let mut one = ChaCha8Rng::seed_from_u64(seed);
+            one.set_stream(stream);
+            for i in 0..100_000 {
+                let want: f64 = one.sample(StandardNormal);
+                assert_eq!(blocks.draw().to_bits(), want.to_bits(), "draw {i}");
+                if blocks.next == NORMAL_BLOCK {
+                    assert_eq!(blocks.rng.get_word_pos(), one.get_word_pos(), "draw {i}");
+                }
+            }
+            // More words than draws: the rejections' extra words were taken and checked.
+            assert!(one.get_word_pos() > 2 * 100_000 + 2 * 600);
+        }
     }
 }

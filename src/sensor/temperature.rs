@@ -73,17 +73,19 @@ impl TemperatureField {
     }
 
     /// Moves to `time_s`; takes new readings when a new tick of [`TEMPERATURE_READ_RATE_HZ`]
-    /// has begun (the first call always reads).
-    pub fn update(&mut self, time_s: f64) {
+    /// has begun (the first call always reads). True when it did (the temperatures may have
+    /// changed).
+    pub fn update(&mut self, time_s: f64) -> bool {
         let tick = (time_s * TEMPERATURE_READ_RATE_HZ).floor() as i64;
         if tick == self.last_tick {
-            return;
+            return false;
         }
         self.last_tick = tick;
         for i in 0..6 {
             self.true_c[i] = Self::profile_c(&self.params, i, time_s);
         }
         self.readings_c = self.read();
+        true
     }
 
     fn read(&mut self) -> [f64; 6] {
