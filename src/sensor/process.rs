@@ -64,17 +64,12 @@ impl NormalStream {
         // takes at least NORMAL_BLOCK words, so they are copied out in one call and the few
         // extra words come from the generator where the copy ended. The words, their order and
         // the generator's position after the block are those of drawing one by one.
-        let mut bytes = [0u8; 8 * NORMAL_BLOCK];
-        self.rng.fill_bytes(&mut bytes);
         let mut words = Words {
-            words: std::array::from_fn(|i| {
-                let mut w = [0u8; 8];
-                w.copy_from_slice(&bytes[8 * i..8 * i + 8]);
-                u64::from_le_bytes(w)
-            }),
+            words: [[0u8; 8]; NORMAL_BLOCK],
             next: 0,
             rng: &mut self.rng,
         };
+        words.rng.fill_bytes(words.words.as_flattened_mut());
         for v in self.block.iter_mut() {
             let w = words.next_u64();
             *v = match fast_normal(w) {
@@ -124,7 +119,7 @@ impl TryRng for Replay<'_, '_> {
 /// `NormalStream::refill`). A ChaCha 64-bit word is two consecutive 32-bit words, low first,
 /// which is also how `fill_bytes` lays them out, so the words are the generator's `next_u64`s.
 struct Words<'a> {
-    words: [u64; NORMAL_BLOCK],
+    words: [[u8; 8]; NORMAL_BLOCK],
     next: usize,
     rng: &'a mut ChaCha8Rng,
 }
@@ -137,7 +132,7 @@ impl TryRng for Words<'_> {
         Ok(match self.words.get(self.next) {
             Some(&w) => {
                 self.next += 1;
-                w
+                u64::from_le_bytes(w)
             }
             None => self.rng.next_u64(),
         })
