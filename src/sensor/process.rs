@@ -299,7 +299,7 @@ mod tests {
 
     /// The block refill gives the draws of `rng.sample(StandardNormal)` one by one, bit for bit,
     /// and leaves the generator where they leave it. 100 000 draws per stream take the
-    /// ziggurat's wedge and tail branches (their extra words) about 1 200 times.
+    /// ziggurat's wedge and tail branches (their extra words) about 1 500 times.
     #[test]
     fn blocks_are_the_one_by_one_draws() {
         for (seed, stream) in [(1, 0x10), (7, 0x21), (12345, 0x90)] {

@@ -1,7 +1,7 @@
 //! The fast path of the standard-normal ziggurat of `rand_distr` 0.6 (ZIGNOR, Doornik 2005),
 //! for [`super::process::NormalStream`]: the same word gives the same number, bit for bit.
 //!
-//! About 98.8 % of draws end in the first box test, `|u·x_i| < x_(i+1)`; done here, inline, it
+//! About 98.5 % of draws end in the first box test, `|u·x_i| < x_(i+1)`; done here, inline, it
 //! costs a few instructions instead of a call. Any other draw is handed back (`None`) and the
 //! caller replays the same word through `rand_distr` itself, which repeats that test, fails it
 //! the same way and goes on to the wedge and tail, so every draw is `rand_distr`'s.
