@@ -78,7 +78,9 @@ impl EpochCursor {
             }
         }
         if path == Path::Cruise {
-            self.memo.fast.prepare_cruise(tr);
+            if let Some(steps) = self.memo.fast.cruise_steps(tr) {
+                return self.cruise_step(tr, &steps, t1);
+            }
         }
 
         // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
@@ -95,29 +97,12 @@ impl EpochCursor {
             .as_ref()
             .map(|v| v.interval_sums(&mut self.memo.tones, k0, dt, &GAUSS_NODES));
         let mut end = tr.kinematics_memo::<FIELD>(t1, &mut self.memo, tones.as_ref().map(|s| &s.1));
-        // (Borrowed, not copied: the offsets are 27 numbers.)
-        let cruise = match path {
-            Path::Cruise => self.memo.fast.cruise_nodes().map(|nodes| {
-                let mid = l0 + rate0 * GAUSS_NODES[1] * dt;
-                let earth = nodes.earth(tr, &end, sin_cos_near(sin_l0, cos_l0, l0, mid));
-                (nodes, earth)
-            }),
-            _ => None,
-        };
         let tortuous = FIELD && tr.tortuosity.is_some();
         let mut gyro = Vector3::zeros();
         let mut accel = Vector3::zeros();
         let mut vibration_mean_square = Vector3::zeros();
         let (mut dl, mut dn, mut dtvd) = (0.0, 0.0, 0.0);
         for (j, (x, w)) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS).enumerate() {
-            if let Some((nodes, earth)) = &cruise {
-                let ((a, b), g, f) = nodes.node(j, tr, &end, earth);
-                dl += w * a;
-                dn += w * b;
-                gyro += w * g;
-                accel += w * f;
-                continue;
-            }
             let node_tones = tones.as_ref().map(|s| &s.0[j]);
             let mut k =
                 tr.kinematics_near::<FIELD>(t0 + x * dt, &end, &mut self.memo.stands, node_tones);
@@ -192,7 +177,7 @@ impl EpochCursor {
     /// Whether a pipe connection happens in the interval ending at `t1` (then the next stop is
     /// the one after).
     #[inline]
-    fn connection<const FIELD: bool>(&mut self, tr: &Trajectory, t1: f64) -> bool {
+    pub(super) fn connection<const FIELD: bool>(&mut self, tr: &Trajectory, t1: f64) -> bool {
         let (stop_start, _) = if FIELD {
             tr.stop_window(self.next_stop)
         } else {

@@ -17,13 +17,9 @@
 //!   rounding (an ulp of the MD is 3e-14 m), so the samples agree to a few ulps (tested against
 //!   the general path over whole wells).
 
-use super::kinematics::{hole_motion, sensors_at, Kinematics, TvdStep};
+use super::cruise::{CruisePoint, CruiseSteps};
 use super::profile::Piece;
-use super::{Epoch, Trajectory, GAUSS_NODES};
-use crate::nav::angles::AngleTrig;
-use crate::nav::earth;
-use crate::nav::trig::{NearStep, NEAR_LIMIT_RAD};
-use nalgebra::Vector3;
+use super::{Epoch, Trajectory};
 
 /// Which path an interval takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,8 +54,10 @@ impl FastPaths {
 pub(super) struct FastMemo {
     /// The sample index an interval at rest ended at, and its epoch.
     rest: Option<(usize, Epoch)>,
-    /// The cruise's node offsets, once taken (`Some(None)`: too large for the series).
-    cruise: Option<Option<CruiseNodes>>,
+    /// The cruise's fixed turns, once taken (`Some(None)`: too large for the series).
+    cruise: Option<Option<CruiseSteps>>,
+    /// The last cruise sample ([`super::cruise`]).
+    pub(super) cruise_point: Option<CruisePoint>,
     /// The profile's piece at the last sample index asked for (an interval's end is the next
     /// one's start, `k dt` both).
     piece: Option<(usize, (Piece, f64))>,
@@ -84,130 +82,15 @@ impl FastMemo {
         self.rest = Some((k, epoch));
     }
 
-    /// Takes the cruise's node offsets for `tr` if not yet taken.
-    pub(super) fn prepare_cruise(&mut self, tr: &Trajectory) {
-        if self.cruise.is_none() {
-            self.cruise = Some(CruiseNodes::new(tr));
-        }
-    }
-
-    /// The cruise's node offsets ([`Self::prepare_cruise`]), if the series cover them.
-    pub(super) fn cruise_nodes(&self) -> Option<&CruiseNodes> {
-        self.cruise.as_ref().and_then(Option::as_ref)
-    }
-}
-
-/// The Earth quantities of a cruise interval ([`CruiseNodes::earth`]).
-pub(super) struct CruiseEarth {
-    local: earth::Local,
-    /// Normal gravity at each node's height.
-    gravity: [f64; 3],
-}
-
-/// One quadrature node's offsets from its interval's end in a cruise.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct CruiseNode {
-    inclination: NearStep,
-    azimuth: NearStep,
-    toolface: NearStep,
-    tvd: TvdStep,
-}
-
-/// The three nodes' offsets ([`GAUSS_NODES`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct CruiseNodes {
-    nodes: [CruiseNode; 3],
-}
-
-impl CruiseNodes {
-    /// `None` if an offset is too large for the series (a very fast turn or a slow sample
-    /// rate): the general path then takes the cruise too.
-    fn new(tr: &Trajectory) -> Option<Self> {
-        let v = tr.profile.speed;
-        let node = |x: f64| {
-            let back = (x - 1.0) * tr.dt;
-            let md_step = v * back;
-            let angles = [tr.build * md_step, tr.turn * md_step, tr.tool_rate * back];
-            if angles.iter().any(|d| d.abs() >= NEAR_LIMIT_RAD) {
-                return None;
-            }
-            Some(CruiseNode {
-                inclination: NearStep::new(angles[0]),
-                azimuth: NearStep::new(angles[1]),
-                toolface: NearStep::new(angles[2]),
-                tvd: TvdStep::new(tr.build, md_step)?,
-            })
-        };
-        Some(CruiseNodes {
-            nodes: [
-                node(GAUSS_NODES[0])?,
-                node(GAUSS_NODES[1])?,
-                node(GAUSS_NODES[2])?,
-            ],
-        })
-    }
-
-    /// The Earth quantities of the cruise interval ending at `end`, shared by its three nodes:
-    /// the middle node's (latitude `(sin_l, cos_l)` there), with each node's gravity moved to
-    /// its height by the vertical gradient. At the outer nodes the height differs by
-    /// `±0.39 v dt cos I` (1e-4 m in the standard well, 2e-3 m at 6 m/min and 20 Hz) and the
-    /// latitude by as little; the gravity's change with height is taken to first order (its
-    /// second-order term is below 1e-18 m/s²), the latitude's effect on the radii and the
-    /// Earth's rate is left out: linear over the interval with symmetric weights, it moves the
-    /// means only by its product with the attitude's turn over the interval (tested against the
-    /// general path).
-    #[inline]
-    pub(super) fn earth(
-        &self,
-        tr: &Trajectory,
-        end: &Kinematics,
-        (sin_l, cos_l): (f64, f64),
-    ) -> CruiseEarth {
-        let (si, ci) = (end.trig.si, end.trig.ci);
-        let tvd = self.nodes.map(|n| end.tvd + n.tvd.apply(si, ci));
-        let height = tr.start.height - tvd[1];
-        let local = earth::Local::with_trig(sin_l, cos_l, height);
-        let gradient = local.gravity_height_gradient(height);
-        CruiseEarth {
-            local,
-            gravity: tvd.map(|d| local.g + gradient * (tvd[1] - d)),
-        }
-    }
-
-    /// Node `j` of the cruise interval ending at `end`, with the interval's Earth quantities
-    /// ([`Self::earth`]): `(L̇, λ̇)`, `ω_ib^b` and `f^b` there.
-    #[inline]
-    pub(super) fn node(
-        &self,
-        j: usize,
-        tr: &Trajectory,
-        end: &Kinematics,
-        earth: &CruiseEarth,
-    ) -> ((f64, f64), Vector3<f64>, Vector3<f64>) {
-        let n = &self.nodes[j];
-        let loc = &earth::Local {
-            g: earth.gravity[j],
-            ..earth.local
-        };
-        let e = &end.trig;
-        let trig = AngleTrig::from_sin_cos(
-            n.inclination.apply(e.si, e.ci),
-            n.azimuth.apply(e.sa, e.ca),
-            n.toolface.apply(e.st, e.ct),
-        );
-        let (velocity, accel) = hole_motion(&trig, tr.build, tr.turn, &end.depth);
-        let rate = loc.position_rate(&velocity);
-        let speed = end.depth.speed;
-        // (The general path's `· 1`, the sag's rate factor, changes no bit.)
-        let rates = [tr.build * speed, tr.turn * speed, end.toolface_rate];
-        let (gyro, f) = sensors_at(&trig, &velocity, &accel, rates, loc);
-        ((rate.x, rate.y), gyro, f)
+    /// The cruise's fixed turns for `tr` ([`CruiseSteps::new`], taken once), if the series
+    /// cover them.
+    pub(super) fn cruise_steps(&mut self, tr: &Trajectory) -> Option<CruiseSteps> {
+        *self.cruise.get_or_insert_with(|| CruiseSteps::new(tr))
     }
 }
 
 impl Trajectory {
     /// The path of the interval `[t0, t1]` of a field-free trajectory.
-    #[cfg(test)]
     pub(super) fn interval_path(&self, t0: f64, t1: f64) -> Path {
         self.interval_path_memo(t0, t1, &mut FastMemo::default(), 0)
     }

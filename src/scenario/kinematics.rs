@@ -43,6 +43,7 @@ struct Frames {
 }
 
 /// Continuous-time kinematics at one instant (all but latitude and longitude).
+#[derive(Debug, Clone, Copy)]
 pub(super) struct Kinematics {
     pub(super) depth: DepthState,
     pub(super) angles: SurveyAngles,

@@ -23,6 +23,7 @@
 //! (its height is then integrated with latitude and longitude), and rotary drilling adds the
 //! string's turn to the toolface. With every magnitude 0 the well is the ideal one bit for bit.
 
+mod cruise;
 mod cursor;
 pub mod depth;
 mod fast;

@@ -327,13 +327,22 @@ fn the_rest_path_is_the_general_one_bit_for_bit() {
     }
 }
 
+/// Simpson's overstatement of an interval's mean for a component turning at `ω`:
+/// `(ω dt)⁴ / 2880` relative ([`super::cruise`]).
+fn simpson_excess(omega: f64, dt: f64) -> f64 {
+    (omega * dt).powi(4) / 2880.0
+}
+
 #[test]
-fn the_cruise_path_agrees_with_the_general_one_to_rounding() {
+fn the_cruise_path_agrees_with_the_general_one_within_simpsons_error() {
     for (w, tr) in fast_path_wells().into_iter().enumerate() {
         let (mut fast, mut general) = (tr.cursor(), tr.cursor());
         let (mut cruises, mut boundaries) = (0, 0);
-        let mut worst = [0.0f64; 5];
+        let mut worst = [0.0f64; 7];
         let mut was_cruise = false;
+        // The fastest turn of C_n^b's entries: the sum of the three angles' rates.
+        let v = tr.profile.speed;
+        let omega = (tr.build * v).abs() + (tr.turn * v).abs() + tr.tool_rate.abs();
         for k in 0..tr.len() {
             let (t0, t1) = (k as f64 * tr.dt, (k + 1) as f64 * tr.dt);
             let cruise = tr.interval_path(t0, t1) == Path::Cruise;
@@ -345,41 +354,65 @@ fn the_cruise_path_agrees_with_the_general_one_to_rounding() {
             // Relative to each quantity's scale: the body rate's (the Earth's rate, the angle
             // rates), the specific force's (gravity), the position's (rad, m).
             let rate_scale = 7.3e-5 + b.imu.gyro.norm();
+            // Simpson's leading error on the specific force: its components across the tool
+            // (body x and z; the tool axis is y) turn with the toolface at `ω_T`.
+            let across = Vector3::new(b.imu.accel.x, 0.0, b.imu.accel.z);
+            let predicted = b.imu.accel + simpson_excess(tr.tool_rate, tr.dt) * across;
+            let (ha, hb) = (a.truth.angles, b.truth.angles);
             let errors = [
                 (a.imu.gyro - b.imu.gyro).norm() / rate_scale,
                 (a.imu.accel - b.imu.accel).norm() / 9.8,
+                (a.imu.accel - predicted).norm() / 9.8,
                 (a.truth.position.latitude - b.truth.position.latitude).abs()
                     + (a.truth.position.longitude - b.truth.position.longitude).abs(),
                 (a.truth.position.height - b.truth.position.height).abs(),
                 (a.truth.velocity - b.truth.velocity).norm(),
+                (ha.inclination - hb.inclination).abs()
+                    + (ha.azimuth - hb.azimuth).abs()
+                    + angle_difference(ha.toolface, hb.toolface).abs(),
             ];
             for (w, e) in worst.iter_mut().zip(errors) {
                 *w = w.max(e);
             }
-            assert_eq!(a.truth.angles, b.truth.angles, "well {w}, sample {k}");
             assert_eq!(a.truth.connection, b.truth.connection);
+            assert_eq!(a.truth.moving, b.truth.moving);
         }
         assert!(cruises > tr.len() / 2, "well {w}: {cruises} cruise samples");
         assert!(boundaries >= 4, "well {w}: {boundaries} boundaries");
-        println!("well {w}: {worst:?}");
-        // A few ulps: the nodes' attitude differs by the rounding of the general path's angle
-        // differences, an ulp of the angle (1e-16 rad), or of the rotating toolface, which
-        // reaches `ω_T t` (785 rad in well 1, an ulp of 1.1e-13 rad); the position by the sum
-        // of such roundings over the run.
+        let bound = simpson_excess(omega, tr.dt);
+        println!("well {w}: {worst:?}, Simpson's bound {bound:e}");
+        // Rounding, as between any two evaluations of the same samples: the general path's
+        // angle differences against the fixed turns, an ulp of the angle (1e-16 rad) or of the
+        // rotating toolface, which reaches `ω_T t` (785 rad in well 1, an ulp of 1.1e-13 rad).
         let toolface_ulp = f64::EPSILON * (tr.tool_rate * tr.len() as f64 * tr.dt).abs();
-        let tolerance = 10.0 * (2e-16 + toolface_ulp);
-        assert!(worst[0] < tolerance, "well {w}: body rate {}", worst[0]);
+        let rounding = 10.0 * (2e-16 + toolface_ulp);
+        // Simpson's excess on top: each entry of C_n^b is a sum of sinusoids of frequencies up
+        // to `ω` whose amplitudes sum to at most 2, so a component of `C_n^b x` moves by at most
+        // `2 |x|₁ (ω dt)⁴/2880` (`|x|₁ ≤ √3 |x|`), the norm of three such by `√3` times that.
         assert!(
-            worst[1] < tolerance,
+            worst[0] < rounding + 6.0 * bound,
+            "well {w}: body rate {}",
+            worst[0]
+        );
+        assert!(
+            worst[1] < rounding + 6.0 * bound,
             "well {w}: specific force {}",
             worst[1]
         );
         assert!(
-            worst[2] < 1e-17,
+            worst[3] < 1e-17,
             "well {w}: latitude and longitude {} rad",
-            worst[2]
+            worst[3]
         );
-        assert!(worst[3] < 1e-11, "well {w}: height {} m", worst[3]);
-        assert!(worst[4] < 1e-16, "well {w}: velocity {} m/s", worst[4]);
+        assert!(worst[4] < 1e-11, "well {w}: height {} m", worst[4]);
+        // The end's direction is advanced by up to `ANCHOR_SAMPLES` fixed turns from the last
+        // full evaluation, each rounding by an ulp or two.
+        let direction = super::cruise::ANCHOR_SAMPLES as f64 * 4.0 * f64::EPSILON;
+        assert!(
+            worst[5] < direction * tr.profile.speed,
+            "well {w}: velocity {} m/s",
+            worst[5]
+        );
+        assert!(worst[6] < rounding, "well {w}: angles {} rad", worst[6]);
     }
 }

@@ -1,0 +1,312 @@
+//! The epoch cursor's cruise path: Simpson's rule on reused points.
+//!
+//! Inside one cruise (a field-free, still well at constant speed) the depth is linear in time and
+//! so are the three angles (no indexing turn happens there). An interval's sensor means are taken
+//! by Simpson's rule on its start, middle and end: the start is the interval before's end (its
+//! sensors kept), so each sample evaluates the sensors twice instead of the general path's three
+//! Gauss–Legendre nodes plus the end's kinematics. The end's sines, cosines and vertical depth are
+//! the end before's advanced by a fixed turn ([`NearStep`], [`TvdStep`]), the middle's the end's
+//! turned back by half of it; every [`ANCHOR_SAMPLES`] samples (and at a cruise's first sample)
+//! the end is evaluated in full instead, so the rounding of the fixed turns does not accumulate.
+//! A sample's end is thus a pure function of its index (the last anchor, then fixed turns), and
+//! its sensors of that end and the cursor's latitude there: a restored cursor (its memo empty)
+//! evaluates its start from the last anchor and continues bit for bit.
+//!
+//! Simpson's rule is of fourth order where the Gauss rule is of sixth: for a component turning at
+//! `ω` it overstates the interval's mean by `(ω dt)⁴ / 2880` relative (the mean of `cos ωt` over
+//! `dt` is `sinc(ω dt/2)` times its middle value; Simpson gives `(2 + cos(ω dt/2))/3` times it).
+//! In a well whose string rotates at 30°/s sampled at 100 Hz that is 2.6e-13 of the transverse
+//! specific force; the standard well turns at 5e-4 rad/s, 1e-24.
+
+use super::cursor::EpochCursor;
+use super::fast::Path;
+use super::kinematics::{hole_motion, sensors_at, Kinematics, ToolFrame, TvdStep};
+use super::profile::DepthState;
+use super::{Epoch, Trajectory};
+use crate::nav::angles::{AngleTrig, SurveyAngles};
+use crate::nav::earth;
+use crate::nav::trig::{sin_cos_near, NearStep, NEAR_LIMIT_RAD};
+use crate::sensor::ImuSample;
+use nalgebra::Vector3;
+
+/// A cruise sample's end is evaluated in full every this many samples (sample indices that are
+/// multiples of it); between, it is advanced by fixed turns, whose rounding grows by an ulp or
+/// so a step.
+pub(super) const ANCHOR_SAMPLES: usize = 16;
+
+/// A fixed turn of the three angles and the vertical depth over a fixed MD step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Turn {
+    inclination: NearStep,
+    azimuth: NearStep,
+    toolface: NearStep,
+    tvd: TvdStep,
+}
+
+impl Turn {
+    /// The turn over `back` seconds of the cruise (negative: backward); `None` if too large for
+    /// the series.
+    fn new(tr: &Trajectory, back: f64) -> Option<Self> {
+        let md_step = tr.profile.speed * back;
+        let angles = [tr.build * md_step, tr.turn * md_step, tr.tool_rate * back];
+        if angles.iter().any(|d| d.abs() >= NEAR_LIMIT_RAD) {
+            return None;
+        }
+        Some(Turn {
+            inclination: NearStep::new(angles[0]),
+            azimuth: NearStep::new(angles[1]),
+            toolface: NearStep::new(angles[2]),
+            tvd: TvdStep::new(tr.build, md_step)?,
+        })
+    }
+
+    /// The sines and cosines of `from`'s angles turned, and its vertical depth moved.
+    #[inline]
+    fn apply(&self, from: &Kinematics) -> (AngleTrig, f64) {
+        let e = &from.trig;
+        (
+            AngleTrig::from_sin_cos(
+                self.inclination.apply(e.si, e.ci),
+                self.azimuth.apply(e.sa, e.ca),
+                self.toolface.apply(e.st, e.ct),
+            ),
+            from.tvd + self.tvd.apply(e.si, e.ci),
+        )
+    }
+}
+
+/// The cruise's fixed turns, taken once per run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct CruiseSteps {
+    /// One sample forward.
+    forward: Turn,
+    /// Half a sample back (the end to the middle).
+    half_back: Turn,
+    /// `v dt` and `ω_T dt`.
+    md_step: f64,
+    toolface_step: f64,
+}
+
+impl CruiseSteps {
+    /// `None` if a turn is too large for the series (a very fast turn or a slow sample rate):
+    /// the general path then takes the cruise too.
+    pub(super) fn new(tr: &Trajectory) -> Option<Self> {
+        Some(CruiseSteps {
+            forward: Turn::new(tr, tr.dt)?,
+            half_back: Turn::new(tr, -0.5 * tr.dt)?,
+            md_step: tr.profile.speed * tr.dt,
+            toolface_step: tr.tool_rate * tr.dt,
+        })
+    }
+}
+
+/// The last cruise sample: its index, end kinematics and sensors, and the anchor it was advanced
+/// from (index, MD, toolface).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct CruisePoint {
+    k: usize,
+    end: Kinematics,
+    gyro: Vector3<f64>,
+    accel: Vector3<f64>,
+    anchor: (usize, f64, f64),
+}
+
+/// `ω_ib^b` and `f^b` at a cruise point with the Earth quantities `loc` there.
+#[inline]
+fn sensors(tr: &Trajectory, k: &Kinematics, loc: &earth::Local) -> (Vector3<f64>, Vector3<f64>) {
+    let speed = k.depth.speed;
+    let rates = [tr.build * speed, tr.turn * speed, k.toolface_rate];
+    sensors_at(&k.trig, &k.velocity, &k.accel, rates, loc)
+}
+
+impl Trajectory {
+    /// The kinematics at a point of the cruise with the sines and cosines `trig` (its angles'
+    /// sines and cosines) and vertical depth `tvd`; the MD and toolface as given.
+    #[inline]
+    fn cruise_kinematics(
+        &self,
+        md: f64,
+        toolface: f64,
+        toolface_rate: f64,
+        trig: AngleTrig,
+        tvd: f64,
+    ) -> Kinematics {
+        let depth = DepthState {
+            md,
+            speed: self.profile.speed,
+            accel: 0.0,
+            jerk: 0.0,
+        };
+        let angles = SurveyAngles::new(
+            self.inc0 + self.build * md,
+            self.azi0 + self.turn * md,
+            toolface,
+        );
+        let (velocity, accel) = hole_motion(&trig, self.build, self.turn, &depth);
+        Kinematics {
+            depth,
+            angles,
+            trig,
+            tool: ToolFrame {
+                inclination: angles.inclination,
+                si: trig.si,
+                ci: trig.ci,
+                inclination_rate_factor: 1.0,
+            },
+            toolface_rate,
+            velocity,
+            accel,
+            tvd,
+            height: self.start.height - tvd,
+            vibration_accel: Vector3::zeros(),
+            build: self.build,
+            turn: self.turn,
+        }
+    }
+}
+
+impl EpochCursor {
+    /// The end of sample `k` of a cruise: in full at an anchor (a multiple of [`ANCHOR_SAMPLES`]
+    /// or the cruise's first sample), else `before` (sample `k − 1`'s) advanced by the fixed
+    /// turn. Returns it with its anchor.
+    fn cruise_end(
+        &mut self,
+        tr: &Trajectory,
+        steps: &CruiseSteps,
+        k: usize,
+        before: Option<&CruisePoint>,
+    ) -> (Kinematics, (usize, f64, f64)) {
+        match before {
+            Some(b) if k % ANCHOR_SAMPLES != 0 => {
+                let (a, md_a, tool_a) = b.anchor;
+                let i = (k - a) as f64;
+                let (trig, tvd) = steps.forward.apply(&b.end);
+                let end = tr.cruise_kinematics(
+                    md_a + i * steps.md_step,
+                    tool_a + i * steps.toolface_step,
+                    b.end.toolface_rate,
+                    trig,
+                    tvd,
+                );
+                (end, b.anchor)
+            }
+            _ => {
+                let end = tr.kinematics_memo::<false>(k as f64 * tr.dt, &mut self.memo, None);
+                let anchor = (k, end.depth.md, end.angles.toolface);
+                (end, anchor)
+            }
+        }
+    }
+
+    /// The cruise point at sample `k0` (the start of the interval now taken) when the memo does
+    /// not hold it (the cruise's first interval, or a restored cursor): from the last anchor at
+    /// or before it, as the uninterrupted iteration reached it.
+    fn cruise_start(&mut self, tr: &Trajectory, steps: &CruiseSteps, k0: usize) -> CruisePoint {
+        let mut j = k0;
+        while j % ANCHOR_SAMPLES != 0
+            && j > 0
+            && tr.interval_path((j - 1) as f64 * tr.dt, j as f64 * tr.dt) == Path::Cruise
+        {
+            j -= 1;
+        }
+        let (mut end, mut anchor) = self.cruise_end(tr, steps, j, None);
+        for k in j + 1..=k0 {
+            let before = CruisePoint {
+                k: k - 1,
+                end,
+                gyro: Vector3::zeros(),
+                accel: Vector3::zeros(),
+                anchor,
+            };
+            (end, anchor) = self.cruise_end(tr, steps, k, Some(&before));
+        }
+        let (sin_l, cos_l) = self.memo.latitude.sin_cos(self.latitude);
+        let loc = earth::Local::with_trig(sin_l, cos_l, end.height);
+        let (gyro, accel) = sensors(tr, &end, &loc);
+        CruisePoint {
+            k: k0,
+            end,
+            gyro,
+            accel,
+            anchor,
+        }
+    }
+
+    /// The cruise interval ending at sample `self.k` (already advanced) at `t1`, by Simpson's
+    /// rule (the module docs); latitude and longitude by the same rule.
+    pub(super) fn cruise_step(&mut self, tr: &Trajectory, steps: &CruiseSteps, t1: f64) -> Epoch {
+        let dt = tr.dt;
+        let k1 = self.k;
+        let k0 = k1 - 1;
+        let start = match self.memo.fast.cruise_point(k0) {
+            Some(p) => p,
+            None => self.cruise_start(tr, steps, k0),
+        };
+        let (end, anchor) = self.cruise_end(tr, steps, k1, Some(&start));
+
+        let (l0, n0) = (self.latitude, self.longitude);
+        let rate0 = self.rate_at_start;
+        let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
+        // The middle: the end turned back by half a sample, at its own latitude (extrapolated
+        // from the start's, as the general path's nodes) and height.
+        let (trig_m, tvd_m) = steps.half_back.apply(&end);
+        let middle = tr.cruise_kinematics(
+            end.depth.md - 0.5 * steps.md_step,
+            end.angles.toolface - 0.5 * steps.toolface_step,
+            end.toolface_rate,
+            trig_m,
+            tvd_m,
+        );
+        let (sin_m, cos_m) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * 0.5 * dt);
+        let loc_m = earth::Local::with_trig(sin_m, cos_m, middle.height);
+        let (gyro_m, accel_m) = sensors(tr, &middle, &loc_m);
+        let rate_m = loc_m.position_rate(&middle.velocity);
+        // The end's position rate at its latitude extrapolated likewise (the radii change by
+        // 1e-13 relative over the interval; the extrapolation errs by `L̈ dt²`).
+        let (sin_e, cos_e) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * dt);
+        let rate_e = earth::Local::with_trig(sin_e, cos_e, end.height).position_rate(&end.velocity);
+        let l1 = l0 + (rate0.0 + 4.0 * rate_m.x + rate_e.x) * (dt / 6.0);
+        let n1 = n0 + (rate0.1 + 4.0 * rate_m.y + rate_e.y) * (dt / 6.0);
+
+        // The end's sensors at its own latitude: the next interval's start.
+        let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
+        let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
+        let (gyro_1, accel_1) = sensors(tr, &end, &loc1);
+        self.rate_at_start = Trajectory::position_rate(&end, &loc1);
+        let gyro = (start.gyro + 4.0 * gyro_m + gyro_1) * (1.0 / 6.0);
+        let accel = (start.accel + 4.0 * accel_m + accel_1) * (1.0 / 6.0);
+
+        let connection = self.connection::<false>(tr, t1);
+        self.latitude = l1;
+        self.longitude = n1;
+        let epoch = Epoch {
+            truth: tr.truth::<false>(&end, t1, l1, n1, connection),
+            imu: ImuSample {
+                time: t1,
+                dt,
+                gyro,
+                accel,
+            },
+            vibration_mean_square: Vector3::zeros(),
+        };
+        self.memo.fast.set_cruise_point(CruisePoint {
+            k: k1,
+            end,
+            gyro: gyro_1,
+            accel: accel_1,
+            anchor,
+        });
+        epoch
+    }
+}
+
+impl super::fast::FastMemo {
+    /// The cruise point at sample `k`, if the last cruise interval ended there.
+    fn cruise_point(&self, k: usize) -> Option<CruisePoint> {
+        self.cruise_point.filter(|p| p.k == k)
+    }
+
+    fn set_cruise_point(&mut self, p: CruisePoint) {
+        self.cruise_point = Some(p);
+    }
+}
