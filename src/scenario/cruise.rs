@@ -20,7 +20,7 @@
 
 use super::cursor::EpochCursor;
 use super::fast::Path;
-use super::kinematics::{hole_motion, sensors_at, Kinematics, ToolFrame, TvdStep};
+use super::kinematics::{hole_motion, sensors_at, Kinematics, ToolFrame, TrigMemo, TvdStep};
 use super::profile::DepthState;
 use super::{Epoch, Trajectory};
 use crate::nav::angles::{AngleTrig, SurveyAngles};
@@ -101,7 +101,7 @@ impl CruiseSteps {
 }
 
 /// The last cruise sample: its index, end kinematics and sensors, and the anchor it was advanced
-/// from (index, MD, toolface).
+/// from (index, MD, toolface). `k == usize::MAX`: none yet.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct CruisePoint {
     k: usize,
@@ -111,91 +111,80 @@ pub(super) struct CruisePoint {
     anchor: (usize, f64, f64),
 }
 
-/// `ω_ib^b` and `f^b` at a cruise point with the Earth quantities `loc` there.
-#[inline]
-fn sensors(tr: &Trajectory, k: &Kinematics, loc: &earth::Local) -> (Vector3<f64>, Vector3<f64>) {
-    let speed = k.depth.speed;
-    let rates = [tr.build * speed, tr.turn * speed, k.toolface_rate];
-    sensors_at(&k.trig, &k.velocity, &k.accel, rates, loc)
-}
-
-impl Trajectory {
-    /// The kinematics at a point of the cruise with the sines and cosines `trig` (its angles'
-    /// sines and cosines) and vertical depth `tvd`; the MD and toolface as given.
-    #[inline]
-    fn cruise_kinematics(
-        &self,
-        md: f64,
-        toolface: f64,
-        toolface_rate: f64,
-        trig: AngleTrig,
-        tvd: f64,
-    ) -> Kinematics {
-        let depth = DepthState {
-            md,
-            speed: self.profile.speed,
-            accel: 0.0,
-            jerk: 0.0,
-        };
-        let angles = SurveyAngles::new(
-            self.inc0 + self.build * md,
-            self.azi0 + self.turn * md,
-            toolface,
-        );
-        let (velocity, accel) = hole_motion(&trig, self.build, self.turn, &depth);
-        Kinematics {
-            depth,
-            angles,
-            trig,
-            tool: ToolFrame {
-                inclination: angles.inclination,
-                si: trig.si,
-                ci: trig.ci,
-                inclination_rate_factor: 1.0,
+impl Default for CruisePoint {
+    fn default() -> Self {
+        CruisePoint {
+            k: usize::MAX,
+            end: Kinematics {
+                depth: DepthState::default(),
+                angles: SurveyAngles::new(0.0, 0.0, 0.0),
+                trig: AngleTrig::from_sin_cos((0.0, 1.0), (0.0, 1.0), (0.0, 1.0)),
+                tool: ToolFrame::default(),
+                toolface_rate: 0.0,
+                velocity: Vector3::zeros(),
+                accel: Vector3::zeros(),
+                tvd: 0.0,
+                height: 0.0,
+                vibration_accel: Vector3::zeros(),
+                build: 0.0,
+                turn: 0.0,
             },
-            toolface_rate,
-            velocity,
-            accel,
-            tvd,
-            height: self.start.height - tvd,
-            vibration_accel: Vector3::zeros(),
-            build: self.build,
-            turn: self.turn,
+            gyro: Vector3::zeros(),
+            accel: Vector3::zeros(),
+            anchor: (0, 0.0, 0.0),
         }
     }
 }
 
+/// `ω_ib^b` and `f^b` at a cruise point of the sines and cosines `trig`, velocity and
+/// acceleration as given, with the Earth quantities `loc` there.
+#[inline]
+fn sensors(
+    tr: &Trajectory,
+    trig: &AngleTrig,
+    (velocity, accel): (&Vector3<f64>, &Vector3<f64>),
+    loc: &earth::Local,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let speed = tr.profile.speed;
+    let rates = [tr.build * speed, tr.turn * speed, tr.tool_rate];
+    sensors_at(trig, velocity, accel, rates, loc)
+}
+
+impl Trajectory {
+    /// Advances the cruise point `p` to sample `k` (the next) by the fixed turn: the MD and
+    /// toolface from the anchor's, the sines, cosines and vertical depth from `p`'s. Speed,
+    /// toolface rate and the rest are the cruise's, as the anchor's full evaluation left them.
+    #[inline]
+    fn advance_cruise(&self, steps: &CruiseSteps, p: &mut CruisePoint, k: usize) {
+        let (a, md_a, tool_a) = p.anchor;
+        let i = (k - a) as f64;
+        let (trig, tvd) = steps.forward.apply(&p.end);
+        let md = md_a + i * steps.md_step;
+        let e = &mut p.end;
+        e.depth.md = md;
+        e.angles = SurveyAngles::new(
+            self.inc0 + self.build * md,
+            self.azi0 + self.turn * md,
+            tool_a + i * steps.toolface_step,
+        );
+        e.trig = trig;
+        e.tool.inclination = e.angles.inclination;
+        e.tool.si = trig.si;
+        e.tool.ci = trig.ci;
+        (e.velocity, e.accel) = hole_motion(&trig, self.build, self.turn, &e.depth);
+        e.tvd = tvd;
+        e.height = self.start.height - tvd;
+        p.k = k;
+    }
+}
+
 impl EpochCursor {
-    /// The end of sample `k` of a cruise: in full at an anchor (a multiple of [`ANCHOR_SAMPLES`]
-    /// or the cruise's first sample), else `before` (sample `k − 1`'s) advanced by the fixed
-    /// turn. Returns it with its anchor.
-    fn cruise_end(
-        &mut self,
-        tr: &Trajectory,
-        steps: &CruiseSteps,
-        k: usize,
-        before: Option<&CruisePoint>,
-    ) -> (Kinematics, (usize, f64, f64)) {
-        match before {
-            Some(b) if k % ANCHOR_SAMPLES != 0 => {
-                let (a, md_a, tool_a) = b.anchor;
-                let i = (k - a) as f64;
-                let (trig, tvd) = steps.forward.apply(&b.end);
-                let end = tr.cruise_kinematics(
-                    md_a + i * steps.md_step,
-                    tool_a + i * steps.toolface_step,
-                    b.end.toolface_rate,
-                    trig,
-                    tvd,
-                );
-                (end, b.anchor)
-            }
-            _ => {
-                let end = tr.kinematics_memo::<false>(k as f64 * tr.dt, &mut self.memo, None);
-                let anchor = (k, end.depth.md, end.angles.toolface);
-                (end, anchor)
-            }
-        }
+    /// Sample `k` of a cruise evaluated in full: an anchor (a multiple of [`ANCHOR_SAMPLES`] or
+    /// the cruise's first sample).
+    fn cruise_anchor(&mut self, tr: &Trajectory, p: &mut CruisePoint, k: usize) {
+        p.end = tr.kinematics_memo::<false>(k as f64 * tr.dt, &mut self.memo, None);
+        p.anchor = (k, p.end.depth.md, p.end.angles.toolface);
+        p.k = k;
     }
 
     /// The cruise point at sample `k0` (the start of the interval now taken) when the memo does
@@ -209,58 +198,54 @@ impl EpochCursor {
         {
             j -= 1;
         }
-        let (mut end, mut anchor) = self.cruise_end(tr, steps, j, None);
+        let mut p = CruisePoint::default();
+        self.cruise_anchor(tr, &mut p, j);
         for k in j + 1..=k0 {
-            let before = CruisePoint {
-                k: k - 1,
-                end,
-                gyro: Vector3::zeros(),
-                accel: Vector3::zeros(),
-                anchor,
-            };
-            (end, anchor) = self.cruise_end(tr, steps, k, Some(&before));
+            tr.advance_cruise(steps, &mut p, k);
         }
         let (sin_l, cos_l) = self.memo.latitude.sin_cos(self.latitude);
-        let loc = earth::Local::with_trig(sin_l, cos_l, end.height);
-        let (gyro, accel) = sensors(tr, &end, &loc);
-        CruisePoint {
-            k: k0,
-            end,
-            gyro,
-            accel,
-            anchor,
-        }
+        let loc = earth::Local::with_trig(sin_l, cos_l, p.end.height);
+        (p.gyro, p.accel) = sensors(tr, &p.end.trig, (&p.end.velocity, &p.end.accel), &loc);
+        p
     }
 
     /// The cruise interval ending at sample `self.k` (already advanced) at `t1`, by Simpson's
-    /// rule (the module docs); latitude and longitude by the same rule.
+    /// rule (the module docs); latitude and longitude by the same rule. The cruise point is
+    /// advanced in the memo, not copied.
     pub(super) fn cruise_step(&mut self, tr: &Trajectory, steps: &CruiseSteps, t1: f64) -> Epoch {
         let dt = tr.dt;
         let k1 = self.k;
         let k0 = k1 - 1;
-        let start = match self.memo.fast.cruise_point(k0) {
-            Some(p) => p,
-            None => self.cruise_start(tr, steps, k0),
+        if self.memo.fast.cruise_point.k != k0 {
+            self.memo.fast.cruise_point = self.cruise_start(tr, steps, k0);
+        }
+        let (start_gyro, start_accel) = {
+            let p = &self.memo.fast.cruise_point;
+            (p.gyro, p.accel)
         };
-        let (end, anchor) = self.cruise_end(tr, steps, k1, Some(&start));
+        if k1 % ANCHOR_SAMPLES == 0 {
+            let mut p = self.memo.fast.cruise_point;
+            self.cruise_anchor(tr, &mut p, k1);
+            self.memo.fast.cruise_point = p;
+        } else {
+            tr.advance_cruise(steps, &mut self.memo.fast.cruise_point, k1);
+        }
+        let connection = self.connection::<false>(tr, t1);
 
         let (l0, n0) = (self.latitude, self.longitude);
         let rate0 = self.rate_at_start;
-        let (sin_l0, cos_l0) = self.memo.latitude.sin_cos(l0);
+        let TrigMemo { latitude, fast, .. } = &mut self.memo;
+        let p = &mut fast.cruise_point;
+        let end = &p.end;
+        let (sin_l0, cos_l0) = latitude.sin_cos(l0);
         // The middle: the end turned back by half a sample, at its own latitude (extrapolated
         // from the start's, as the general path's nodes) and height.
-        let (trig_m, tvd_m) = steps.half_back.apply(&end);
-        let middle = tr.cruise_kinematics(
-            end.depth.md - 0.5 * steps.md_step,
-            end.angles.toolface - 0.5 * steps.toolface_step,
-            end.toolface_rate,
-            trig_m,
-            tvd_m,
-        );
+        let (trig_m, tvd_m) = steps.half_back.apply(end);
+        let motion_m = hole_motion(&trig_m, tr.build, tr.turn, &end.depth);
         let (sin_m, cos_m) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * 0.5 * dt);
-        let loc_m = earth::Local::with_trig(sin_m, cos_m, middle.height);
-        let (gyro_m, accel_m) = sensors(tr, &middle, &loc_m);
-        let rate_m = loc_m.position_rate(&middle.velocity);
+        let loc_m = earth::Local::with_trig(sin_m, cos_m, tr.start.height - tvd_m);
+        let (gyro_m, accel_m) = sensors(tr, &trig_m, (&motion_m.0, &motion_m.1), &loc_m);
+        let rate_m = loc_m.position_rate(&motion_m.0);
         // The end's position rate at its latitude extrapolated likewise (the radii change by
         // 1e-13 relative over the interval; the extrapolation errs by `L̈ dt²`).
         let (sin_e, cos_e) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * dt);
@@ -269,18 +254,19 @@ impl EpochCursor {
         let n1 = n0 + (rate0.1 + 4.0 * rate_m.y + rate_e.y) * (dt / 6.0);
 
         // The end's sensors at its own latitude: the next interval's start.
-        let (sin_l1, cos_l1) = self.memo.latitude.sin_cos(l1);
+        let (sin_l1, cos_l1) = latitude.sin_cos(l1);
         let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
-        let (gyro_1, accel_1) = sensors(tr, &end, &loc1);
-        self.rate_at_start = Trajectory::position_rate(&end, &loc1);
-        let gyro = (start.gyro + 4.0 * gyro_m + gyro_1) * (1.0 / 6.0);
-        let accel = (start.accel + 4.0 * accel_m + accel_1) * (1.0 / 6.0);
-
-        let connection = self.connection::<false>(tr, t1);
+        let (gyro_1, accel_1) = sensors(tr, &end.trig, (&end.velocity, &end.accel), &loc1);
+        self.rate_at_start = Trajectory::position_rate(end, &loc1);
+        let gyro = (start_gyro + 4.0 * gyro_m + gyro_1) * (1.0 / 6.0);
+        let accel = (start_accel + 4.0 * accel_m + accel_1) * (1.0 / 6.0);
         self.latitude = l1;
         self.longitude = n1;
-        let epoch = Epoch {
-            truth: tr.truth::<false>(&end, t1, l1, n1, connection),
+        let truth = tr.truth::<false>(end, t1, l1, n1, connection);
+        p.gyro = gyro_1;
+        p.accel = accel_1;
+        Epoch {
+            truth,
             imu: ImuSample {
                 time: t1,
                 dt,
@@ -288,25 +274,6 @@ impl EpochCursor {
                 accel,
             },
             vibration_mean_square: Vector3::zeros(),
-        };
-        self.memo.fast.set_cruise_point(CruisePoint {
-            k: k1,
-            end,
-            gyro: gyro_1,
-            accel: accel_1,
-            anchor,
-        });
-        epoch
-    }
-}
-
-impl super::fast::FastMemo {
-    /// The cruise point at sample `k`, if the last cruise interval ended there.
-    fn cruise_point(&self, k: usize) -> Option<CruisePoint> {
-        self.cruise_point.filter(|p| p.k == k)
-    }
-
-    fn set_cruise_point(&mut self, p: CruisePoint) {
-        self.cruise_point = Some(p);
+        }
     }
 }

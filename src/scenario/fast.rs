@@ -56,8 +56,11 @@ pub(super) struct FastMemo {
     rest: Option<(usize, Epoch)>,
     /// The cruise's fixed turns, once taken (`Some(None)`: too large for the series).
     cruise: Option<Option<CruiseSteps>>,
+    /// The sample indices `(first, last)` of the cruise the last cruise interval lay in: an
+    /// interval between two of them is a cruise without asking the profile.
+    cruise_span: (usize, usize),
     /// The last cruise sample ([`super::cruise`]).
-    pub(super) cruise_point: Option<CruisePoint>,
+    pub(super) cruise_point: CruisePoint,
     /// The profile's piece at the last sample index asked for (an interval's end is the next
     /// one's start, `k dt` both).
     piece: Option<(usize, (Piece, f64))>,
@@ -107,6 +110,10 @@ impl Trajectory {
         if self.vibration.is_some() {
             return Path::General;
         }
+        let (first, last) = memo.cruise_span;
+        if first < k && k <= last {
+            return Path::Cruise;
+        }
         let (p0, c0) = match memo.piece {
             Some((j, piece)) if j + 1 == k => piece,
             _ => self.profile.piece(t0),
@@ -119,8 +126,28 @@ impl Trajectory {
         match p0 {
             Piece::Rest if self.toolface_still(t0, t1) => Path::Rest,
             // No indexing turn happens in a cruise (it is inside the stop's zero-speed part).
-            Piece::Cruise => Path::Cruise,
+            Piece::Cruise => {
+                memo.cruise_span = (k - 1, self.cruise_last(k, c1));
+                Path::Cruise
+            }
             _ => Path::General,
         }
+    }
+
+    /// The last sample index at or after `k` (in the cruise of cycle `cycle`) still in that
+    /// cruise: from the cruise's end time, then checked against the profile's own test, which
+    /// is monotone in time within a cycle.
+    fn cruise_last(&self, k: usize, cycle: f64) -> usize {
+        let p = &self.profile;
+        let in_cruise = |j: usize| p.piece(j as f64 * self.dt) == (Piece::Cruise, cycle);
+        let end = cycle * p.cycle() + p.move_duration() - 0.5 * p.ramp;
+        let mut last = ((end / self.dt).max(0.0) as usize).max(k);
+        while last > k && !in_cruise(last) {
+            last -= 1;
+        }
+        while in_cruise(last + 1) {
+            last += 1;
+        }
+        last
     }
 }

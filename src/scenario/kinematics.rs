@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 
 /// The aligned frame's inclination (the hole's less the sag), the sines and cosines of its
 /// angles, and `dI_a/dI_h`; the hole frame's own when the BHA does not sag.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(super) struct ToolFrame {
     pub(super) inclination: f64,
     pub(super) si: f64,

@@ -30,7 +30,7 @@ pub(crate) enum Piece {
 }
 
 /// Measured depth and its rates at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct DepthState {
     /// Measured depth drilled since `t = 0` (m).
     pub md: f64,
