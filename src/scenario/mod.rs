@@ -15,7 +15,9 @@
 //! `ω_ib^b = C_n^b(ω_ie^n + ω_en^n) + ω_nb^b` and specific force
 //! `f^b = C_n^b(v̇ + (2ω_ie^n + ω_en^n) × v − g^n)` (paper Eq. 4 solved for the sensor outputs),
 //! integrated over each interval by 3-point Gauss–Legendre quadrature; latitude and longitude by
-//! the same rule.
+//! the same rule. Inside a cruise of a field-free, still well the rule is Simpson's on the
+//! interval's start, middle and end instead, the start being the sample before's end ([`cruise`]:
+//! fourth order, `(ω dt)⁴/2880` relative for a component turning at `ω`).
 //!
 //! A field hole ([`field`], [`hole`]; docs/field.md) changes this: the tool's attitude is the
 //! hole frame turned by the misalignment and the sag (the sensors and `TruthSample::angles` are

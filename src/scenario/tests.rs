@@ -416,3 +416,80 @@ fn the_cruise_path_agrees_with_the_general_one_within_simpsons_error() {
         assert!(worst[6] < rounding, "well {w}: angles {} rad", worst[6]);
     }
 }
+
+#[test]
+fn simpsons_excess_is_the_leading_error_of_the_cruise() {
+    // A string rotating at 50°/s for 200 s: the toolface stays below 175 rad, so the general
+    // path's rounding (an ulp of it, 3e-14 rad) stays below the rule's excess, which is the
+    // component across the tool (body x and z) times `(ω_T dt)⁴/2880` (2.0e-12 here).
+    let tr = Trajectory::new(TrajectoryParams {
+        toolface_rate_deg_per_s: 50.0,
+        duration_s: 200.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let excess = simpson_excess(tr.tool_rate, tr.dt);
+    let (mut fast, mut general) = (tr.cursor(), tr.cursor());
+    let (mut expected, mut difference, mut residual) = (0.0f64, 0.0f64, 0.0f64);
+    let mut cruises = 0;
+    for k in 0..tr.len() {
+        let cruise = tr.interval_path(k as f64 * tr.dt, (k + 1) as f64 * tr.dt) == Path::Cruise;
+        let a = fast.step::<false>(&tr, FastPaths::ALL);
+        let b = general.step::<false>(&tr, FastPaths::NONE);
+        if !cruise {
+            assert_eq!(format!("{a:?}"), format!("{b:?}"), "sample {k}");
+            continue;
+        }
+        cruises += 1;
+        let across = excess * Vector3::new(b.imu.accel.x, 0.0, b.imu.accel.z);
+        expected = expected.max(across.norm());
+        difference = difference.max((a.imu.accel - b.imu.accel).norm());
+        residual = residual.max((a.imu.accel - b.imu.accel - across).norm());
+    }
+    println!("expected {expected:e}, difference {difference:e}, residual {residual:e}");
+    assert!(cruises > tr.len() / 2, "{cruises} cruise samples");
+    assert!(expected > 1e-12, "{expected:e}");
+    assert!(
+        difference > 0.5 * expected,
+        "{difference:e} against {expected:e}"
+    );
+    assert!(
+        residual < 0.1 * expected,
+        "{residual:e} against {expected:e}"
+    );
+}
+
+#[test]
+fn a_cursor_restored_inside_a_cruise_continues_bit_for_bit() {
+    // Restored at a cruise sample that is not an anchor: the restored cursor advances from the
+    // last anchor (a multiple of 16, or the cruise's first sample) as the uninterrupted one did.
+    for (w, tr) in fast_path_wells().into_iter().enumerate() {
+        let mut cursor = tr.cursor();
+        let mut restores = 0;
+        let cruise = |k: usize| {
+            k >= 1 && tr.interval_path((k - 1) as f64 * tr.dt, k as f64 * tr.dt) == Path::Cruise
+        };
+        for _ in 0..tr.len().min(80_000) - 50 {
+            let k = cursor.samples_done();
+            // Inside a cruise, 3 samples after its start or at a sample 5 past an anchor.
+            let early = k >= 3 && cruise(k) && cruise(k - 2) && !cruise(k - 3);
+            let late =
+                k >= 20 && cruise(k) && cruise(k - 20) && k % super::cruise::ANCHOR_SAMPLES == 5;
+            if early || (late && restores % 2 == 1) {
+                restores += 1;
+                let mut restored = EpochCursor {
+                    memo: TrigMemo::default(),
+                    ..cursor
+                };
+                let mut going_on = cursor;
+                for j in 0..40 {
+                    let a = going_on.next_epoch(&tr).unwrap();
+                    let b = restored.next_epoch(&tr).unwrap();
+                    assert_eq!(format!("{a:?}"), format!("{b:?}"), "well {w}, {k} + {j}");
+                }
+            }
+            cursor.next_epoch(&tr);
+        }
+        assert!(restores >= 4, "well {w}: {restores} restores");
+    }
+}
