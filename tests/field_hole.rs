@@ -48,10 +48,16 @@ fn a_misaligned_sagging_tool_turns_the_sensors_not_the_hole() {
     let mut lateral_worst = 0.0f64;
     let mut axis_offset = 0.0f64;
     for (a, b) in tr.epochs().zip(ideal.epochs()) {
-        // The hole (position, velocity, its axis) is the plan's, bit for bit.
-        assert_eq!(a.truth.position, b.truth.position);
-        assert_eq!(a.truth.velocity, b.truth.velocity);
-        assert_eq!(a.truth.hole, b.truth.angles);
+        // The hole (position, velocity, its axis) is the plan's, to rounding: the ideal well's
+        // cruise advances its end by fixed turns (an ulp or so a step, 16 steps at most) where
+        // the field hole evaluates every sample in full.
+        let (p, q) = (a.truth.position, b.truth.position);
+        assert!((p.latitude - q.latitude).abs() + (p.longitude - q.longitude).abs() < 1e-15);
+        assert!((p.height - q.height).abs() < 1e-11);
+        assert!((a.truth.velocity - b.truth.velocity).norm() < 1e-15);
+        let (h, g) = (a.truth.hole, b.truth.angles);
+        assert!((h.inclination - g.inclination).abs() + (h.azimuth - g.azimuth).abs() < 1e-14);
+        assert!((h.toolface - g.toolface).abs() < 1e-14);
         assert_ne!(a.truth.angles, a.truth.hole);
         assert_ne!(a.imu.accel, b.imu.accel);
         // The velocity in the tool's axes has lateral parts of angle × speed: with the sag
@@ -142,8 +148,9 @@ fn a_tortuous_hole_wanders_and_its_position_is_its_velocitys_integral() {
         let v_b = a.truth.angles.c_nb() * a.truth.velocity;
         lateral = lateral.max(v_b.x.abs()).max(v_b.z.abs());
         assert_eq!(a.truth.angles, a.truth.hole);
-        // The stations' MD stays the tally's.
-        assert_eq!(a.truth.md, b.truth.md);
+        // The stations' MD stays the tally's (to the ideal well's rounding of its cruise MD,
+        // the anchor's plus `i v dt`: ulps of 1e-13 m).
+        assert!((a.truth.md - b.truth.md).abs() < 1e-10);
     }
     println!("wander: {angle_off} rad, height {height_off} m, lateral {lateral} m/s");
     assert!(angle_off > 1e-3, "{angle_off}");
