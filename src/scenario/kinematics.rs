@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 
 /// The aligned frame's inclination (the hole's less the sag), the sines and cosines of its
 /// angles, and `dI_a/dI_h`; the hole frame's own when the BHA does not sag.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(super) struct ToolFrame {
     pub(super) inclination: f64,
     pub(super) si: f64,
@@ -43,6 +43,7 @@ struct Frames {
 }
 
 /// Continuous-time kinematics at one instant (all but latitude and longitude).
+#[derive(Debug, Clone, Copy)]
 pub(super) struct Kinematics {
     pub(super) depth: DepthState,
     pub(super) angles: SurveyAngles,
