@@ -36,9 +36,14 @@ echo
 # 1. Instruction counts.
 if command -v valgrind > /dev/null; then
     valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" \
-        "$bin" simulate --method m3 > /dev/null 2> "$tmp/cg.log"
-    callgrind_annotate --inclusive=yes "$tmp/cg.out" > "$tmp/cg.txt" 2> /dev/null
+        "$bin" simulate --method m3 > /dev/null 2> "$tmp/cg.log" || true
+    callgrind_annotate --inclusive=yes "$tmp/cg.out" > "$tmp/cg.txt" 2> /dev/null || true
     total=$(grep -E '^==[0-9]+== Collected : ' "$tmp/cg.log" | awk '{print $4}')
+    if [ -z "$total" ]; then
+        echo "callgrind did not finish (see below); if it stopped at an instruction it does not" >&2
+        echo "decode, FOGMWD_PORTABLE_KERNELS=1 counts the portable builds (src/cpu.rs)" >&2
+        tail -5 "$tmp/cg.log" >&2
+    fi
     # The largest inclusive count of a function whose name matches (an extended regex); none
     # found prints nothing.
     inclusive() {

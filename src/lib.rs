@@ -7,6 +7,7 @@
 
 pub mod aiding;
 pub mod can;
+pub mod cpu;
 pub mod engine;
 pub mod error;
 pub mod evaluate;

@@ -15,7 +15,9 @@ if ! command -v valgrind >/dev/null; then
 fi
 cargo build --release -p fogmwd-fmu --lib --example memcheck
 LOG=target/memcheck.log
-valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite \
+# The portable kernels: the same source and results as the AVX builds (src/cpu.rs), and every
+# encoding of theirs is one valgrind decodes.
+FOGMWD_PORTABLE_KERNELS=1 valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite \
     --errors-for-leak-kinds=definite --error-exitcode=1 --log-file="$LOG" \
     target/release/examples/memcheck target/release/libFogMwd.so "$N"
 grep -E "definitely lost|ERROR SUMMARY|total heap usage" "$LOG" | sed 's/^==[0-9]*== */memcheck: /'

@@ -251,8 +251,8 @@ impl Engine {
     /// them at the others.
     pub fn advance(&mut self, sample: &ImuSample, input: &DrillingInput) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU has AVX (checked just above).
+        if crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (`cpu::avx` checked it).
             unsafe { self.advance_avx(sample, input) };
             return;
         }

@@ -74,8 +74,8 @@ impl Kalman {
         gate: f64,
     ) -> (UpdateOutcome, Option<StateVec>) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU has AVX (checked just above).
+        if crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (`cpu::avx` checked it).
             return unsafe { self.update_avx(obs, gate) };
         }
         self.update_any(obs, gate)

@@ -180,8 +180,8 @@ fn position_rows_accel_only(b: &NavSensor) -> bool {
 /// `P ← Φ P Φᵀ + Q_d` on `Φ`'s non-zero blocks (see [`super::Kalman::predict_blocks`]).
 pub fn predict_blocks(pm: &mut StateMat, phi: &Transition, q: &DiscreteNoise) {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX (checked just above).
+    if crate::cpu::avx() {
+        // SAFETY: the CPU has AVX (`cpu::avx` checked it).
         unsafe { predict_blocks_avx(pm, phi, q) };
         return;
     }
@@ -315,8 +315,8 @@ pub fn joseph<const M: usize>(
     w: &SMatrix<f64, N, M>,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX (checked just above).
+    if crate::cpu::avx() {
+        // SAFETY: the CPU has AVX (`cpu::avx` checked it).
         unsafe { joseph_avx(pm, k, ph_t, w) };
         return;
     }

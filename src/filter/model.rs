@@ -289,8 +289,8 @@ impl Transition {
         dt: f64,
     ) -> (Self, Matrix3<f64>) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU has AVX (checked just above).
+        if crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (`cpu::avx` checked it).
             return unsafe { Self::over_avx(nav, f_n, c_bn_mean, noise, dt) };
         }
         Self::over_any(nav, f_n, c_bn_mean, noise, dt)
@@ -436,8 +436,8 @@ pub fn discrete_noise(
     dt: f64,
 ) -> DiscreteNoise {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX (checked just above).
+    if crate::cpu::avx() {
+        // SAFETY: the CPU has AVX (`cpu::avx` checked it).
         return unsafe { discrete_noise_avx(phi, noise, c_bn, dt) };
     }
     discrete_noise_any(phi, noise, c_bn, dt)

@@ -106,8 +106,8 @@ impl Strapdown {
     /// Integrates one sample: advances the state from `sample.time − sample.dt` to `sample.time`.
     pub fn step(&mut self, sample: &ImuSample) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU has AVX (checked just above).
+        if crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (`cpu::avx` checked it).
             unsafe { self.step_avx(sample) };
             return;
         }

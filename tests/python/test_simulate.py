@@ -41,6 +41,22 @@ def test_same_seed_gives_identical_json_and_another_seed_does_not(run_fogmwd):
     assert a["methods"]["M3"]["p95"]["horizontal_m"] == float(np.percentile(per_run, 95))
 
 
+def test_portable_kernels_give_the_avx_builds_results_to_the_bit(fogmwd_bin):
+    # src/cpu.rs: FOGMWD_PORTABLE_KERNELS=1 runs the portable builds of the hot kernels; a field
+    # run (string rotation, vibration, the field states, the smoother) goes through all of them.
+    import os
+    import subprocess
+
+    args = [fogmwd_bin, "simulate", "--method", "m3,m4", "--smooth", "--scenario", "field",
+            "--field-states", "on", "--json"]
+    env = {k: v for k, v in os.environ.items() if k != "FOGMWD_PORTABLE_KERNELS"}
+    native = subprocess.run(args, capture_output=True, env=env, check=True).stdout
+    portable = subprocess.run(args, capture_output=True, env={**env, "FOGMWD_PORTABLE_KERNELS": "1"},
+                              check=True).stdout
+    assert json.loads(native)["methods"]["M4+smoother"]["horizontal_m"] > 0
+    assert native == portable
+
+
 def test_bad_method_and_noise_are_refused_by_name(run_fogmwd):
     proc = run_fogmwd("simulate", "--method", "m9", check=False)
     assert proc.returncode != 0 and "method" in proc.stderr and "M3" in proc.stderr
