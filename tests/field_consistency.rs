@@ -6,43 +6,15 @@
 //! along-hole error at the second station was three times its 1σ (average NEES 5.6 against the
 //! interval's 4.17).
 
-use fogmwd::montecarlo::{monte_carlo, station_nees, RunOptions};
+mod common;
+
+use fogmwd::montecarlo::station_nees;
 use fogmwd::scenario::field::{FieldEffect, Scenario};
-use fogmwd::scenario::{Trajectory, TrajectoryParams};
-use fogmwd::sensor::SensorErrorParams;
-use fogmwd::simulation::Perturbations;
-use fogmwd::source::SensorSource;
-use fogmwd::survey::Method;
 
 #[test]
 fn m4_position_nees_under_the_depth_errors_is_never_above_the_95_percent_interval() {
     let field = Scenario::Field.params().only(&[FieldEffect::Depth]);
-    let tr = Trajectory::new(TrajectoryParams::default())
-        .unwrap()
-        .with_field(field, 1)
-        .unwrap();
-    let source = SensorSource::Synthetic {
-        params: SensorErrorParams::paper(),
-        random_constant_biases: true,
-    };
-    let tuning = source.tuning(None).unwrap().with_field_states(&field, &tr);
-    let rate = tr.params().sample_rate_hz;
-    let seeds: Vec<u64> = (1..=20).collect();
-    let runs = monte_carlo(
-        &tr,
-        &[Method::M4],
-        &tuning,
-        &seeds,
-        |seed| {
-            let mut sensor = source.sensor(rate, seed).unwrap();
-            move |s: &fogmwd::sensor::ImuSample| sensor.apply(s)
-        },
-        |seed| Perturbations::for_run(&tuning, &tr, seed),
-        RunOptions::default(),
-        &|| {},
-    )
-    .unwrap();
-    let nees = station_nees(&runs[0]);
+    let nees = station_nees(&common::m4_field_runs(field, 20));
     let hi = nees[0].upper;
     for s in &nees {
         println!("MD {:>5.1} m: position {:.3}", s.md_m, s.position);

@@ -11,43 +11,15 @@
 //! asks that the estimate move toward the truth (its error smaller than the truth's own spread,
 //! the error an estimate left at 0 would have) and stay within 3σ of it in every run.
 
-use fogmwd::montecarlo::{monte_carlo, RunOptions};
+mod common;
+
 use fogmwd::scenario::field::{FieldEffect, FieldParams, Scenario};
-use fogmwd::scenario::{Trajectory, TrajectoryParams};
-use fogmwd::sensor::SensorErrorParams;
-use fogmwd::simulation::Perturbations;
-use fogmwd::source::SensorSource;
-use fogmwd::survey::Method;
 
 /// `(estimate, 1σ, truth)` of the sag at the end of M4's runs of seeds 1..=`runs` (each run
 /// draws its own field values from its seed).
 fn sag_estimates(field: FieldParams, runs: u64) -> Vec<[f64; 3]> {
-    let tr = Trajectory::new(TrajectoryParams::default())
-        .unwrap()
-        .with_field(field, 1)
-        .unwrap();
-    let source = SensorSource::Synthetic {
-        params: SensorErrorParams::paper(),
-        random_constant_biases: true,
-    };
-    let tuning = source.tuning(None).unwrap().with_field_states(&field, &tr);
-    let rate = tr.params().sample_rate_hz;
     let seeds: Vec<u64> = (1..=runs).collect();
-    let runs = monte_carlo(
-        &tr,
-        &[Method::M4],
-        &tuning,
-        &seeds,
-        |seed| {
-            let mut sensor = source.sensor(rate, seed).unwrap();
-            move |s: &fogmwd::sensor::ImuSample| sensor.apply(s)
-        },
-        |seed| Perturbations::for_run(&tuning, &tr, seed),
-        RunOptions::default(),
-        &|| {},
-    )
-    .unwrap();
-    runs[0]
+    common::m4_field_runs(field, runs)
         .iter()
         .zip(&seeds)
         .map(|(r, seed)| {

@@ -179,8 +179,8 @@ mod tests {
     use crate::filter::model::{POS, SENSOR};
     use nalgebra::SMatrix;
 
-    #[test]
-    fn factored_joseph_update_equals_the_dense_joseph_form() {
+    /// A full, well-conditioned covariance: `L Lᵀ` of a lower triangle with no zero entry.
+    fn test_covariance() -> StateMat {
         let l = StateMat::from_fn(|i, j| {
             if j <= i {
                 ((i * 5 + j) % 9) as f64 * 0.1 + 0.3
@@ -188,7 +188,12 @@ mod tests {
                 0.0
             }
         });
-        let p0 = l * l.transpose();
+        l * l.transpose()
+    }
+
+    #[test]
+    fn factored_joseph_update_equals_the_dense_joseph_form() {
+        let p0 = test_covariance();
         let h = SMatrix::<f64, 2, N>::from_fn(|i, j| ((i * 3 + j * 7) % 5) as f64 - 2.0);
         let obs = Observation {
             z: nalgebra::Vector2::new(0.3, -0.2),
@@ -207,14 +212,7 @@ mod tests {
 
     #[test]
     fn the_avx_build_of_the_update_equals_the_portable_one() {
-        let l = StateMat::from_fn(|i, j| {
-            if j <= i {
-                ((i * 5 + j) % 9) as f64 * 0.1 + 0.3
-            } else {
-                0.0
-            }
-        });
-        let p0 = l * l.transpose();
+        let p0 = test_covariance();
         // NHC-like: two rows on the velocity and attitude columns.
         let h = SMatrix::<f64, 2, N>::from_fn(|i, j| {
             if (3..9).contains(&j) {
