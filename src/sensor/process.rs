@@ -107,12 +107,21 @@ impl TryRng for Replay<'_, '_> {
     }
 
     fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Infallible> {
-        for chunk in dst.chunks_mut(8) {
-            let w = self.try_next_u64()?.to_le_bytes();
-            chunk.copy_from_slice(&w[..chunk.len()]);
-        }
-        Ok(())
+        fill_by_words(self, dst)
     }
+}
+
+/// `dst` from whole 64-bit words, little-endian (the generator's own layout), for the two
+/// adaptors below, which deal in whole words only.
+fn fill_by_words(
+    rng: &mut impl TryRng<Error = Infallible>,
+    dst: &mut [u8],
+) -> Result<(), Infallible> {
+    for chunk in dst.chunks_mut(8) {
+        let w = rng.try_next_u64()?.to_le_bytes();
+        chunk.copy_from_slice(&w[..chunk.len()]);
+    }
+    Ok(())
 }
 
 /// The 64-bit words of one block, read ahead, then the generator itself (see
@@ -145,11 +154,7 @@ impl TryRng for Words<'_> {
     }
 
     fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Infallible> {
-        for chunk in dst.chunks_mut(8) {
-            let w = self.try_next_u64()?.to_le_bytes();
-            chunk.copy_from_slice(&w[..chunk.len()]);
-        }
-        Ok(())
+        fill_by_words(self, dst)
     }
 }
 
