@@ -4,13 +4,16 @@
 //! gate. Off
 //! ([`FilterTuning::field`] `None`), none of this runs and the engine is the ideal hole's.
 
+mod tuning;
+
+pub use tuning::FieldTuning;
+
 use super::{Engine, EpochAid, StationAid, MCM_ARC_MISFIT_M};
 use crate::aiding::field::{
     hole_angles, stand_displacement, stand_sensitivity, FieldEstimate, MisalignedAxialSpeed,
     MisalignedNhc,
 };
 use crate::aiding::{StationAlongHole, StationPosition, Zupt};
-use crate::error::ParamError;
 use crate::filter::augmented::{
     Augmented, Coupling, FieldVec, GCoupling, A, GYRO_G, MIS_X, MIS_Z, SAG, SCALE,
 };
@@ -20,159 +23,8 @@ use crate::filter::model::Transition;
 use crate::filter::Observation;
 use crate::nav::angles::{hole_direction_enu, SurveyAngles};
 use crate::nav::NavState;
-use crate::scenario::field::FieldParams;
-use crate::scenario::Trajectory;
 use crate::sensor::ImuSample;
-use crate::units;
 use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
-
-/// The field states' priors and the robust aiding's levels, from the run's declared field
-/// effects ([`FieldTuning::for_field`]).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct FieldTuning {
-    /// 1σ of each misalignment angle (rad), a constant of the tool in its collar: no random
-    /// walk (the sag, whose share of the tool axis grows with inclination, has its own state).
-    pub misalignment_sigma_rad: f64,
-    /// 1σ of the BHA's sag at 90° inclination (rad), fixed in the hole's vertical plane
-    /// (`sag_sigma_deg`); 0: the sag state stays at 0.
-    #[serde(default)]
-    pub sag_sigma_rad: f64,
-    /// 1σ of the depth scale factor: the scale error and the pipe stretch's share per metre.
-    pub scale_sigma: f64,
-    /// The minimum-curvature arc's misfit across the hole per stand (m, 1σ): tortuosity.
-    pub stand_lateral_sigma_m: f64,
-    /// The depth reference error (m, 1σ): the first station's course from the tie-in carries it.
-    #[serde(default)]
-    pub depth_reference_sigma_m: f64,
-    /// An epoch whose specific force departs from its mean by more than this (m/s²) is a shock:
-    /// its velocity aiding is skipped.
-    pub shock_threshold_m_s2: f64,
-    /// 1σ of the FOGs' g-sensitivity left after the DSP's compensation (rad/s per m/s²): of each
-    /// gyro's coefficient to the specific force along its own axis (in-phase) and of the six
-    /// cross-axis ones (quadrature). Both zero: no g-sensitivity states.
-    #[serde(default)]
-    pub gyro_g_sigma: [f64; 2],
-}
-
-/// Standard gravity (m/s²), for the field parameters given in g.
-const G0: f64 = 9.80665;
-
-impl FieldTuning {
-    /// From the field effects the run declares and its well (the deepest measured depth and the
-    /// inclinations the plan passes through).
-    pub fn for_field(field: &FieldParams, trajectory: &Trajectory) -> Self {
-        let p = trajectory.params();
-        let md_end = trajectory.connections().last().map_or(0.0, |c| c.md);
-        // The stretch k·MD·TVD grows by at most 2k·MD per metre of MD (TVD ≤ MD).
-        let stretch = 2.0 * field.depth_stretch_sigma_per_m * md_end;
-        // A wander of RMS curvature κ and wavelength λ tilts the hole by κλ/2π about its mean:
-        // the station's angles sample that tilt, the arc over a stand of length L misses the
-        // hole across by L times it.
-        let tilt = field.tortuosity_rad_per_m * field.tortuosity_wavelength_m
-            / (2.0 * std::f64::consts::PI);
-        // Vibration's acceleration in its band (up to 20 Hz): 2π·20 Hz × the RMS velocity; a
-        // shock is several times it, and at most a third of the declared shock level.
-        let vibration_accel = 2.0
-            * std::f64::consts::PI
-            * 20.0
-            * field.vibration_lateral_m_s.max(field.vibration_rest_m_s);
-        let shock = field.shock_axial_g.min(field.shock_lateral_g) * G0;
-        let shock_threshold = if field.shock_rate_per_h > 0.0 && shock > 0.0 {
-            (5.0 * vibration_accel).max(shock / 3.0).max(1.0)
-        } else {
-            f64::INFINITY
-        };
-        FieldTuning {
-            misalignment_sigma_rad: field.misalignment_sigma_deg.to_radians().max(1e-5),
-            sag_sigma_rad: field.sag_sigma_deg.to_radians(),
-            scale_sigma: (field.depth_scale_sigma.powi(2) + stretch.powi(2))
-                .sqrt()
-                .max(1e-6),
-            stand_lateral_sigma_m: p.pipe_length_m * tilt,
-            depth_reference_sigma_m: field.depth_reference_sigma_m,
-            shock_threshold_m_s2: shock_threshold,
-            gyro_g_sigma: [
-                field.gyro_g_sensitivity_deg_per_h_per_g,
-                field.gyro_g_quadrature_deg_per_h_per_g,
-            ]
-            .map(|g| units::deg_h_to_rad_s(g) / G0 * (1.0 - field.gyro_g_compensation)),
-        }
-    }
-
-    /// The sag state can move (a sag is declared).
-    pub fn sag_state(&self) -> bool {
-        self.sag_sigma_rad > 0.0
-    }
-
-    /// The g-sensitivity states are on (a g-sensitivity is declared and not all compensated).
-    pub fn gyro_g_states(&self) -> bool {
-        self.gyro_g_sigma.iter().any(|s| *s > 0.0)
-    }
-
-    pub fn validate(&self) -> Result<(), ParamError> {
-        use crate::error::{check_positive, check_range};
-        check_positive(
-            "field.misalignment_sigma_rad",
-            self.misalignment_sigma_rad,
-            0.1,
-            "rad",
-        )?;
-        check_range("field.sag_sigma_rad", self.sag_sigma_rad, 0.0, 0.1, "rad")?;
-        check_positive("field.scale_sigma", self.scale_sigma, 0.1, "")?;
-        check_range(
-            "field.stand_lateral_sigma_m",
-            self.stand_lateral_sigma_m,
-            0.0,
-            10.0,
-            "m",
-        )?;
-        for (name, sigma) in ["field.gyro_g_sigma[0]", "field.gyro_g_sigma[1]"]
-            .into_iter()
-            .zip(self.gyro_g_sigma)
-        {
-            // 10 °/h per g, the field parameters' upper limit.
-            check_range(name, sigma, 0.0, 5e-6, "rad/s per m/s²")?;
-        }
-        if self.shock_threshold_m_s2.is_nan() || self.shock_threshold_m_s2 <= 0.0 {
-            return Err(ParamError::new(
-                "field.shock_threshold_m_s2",
-                self.shock_threshold_m_s2.to_string(),
-                "> 0 m/s² (infinite: no shock gate)",
-            ));
-        }
-        Ok(())
-    }
-}
-
-impl super::FilterTuning {
-    /// This tuning with the field states on, for the field effects `field` of `trajectory`'s
-    /// well: their priors ([`FieldTuning::for_field`]), the NHC and ZUPT noise of the declared
-    /// vibration (when it declares any) and the tally's per-stand error.
-    pub fn with_field_states(mut self, field: &FieldParams, trajectory: &Trajectory) -> Self {
-        // The declared vibration: the field's levels, or the tool's vibration model. Its full
-        // RMS, though the aiding sees the epoch's mean: the mean removes the tones above the
-        // epoch rate, but those below it leave means correlated from epoch to epoch, which
-        // white noise of the smaller RMS does not describe (with the mean's sinc gain, 0.42 on
-        // a 2–20 Hz band, the M4 attitude NEES rose to 4.7 at TD: 11 of 14 stations inside the
-        // 95 % interval, 20 seeds; with the full RMS 14 of 14).
-        let tool = trajectory.vibration().copied().unwrap_or_default();
-        let lateral = field.vibration_lateral_m_s.max(tool.drilling_lateral_m_s);
-        let rest = field.vibration_rest_m_s.max(tool.rest_m_s);
-        if lateral > 0.0 {
-            self.nhc_sigma_m_s = lateral.max(super::NHC_FLOOR_M_S);
-        }
-        if rest > 0.0 {
-            self.zupt_sigma_m_s = rest.max(super::ZUPT_FLOOR_M_S);
-        }
-        if field.stand_tally_sigma_m > 0.0 {
-            self.pipe_tally_sigma_m = field.stand_tally_sigma_m;
-        }
-        // The FOGs' g-sensitivity is carried by its own states (`FieldTuning::gyro_g_sigma`):
-        // the gyro-bias prior and random walk stay the sensor's own.
-        self.field = Some(FieldTuning::for_field(field, trajectory));
-        self
-    }
-}
 
 /// What the field filter counted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
