@@ -2,6 +2,7 @@
 //! Tables 5 and 6 (over the whole run, and again after the first pipe connection: docs/results.md).
 
 use crate::nav::angles::{angle_difference, SurveyAngles};
+use crate::nav::trig::GridSinCos;
 use crate::nav::NavState;
 use crate::scenario::TruthSample;
 use nalgebra::UnitQuaternion;
@@ -29,18 +30,34 @@ impl NavError {
 
     /// As [`NavError::between`], with the solution's survey angles already extracted.
     pub fn with_angles(solution: &NavState, angles: &SurveyAngles, truth: &TruthSample) -> Self {
+        let lat_trig = GridSinCos::default().sin_cos(truth.position.latitude);
+        Self::with_angles_and_trig(solution, angles, truth, lat_trig)
+    }
+
+    /// [`NavError::with_angles`] with the truth latitude's sine and cosine given (by
+    /// [`GridSinCos`], whose values depend on the angle alone: every path gives the same bits).
+    fn with_angles_and_trig(
+        solution: &NavState,
+        angles: &SurveyAngles,
+        truth: &TruthSample,
+        lat_trig: (f64, f64),
+    ) -> Self {
         let [inclination, toolface, azimuth] = angle_errors(angles, &truth.angles);
         NavError {
             inclination_deg: inclination.to_degrees(),
             toolface_deg: toolface.to_degrees(),
             azimuth_deg: azimuth.to_degrees(),
-            ..Self::without_angles(solution, truth)
+            ..Self::without_angles(solution, truth, lat_trig)
         }
     }
 
-    /// The position and velocity errors, the angle errors left at zero.
-    fn without_angles(solution: &NavState, truth: &TruthSample) -> Self {
-        let offset = solution.position.enu_offset_from(&truth.position);
+    /// The position and velocity errors, the angle errors left at zero; `lat_trig` is the
+    /// truth latitude's sine and cosine.
+    fn without_angles(solution: &NavState, truth: &TruthSample, lat_trig: (f64, f64)) -> Self {
+        let offset =
+            solution
+                .position
+                .enu_offset_with_trig(&truth.position, lat_trig.0, lat_trig.1);
         let dv = solution.velocity - truth.velocity;
         NavError {
             inclination_deg: 0.0,
@@ -171,10 +188,49 @@ impl RunMaxima {
             self.whole_run.horizontal_m
         };
         let horizontal_m = horizontal_or_zero(e, limit);
-        self.whole_run.include_with_horizontal(e, horizontal_m);
         if after_first_connection {
-            self.after_first_connection
-                .include_with_horizontal(e, horizontal_m);
+            // The after-connection maxima never exceed the whole run's: what does not raise
+            // one cannot raise the other.
+            let (after, whole) = (&mut self.after_first_connection, &mut self.whole_run);
+            let fold = |a: &mut f64, w: &mut f64, x: f64| {
+                let x = x.abs();
+                if x.is_nan() || x > *a {
+                    *a = x;
+                    if x.is_nan() || x > *w {
+                        *w = x;
+                    }
+                }
+            };
+            fold(
+                &mut after.inclination_deg,
+                &mut whole.inclination_deg,
+                e.inclination_deg,
+            );
+            fold(
+                &mut after.toolface_deg,
+                &mut whole.toolface_deg,
+                e.toolface_deg,
+            );
+            fold(
+                &mut after.azimuth_deg,
+                &mut whole.azimuth_deg,
+                e.azimuth_deg,
+            );
+            fold(&mut after.east_m, &mut whole.east_m, e.east_m);
+            fold(&mut after.north_m, &mut whole.north_m, e.north_m);
+            fold(&mut after.vertical_m, &mut whole.vertical_m, e.vertical_m);
+            fold(
+                &mut after.horizontal_m,
+                &mut whole.horizontal_m,
+                horizontal_m,
+            );
+            fold(
+                &mut after.velocity_m_s,
+                &mut whole.velocity_m_s,
+                e.velocity_m_s,
+            );
+        } else {
+            self.whole_run.include_with_horizontal(e, horizontal_m);
         }
     }
 
@@ -212,6 +268,9 @@ impl RunMaxima {
 pub struct LazyMaxima {
     pub maxima: RunMaxima,
     anchor: Option<AngleAnchor>,
+    /// The truth latitude's sine and cosine (a pure function of it: a restored run's are the
+    /// same).
+    latitude: GridSinCos,
 }
 
 /// The last sample whose survey angles were derived.
@@ -258,14 +317,22 @@ impl AngleAnchor {
             return None;
         }
         let turn = PI * half_sine;
+        // The truth's turn since the anchor, unwrapped only past ±π: inside, `a − b` is the
+        // wrapped difference to a rounding the bounds' margin covers.
+        let truth_turn = |a: f64, b: f64| {
+            let d = (a - b).abs();
+            if d <= PI {
+                d
+            } else {
+                angle_difference(a, b).abs()
+            }
+        };
         let rad = [
             self.error[0] + turn + (truth.inclination - self.truth.inclination).abs(),
-            self.error[1]
-                + turn / self.up_across
-                + angle_difference(truth.toolface, self.truth.toolface).abs(),
+            self.error[1] + turn / self.up_across + truth_turn(truth.toolface, self.truth.toolface),
             self.error[2]
                 + turn / self.y_horizontal
-                + angle_difference(truth.azimuth, self.truth.azimuth).abs(),
+                + truth_turn(truth.azimuth, self.truth.azimuth),
         ];
         Some(rad.map(|r| r.to_degrees() * (1.0 + 1e-9) + 1e-9))
     }
@@ -281,6 +348,7 @@ impl LazyMaxima {
         truth: &TruthSample,
         angles: impl FnOnce() -> SurveyAngles,
     ) -> Option<NavError> {
+        let lat_trig = self.latitude.sin_cos(truth.position.latitude);
         if let Some(b) = self
             .anchor
             .as_ref()
@@ -289,12 +357,12 @@ impl LazyMaxima {
             let m = self.maxima.limits(truth);
             if b[0] < m.inclination_deg && b[1] < m.toolface_deg && b[2] < m.azimuth_deg {
                 self.maxima
-                    .include(&NavError::without_angles(nav, truth), truth);
+                    .include(&NavError::without_angles(nav, truth, lat_trig), truth);
                 return None;
             }
         }
         let angles = angles();
-        let e = NavError::with_angles(nav, &angles, truth);
+        let e = NavError::with_angles_and_trig(nav, &angles, truth, lat_trig);
         self.maxima.include(&e, truth);
         self.anchor = Some(AngleAnchor::at(&nav.attitude, &angles, &truth.angles));
         Some(e)

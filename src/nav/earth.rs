@@ -170,7 +170,19 @@ impl Position {
     /// The local east/north/up offset (m) of `self` from `reference`, to first order in the
     /// difference (the scale used for position errors and station offsets).
     pub fn enu_offset_from(&self, reference: &Position) -> Vector3<f64> {
-        let loc = Local::at(reference.latitude, reference.height);
+        let (sin_lat, cos_lat) = reference.latitude.sin_cos();
+        self.enu_offset_with_trig(reference, sin_lat, cos_lat)
+    }
+
+    /// [`Position::enu_offset_from`] with the reference latitude's sine and cosine given.
+    #[inline]
+    pub fn enu_offset_with_trig(
+        &self,
+        reference: &Position,
+        sin_lat: f64,
+        cos_lat: f64,
+    ) -> Vector3<f64> {
+        let loc = Local::with_trig(sin_lat, cos_lat, reference.height);
         Vector3::new(
             (self.longitude - reference.longitude) * loc.rnh * loc.cos_lat,
             (self.latitude - reference.latitude) * loc.rmh,
