@@ -70,9 +70,20 @@ impl NormalStream {
             rng: &mut self.rng,
         };
         words.rng.fill_bytes(words.words.as_flattened_mut());
-        for v in self.block.iter_mut() {
+        // While every word passes the first test, word j gives draw j: a tight loop over the
+        // words, left at the first that does not.
+        let mut v = 0;
+        while v < NORMAL_BLOCK {
+            match fast_normal(u64::from_le_bytes(words.words[v])) {
+                Some(x) => self.block[v] = x,
+                None => break,
+            }
+            v += 1;
+        }
+        words.next = v;
+        for slot in self.block[v..].iter_mut() {
             let w = words.next_u64();
-            *v = match fast_normal(w) {
+            *slot = match fast_normal(w) {
                 Some(x) => x,
                 None => Replay {
                     first: Some(w),
