@@ -48,7 +48,7 @@ impl EpochCursor {
         }
         // The ideal hole (and any without the field's terms) takes the path compiled without
         // them: the same numbers in the same order.
-        Some(if tr.field_free() {
+        Some(if self.memo.fast.field_free(tr) {
             self.step::<false>(tr, FastPaths::ALL)
         } else {
             self.step::<true>(tr, FastPaths::NONE)
@@ -178,10 +178,10 @@ impl EpochCursor {
     /// the one after).
     #[inline]
     pub(super) fn connection<const FIELD: bool>(&mut self, tr: &Trajectory, t1: f64) -> bool {
-        let (stop_start, _) = if FIELD {
-            tr.stop_window(self.next_stop)
+        let stop_start = if FIELD {
+            tr.stop_window(self.next_stop).0
         } else {
-            tr.profile.stop_window(self.next_stop)
+            self.memo.fast.stop_start(&tr.profile, self.next_stop)
         };
         if stop_start <= t1 {
             self.next_stop += 1;

@@ -18,7 +18,7 @@
 //!   the general path over whole wells).
 
 use super::cruise::{CruisePoint, CruiseSteps};
-use super::profile::Piece;
+use super::profile::{Piece, SpeedProfile};
 use super::{Epoch, Trajectory};
 
 /// Which path an interval takes.
@@ -64,6 +64,10 @@ pub(super) struct FastMemo {
     /// The profile's piece at the last sample index asked for (an interval's end is the next
     /// one's start, `k dt` both).
     piece: Option<(usize, (Piece, f64))>,
+    /// Whether the trajectory is [`Trajectory::field_free`], once asked (every sample asks).
+    field_free: Option<bool>,
+    /// The next stop's index and the start of its zero-speed part (every sample compares).
+    stop_start: Option<(usize, f64)>,
 }
 
 impl PartialEq for FastMemo {
@@ -83,6 +87,26 @@ impl FastMemo {
 
     pub(super) fn set_rest(&mut self, k: usize, epoch: Epoch) {
         self.rest = Some((k, epoch));
+    }
+
+    /// [`Trajectory::field_free`] of `tr`, taken once.
+    #[inline]
+    pub(super) fn field_free(&mut self, tr: &Trajectory) -> bool {
+        *self.field_free.get_or_insert_with(|| tr.field_free())
+    }
+
+    /// The start of the zero-speed part of `profile`'s stop `k` ([`SpeedProfile::stop_window`]),
+    /// kept while `k` is the one asked for.
+    #[inline]
+    pub(super) fn stop_start(&mut self, profile: &SpeedProfile, k: usize) -> f64 {
+        match self.stop_start {
+            Some((j, start)) if j == k => start,
+            _ => {
+                let start = profile.stop_window(k).0;
+                self.stop_start = Some((k, start));
+                start
+            }
+        }
     }
 
     /// The cruise's fixed turns for `tr` ([`CruiseSteps::new`], taken once), if the series
