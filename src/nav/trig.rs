@@ -20,6 +20,10 @@ pub fn sin_cos_near(sin_a: f64, cos_a: f64, a: f64, b: f64) -> (f64, f64) {
     NearStep::new(d).apply(sin_a, cos_a)
 }
 
+/// Below this `d²` (`|d| < 2⁻²⁶`) [`NearStep::new`]'s factors `1 − d²/20 (…)` and `1 − d²/30 (…)`
+/// round to 1 (their terms are below 2⁻⁵⁶): a latitude's step over a sample is of 1e-9 rad.
+const SHORT_STEP_SQUARED: f64 = 1.0 / (1u64 << 52) as f64;
+
 /// A turn by a small angle `d` (below [`NEAR_LIMIT_RAD`]) as [`sin_cos_near`] applies it: `sin d`
 /// and `cos d − 1` by their series, taken once where many angles turn by the same `d`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +35,13 @@ pub struct NearStep {
 impl NearStep {
     pub fn new(d: f64) -> Self {
         let d2 = d * d;
+        if d2 < SHORT_STEP_SQUARED {
+            // The series' inner factors round to 1 here: the same two values, without them.
+            return NearStep {
+                sin_d: d * (1.0 - d2 * (1.0 / 6.0)),
+                cos_d_minus_1: -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0)),
+            };
+        }
         NearStep {
             sin_d: d
                 * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)))),
@@ -130,6 +141,33 @@ mod tests {
             assert_eq!(sin_cos_near(s, c, base, base), (s, c));
         }
         assert!(worst < 4e-16, "{worst:e}");
+    }
+
+    #[test]
+    fn the_short_steps_series_is_the_full_one_bit_for_bit() {
+        let full = |d: f64| {
+            let d2 = d * d;
+            (
+                d * (1.0
+                    - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)))),
+                -0.5 * d2
+                    * (1.0
+                        - d2 * (1.0 / 12.0)
+                            * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0)))),
+            )
+        };
+        let mut shorts = 0;
+        for k in 0..4000 {
+            // From 1e-20 to 1e-6 rad, both signs: across the threshold 2⁻²⁶ ≈ 1.5e-8.
+            let d = 10f64.powf(-20.0 + 14.0 * (k as f64) / 4000.0)
+                * if k % 2 == 0 { 1.0 } else { -1.0 };
+            shorts += usize::from(d * d < SHORT_STEP_SQUARED);
+            let s = NearStep::new(d);
+            let (sin_d, cos_d_minus_1) = full(d);
+            assert_eq!(s.sin_d.to_bits(), sin_d.to_bits(), "{d:e}");
+            assert_eq!(s.cos_d_minus_1.to_bits(), cos_d_minus_1.to_bits(), "{d:e}");
+        }
+        assert!(shorts > 1000 && shorts < 4000, "{shorts}");
     }
 
     #[test]

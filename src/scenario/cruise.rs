@@ -34,13 +34,24 @@ use nalgebra::Vector3;
 /// so a step.
 pub(super) const ANCHOR_SAMPLES: usize = 16;
 
-/// A fixed turn of the three angles and the vertical depth over a fixed MD step.
+/// A fixed turn of the three angles and the vertical depth over a fixed MD step; `None` for an
+/// angle that does not move (a well that does not turn, a string that does not rotate), whose
+/// sines and cosines stay as they are.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Turn {
-    inclination: NearStep,
-    azimuth: NearStep,
-    toolface: NearStep,
+    inclination: Option<NearStep>,
+    azimuth: Option<NearStep>,
+    toolface: Option<NearStep>,
     tvd: TvdStep,
+}
+
+/// `(sin, cos)` turned by `step`, if any.
+#[inline]
+fn turned(step: &Option<NearStep>, sin: f64, cos: f64) -> (f64, f64) {
+    match step {
+        Some(s) => s.apply(sin, cos),
+        None => (sin, cos),
+    }
 }
 
 impl Turn {
@@ -52,10 +63,11 @@ impl Turn {
         if angles.iter().any(|d| d.abs() >= NEAR_LIMIT_RAD) {
             return None;
         }
+        let step = |d: f64| (d != 0.0).then(|| NearStep::new(d));
         Some(Turn {
-            inclination: NearStep::new(angles[0]),
-            azimuth: NearStep::new(angles[1]),
-            toolface: NearStep::new(angles[2]),
+            inclination: step(angles[0]),
+            azimuth: step(angles[1]),
+            toolface: step(angles[2]),
             tvd: TvdStep::new(tr.build, md_step)?,
         })
     }
@@ -66,9 +78,9 @@ impl Turn {
         let e = &from.trig;
         (
             AngleTrig::from_sin_cos(
-                self.inclination.apply(e.si, e.ci),
-                self.azimuth.apply(e.sa, e.ca),
-                self.toolface.apply(e.st, e.ct),
+                turned(&self.inclination, e.si, e.ci),
+                turned(&self.azimuth, e.sa, e.ca),
+                turned(&self.toolface, e.st, e.ct),
             ),
             from.tvd + self.tvd.apply(e.si, e.ci),
         )
