@@ -12,6 +12,13 @@
 //! its sensors of that end and the cursor's latitude there: a restored cursor (its memo empty)
 //! evaluates its start from the last anchor and continues bit for bit.
 //!
+//! The middle's Earth quantities (the latitude's sine and cosine, the radii with the height,
+//! gravity) are its two ends' averaged ([`midway`]): they follow the latitude and the height,
+//! which move smoothly and by little over a sample, so the average misses the middle's value by
+//! `ẍ dt²/8`. Gravity's is the one that counts (`−2g/a` per metre up times the height's
+//! curvature `v² b sin I`: 7e-15 relative in a 12°/30 m build at 6 m/min sampled at 20 Hz) and is
+//! taken off; the others' are below 1e-17 relative.
+//!
 //! Simpson's rule is of fourth order where the Gauss rule is of sixth: for a component turning at
 //! `ω` it overstates the interval's mean by `(ω dt)⁴ / 2880` relative (the mean of `cos ωt` over
 //! `dt` is `sinc(ω dt/2)` times its middle value; Simpson gives `(2 + cos(ω dt/2))/3` times it).
@@ -76,13 +83,16 @@ impl Turn {
     #[inline]
     fn apply(&self, from: &Kinematics) -> (AngleTrig, f64) {
         let e = &from.trig;
-        (
-            AngleTrig::from_sin_cos(
-                turned(&self.inclination, e.si, e.ci),
-                turned(&self.azimuth, e.sa, e.ca),
-                turned(&self.toolface, e.st, e.ct),
-            ),
-            from.tvd + self.tvd.apply(e.si, e.ci),
+        (self.trig(e), from.tvd + self.tvd.apply(e.si, e.ci))
+    }
+
+    /// The sines and cosines `e` turned.
+    #[inline]
+    fn trig(&self, e: &AngleTrig) -> AngleTrig {
+        AngleTrig::from_sin_cos(
+            turned(&self.inclination, e.si, e.ci),
+            turned(&self.azimuth, e.sa, e.ca),
+            turned(&self.toolface, e.st, e.ct),
         )
     }
 }
@@ -97,6 +107,8 @@ pub(super) struct CruiseSteps {
     /// `v dt` and `ω_T dt`.
     md_step: f64,
     toolface_step: f64,
+    /// [`gravity_curvature`].
+    gravity_curvature: f64,
 }
 
 impl CruiseSteps {
@@ -108,16 +120,39 @@ impl CruiseSteps {
             half_back: Turn::new(tr, -0.5 * tr.dt)?,
             md_step: tr.profile.speed * tr.dt,
             toolface_step: tr.tool_rate * tr.dt,
+            gravity_curvature: gravity_curvature(tr),
         })
     }
 }
 
-/// The last cruise sample: its index, end kinematics and sensors, and the anchor it was advanced
-/// from (index, MD, toolface). `k == usize::MAX`: none yet.
+/// `v² b dt² / (4a)`: times the middle's `sin I`, the relative excess of a cruise interval's
+/// ends' average gravity over its middle's (the height's curvature `h'' = v² b sin I` lowers the
+/// middle by `h'' dt²/8` below the ends' average height; gravity grows by `2g/a` per metre down).
+pub(super) fn gravity_curvature(tr: &Trajectory) -> f64 {
+    let v = tr.profile.speed;
+    v * v * tr.build * tr.dt * tr.dt / (4.0 * earth::A)
+}
+
+/// The Earth quantities at a cruise interval's middle from its two ends' (the module docs):
+/// averaged, gravity less the excess `g_excess` (relative) of its average.
+#[inline]
+pub(super) fn midway(a: &earth::Local, b: &earth::Local, g_excess: f64) -> earth::Local {
+    earth::Local {
+        sin_lat: 0.5 * (a.sin_lat + b.sin_lat),
+        cos_lat: 0.5 * (a.cos_lat + b.cos_lat),
+        rmh: 0.5 * (a.rmh + b.rmh),
+        rnh: 0.5 * (a.rnh + b.rnh),
+        g: 0.5 * (a.g + b.g) * (1.0 + g_excess),
+    }
+}
+
+/// The last cruise sample: its index, end kinematics, Earth quantities and sensors, and the
+/// anchor it was advanced from (index, MD, toolface). `k == usize::MAX`: none yet.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct CruisePoint {
     k: usize,
     end: Kinematics,
+    loc: earth::Local,
     gyro: Vector3<f64>,
     accel: Vector3<f64>,
     anchor: (usize, f64, f64),
@@ -141,6 +176,7 @@ impl Default for CruisePoint {
                 build: 0.0,
                 turn: 0.0,
             },
+            loc: earth::Local::with_trig(0.0, 1.0, 0.0),
             gyro: Vector3::zeros(),
             accel: Vector3::zeros(),
             anchor: (0, 0.0, 0.0),
@@ -216,8 +252,8 @@ impl EpochCursor {
             tr.advance_cruise(steps, &mut p, k);
         }
         let (sin_l, cos_l) = self.memo.latitude.sin_cos(self.latitude);
-        let loc = earth::Local::with_trig(sin_l, cos_l, p.end.height);
-        (p.gyro, p.accel) = sensors(tr, &p.end.trig, (&p.end.velocity, &p.end.accel), &loc);
+        p.loc = earth::Local::with_trig(sin_l, cos_l, p.end.height);
+        (p.gyro, p.accel) = sensors(tr, &p.end.trig, (&p.end.velocity, &p.end.accel), &p.loc);
         p
     }
 
@@ -231,9 +267,9 @@ impl EpochCursor {
         if self.memo.fast.cruise_point.k != k0 {
             self.memo.fast.cruise_point = self.cruise_start(tr, steps, k0);
         }
-        let (start_gyro, start_accel) = {
+        let (start_gyro, start_accel, start_loc) = {
             let p = &self.memo.fast.cruise_point;
-            (p.gyro, p.accel)
+            (p.gyro, p.accel, p.loc)
         };
         if k1 % ANCHOR_SAMPLES == 0 {
             let mut p = self.memo.fast.cruise_point;
@@ -250,18 +286,18 @@ impl EpochCursor {
         let p = &mut fast.cruise_point;
         let end = &p.end;
         let (sin_l0, cos_l0) = latitude.sin_cos(l0);
-        // The middle: the end turned back by half a sample, at its own latitude (extrapolated
-        // from the start's, as the general path's nodes) and height.
-        let (trig_m, tvd_m) = steps.half_back.apply(end);
+        // The end's position rate at its latitude extrapolated from the start's (the radii change
+        // by 1e-13 relative over the interval; the extrapolation errs by `L̈ dt²`).
+        let (sin_e, cos_e) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * dt);
+        let loc_e = earth::Local::with_trig(sin_e, cos_e, end.height);
+        let rate_e = loc_e.position_rate(&end.velocity);
+        // The middle: the end turned back by half a sample, its Earth quantities the start's and
+        // the end's averaged (the module docs).
+        let trig_m = steps.half_back.trig(&end.trig);
         let motion_m = hole_motion(&trig_m, tr.build, tr.turn, &end.depth);
-        let (sin_m, cos_m) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * 0.5 * dt);
-        let loc_m = earth::Local::with_trig(sin_m, cos_m, tr.start.height - tvd_m);
+        let loc_m = midway(&start_loc, &loc_e, steps.gravity_curvature * trig_m.si);
         let (gyro_m, accel_m) = sensors(tr, &trig_m, (&motion_m.0, &motion_m.1), &loc_m);
         let rate_m = loc_m.position_rate(&motion_m.0);
-        // The end's position rate at its latitude extrapolated likewise (the radii change by
-        // 1e-13 relative over the interval; the extrapolation errs by `L̈ dt²`).
-        let (sin_e, cos_e) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * dt);
-        let rate_e = earth::Local::with_trig(sin_e, cos_e, end.height).position_rate(&end.velocity);
         let l1 = l0 + (rate0.0 + 4.0 * rate_m.x + rate_e.x) * (dt / 6.0);
         let n1 = n0 + (rate0.1 + 4.0 * rate_m.y + rate_e.y) * (dt / 6.0);
 
@@ -269,6 +305,7 @@ impl EpochCursor {
         let (sin_l1, cos_l1) = latitude.sin_cos(l1);
         let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
         let (gyro_1, accel_1) = sensors(tr, &end.trig, (&end.velocity, &end.accel), &loc1);
+        p.loc = loc1;
         self.rate_at_start = Trajectory::position_rate(end, &loc1);
         let gyro = (start_gyro + 4.0 * gyro_m + gyro_1) * (1.0 / 6.0);
         let accel = (start_accel + 4.0 * accel_m + accel_1) * (1.0 / 6.0);

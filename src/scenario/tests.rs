@@ -493,3 +493,54 @@ fn a_cursor_restored_inside_a_cruise_continues_bit_for_bit() {
         assert!(restores >= 4, "well {w}: {restores} restores");
     }
 }
+
+#[test]
+fn the_cruise_middles_earth_quantities_from_its_ends_give_its_own_sensors() {
+    // The cruise's middle takes its interval's ends' Earth quantities averaged, gravity less the
+    // excess from the height's curvature ([`super::cruise`]). Against the middle's own, at its
+    // latitude and height, its sensors agree to rounding; without the gravity term the fast
+    // build at 20 Hz (well 3) misses by several ulps of gravity.
+    use super::cruise::{gravity_curvature, midway};
+    use crate::nav::earth::Local;
+    for (w, tr) in fast_path_wells().into_iter().enumerate() {
+        let mut cursor = tr.cursor();
+        let mut l0 = tr.start.latitude;
+        let (mut checked, mut worst, mut uncorrected) = (0, [0.0f64; 2], 0.0f64);
+        for k in 0..tr.len().min(60_000) {
+            let (t0, t1) = (k as f64 * tr.dt, (k + 1) as f64 * tr.dt);
+            let l1 = cursor
+                .step::<false>(&tr, FastPaths::NONE)
+                .truth
+                .position
+                .latitude;
+            if k % 97 == 0 && tr.interval_path(t0, t1) == Path::Cruise {
+                let (e0, e1) = (tr.kinematics(t0), tr.kinematics(t1));
+                let m = tr.kinematics(t0 + 0.5 * tr.dt);
+                let (loc0, loc1) = (Local::at(l0, e0.height), Local::at(l1, e1.height));
+                // The latitude's own middle is the ends' average to `L̈ dt²/8` (below 1e-20 rad).
+                let own = Local::at(0.5 * (l0 + l1), m.height);
+                let mid = midway(&loc0, &loc1, gravity_curvature(&tr) * m.trig.si);
+                let (gyro, accel) = tr.sensors(&m, &own);
+                let (gyro_mid, accel_mid) = tr.sensors(&m, &mid);
+                let rate_scale = 7.3e-5 + gyro.norm();
+                worst[0] = worst[0].max((gyro_mid - gyro).norm() / rate_scale);
+                worst[1] = worst[1].max((accel_mid - accel).norm() / 9.8);
+                uncorrected = uncorrected.max((midway(&loc0, &loc1, 0.0).g - own.g).abs() / own.g);
+                checked += 1;
+            }
+            l0 = l1;
+        }
+        println!("well {w}: {checked} middles, {worst:?}, gravity uncorrected {uncorrected:e}");
+        assert!(checked > 100, "well {w}: {checked} middles");
+        // Rounding: an ulp or two of each scale.
+        let ulps = 4.0 * f64::EPSILON;
+        assert!(worst[0] < ulps, "well {w}: body rate {:e}", worst[0]);
+        assert!(worst[1] < ulps, "well {w}: specific force {:e}", worst[1]);
+        if w == 3 {
+            assert!(
+                uncorrected > 2.0 * ulps,
+                "well {w}: gravity {uncorrected:e}"
+            );
+        }
+    }
+}
