@@ -44,7 +44,7 @@ pub(super) const ANCHOR_SAMPLES: usize = 16;
 /// A fixed turn of the three angles and the vertical depth over a fixed MD step; `None` for an
 /// angle that does not move (a well that does not turn, a string that does not rotate), whose
 /// sines and cosines stay as they are.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Turn {
     inclination: Option<NearStep>,
     azimuth: Option<NearStep>,
@@ -98,7 +98,7 @@ impl Turn {
 }
 
 /// The cruise's fixed turns, taken once per run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(super) struct CruiseSteps {
     /// One sample forward.
     forward: Turn,
@@ -260,12 +260,14 @@ impl EpochCursor {
     /// The cruise interval ending at sample `self.k` (already advanced) at `t1`, by Simpson's
     /// rule (the module docs); latitude and longitude by the same rule. The cruise point is
     /// advanced in the memo, not copied.
-    pub(super) fn cruise_step(&mut self, tr: &Trajectory, steps: &CruiseSteps, t1: f64) -> Epoch {
+    pub(super) fn cruise_step(&mut self, tr: &Trajectory, t1: f64) -> Epoch {
         let dt = tr.dt;
         let k1 = self.k;
         let k0 = k1 - 1;
         if self.memo.fast.cruise_point.k != k0 {
-            self.memo.fast.cruise_point = self.cruise_start(tr, steps, k0);
+            // The cruise's first interval or a restored cursor (rare: the turns copied).
+            let steps = *self.memo.fast.cruise_parts().0;
+            self.memo.fast.cruise_point = self.cruise_start(tr, &steps, k0);
         }
         let (start_gyro, start_accel, start_loc) = {
             let p = &self.memo.fast.cruise_point;
@@ -276,14 +278,15 @@ impl EpochCursor {
             self.cruise_anchor(tr, &mut p, k1);
             self.memo.fast.cruise_point = p;
         } else {
-            tr.advance_cruise(steps, &mut self.memo.fast.cruise_point, k1);
+            let (steps, p) = self.memo.fast.cruise_parts();
+            tr.advance_cruise(steps, p, k1);
         }
         let connection = self.connection::<false>(tr, t1);
 
         let (l0, n0) = (self.latitude, self.longitude);
         let rate0 = self.rate_at_start;
         let TrigMemo { latitude, fast, .. } = &mut self.memo;
-        let p = &mut fast.cruise_point;
+        let (steps, p) = fast.cruise_parts();
         let end = &p.end;
         let (sin_l0, cos_l0) = latitude.sin_cos(l0);
         // The end's position rate at its latitude extrapolated from the start's (the radii change

@@ -78,8 +78,8 @@ impl EpochCursor {
             }
         }
         if path == Path::Cruise {
-            if let Some(steps) = self.memo.fast.cruise_steps(tr) {
-                return self.cruise_step(tr, &steps, t1);
+            if self.memo.fast.has_cruise_steps(tr) {
+                return self.cruise_step(tr, t1);
             }
         }
 

@@ -54,8 +54,9 @@ impl FastPaths {
 pub(super) struct FastMemo {
     /// The sample index an interval at rest ended at, and its epoch.
     rest: Option<(usize, Epoch)>,
-    /// The cruise's fixed turns, once taken (`Some(None)`: too large for the series).
-    cruise: Option<Option<CruiseSteps>>,
+    /// Whether the series cover the cruise's fixed turns, once asked; `cruise_steps` are they.
+    cruise: Option<bool>,
+    cruise_steps: CruiseSteps,
     /// The sample indices `(first, last)` of the cruise the last cruise interval lay in: an
     /// interval between two of them is a cruise without asking the profile.
     cruise_span: (usize, usize),
@@ -109,10 +110,25 @@ impl FastMemo {
         }
     }
 
-    /// The cruise's fixed turns for `tr` ([`CruiseSteps::new`], taken once), if the series
-    /// cover them.
-    pub(super) fn cruise_steps(&mut self, tr: &Trajectory) -> Option<CruiseSteps> {
-        *self.cruise.get_or_insert_with(|| CruiseSteps::new(tr))
+    /// Whether the series cover the cruise's fixed turns for `tr` ([`CruiseSteps::new`], taken
+    /// once and kept for [`Self::cruise_parts`]).
+    pub(super) fn has_cruise_steps(&mut self, tr: &Trajectory) -> bool {
+        *self
+            .cruise
+            .get_or_insert_with(|| match CruiseSteps::new(tr) {
+                Some(steps) => {
+                    self.cruise_steps = steps;
+                    true
+                }
+                None => false,
+            })
+    }
+
+    /// The cruise's fixed turns (once [`Self::has_cruise_steps`] said so) and its last point,
+    /// borrowed together: the turns are not copied each sample.
+    #[inline]
+    pub(super) fn cruise_parts(&mut self) -> (&CruiseSteps, &mut CruisePoint) {
+        (&self.cruise_steps, &mut self.cruise_point)
     }
 }
 

@@ -432,7 +432,7 @@ pub(super) fn tvd_step(inclination: f64, sin_i: f64, cos_i: f64, build: f64, ste
 
 /// [`tvd_step`]'s series for one short step (`|bΔ|` below [`NEAR_LIMIT_RAD`]), taken once where
 /// many inclinations step by the same `Δ`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(super) struct TvdStep {
     step: f64,
     sinc: f64,
