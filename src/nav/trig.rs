@@ -123,6 +123,53 @@ impl GridSinCos {
     }
 }
 
+/// [`GridSinCos`] on a grid of [`FINE_GRID_RAD`], for an angle that moves little from call to
+/// call (a latitude, by 1e-9 rad a sample): its difference from the grid point is short enough
+/// for two terms of each series (the first omitted, `δ⁵/5!`, below 1e-32), about half the work
+/// of [`GridSinCos`]'s, and a grid point's own `sin_cos` is taken once per 1e-6 rad of travel.
+/// A pure function of the angle, like [`GridSinCos`] (not bit for bit the same values: its own
+/// rounding, within an ulp or two of `sin_cos`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FineSinCos(GridSinCos);
+
+/// The grid of [`FineSinCos`] (rad): a power of two, so the grid points are exact.
+pub const FINE_GRID_RAD: f64 = 1.0 / (1u64 << 20) as f64;
+
+impl FineSinCos {
+    /// Whether nothing was asked for yet (a restored owner's memo).
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    #[inline]
+    pub fn sin_cos(&mut self, angle: f64) -> (f64, f64) {
+        let m = &mut self.0;
+        if angle.to_bits() == m.angle.to_bits() {
+            return (m.sin, m.cos);
+        }
+        let node = ((angle * (1.0 / FINE_GRID_RAD)) as i64) as f64 * FINE_GRID_RAD;
+        // Exact (the two are within a grid step, far below the angle unless it is within one
+        // step of zero, where the node is zero).
+        let d = angle - node;
+        if !(d.abs() < FINE_GRID_RAD) {
+            // Beyond 2⁶³ grid steps (the conversion saturates), or not a number.
+            return angle.sin_cos();
+        }
+        if node.to_bits() != m.node.to_bits() {
+            (m.node_sin, m.node_cos) = node.sin_cos();
+            m.node = node;
+        }
+        let d2 = d * d;
+        let step = NearStep {
+            sin_d: d * (1.0 - d2 * (1.0 / 6.0)),
+            cos_d_minus_1: -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0)),
+        };
+        (m.sin, m.cos) = step.apply(m.node_sin, m.node_cos);
+        m.angle = angle;
+        (m.sin, m.cos)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,6 +215,40 @@ mod tests {
             assert_eq!(s.cos_d_minus_1.to_bits(), cos_d_minus_1.to_bits(), "{d:e}");
         }
         assert!(shorts > 1000 && shorts < 4000, "{shorts}");
+    }
+
+    #[test]
+    fn fine_grid_sines_and_cosines_agree_with_the_full_ones_whatever_came_before() {
+        let mut worst = 0.0f64;
+        let mut memo = FineSinCos::default();
+        // A latitude's walk (steps of 1e-9 rad across several grid points), wide jumps, both
+        // signs, around zero and beyond the grid's range.
+        let angles: Vec<f64> = (0..20_000)
+            .map(|k| 0.61 + k as f64 * 1.3e-9)
+            .chain((0..20_000).map(|k| -1.4 + k as f64 * 1.7e-4))
+            .chain([
+                0.0,
+                -0.0,
+                1e-300,
+                FINE_GRID_RAD,
+                -FINE_GRID_RAD,
+                1e6 + 0.3,
+                1e300,
+            ])
+            .collect();
+        for &a in &angles {
+            let (s, c) = memo.sin_cos(a);
+            let (se, ce) = a.sin_cos();
+            worst = worst.max((s - se).abs()).max((c - ce).abs());
+            let fresh = FineSinCos::default().sin_cos(a);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (fresh.0.to_bits(), fresh.1.to_bits()),
+                "{a}"
+            );
+        }
+        assert!(worst < 4e-16, "{worst:e}");
+        assert!(FineSinCos::default().sin_cos(f64::NAN).0.is_nan());
     }
 
     #[test]

@@ -251,7 +251,7 @@ impl EpochCursor {
         for k in j + 1..=k0 {
             tr.advance_cruise(steps, &mut p, k);
         }
-        let (sin_l, cos_l) = self.memo.latitude.sin_cos(self.latitude);
+        let (sin_l, cos_l) = self.memo.cruise_latitude.sin_cos(self.latitude);
         p.loc = earth::Local::with_trig(sin_l, cos_l, p.end.height);
         (p.gyro, p.accel) = sensors(tr, &p.end.trig, (&p.end.velocity, &p.end.accel), &p.loc);
         p
@@ -285,7 +285,11 @@ impl EpochCursor {
 
         let (l0, n0) = (self.latitude, self.longitude);
         let rate0 = self.rate_at_start;
-        let TrigMemo { latitude, fast, .. } = &mut self.memo;
+        let TrigMemo {
+            cruise_latitude: latitude,
+            fast,
+            ..
+        } = &mut self.memo;
         let (steps, p) = fast.cruise_parts();
         let end = &p.end;
         let (sin_l0, cos_l0) = latitude.sin_cos(l0);

@@ -10,7 +10,7 @@ use super::vibration::{HoleFrame, TonePhasors, ToneSums};
 use super::Trajectory;
 use crate::nav::angles::{AngleTrig, SurveyAngles};
 use crate::nav::earth;
-use crate::nav::trig::{sin_cos_near, GridSinCos, NEAR_LIMIT_RAD};
+use crate::nav::trig::{sin_cos_near, FineSinCos, GridSinCos, NEAR_LIMIT_RAD};
 use nalgebra::Vector3;
 
 /// The aligned frame's inclination (the hole's less the sag), the sines and cosines of its
@@ -476,6 +476,8 @@ pub(super) struct TrigMemo {
     pub(super) half_build: GridSinCos,
     pub(super) mid_inclination: GridSinCos,
     pub(super) latitude: GridSinCos,
+    /// The cruise's latitudes ([`super::cruise`]), which move by 1e-9 rad a sample.
+    pub(super) cruise_latitude: FineSinCos,
     /// The aligned frame's inclination under sag.
     pub(super) tool_inclination: GridSinCos,
     /// The rotary drilling's stands.
