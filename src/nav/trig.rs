@@ -151,7 +151,7 @@ impl FineSinCos {
         // Exact (the two are within a grid step, far below the angle unless it is within one
         // step of zero, where the node is zero).
         let d = angle - node;
-        if !(d.abs() < FINE_GRID_RAD) {
+        if d.is_nan() || d.abs() >= FINE_GRID_RAD {
             // Beyond 2⁶³ grid steps (the conversion saturates), or not a number.
             return angle.sin_cos();
         }

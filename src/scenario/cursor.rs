@@ -77,10 +77,8 @@ impl EpochCursor {
                 return self.repeat_rest(tr, before, t1);
             }
         }
-        if path == Path::Cruise {
-            if self.memo.fast.has_cruise_steps(tr) {
-                return self.cruise_step(tr, t1);
-            }
+        if path == Path::Cruise && self.memo.fast.has_cruise_steps(tr) {
+            return self.cruise_step(tr, t1);
         }
 
         // Latitude and longitude by the same 3-point Gauss–Legendre rule as the sensors (sixth
