@@ -18,7 +18,7 @@
 //!   the general path over whole wells).
 
 use super::cruise::{CruisePoint, CruiseSteps};
-use super::profile::Piece;
+use super::profile::{Piece, SpeedProfile};
 use super::{Epoch, Trajectory};
 
 /// Which path an interval takes.
@@ -54,8 +54,9 @@ impl FastPaths {
 pub(super) struct FastMemo {
     /// The sample index an interval at rest ended at, and its epoch.
     rest: Option<(usize, Epoch)>,
-    /// The cruise's fixed turns, once taken (`Some(None)`: too large for the series).
-    cruise: Option<Option<CruiseSteps>>,
+    /// Whether the series cover the cruise's fixed turns, once asked; `cruise_steps` are they.
+    cruise: Option<bool>,
+    cruise_steps: CruiseSteps,
     /// The sample indices `(first, last)` of the cruise the last cruise interval lay in: an
     /// interval between two of them is a cruise without asking the profile.
     cruise_span: (usize, usize),
@@ -64,6 +65,10 @@ pub(super) struct FastMemo {
     /// The profile's piece at the last sample index asked for (an interval's end is the next
     /// one's start, `k dt` both).
     piece: Option<(usize, (Piece, f64))>,
+    /// Whether the trajectory is [`Trajectory::field_free`], once asked (every sample asks).
+    field_free: Option<bool>,
+    /// The next stop's index and the start of its zero-speed part (every sample compares).
+    stop_start: Option<(usize, f64)>,
 }
 
 impl PartialEq for FastMemo {
@@ -85,10 +90,45 @@ impl FastMemo {
         self.rest = Some((k, epoch));
     }
 
-    /// The cruise's fixed turns for `tr` ([`CruiseSteps::new`], taken once), if the series
-    /// cover them.
-    pub(super) fn cruise_steps(&mut self, tr: &Trajectory) -> Option<CruiseSteps> {
-        *self.cruise.get_or_insert_with(|| CruiseSteps::new(tr))
+    /// [`Trajectory::field_free`] of `tr`, taken once.
+    #[inline]
+    pub(super) fn field_free(&mut self, tr: &Trajectory) -> bool {
+        *self.field_free.get_or_insert_with(|| tr.field_free())
+    }
+
+    /// The start of the zero-speed part of `profile`'s stop `k` ([`SpeedProfile::stop_window`]),
+    /// kept while `k` is the one asked for.
+    #[inline]
+    pub(super) fn stop_start(&mut self, profile: &SpeedProfile, k: usize) -> f64 {
+        match self.stop_start {
+            Some((j, start)) if j == k => start,
+            _ => {
+                let start = profile.stop_window(k).0;
+                self.stop_start = Some((k, start));
+                start
+            }
+        }
+    }
+
+    /// Whether the series cover the cruise's fixed turns for `tr` ([`CruiseSteps::new`], taken
+    /// once and kept for [`Self::cruise_parts`]).
+    pub(super) fn has_cruise_steps(&mut self, tr: &Trajectory) -> bool {
+        *self
+            .cruise
+            .get_or_insert_with(|| match CruiseSteps::new(tr) {
+                Some(steps) => {
+                    self.cruise_steps = steps;
+                    true
+                }
+                None => false,
+            })
+    }
+
+    /// The cruise's fixed turns (once [`Self::has_cruise_steps`] said so) and its last point,
+    /// borrowed together: the turns are not copied each sample.
+    #[inline]
+    pub(super) fn cruise_parts(&mut self) -> (&CruiseSteps, &mut CruisePoint) {
+        (&self.cruise_steps, &mut self.cruise_point)
     }
 }
 
