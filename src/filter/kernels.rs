@@ -217,10 +217,15 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     // first three.
     let bt_cols = |j: usize| if SPARSE && j < 3 { 3 } else { 9 };
     let p = &pm.data.0;
+    // The chain's cross-covariances with the other states are zero for a method without the
+    // chain state (`P₀` and every update leave them zero), and `Φ` keeps a zero block zero:
+    // then the chain's rows and columns need no product and are left as they are (`A·0 + B·0`
+    // is a zero, up to its sign).
+    let chain_coupled = p[C..].iter().any(|col| col[..C].iter().any(|x| *x != 0.0));
     // `P`'s blocks as right operands are read in place; the two the output's writes overlap
     // are copied.
     let p22 = load::<9>(p, 9, 9);
-    let p2c = load::<{ N - C }>(p, 9, C);
+    let p2c = chain_coupled.then(|| load::<{ N - C }>(p, 9, C));
     let m1 = add(
         &times_block(&a, &block(p, 0, 0)),
         &times_block(&b, &block(p, 9, 0)),
@@ -228,7 +233,9 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     let m2 = add(&times_block(&a, &block(p, 0, 9)), &times(&b, &p22));
     // Symmetric: its upper triangle only, mirrored below.
     let tl = upper_product_sum(&m1, &a, &m2, &b, bt_cols, &padded(&q.nav.data.0));
-    let nc = add(&times_block(&a, &block(p, 0, C)), &times(&b, &p2c));
+    let nc = p2c
+        .as_ref()
+        .map(|p2c| add(&times_block(&a, &block(p, 0, C)), &times(&b, p2c)));
     let d: [f64; SENSOR] = std::array::from_fn(|k| phi.d[k]);
     let qs = &q.nav_sensor.data.0;
     let s = &mut pm.data.0;
@@ -248,11 +255,28 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
             x
         }
     };
+    // `½(D P₂₂ D + (D P₂₂ D)ᵀ)` is symmetric in its formula, so its upper triangle is
+    // mirrored. Where both states' `D` is exactly 1 (the random-walk biases: all but the
+    // decaying `β`) `d_i p_ij d_j` is `p_ij`, and the entry is formed without the products: the
+    // same values.
     for j in 0..SENSOR {
-        for i in 0..SENSOR {
-            s[9 + j][9 + i] = 0.5 * (br(i, j) + br(j, i));
+        for i in 0..=j {
+            let v = if d[i] == 1.0 && d[j] == 1.0 {
+                if i == j {
+                    p22[j][i] + q.sensor[i]
+                } else {
+                    0.5 * (p22[j][i] + p22[i][j])
+                }
+            } else {
+                0.5 * (br(i, j) + br(j, i))
+            };
+            s[9 + j][9 + i] = v;
+            s[9 + i][9 + j] = v;
         }
     }
+    let (Some(nc), Some(p2c)) = (nc, p2c) else {
+        return;
+    };
     for j in 0..N - C {
         for i in 0..9 {
             s[C + j][i] = nc[j][i];

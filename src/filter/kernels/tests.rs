@@ -128,3 +128,33 @@ fn block_prediction_equals_the_reference_bit_for_bit_and_the_dense_product() {
         assert_eq!(fast, fast.transpose());
     }
 }
+
+#[test]
+fn block_prediction_without_chain_coupling_leaves_the_chain_alone() {
+    // A method without the chain state: the chain's rows and columns of `P` are zero but for
+    // its own block, which `Φ` (identity there, no noise) keeps.
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    const C: usize = 9 + SENSOR;
+    for trial in 0..20 {
+        let phi = random_transition(&mut rng, trial % 2 == 0);
+        let q = random_noise(&mut rng);
+        let mut p0 = random_spd(&mut rng);
+        for c in C..N {
+            for i in 0..C {
+                p0[(i, c)] = 0.0;
+                p0[(c, i)] = 0.0;
+            }
+        }
+        let mut fast = p0;
+        predict_blocks(&mut fast, &phi, &q);
+        let mut slow = p0;
+        reference::predict_blocks(&mut slow, &phi, &q);
+        assert_eq!(fast.as_slice(), slow.as_slice(), "trial {trial}");
+        assert!(fast.fixed_view::<C, { N - C }>(0, C).iter().all(|x| *x == 0.0));
+        assert_eq!(
+            fast.fixed_view::<{ N - C }, { N - C }>(C, C),
+            p0.fixed_view::<{ N - C }, { N - C }>(C, C)
+        );
+        assert_eq!(fast, fast.transpose());
+    }
+}
