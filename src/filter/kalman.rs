@@ -65,9 +65,17 @@ impl Kalman {
         kernels::predict_blocks(p, phi, half);
     }
 
-    /// Joseph-form update (Bucy & Joseph 1968; Groves Eq. 3.58). Returns the estimated error
-    /// state to feed back, or `None` (P unchanged) when the innovation fails the gate
-    /// `νᵀS⁻¹ν > gate` or `S` is not positive definite.
+    /// The measurement update with an innovation gate. Returns the estimated error state to
+    /// feed back, or `None` (P unchanged) when the innovation fails the gate `νᵀS⁻¹ν > gate` or
+    /// `S` is not positive definite.
+    ///
+    /// With `S = L Lᵀ` (Cholesky) and `G = P Hᵀ L⁻ᵀ`, `K Uᵀ = P Hᵀ S⁻¹ H P = G Gᵀ` and
+    /// `K z = G L⁻¹ z`: the update is `M` scalar updates of the whitened rows `L⁻¹ H`, each a
+    /// symmetric rank-1 downdate, `P ← P − G Gᵀ`, formed on the upper triangle and mirrored
+    /// (exactly symmetric). It equals the Joseph form `(I − KH) P (I − KH)ᵀ + K R Kᵀ` (Groves
+    /// Eq. 3.58) to rounding (tested, 1e-12): that form's expansion `P − K Uᵀ + (K S − U) Kᵀ`
+    /// ([`Kalman::joseph`]) adds to `P − K Uᵀ` only what rounding leaves of the optimal gain,
+    /// and both cancel alike in `P − K Uᵀ` where an update removes most of a variance.
     pub fn update<const M: usize>(
         &mut self,
         obs: &Observation<M>,
@@ -82,7 +90,7 @@ impl Kalman {
     }
 
     /// [`Kalman::update_any`] compiled for AVX: the same IEEE operations lane by lane (no fused
-    /// multiply-add), so the same values (tested), for `P Hᵀ`, `S`, the gain and the state.
+    /// multiply-add), so the same values (tested), for `P Hᵀ`, `S`, `G` and the downdate.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn update_avx<const M: usize>(
@@ -110,7 +118,7 @@ impl Kalman {
         }
         let s = obs.h * ph_t + obs.r;
         let s = 0.5 * (s + s.transpose());
-        let Some(chol) = s.cholesky() else {
+        let Some(l) = s.cholesky().map(|c| c.l()) else {
             return (
                 UpdateOutcome {
                     nis: f64::INFINITY,
@@ -119,7 +127,9 @@ impl Kalman {
                 None,
             );
         };
-        let nis = obs.z.dot(&chol.solve(&obs.z));
+        // The whitened innovation `y = L⁻¹ z`: `νᵀ S⁻¹ ν = yᵀ y`.
+        let y = forward_substitution(&l, &obs.z);
+        let nis = y.dot(&y);
         // A NaN innovation fails the gate too.
         if nis.is_nan() || nis > gate {
             return (
@@ -130,10 +140,9 @@ impl Kalman {
                 None,
             );
         }
-        // K = P Hᵀ S⁻¹, via the Cholesky factor: Kᵀ = S⁻¹ H P.
-        let k = chol.solve(&ph_t.transpose()).transpose();
-        let x = k * obs.z;
-        self.joseph(&k, &ph_t, &s);
+        let g = whitened_gain(&l, &ph_t);
+        let x = g * y;
+        kernels::downdate(&mut self.p, &g);
         (
             UpdateOutcome {
                 nis,
@@ -159,6 +168,46 @@ impl Kalman {
         let w = k * s - ph_t;
         kernels::joseph(&mut self.p, k, ph_t, &w);
     }
+}
+
+/// `L⁻¹ b` for a lower-triangular `L` of positive diagonal (a Cholesky factor), by forward
+/// substitution.
+#[inline(always)]
+fn forward_substitution<const M: usize>(
+    l: &SMatrix<f64, M, M>,
+    b: &SVector<f64, M>,
+) -> SVector<f64, M> {
+    let mut y = *b;
+    for m in 0..M {
+        for n in 0..m {
+            y[m] -= l[(m, n)] * y[n];
+        }
+        y[m] /= l[(m, m)];
+    }
+    y
+}
+
+/// `G = U L⁻ᵀ` (each row of `U` solved against `Lᵀ`), column by column: column `m` is
+/// `(U[:, m] − Σ_{n<m} L[m, n] G[:, n]) / L[m, m]`.
+#[inline(always)]
+fn whitened_gain<const M: usize>(
+    l: &SMatrix<f64, M, M>,
+    u: &SMatrix<f64, N, M>,
+) -> SMatrix<f64, N, M> {
+    let mut g = *u;
+    for m in 0..M {
+        for n in 0..m {
+            let lmn = l[(m, n)];
+            for i in 0..N {
+                g[(i, m)] -= lmn * g[(i, n)];
+            }
+        }
+        let lmm = l[(m, m)];
+        for i in 0..N {
+            g[(i, m)] /= lmm;
+        }
+    }
+    g
 }
 
 /// Upper χ² quantiles with `m` degrees of freedom at probability 1 − 1e-4 (m = 1, 2, 3), for
@@ -189,6 +238,152 @@ mod tests {
             }
         });
         l * l.transpose()
+    }
+
+    /// The dense Joseph update `(I − KH) P (I − KH)ᵀ + K R Kᵀ`, `K = P Hᵀ S⁻¹`, its state
+    /// `K z` and `zᵀ S⁻¹ z`.
+    fn dense_joseph<const M: usize>(
+        p: &StateMat,
+        obs: &Observation<M>,
+    ) -> (StateMat, StateVec, f64) {
+        let h = obs.h;
+        let s = h * p * h.transpose() + obs.r;
+        let s_inv = s.try_inverse().unwrap();
+        let k = p * h.transpose() * s_inv;
+        let i_kh = StateMat::identity() - k * h;
+        let pj = i_kh * p * i_kh.transpose() + k * obs.r * k.transpose();
+        (pj, k * obs.z, obs.z.dot(&(s_inv * obs.z)))
+    }
+
+    /// The filter's observation shapes on a covariance whose entries span 14 orders of
+    /// magnitude, with diagonal and correlated `R`, from a loose to a tight measurement: the
+    /// downdate against the dense Joseph form to 1e-12 of `√(P_ii P_jj)`, exactly symmetric and
+    /// still positive definite.
+    #[test]
+    fn the_whitened_downdate_equals_the_joseph_form() {
+        use crate::filter::model::{ATT, CHAIN, VEL};
+        // Well conditioned once equilibrated (the update, not the prior, is under test).
+        let base = test_covariance() + StateMat::identity();
+        let scale = StateVec::from_fn(|i, _| 10f64.powf(-(((i * 7) % 15) as f64) * 0.5));
+        let p0 = StateMat::from_fn(|i, j| scale[i] * base[(i, j)] * scale[j]);
+        let d = p0.diagonal().map(f64::sqrt);
+        let scaled = |a: &StateMat, b: &StateMat| {
+            StateMat::from_fn(|i, j| (a[(i, j)] - b[(i, j)]).abs() / (d[i] * d[j])).max()
+        };
+        fn check<const M: usize>(
+            p0: &StateMat,
+            h: SMatrix<f64, M, N>,
+            correlated: bool,
+            scaled: &dyn Fn(&StateMat, &StateMat) -> f64,
+        ) {
+            let hph = h * p0 * h.transpose();
+            for tight in [1.0, 1e-3, 1e-8] {
+                // A correlation of 0.3 between the rows when `correlated`.
+                let r = SMatrix::<f64, M, M>::from_fn(|i, j| {
+                    let v = tight * (hph[(i, i)] * hph[(j, j)]).sqrt();
+                    match (i == j, correlated) {
+                        (true, _) => v,
+                        (false, true) => 0.3 * v,
+                        (false, false) => 0.0,
+                    }
+                });
+                let z =
+                    SVector::<f64, M>::from_fn(|i, _| (0.7 - 0.4 * i as f64) * hph[(i, i)].sqrt());
+                let obs = Observation { z, h, r };
+                let (pj, xj, nis_j) = dense_joseph(p0, &obs);
+                let mut kf = Kalman::new(*p0);
+                let (out, x) = kf.update(&obs, f64::INFINITY);
+                let x = x.unwrap();
+                let err = scaled(&kf.p, &pj);
+                assert!(err < 1e-12, "M {M}, r {tight:e}: {err:e}");
+                let d = p0.diagonal().map(f64::sqrt);
+                let x_err = (x - xj).component_div(&d).amax();
+                assert!(x_err < 1e-12, "M {M}, r {tight:e}: x {x_err:e}");
+                assert!(
+                    (out.nis - nis_j).abs() < 1e-12 * nis_j,
+                    "M {M}, r {tight:e}"
+                );
+                assert_eq!(kf.p, kf.p.transpose());
+                // Positive definite as the Joseph form is (the factor of the equilibrated
+                // matrices: the entries span 14 orders of magnitude).
+                let equilibrated = |p: &StateMat| {
+                    let d = p.diagonal().map(|x| 1.0 / x.sqrt());
+                    StateMat::from_fn(|i, j| d[i] * p[(i, j)] * d[j])
+                };
+                assert!(equilibrated(&pj).cholesky().is_some());
+                assert!(
+                    equilibrated(&kf.p).cholesky().is_some(),
+                    "M {M}, r {tight:e}: not positive definite"
+                );
+            }
+        }
+        let coeff = |i: usize, j: usize| ((i * 3 + j * 7) % 5) as f64 * 0.3 - 0.55;
+        // NHC and pipe speed: velocity and attitude columns.
+        let nhc = SMatrix::<f64, 2, N>::from_fn(|i, j| {
+            if (VEL..ATT + 3).contains(&j) {
+                coeff(i, j)
+            } else {
+                0.0
+            }
+        });
+        let speed = SMatrix::<f64, 3, N>::from_fn(|i, j| {
+            if (VEL..ATT + 3).contains(&j) {
+                coeff(i, j)
+            } else {
+                0.0
+            }
+        });
+        // ZUPT and the station position: identity blocks.
+        let zupt = SMatrix::<f64, 3, N>::from_fn(|i, j| if j == VEL + i { 1.0 } else { 0.0 });
+        let station = SMatrix::<f64, 3, N>::from_fn(|i, j| if j == POS + i { 1.0 } else { 0.0 });
+        // The along-hole station: one row on position and the chain.
+        let along = SMatrix::<f64, 1, N>::from_fn(|_, j| match j {
+            0..=2 => 0.4 + 0.1 * j as f64,
+            _ if j >= CHAIN => -0.5,
+            _ => 0.0,
+        });
+        for correlated in [false, true] {
+            check(&p0, nhc, correlated, &scaled);
+            check(&p0, speed, correlated, &scaled);
+            check(&p0, zupt, correlated, &scaled);
+            check(&p0, station, correlated, &scaled);
+        }
+        check(&p0, along, false, &scaled);
+    }
+
+    #[test]
+    fn the_downdate_leaves_the_states_the_observation_does_not_reach() {
+        use crate::filter::model::{CHAIN, VEL};
+        // M3's chain: zero rows and columns but for its own block.
+        let mut p0 = test_covariance();
+        for c in CHAIN..N {
+            for i in 0..CHAIN {
+                p0[(i, c)] = 0.0;
+                p0[(c, i)] = 0.0;
+            }
+        }
+        let h = SMatrix::<f64, 2, N>::from_fn(|i, j| {
+            if (VEL..VEL + 6).contains(&j) {
+                0.2 * (i + j) as f64 - 1.0
+            } else {
+                0.0
+            }
+        });
+        let obs = Observation {
+            z: nalgebra::Vector2::new(0.3, -0.2),
+            h,
+            r: SMatrix::<f64, 2, 2>::new(0.5, 0.1, 0.1, 0.4),
+        };
+        let mut kf = Kalman::new(p0);
+        let (_, x) = kf.update(&obs, f64::INFINITY);
+        let x = x.unwrap();
+        assert!(x.fixed_rows::<3>(CHAIN).iter().all(|v| *v == 0.0));
+        assert_eq!(
+            kf.p.fixed_view::<3, N>(CHAIN, 0),
+            p0.fixed_view::<3, N>(CHAIN, 0)
+        );
+        let (pj, _, _) = dense_joseph(&p0, &obs);
+        assert!((kf.p - pj).abs().max() < 1e-12 * pj.abs().max());
     }
 
     #[test]

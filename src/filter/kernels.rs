@@ -1,5 +1,6 @@
 //! The covariance's hot kernels: the block prediction `Φ P Φᵀ + Q_d` on fixed arrays, and the
-//! Joseph update's `P − K Uᵀ + W Kᵀ` on the upper triangle ([`joseph`]). Column-major
+//! update's symmetric downdate `P − G Gᵀ` ([`downdate`]) and the joint updates' Joseph step
+//! `P − K Uᵀ + W Kᵀ` ([`joseph`]) on the upper triangle (`kernels/update.rs`). Column-major
 //! (nalgebra's storage). The prediction sums each product as a column update
 //! `out[:, j] += x[:, k] y[k, j]` over `k` in order: every entry is the same sum in the same
 //! order as nalgebra's product of the same operands (its `gemm` is that column loop), so the
@@ -10,6 +11,11 @@
 
 use super::model::{DiscreteNoise, NavSensor, StateMat, Transition, N, POS, SENSOR};
 use nalgebra::SMatrix;
+
+mod update;
+#[cfg(test)]
+use update::joseph_any;
+pub use update::{downdate, joseph};
 
 /// A block of 9-row columns, each padded to [`ROWS`] with zeros so that the column loops run
 /// on whole vectors (column-major: `b[j][i]` is row `i`, column `j`). The padding rows only
@@ -324,97 +330,6 @@ pub(super) fn two_products_transposed(
         }
     });
     unpadded(&add(&t1, &t2))
-}
-
-/// The Joseph step `P ← P − K Uᵀ + W Kᵀ` (see [`super::Kalman::joseph`]) on the upper triangle:
-/// entry `(i, j)`, `i ≤ j`, is [`reference::joseph`]'s `E_ij` and is mirrored to `(j, i)`.
-/// The reference averages `E_ij` and `E_ji`, which differ only by rounding (the exact
-/// expression is symmetric), so the two agree to rounding of the entries' terms; this runs
-/// column by column on each contiguous column's rows up to the diagonal, without the
-/// reference's strided pairs.
-pub fn joseph<const M: usize>(
-    pm: &mut StateMat,
-    k: &SMatrix<f64, N, M>,
-    ph_t: &SMatrix<f64, N, M>,
-    w: &SMatrix<f64, N, M>,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::cpu::avx() {
-        // SAFETY: the CPU has AVX (`cpu::avx` checked it).
-        unsafe { joseph_avx(pm, k, ph_t, w) };
-        return;
-    }
-    joseph_any(pm, k, ph_t, w);
-}
-
-/// [`joseph_any`] compiled for AVX (the same IEEE operations lane by lane, no fused
-/// multiply-add), so the same results as without.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-unsafe fn joseph_avx<const M: usize>(
-    pm: &mut StateMat,
-    k: &SMatrix<f64, N, M>,
-    ph_t: &SMatrix<f64, N, M>,
-    w: &SMatrix<f64, N, M>,
-) {
-    joseph_any(pm, k, ph_t, w);
-}
-
-#[inline(always)]
-fn joseph_any<const M: usize>(
-    pm: &mut StateMat,
-    k: &SMatrix<f64, N, M>,
-    ph_t: &SMatrix<f64, N, M>,
-    w: &SMatrix<f64, N, M>,
-) {
-    let (kc, uc, wc) = (&k.data.0, &ph_t.data.0, &w.data.0);
-    let p = &mut pm.data.0;
-    for j in 0..N {
-        // Column `j`'s rows `i ≤ j`, summed over the whole vectors that hold them (4, 8, …, 20
-        // rows, then all 21): the column is still the prior's, as only columns left of it were
-        // written so far. The rows kept are mirrored to row `j`; the rows below are written
-        // when their own column comes.
-        match j {
-            0..=3 => joseph_column::<4, M>(p, kc, uc, wc, j),
-            4..=7 => joseph_column::<8, M>(p, kc, uc, wc, j),
-            8..=11 => joseph_column::<12, M>(p, kc, uc, wc, j),
-            12..=15 => joseph_column::<16, M>(p, kc, uc, wc, j),
-            16..=19 => joseph_column::<20, M>(p, kc, uc, wc, j),
-            _ => joseph_column::<N, M>(p, kc, uc, wc, j),
-        }
-    }
-}
-
-/// Rows `0..R` (`R > j`) of the Joseph step's column `j`, `(P − K Uᵀ) + W Kᵀ` with each
-/// product summed over `m` in order; rows `i ≤ j` are mirrored to row `j`.
-#[inline(always)]
-fn joseph_column<const R: usize, const M: usize>(
-    p: &mut [[f64; N]; N],
-    kc: &[[f64; N]; M],
-    uc: &[[f64; N]; M],
-    wc: &[[f64; N]; M],
-    j: usize,
-) {
-    let mut ku = [0.0; R];
-    let mut wk = [0.0; R];
-    for i in 0..R {
-        ku[i] = kc[0][i] * uc[0][j];
-        wk[i] = wc[0][i] * kc[0][j];
-    }
-    for m in 1..M {
-        for i in 0..R {
-            ku[i] += kc[m][i] * uc[m][j];
-            wk[i] += wc[m][i] * kc[m][j];
-        }
-    }
-    let col = &mut p[j];
-    for i in 0..R {
-        col[i] = (col[i] - ku[i]) + wk[i];
-    }
-    let e = *col;
-    for i in 0..j {
-        p[i][j] = e[i];
-    }
 }
 
 /// The nalgebra forms: the tests' and the benchmark's references of the prediction and of the

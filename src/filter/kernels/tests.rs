@@ -150,7 +150,10 @@ fn block_prediction_without_chain_coupling_leaves_the_chain_alone() {
         let mut slow = p0;
         reference::predict_blocks(&mut slow, &phi, &q);
         assert_eq!(fast.as_slice(), slow.as_slice(), "trial {trial}");
-        assert!(fast.fixed_view::<C, { N - C }>(0, C).iter().all(|x| *x == 0.0));
+        assert!(fast
+            .fixed_view::<C, { N - C }>(0, C)
+            .iter()
+            .all(|x| *x == 0.0));
         assert_eq!(
             fast.fixed_view::<{ N - C }, { N - C }>(C, C),
             p0.fixed_view::<{ N - C }, { N - C }>(C, C)
