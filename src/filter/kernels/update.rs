@@ -60,18 +60,19 @@ fn downdate_column<const R: usize, const M: usize>(
     for i in 0..R {
         gg[i] = gc[0][i] * gc[0][j];
     }
-    for m in 1..M {
+    for gm in &gc[1..] {
         for i in 0..R {
-            gg[i] += gc[m][i] * gc[m][j];
+            gg[i] += gm[i] * gm[j];
         }
     }
-    let col = &mut p[j];
+    // Columns left of `j` and column `j` apart: the mirror reads the column in place.
+    let (left, right) = p.split_at_mut(j);
+    let col = &mut right[0];
     for i in 0..R {
         col[i] -= gg[i];
     }
-    let e = *col;
-    for i in 0..j {
-        p[i][j] = e[i];
+    for (i, c) in left.iter_mut().enumerate() {
+        c[j] = col[i];
     }
 }
 
