@@ -353,9 +353,6 @@ impl Engine {
                 if let Some(c) = coupling.as_ref() {
                     h.field_coupling(c);
                 }
-                if let Some(f) = self.field.as_ref() {
-                    h.field_prior(&f.aug.p_xa, &f.aug.p_aa);
-                }
             }
         }
         self.pending = 0;
@@ -467,9 +464,6 @@ impl Engine {
                 self.ins.state(),
                 &self.estimates(),
             ));
-            if let (Some(h), Some(f)) = (self.history.as_mut(), self.field.as_ref()) {
-                h.field_prior(&f.aug.p_xa, &f.aug.p_aa);
-            }
         }
     }
 

@@ -69,8 +69,6 @@ pub struct JointUpdate<const M: usize> {
     pub x: Option<(StateVec, FieldVec)>,
     pub u: SMatrix<f64, N, M>,
     pub s: SMatrix<f64, M, M>,
-    /// `U_a = P_xaᵀ H_xᵀ + P_aa H_aᵀ`, the field states' rows (for the joint smoother).
-    pub u_a: SMatrix<f64, A, M>,
 }
 
 impl Augmented {
@@ -152,7 +150,6 @@ impl Augmented {
             x: None,
             u,
             s,
-            u_a,
         };
         let Some(chol) = s.cholesky() else {
             return rejected(f64::INFINITY);
@@ -178,7 +175,6 @@ impl Augmented {
             x: Some((x, da)),
             u,
             s,
-            u_a,
         }
     }
 

@@ -28,16 +28,8 @@
 //! With the field states' g-sensitivity on, each epoch also keeps their drive's share of `P⁻`
 //! and of the gain (two 6 × 21 blocks, [`super::augmented::Coupling`]: 2 KB per epoch), and the
 //! gain is `(Φ P⁺ + Γ P_xaᵀ)(P⁻)⁻¹` (docs/algorithms.md §10.6).
-//!
-//! With the field states, each epoch also keeps their blocks `P_xa`, `P_aa` after its
-//! prediction (3.5 KB), each joint update its field-state rows `U_a` and feedback, and each
-//! stand its `G`: the backward pass is then the RTS recursion of the joint 34 states
-//! ([`joint`]), which carries what the later epochs tell of the field states (random constants)
-//! back to the earlier ones.
 
-use super::augmented::{
-    add_coupling_rows, Coupling, CouplingRows, CrossMat, FieldMat, FieldVec, A, COUPLED,
-};
+use super::augmented::{add_coupling_rows, Coupling, CouplingRows, COUPLED};
 use super::error_state::{ErrorState, SensorEstimates};
 use super::kalman::{Kalman, Observation};
 use super::model::VEL;
@@ -135,10 +127,6 @@ const OP_CHAIN_ROWS: f64 = 4.0;
 /// covariance's added rows ([`super::augmented::add_coupling_rows`]; part of the checkpoint
 /// when the epoch has one) and the cross-covariance's ([`Coupling`]).
 const OP_FIELD_COUPLING: f64 = 5.0;
-/// The field states' blocks `P_xa` (N × A) and `P_aa` (A × A) after the epoch's prediction (at
-/// epoch 0: when the recording starts), and a stand's `G` (3 × A) of `δc += G δa`.
-const OP_FIELD_PRIOR: f64 = 6.0;
-const OP_FIELD_STAND: f64 = 7.0;
 
 /// The filter's epochs as the smoother needs them, compact (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -151,8 +139,6 @@ pub struct History {
     ops: Vec<f64>,
     /// The covariance right after the propagation of every [`CHECKPOINT_EPOCHS`]-th epoch.
     checkpoints: Vec<StateMat>,
-    /// Epochs with an [`OP_FIELD_PRIOR`]: all of them, the joint smoother runs.
-    field_epochs: usize,
 }
 
 impl History {
@@ -168,7 +154,6 @@ impl History {
             epochs: Vec::new(),
             ops: Vec::new(),
             checkpoints: Vec::new(),
-            field_epochs: 0,
         };
         h.push(None, p, nav, estimates);
         h
@@ -240,16 +225,10 @@ impl History {
     /// `P − K Uᵀ + (K S − U) Kᵀ`, `K = U S⁻¹`, whatever the field states' share of `U`, so `U`
     /// and `S` replay it to the bit. The smoother then treats the 21 states as the filter's
     /// marginal: the field states, random constants, are not smoothed.
-    ///
-    /// `u_a` (A × M) and `da` are the update's field-state rows of `P Hᵀ` and its field-state
-    /// feedback, for the joint smoother.
-    #[allow(clippy::too_many_arguments)]
     pub fn joint_update<const M: usize>(
         &mut self,
         u: &SMatrix<f64, N, M>,
         s: &SMatrix<f64, M, M>,
-        u_a: &SMatrix<f64, A, M>,
-        da: &FieldVec,
         x: &StateVec,
         nav: &NavState,
         estimates: &SensorEstimates,
@@ -258,8 +237,6 @@ impl History {
         self.ops.push(M as f64);
         self.ops.extend(u.iter());
         self.ops.extend(s.iter());
-        self.ops.extend(u_a.iter());
-        self.ops.extend(da.iter());
         let last = self.epochs.last_mut().expect("epoch 0 is always present");
         last.correction += x;
         last.nav = *nav;
@@ -272,21 +249,6 @@ impl History {
         self.ops.push(OP_FIELD_COUPLING);
         self.ops.extend(coupling.added.iter());
         self.ops.extend(coupling.cross.iter());
-    }
-
-    /// The field states' blocks of the current epoch's covariance right after its prediction
-    /// (or, at epoch 0, now).
-    pub fn field_prior(&mut self, p_xa: &CrossMat, p_aa: &FieldMat) {
-        self.ops.push(OP_FIELD_PRIOR);
-        self.ops.extend(p_xa.iter());
-        self.ops.extend(p_aa.iter());
-        self.field_epochs += 1;
-    }
-
-    /// A stand's field-state transition `δc += G δa` of the current epoch.
-    pub fn field_stand(&mut self, g: &SMatrix<f64, 3, A>) {
-        self.ops.push(OP_FIELD_STAND);
-        self.ops.extend(g.iter());
     }
 
     /// The chain's rows of the covariance after a stand's field-state transition.
@@ -349,10 +311,6 @@ impl History {
                 let at = i + 1 + len;
                 cross = Some(CouplingRows::from_column_slice(&self.ops[at..at + len]));
                 i += 1 + 2 * len;
-            } else if self.ops[i] == OP_FIELD_PRIOR {
-                i += 1 + N * A + A * A;
-            } else if self.ops[i] == OP_FIELD_STAND {
-                i += 1 + 3 * A;
             } else if self.ops[i] == OP_CHAIN_NOISE {
                 let q = Matrix3::from_column_slice(&self.ops[i + 1..i + 10]);
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
@@ -398,7 +356,7 @@ impl History {
             let k = chol.solve(&u.transpose()).transpose();
             kf.joseph(&k, &u, &s);
         }
-        2 + N * M + M * M + A * M + A
+        2 + N * M + M * M
     }
 
     /// Replays the update recorded at `ops[i]` on `kf`; returns its length in `ops`.
@@ -480,9 +438,6 @@ pub fn smooth_each(
     if n == 0 {
         return Err(SmootherError::Empty);
     }
-    if history.field_epochs == n {
-        return joint::smooth_each(history, visit);
-    }
     let mut later: Option<Later> = None;
     let mut kf = Kalman::new(StateMat::zeros());
     type Replayed = (StateMat, StateMat, StateMat, Option<CouplingRows>);
@@ -556,6 +511,5 @@ pub fn smooth(history: &History) -> Result<Vec<SmoothedEpoch>, SmootherError> {
     Ok(out)
 }
 
-mod joint;
 #[cfg(test)]
 mod tests;

@@ -319,7 +319,6 @@ impl Engine {
             self.sigmas = None;
             if let Some(h) = self.history.as_mut() {
                 h.chain_rows(&rows);
-                h.field_stand(&g);
             }
             // Tortuosity: the arc misses the hole across it.
             // and the first course carries the depth reference error along it.
@@ -400,7 +399,7 @@ impl Engine {
                 if self.history.is_some() {
                     let (nav, estimates) = (*self.ins.state(), self.estimates());
                     if let Some(h) = self.history.as_mut() {
-                        h.joint_update(&out.u, &out.s, &out.u_a, &da, &x, &nav, &estimates);
+                        h.joint_update(&out.u, &out.s, &x, &nav, &estimates);
                     }
                 }
             }

@@ -98,8 +98,7 @@ fn the_replay_gives_the_filters_covariances_to_the_bit() {
 
 #[test]
 fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
-    use crate::filter::augmented::{joint, Augmented, FieldVec, GCoupling, A, GYRO_G};
-    use crate::filter::model::ATT;
+    use crate::filter::augmented::{Augmented, FieldVec, GCoupling, A, GYRO_G};
     let mut nav = NavState {
         time: 0.0,
         position: Position::from_degrees(35.0, 116.0, -1000.0),
@@ -116,13 +115,7 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
     let mut aug = Augmented::new(sigma, FieldVec::repeat(1e-6));
     let est = SensorEstimates::default();
     let mut h = History::new(noise(), &kf.p, &nav, &est);
-    h.field_prior(&aug.p_xa, &aug.p_aa);
     let mut upd = vec![kf.p];
-    // The dense 34-state run beside it: each epoch's joint P⁻, P⁺ and transition.
-    type Z = SMatrix<f64, { N + A }, { N + A }>;
-    let mut dense_pred: Vec<Z> = vec![joint(&kf, &aug)];
-    let mut dense_upd: Vec<Z> = vec![joint(&kf, &aug)];
-    let mut dense_f: Vec<Z> = vec![Z::identity()];
     let f_n = Vector3::new(0.0, 0.0, 9.8);
     let n = 2 * CHECKPOINT_EPOCHS + 5;
     for k in 1..n {
@@ -138,10 +131,6 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
         let coupling = aug.predict(&mut kf, &phi, Some(&gamma), 0.1).unwrap();
         open_tenth(&mut h, &nav, &f_n, &kf.p, &est);
         h.field_coupling(&coupling);
-        h.field_prior(&aug.p_xa, &aug.p_aa);
-        let mut f_j = Z::identity();
-        f_j.fixed_view_mut::<N, N>(0, 0).copy_from(&phi.full());
-        f_j.fixed_view_mut::<N, A>(0, N).copy_from(&gamma);
         if k % 40 == 0 {
             let g = SMatrix::<f64, 3, A>::from_fn(|i, j| match (i, j) {
                 (_, 0..=2) => [5.0, 0.0, -3.0, 0.0, 5.0, -8.0, 1.0, 0.0, -2.0][3 * i + j],
@@ -149,13 +138,7 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
             });
             let rows = aug.chain_transition(&mut kf, &g);
             h.chain_rows(&rows);
-            h.field_stand(&g);
-            let mut t = Z::identity();
-            t.fixed_view_mut::<3, A>(CHAIN, N).copy_from(&g);
-            f_j = t * f_j;
         }
-        dense_pred.push(joint(&kf, &aug));
-        dense_f.push(f_j);
         let mut hm = SMatrix::<f64, 2, N>::zeros();
         hm[(0, VEL)] = 1.0;
         hm[(1, VEL + 2)] = 0.9;
@@ -168,35 +151,18 @@ fn the_replay_of_joint_updates_and_chain_rows_is_the_filters_to_the_bit() {
             r: SMatrix::<f64, 2, 2>::from_diagonal_element(1e-6),
         };
         let out = aug.update(&mut kf, &obs, &h_a, f64::INFINITY);
-        let (x, da) = out.x.unwrap();
-        h.joint_update(&out.u, &out.s, &out.u_a, &da, &x, &nav, &est);
+        let (x, _) = out.x.unwrap();
+        h.joint_update(&out.u, &out.s, &x, &nav, &est);
         upd.push(kf.p);
-        dense_upd.push(joint(&kf, &aug));
     }
     let mut replay = Kalman::new(StateMat::zeros());
     for (k, p) in upd.iter().enumerate() {
         h.replay(k, &mut replay);
         assert_eq!(replay.p, *p, "P⁺ at epoch {k}");
     }
-    // The joint recursion is the dense 34-state RTS smoother's: P^s_k = P⁺_k + A_k (P^s_{k+1}
-    // − P⁻_{k+1}) A_kᵀ, A_k = P⁺_k F_{k+1}ᵀ (P⁻_{k+1})⁻¹.
-    let out = smooth(&h).unwrap();
-    let mut p_s = dense_upd[n - 1];
-    for k in (0..n).rev() {
-        if k + 1 < n {
-            let inv = dense_pred[k + 1].cholesky().unwrap().inverse();
-            let a = dense_upd[k] * dense_f[k + 1].transpose() * inv;
-            p_s = dense_upd[k] + a * (p_s - dense_pred[k + 1]) * a.transpose();
-        }
-        let want = p_s.fixed_view::<N, N>(0, 0).into_owned();
-        let err = (out[k].p - want).abs().max();
-        assert!(err < 1e-6 * want.abs().max(), "epoch {k}: {err}");
-    }
-    // The field states' later information reaches back: the joint smoother's attitude
-    // variance is below the filter's at the start.
-    assert!(out[1].p[(ATT + 2, ATT + 2)] < upd[1][(ATT + 2, ATT + 2)]);
     // With the field states' drive the smoothed covariance is still no larger than the
     // filter's.
+    let out = smooth(&h).unwrap();
     for (k, s) in out.iter().enumerate() {
         for i in 0..N {
             assert!(
