@@ -30,6 +30,13 @@ pub enum EngineEvent {
         kind: &'static str,
         nis: f64,
     },
+    /// `rejected` updates in a row: the covariance's navigation block is scaled by `scale` at
+    /// the next propagation ([`super::lockout`]).
+    GateLockout {
+        time: f64,
+        rejected: u32,
+        scale: f64,
+    },
 }
 
 impl fmt::Display for EngineEvent {
@@ -50,6 +57,17 @@ impl fmt::Display for EngineEvent {
                     "t = {time} s: {kind} update rejected by the innovation gate (NIS {nis:.1})"
                 )
             }
+            EngineEvent::GateLockout {
+                time,
+                rejected,
+                scale,
+            } => {
+                write!(
+                    f,
+                    "t = {time} s: {rejected} updates in a row rejected by the innovation gate: \
+                     the navigation covariance scaled by {scale:.1} to recover"
+                )
+            }
         }
     }
 }
@@ -61,6 +79,9 @@ pub struct EventCounts {
     pub connections_rejected: u64,
     pub updates_rejected: u64,
     pub updates_accepted: u64,
+    /// Recoveries from a gate lockout ([`super::lockout`]).
+    #[serde(default)]
+    pub gate_lockouts: u64,
 }
 
 /// Why a sample is refused, or `None` for a good one (`now`: the engine's time).

@@ -22,6 +22,7 @@ pub mod chain;
 pub mod field;
 pub mod guard;
 mod hint;
+pub mod lockout;
 pub mod method;
 mod station;
 pub mod tuning;
@@ -37,7 +38,9 @@ pub use tuning::{
 
 use crate::aiding::{NonHolonomic, PipeSpeed, Zupt};
 use crate::error::ParamError;
-use crate::filter::error_state::{ErrorState, LocalMetres, SensorEstimates};
+use crate::filter::error_state::{
+    scale_navigation_block, ErrorState, LocalMetres, SensorEstimates,
+};
 use crate::filter::kalman::chi2_gate_9999;
 use crate::filter::model::{StateMat, ATT, POS};
 use crate::filter::smoother::{History, Propagation};
@@ -132,6 +135,10 @@ pub struct Engine {
     /// The field states and robust aiding ([`field`]), when the tuning asks for them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     field: Option<field::FieldFilter>,
+    /// Rejected updates in a row, and a lockout's covariance scale owed to the next
+    /// propagation ([`lockout`]).
+    #[serde(default)]
+    gate_watch: lockout::GateWatch,
 }
 
 impl Engine {
@@ -182,6 +189,7 @@ impl Engine {
             counts: EventCounts::default(),
             tripping_out: false,
             field: tuning.field.map(|t| field::FieldFilter::new(t, &initial)),
+            gate_watch: lockout::GateWatch::default(),
         })
     }
 
@@ -355,6 +363,14 @@ impl Engine {
                 }
             }
         }
+        // After the epoch's record: its checkpoint holds the covariance without the scale,
+        // which the smoother replays as an operation of the epoch.
+        if let Some(scale) = self.gate_watch.take_scale() {
+            scale_navigation_block(&mut self.kf.p, scale);
+            if let Some(h) = self.history.as_mut() {
+                h.scale_navigation(scale);
+            }
+        }
         self.pending = 0;
         self.pending_dt = 0.0;
         self.sum_f_n_dt = Vector3::zeros();
@@ -419,6 +435,7 @@ impl Engine {
         match x {
             Some(x) => {
                 self.counts.updates_accepted += 1;
+                self.gate_watch.accepted();
                 self.sigmas = None;
                 self.feed_back(&x);
                 if self.history.is_some() {
@@ -436,6 +453,7 @@ impl Engine {
                     kind,
                     nis: outcome.nis,
                 });
+                self.note_rejection(outcome.nis, M);
             }
         }
     }

@@ -3,7 +3,7 @@
 //! navigation state and the sensor-error estimates: the filter's feedback and the smoother's
 //! correction both use it.
 
-use super::model::{StateVec, ACC, ATT, CHAIN, GM, GYR, POS, VEL};
+use super::model::{StateMat, StateVec, ACC, ATT, CHAIN, GM, GYR, POS, VEL};
 use crate::nav::earth::{self, Position};
 use crate::nav::NavState;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -167,6 +167,18 @@ impl LocalMetres {
     }
 }
 
+/// Scales `p`'s navigation block (position, velocity and attitude rows and columns together)
+/// by `scale`, every other element as it was: adds `(scale − 1)·P_nav` there, which keeps a
+/// covariance one for `scale ≥ 1` (the engine's recovery from a gate lockout, replayed by the
+/// smoother).
+pub fn scale_navigation_block(p: &mut StateMat, scale: f64) {
+    for j in POS..ATT + 3 {
+        for i in POS..ATT + 3 {
+            p[(i, j)] *= scale;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -215,5 +227,26 @@ mod tests {
         assert_eq!(e.attitude(), Vector3::new(1.0, 2.0, 3.0));
         assert_eq!(e.velocity(), Vector3::zeros());
         assert_eq!(e.0[ATT + 2], 3.0);
+    }
+
+    #[test]
+    fn the_scaled_navigation_block_leaves_a_covariance() {
+        // A correlated covariance over all the states: scaled, it stays symmetric positive
+        // definite and only the navigation block moved.
+        use crate::filter::model::N;
+        let a = StateMat::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+        let p = a * a.transpose() + StateMat::identity() * 1e-3;
+        let mut scaled = p;
+        scale_navigation_block(&mut scaled, 40.0);
+        assert!(scaled.cholesky().is_some());
+        let nav = POS..ATT + 3;
+        for i in 0..N {
+            for j in 0..N {
+                let inside = nav.contains(&i) && nav.contains(&j);
+                let want = if inside { p[(i, j)] * 40.0 } else { p[(i, j)] };
+                assert_eq!(scaled[(i, j)], want, "({i}, {j})");
+                assert_eq!(scaled[(i, j)], scaled[(j, i)]);
+            }
+        }
     }
 }

@@ -30,7 +30,7 @@
 //! gain is `(Φ P⁺ + Γ P_xaᵀ)(P⁻)⁻¹` (docs/algorithms.md §10.6).
 
 use super::augmented::{add_coupling_rows, Coupling, CouplingRows, COUPLED};
-use super::error_state::{ErrorState, SensorEstimates};
+use super::error_state::{scale_navigation_block, ErrorState, SensorEstimates};
 use super::kalman::{Kalman, Observation};
 use super::model::VEL;
 use super::model::{self, ProcessNoise, StateMat, StateVec, Transition, CHAIN, N};
@@ -127,6 +127,9 @@ const OP_CHAIN_ROWS: f64 = 4.0;
 /// covariance's added rows ([`super::augmented::add_coupling_rows`]; part of the checkpoint
 /// when the epoch has one) and the cross-covariance's ([`Coupling`]).
 const OP_FIELD_COUPLING: f64 = 5.0;
+/// The navigation block scaled after a gate lockout ([`scale_navigation_block`]; never part of
+/// the epoch's checkpoint).
+const OP_NAV_SCALE: f64 = 6.0;
 
 /// The filter's epochs as the smoother needs them, compact (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -193,6 +196,12 @@ impl History {
     pub fn chain_noise(&mut self, q: &Matrix3<f64>) {
         self.ops.push(OP_CHAIN_NOISE);
         self.ops.extend(q.iter());
+    }
+
+    /// The current epoch's navigation block scaled by `scale` (a gate lockout's recovery).
+    pub fn scale_navigation(&mut self, scale: f64) {
+        self.ops.push(OP_NAV_SCALE);
+        self.ops.push(scale);
     }
 
     /// An accepted update of the current epoch: its `H` (non-zero columns) and `R`, its
@@ -316,6 +325,9 @@ impl History {
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
                 block += q;
                 i += 10;
+            } else if self.ops[i] == OP_NAV_SCALE {
+                scale_navigation_block(&mut kf.p, self.ops[i + 1]);
+                i += 2;
             } else if self.ops[i] == OP_CHAIN_ROWS {
                 let rows = SMatrix::<f64, 3, N>::from_column_slice(&self.ops[i + 1..i + 1 + 3 * N]);
                 kf.p.fixed_rows_mut::<3>(CHAIN).copy_from(&rows);

@@ -5,6 +5,7 @@
 use crate::plot::{self, Figure, Series};
 use crate::sensor_args::{self, Noise, SensorArgs};
 use crate::well_args::{flag_error, FieldStatesArgs, WellArgs};
+use fogmwd::engine::lockout::LOCKOUT_REJECTIONS;
 use fogmwd::evaluate::{MaxErrors, NavError};
 use fogmwd::montecarlo::{maxima_percentile, monte_carlo, smoothed_runs, station_nees, RunOptions};
 use fogmwd::scenario::Trajectory;
@@ -398,7 +399,18 @@ fn print_tables(args: &SimulateArgs, trajectory: &Trajectory, rows: &[Row]) {
         .flat_map(|r| &r.runs)
         .map(|r| r.counts.updates_accepted)
         .sum();
-    println!("\nfilter updates: {accepted} accepted, {rejected} rejected by the innovation gate");
+    let lockouts: u64 = filters()
+        .flat_map(|r| &r.runs)
+        .map(|r| r.counts.gate_lockouts)
+        .sum();
+    let recovered = if lockouts > 0 {
+        format!(" ({lockouts} lockouts of {LOCKOUT_REJECTIONS} in a row recovered by scaling the navigation covariance)")
+    } else {
+        String::new()
+    };
+    println!(
+        "\nfilter updates: {accepted} accepted, {rejected} rejected by the innovation gate{recovered}"
+    );
 }
 
 /// A plotted quantity: file stem, axis label, and how to take it from an error.

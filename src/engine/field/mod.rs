@@ -388,6 +388,7 @@ impl Engine {
         match out.x {
             Some((x, da)) => {
                 self.counts.updates_accepted += 1;
+                self.gate_watch.accepted();
                 self.sigmas = None;
                 field.aug.feed_back(&da);
                 if !self.method.aiding().chain_state {
@@ -411,6 +412,7 @@ impl Engine {
                     kind,
                     nis: out.outcome.nis,
                 });
+                self.note_rejection(out.outcome.nis, M);
             }
         }
     }
