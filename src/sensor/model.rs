@@ -60,6 +60,9 @@ impl SampleFlags {
     }
 }
 
+mod terms;
+use terms::Terms;
+
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Synthetic {
     gyro_white: [WhiteNoise; 3],
@@ -390,49 +393,6 @@ impl SensorModel {
         match &self.source {
             Source::Synthetic(s) => s.temperature.as_ref().map(|t| t.readings_c()),
             Source::Recorded(_) => None,
-        }
-    }
-}
-
-/// What the per-sample path needs that changes only with the temperature tick or with Δt: the
-/// temperature terms and the constants of the parameters. Each is computed by the operations,
-/// in the order, that computed it per sample, so the samples are the same to the bit. Not
-/// saved with the model (FMU state): stale (Δt NaN) until the first sample after a restore.
-#[derive(Debug, Clone)]
-struct Terms {
-    dt_s: f64,
-    /// FOG temperature bias (rad/s).
-    gyro_temperature_bias: Vector3<f64>,
-    /// `I + M_g + diag(s_g + s_T·ΔT)`.
-    gyro_matrix: Matrix3<f64>,
-    gyro_quantum_rad: f64,
-    /// Constant, turn-on and temperature accelerometer bias (m/s²).
-    accel_fixed_and_temperature_bias: Vector3<f64>,
-    /// `K_true(T)/K_cal`.
-    accel_sf_ratio: Vector3<f64>,
-    /// Channel `k`'s multiplexer lag over Δt.
-    mux_lag_over_dt: Vector3<f64>,
-    accel_range_m_s2: f64,
-    /// The calibrated chain (V per m/s²), the A/D step (V) and the largest word.
-    chain_v_per_m_s2: Vector3<f64>,
-    adc_lsb_v: f64,
-    adc_max_word: f64,
-}
-
-impl Terms {
-    fn stale() -> Terms {
-        Terms {
-            dt_s: f64::NAN,
-            gyro_temperature_bias: Vector3::zeros(),
-            gyro_matrix: Matrix3::identity(),
-            gyro_quantum_rad: 0.0,
-            accel_fixed_and_temperature_bias: Vector3::zeros(),
-            accel_sf_ratio: Vector3::zeros(),
-            mux_lag_over_dt: Vector3::zeros(),
-            accel_range_m_s2: 0.0,
-            chain_v_per_m_s2: Vector3::zeros(),
-            adc_lsb_v: 0.0,
-            adc_max_word: 0.0,
         }
     }
 }
