@@ -13,7 +13,7 @@
 //! and the listing's hole direction is `C_b^n ĥ`, the tool attitude corrected by the estimate.
 
 use super::body_velocity;
-use crate::filter::augmented::{FieldVec, A, MIS_X, MIS_Z, SAG, SCALE};
+use crate::filter::augmented::{FieldVec, A, DISP, DISP_PREV, MIS_X, MIS_Z, SAG, SCALE};
 use crate::filter::model::{ATT, N, VEL};
 use crate::filter::Observation;
 use crate::nav::angles::SurveyAngles;
@@ -80,20 +80,43 @@ pub fn hole_angles(nav: &NavState, a: &FieldEstimate, azimuth_hint: f64) -> Surv
     }
 }
 
+/// The epoch-mean velocity (body axes) that the displacement noise makes, `r ⊙ (d̂ − d̂_prev)`,
+/// `rate` being `1/Δt` of the epoch on the axes whose aid models its noise so, 0 on the others.
+fn displacement_velocity(a: &FieldEstimate, rate: &Vector3<f64>) -> Vector3<f64> {
+    let d = a.fixed_rows::<3>(DISP) - a.fixed_rows::<3>(DISP_PREV);
+    rate.component_mul(&d)
+}
+
+/// `H_a`'s displacement columns of the body axis `axis` in row `row`.
+fn displacement_rows<const M: usize>(
+    h_a: &mut SMatrix<f64, M, A>,
+    row: usize,
+    axis: usize,
+    rate: &Vector3<f64>,
+) {
+    h_a[(row, DISP + axis)] = -rate[axis];
+    h_a[(row, DISP_PREV + axis)] = rate[axis];
+}
+
 /// The NHC with the misalignment and the sag: `[v_x − m̂_x v_y, v_z − m̂_z v_y] = 0 + w` in body
-/// axes (`m̂` the hole's offset, [`SagDirection::offset`]).
+/// axes (`m̂` the hole's offset, [`SagDirection::offset`]), `w` the white noise and, with
+/// `displacement_rate`, the epoch's displacement difference over `Δt`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MisalignedNhc {
     pub sigma_m_s: f64,
     /// The epoch's mean body axes from its last ([`SagDirection::at`]).
     pub turn: Matrix3<f64>,
+    /// `1/Δt` on the body axes (`x`, `y`, `z`) whose noise is the displacement's difference
+    /// ([`crate::filter::augmented::DISP`]), 0 on the others.
+    pub displacement_rate: Vector3<f64>,
 }
 
 impl MisalignedNhc {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector2<f64> {
         let v = body_velocity(nav);
         let m = SagDirection::at(nav, &self.turn).offset(a);
-        Vector2::new(v.x - m.x * v.y, v.z - m.y * v.y)
+        let d = displacement_velocity(a, &self.displacement_rate);
+        Vector2::new(v.x - m.x * v.y - d.x, v.z - m.y * v.y - d.z)
     }
 
     pub fn observe(
@@ -114,6 +137,7 @@ impl MisalignedNhc {
             h.fixed_view_mut::<1, 3>(row, ATT).copy_from(&rp);
             h_a[(row, mis)] = -v.y;
             h_a[(row, SAG)] = -v.y * sag.up[axis];
+            displacement_rows(&mut h_a, row, axis, &self.displacement_rate);
         }
         (
             Observation {
@@ -127,7 +151,8 @@ impl MisalignedNhc {
 }
 
 /// M4's axial speed with the field states: body velocity `v̄ (1+ŝ)⁻¹ (m̂_x, 1, m̂_z)`, `v̄` the
-/// tally's speed (scaled by the depth scale error), `m̂` the hole's offset in body axes.
+/// tally's speed (scaled by the depth scale error), `m̂` the hole's offset in body axes; the
+/// noise white and, with `displacement_rate`, the epoch's displacement difference over `Δt`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MisalignedAxialSpeed {
     pub speed_m_s: f64,
@@ -135,13 +160,17 @@ pub struct MisalignedAxialSpeed {
     pub axial_sigma_m_s: f64,
     /// The epoch's mean body axes from its last ([`SagDirection::at`]).
     pub turn: Matrix3<f64>,
+    /// As [`MisalignedNhc::displacement_rate`].
+    pub displacement_rate: Vector3<f64>,
 }
 
 impl MisalignedAxialSpeed {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector3<f64> {
         let speed = self.speed_m_s / (1.0 + a[SCALE]);
         let m = SagDirection::at(nav, &self.turn).offset(a);
-        body_velocity(nav) - speed * Vector3::new(m.x, 1.0, m.y)
+        body_velocity(nav)
+            - speed * Vector3::new(m.x, 1.0, m.y)
+            - displacement_velocity(a, &self.displacement_rate)
     }
 
     pub fn observe(
@@ -170,6 +199,9 @@ impl MisalignedAxialSpeed {
         h_a[(0, SCALE)] = d_speed * m.x;
         h_a[(1, SCALE)] = d_speed;
         h_a[(2, SCALE)] = d_speed * m.y;
+        for axis in 0..3 {
+            displacement_rows(&mut h_a, axis, axis, &self.displacement_rate);
+        }
         let lat = self.lateral_sigma_m_s.powi(2);
         (
             Observation {
@@ -256,8 +288,16 @@ mod tests {
         a.fixed_rows_mut::<3>(0)
             .copy_from(&Vector3::new(2e-3, -1.5e-3, 4e-4));
         a[SAG] = 3e-3;
+        a.fixed_rows_mut::<3>(DISP)
+            .copy_from(&Vector3::new(1e-4, -3e-3, 2e-4));
+        a.fixed_rows_mut::<3>(DISP_PREV)
+            .copy_from(&Vector3::new(-2e-4, 1e-3, 5e-5));
         a
     }
+
+    /// The epochs' `1/Δt` on the lateral axes (the NHC's) and on all three (the rig's rate).
+    const LATERAL: Vector3<f64> = Vector3::new(10.0, 0.0, 10.0);
+    const ALL: Vector3<f64> = Vector3::new(10.0, 10.0, 10.0);
 
     /// The epoch-mean turns the tests use: none, and a string turning 40° about the tool axis
     /// over the epoch (mean body axes 20° behind the last).
@@ -317,18 +357,25 @@ mod tests {
     #[test]
     fn misaligned_nhc_jacobian_matches_finite_differences() {
         for turn in turns() {
-            let m = MisalignedNhc {
-                sigma_m_s: 0.01,
-                turn,
-            };
-            let (obs, h_a) = m.observe(&nav(), &estimate());
-            assert!(h_a.column(SAG).abs().max() > 0.0);
-            check(&obs.h, &h_a, |n, a| m.predict(n, a));
+            for displacement_rate in [Vector3::zeros(), LATERAL] {
+                let m = MisalignedNhc {
+                    sigma_m_s: 0.01,
+                    turn,
+                    displacement_rate,
+                };
+                let (obs, h_a) = m.observe(&nav(), &estimate());
+                assert!(h_a.column(SAG).abs().max() > 0.0);
+                let on = displacement_rate != Vector3::zeros();
+                assert_eq!(h_a.column(DISP).abs().max() > 0.0, on);
+                assert_eq!(h_a.column(DISP_PREV + 2).abs().max() > 0.0, on);
+                check(&obs.h, &h_a, |n, a| m.predict(n, a));
+            }
         }
         // A tool moving exactly along the misaligned, sagging hole satisfies it.
         let m = MisalignedNhc {
             sigma_m_s: 0.01,
             turn: Matrix3::identity(),
+            displacement_rate: Vector3::zeros(),
         };
         let mut moving = nav();
         let a = estimate();
@@ -339,15 +386,20 @@ mod tests {
     #[test]
     fn misaligned_axial_speed_jacobian_matches_finite_differences() {
         for turn in turns() {
-            let m = MisalignedAxialSpeed {
-                speed_m_s: 0.033,
-                lateral_sigma_m_s: 0.01,
-                axial_sigma_m_s: 0.02,
-                turn,
-            };
-            let (obs, h_a) = m.observe(&nav(), &estimate());
-            assert!(h_a.column(SAG).abs().max() > 0.0);
-            check(&obs.h, &h_a, |n, a| m.predict(n, a));
+            for displacement_rate in [Vector3::zeros(), LATERAL, ALL] {
+                let m = MisalignedAxialSpeed {
+                    speed_m_s: 0.033,
+                    lateral_sigma_m_s: 0.01,
+                    axial_sigma_m_s: 0.02,
+                    turn,
+                    displacement_rate,
+                };
+                let (obs, h_a) = m.observe(&nav(), &estimate());
+                assert!(h_a.column(SAG).abs().max() > 0.0);
+                assert_eq!(h_a[(1, DISP + 1)], -displacement_rate.y);
+                assert_eq!(h_a[(1, DISP_PREV + 1)], displacement_rate.y);
+                check(&obs.h, &h_a, |n, a| m.predict(n, a));
+            }
         }
     }
 

@@ -9,18 +9,21 @@
 //! direction in the tool's body axes being `(μ_x + g u_x, 1, μ_z + g u_z)` (normalised; body `y`
 //! is the tool axis, `u` the upward vertical in body axes, [`crate::aiding::field`]), the depth
 //! scale factor, the tally's course being `(1 + s)` times the hole's, and the FOGs'
-//! g-sensitivity left after the DSP's compensation, gyro `i`'s bias being `Σ_j G_ij f^b_j`.
+//! g-sensitivity left after the DSP's compensation, gyro `i`'s bias being `Σ_j G_ij f^b_j`,
+//! and the epoch-mean velocity aids' displacement noise `[d, d_prev]` ([`DISP`], [`DISP_PREV`]:
+//! body `x`, tool axis, body `z`, m), the aided velocity's error being their time difference
+//! over the epoch, so that its integral stays bounded ([`Augmented::next_displacement`]).
 //! Errors are estimate − truth. The joint covariance is `[[P, P_xa], [P_xaᵀ, P_aa]]`; an update
-//! with `H = [H_x, H_a]` is the 34-state Joseph update written on the blocks, and the
+//! with `H = [H_x, H_a]` is the 40-state Joseph update written on the blocks, and the
 //! g-sensitivity drives the attitude error through `Γ` ([`GCoupling`]): the prediction is the
-//! 34-state one, `[[Φ, Γ], [0, I]]` (docs/algorithms.md, "The estimator under field effects").
+//! 40-state one, `[[Φ, Γ], [0, I]]` (docs/algorithms.md, "The estimator under field effects"), the displacement's shift apart.
 
 use super::kalman::{Kalman, Observation, UpdateOutcome};
 use super::model::{StateMat, StateVec, Transition, ATT, CHAIN, N, SENSOR, VEL};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// Number of field states.
-pub const A: usize = 13;
+pub const A: usize = 19;
 /// Index of the misalignment's body-`x` and body-`z` angles and of the depth scale in `a`.
 pub const MIS_X: usize = 0;
 pub const MIS_Z: usize = 1;
@@ -30,6 +33,10 @@ pub const SCALE: usize = 2;
 pub const GYRO_G: usize = 3;
 /// Index of the BHA's sag at 90° inclination (rad) in `a`.
 pub const SAG: usize = 12;
+/// Index of the epoch's displacement noise (body `x`, `y`, `z`; m) in `a`, and of the previous
+/// epoch's.
+pub const DISP: usize = 13;
+pub const DISP_PREV: usize = 16;
 
 pub type FieldVec = SVector<f64, A>;
 pub type FieldMat = SMatrix<f64, A, A>;
@@ -213,6 +220,26 @@ impl Augmented {
         kf.p.fixed_rows::<3>(CHAIN).into_owned()
     }
 
+    /// A new epoch's displacement noise: `d_prev ← d`, `d ← φ d + √(1 − φ²) σ n` per axis (a
+    /// first-order Gauss–Markov displacement of 1σ `sigma` sampled at the epochs, `phi` its
+    /// correlation from one epoch to the next), `n` new white noise: `a ← T a`,
+    /// `P_xa ← P_xa Tᵀ`, `P_aa ← T P_aa Tᵀ + Q`. The 21 states do not move.
+    pub fn next_displacement(&mut self, phi: &Vector3<f64>, sigma: &Vector3<f64>) {
+        let mut t = FieldMat::identity();
+        let mut q = FieldMat::zeros();
+        for i in 0..3 {
+            let (d, prev) = (DISP + i, DISP_PREV + i);
+            t[(prev, prev)] = 0.0;
+            t[(prev, d)] = 1.0;
+            t[(d, d)] = phi[i];
+            q[(d, d)] = (1.0 - phi[i].powi(2)) * sigma[i].powi(2);
+        }
+        self.estimate = t * self.estimate;
+        self.p_xa *= t.transpose();
+        let p_aa = t * self.p_aa * t.transpose() + q;
+        self.p_aa = 0.5 * (p_aa + p_aa.transpose());
+    }
+
     /// Removes an estimated error from the estimate (closed loop).
     pub fn feed_back(&mut self, da: &FieldVec) {
         self.estimate -= da;
@@ -288,7 +315,7 @@ pub fn no_field_rows<const M: usize>() -> SMatrix<f64, M, A> {
     SMatrix::<f64, M, A>::zeros()
 }
 
-/// The joint covariance (34 × 34) of a filter and its field states, for tests.
+/// The joint covariance (40 × 40) of a filter and its field states, for tests.
 pub fn joint(kf: &Kalman, aug: &Augmented) -> SMatrix<f64, { N + A }, { N + A }> {
     let mut p = SMatrix::<f64, { N + A }, { N + A }>::zeros();
     p.fixed_view_mut::<N, N>(0, 0).copy_from(&kf.p);
@@ -420,5 +447,43 @@ mod tests {
         let dense = t * before * t.transpose();
         assert!((joint(&kf, &aug) - dense).abs().max() < 1e-10 * dense.abs().max());
         assert_eq!(rows, kf.p.fixed_rows::<3>(CHAIN).into_owned());
+    }
+
+    /// The displacement shift is the linear map it states: `d_prev` takes `d`'s estimate,
+    /// variance and correlations, `d` keeps `φ` of them and gains the new noise, the 21 states
+    /// and the other field states do not move, and the result stays symmetric.
+    #[test]
+    fn the_displacement_shift_moves_d_into_d_prev() {
+        let p0 = spd(7);
+        let (kf, mut aug) = split(&p0);
+        aug.estimate = FieldVec::from_fn(|i, _| 0.1 * i as f64 - 0.5);
+        let before = aug;
+        let (phi, sigma) = (Vector3::new(0.0, 0.9, -0.2), Vector3::new(1e-3, 0.02, 2e-3));
+        aug.next_displacement(&phi, &sigma);
+        let mut t = SMatrix::<f64, { N + A }, { N + A }>::identity();
+        let mut q = SMatrix::<f64, { N + A }, { N + A }>::zeros();
+        for i in 0..3 {
+            let (d, prev) = (N + DISP + i, N + DISP_PREV + i);
+            t[(prev, prev)] = 0.0;
+            t[(prev, d)] = 1.0;
+            t[(d, d)] = phi[i];
+            q[(d, d)] = (1.0 - phi[i] * phi[i]) * sigma[i] * sigma[i];
+        }
+        let dense = t * p0 * t.transpose() + q;
+        let got = joint(&kf, &aug);
+        assert!((got - dense).abs().max() < 1e-12 * dense.abs().max());
+        for i in 0..3 {
+            assert_eq!(aug.estimate[DISP_PREV + i], before.estimate[DISP + i]);
+            assert_eq!(aug.estimate[DISP + i], phi[i] * before.estimate[DISP + i]);
+            assert_eq!(
+                aug.p_aa[(DISP_PREV + i, DISP_PREV + i)],
+                before.p_aa[(DISP + i, DISP + i)]
+            );
+        }
+        for k in 0..DISP {
+            assert_eq!(aug.estimate[k], before.estimate[k]);
+            assert_eq!(aug.p_xa.column(k), before.p_xa.column(k));
+        }
+        assert_eq!(kf.p, p0.fixed_view::<N, N>(0, 0).into_owned());
     }
 }

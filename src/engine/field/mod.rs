@@ -15,7 +15,7 @@ use crate::aiding::field::{
 };
 use crate::aiding::{StationAlongHole, StationPosition, Zupt};
 use crate::filter::augmented::{
-    Augmented, Coupling, FieldVec, GCoupling, A, GYRO_G, MIS_X, MIS_Z, SAG, SCALE,
+    Augmented, Coupling, FieldVec, GCoupling, A, DISP, DISP_PREV, GYRO_G, MIS_X, MIS_Z, SAG, SCALE,
 };
 use crate::filter::error_state::LocalMetres;
 use crate::filter::kalman::{chi2_gate_9999, Kalman};
@@ -79,6 +79,11 @@ impl FieldFilter {
         sigma[MIS_Z] = tuning.misalignment_sigma_rad;
         sigma[SCALE] = tuning.scale_sigma;
         sigma[SAG] = tuning.sag_sigma_rad;
+        let (displacement, _) = tuning.displacement(1.0);
+        for i in 0..3 {
+            sigma[DISP + i] = displacement[i];
+            sigma[DISP_PREV + i] = displacement[i];
+        }
         let [in_phase, quadrature] = tuning.gyro_g_sigma;
         for i in 0..3 {
             for j in 0..3 {
@@ -205,6 +210,18 @@ impl Engine {
             return;
         };
         let (mean_n, mean_b, turn, shock) = field.close_epoch(&nav);
+        // The epoch's displacement noise is drawn whether or not an aid uses it.
+        let dt = self.rate_scale.powi(2) / crate::engine::AIDING_REFERENCE_RATE_HZ;
+        let displacement = field.tuning.displacement_states();
+        if displacement {
+            let (sigma, phi) = field.tuning.displacement(dt);
+            field.aug.next_displacement(&phi, &sigma);
+        }
+        let [lateral_d, axial_d] =
+            field
+                .tuning
+                .displacement_sigma_m
+                .map(|s| if s > 0.0 { 1.0 / dt } else { 0.0 });
         let a = field.aug.estimate;
         // The first course runs from the exact tie-in depth to the first tally depth, which
         // carries the depth reference error: its speed would carry `e_ref/T` over the whole next
@@ -222,11 +239,19 @@ impl Engine {
             return;
         }
         let t = &self.tuning;
-        let lateral = t.nhc_sigma_m_s * self.rate_scale;
+        // With the displacement states the lateral noise's white part is what the displacement's
+        // difference leaves out.
+        let lateral = if lateral_d > 0.0 {
+            field.tuning.lateral_white_m_s
+        } else {
+            t.nhc_sigma_m_s
+        } * self.rate_scale;
+        let lateral_rate = Vector3::new(lateral_d, 0.0, lateral_d);
         let nhc = |e: &Self| {
             MisalignedNhc {
                 sigma_m_s: lateral,
                 turn,
+                displacement_rate: lateral_rate,
             }
             .observe(&mean_b, &e.field_estimate())
         };
@@ -242,16 +267,19 @@ impl Engine {
                 self.apply_joint(&obs, &h_a, "NHC");
             }
             EpochAid::StandSpeed | EpochAid::AxialSpeed => {
-                let (speed, axial) = if aid == EpochAid::StandSpeed {
-                    (self.chain.stand_speed, t.pipe_speed_axial_sigma_m_s)
-                } else {
+                let course = self.chain.stand_drilling_speed.filter(|_| course_speed_ok);
+                let (speed, axial, rate) = if aid == EpochAid::StandSpeed {
                     (
-                        self.chain
-                            .stand_drilling_speed
-                            .filter(|_| course_speed_ok)
-                            .or(rop_m_s),
-                        t.axial_speed_sigma_m_s,
+                        self.chain.stand_speed,
+                        t.pipe_speed_axial_sigma_m_s,
+                        lateral_rate,
                     )
+                } else if course.is_none() && rop_m_s.is_some() && axial_d > 0.0 {
+                    // The rig's rate: its misfit is the depth misfit's difference.
+                    let rate = Vector3::new(lateral_d, axial_d, lateral_d);
+                    (rop_m_s, crate::engine::NHC_FLOOR_M_S, rate)
+                } else {
+                    (course.or(rop_m_s), t.axial_speed_sigma_m_s, lateral_rate)
                 };
                 match speed {
                     Some(speed_m_s) => {
@@ -260,6 +288,7 @@ impl Engine {
                             lateral_sigma_m_s: lateral,
                             axial_sigma_m_s: axial * self.rate_scale,
                             turn,
+                            displacement_rate: rate,
                         }
                         .observe(&mean_b, &a);
                         self.apply_joint(&obs, &h_a, "axial speed");

@@ -5,6 +5,7 @@ use crate::error::ParamError;
 use crate::scenario::field::FieldParams;
 use crate::scenario::Trajectory;
 use crate::units;
+use nalgebra::Vector3;
 
 /// The field states' priors and the robust aiding's levels, from the run's declared field
 /// effects ([`FieldTuning::for_field`]).
@@ -32,7 +33,28 @@ pub struct FieldTuning {
     /// cross-axis ones (quadrature). Both zero: no g-sensitivity states.
     #[serde(default)]
     pub gyro_g_sigma: [f64; 2],
+    /// The epoch-mean velocity aids' displacement noise ([`crate::filter::augmented::DISP`]):
+    /// 1σ (m) across the hole (the lateral vibration's displacement) and along it (the rig's
+    /// depth misfit, under its rate), 0: off (the aid's noise is white).
+    #[serde(default)]
+    pub displacement_sigma_m: [f64; 2],
+    /// The rig's depth misfit's correlation time (s); the lateral displacement's is taken as
+    /// none (its band lies above the epoch rate).
+    #[serde(default)]
+    pub rig_misfit_time_s: f64,
+    /// The lateral vibration's displacement (m, RMS per axis): what `displacement_sigma_m[0]`
+    /// takes to model the NHC's noise as its difference (not by default, [`FieldTuning::for_field`]).
+    #[serde(default)]
+    pub vibration_displacement_m: f64,
+    /// The white part of the lateral aid's noise beside the displacement's difference (m/s at
+    /// the reference rate): the rotating body axes' share, `ω_r` times the displacement.
+    #[serde(default)]
+    pub lateral_white_m_s: f64,
 }
+
+/// The correlation time of the rig's depth misfit (s): the string's elastic stretch follows
+/// the weight on bit, which an automatic driller holds over tens of seconds.
+pub const RIG_MISFIT_TIME_S: f64 = 30.0;
 
 /// Standard gravity (m/s²), for the field parameters given in g.
 const G0: f64 = 9.80665;
@@ -57,6 +79,15 @@ impl FieldTuning {
             * 20.0
             * field.vibration_lateral_m_s.max(field.vibration_rest_m_s);
         let shock = field.shock_axial_g.min(field.shock_lateral_g) * G0;
+        // The lateral vibration's displacement: a velocity of RMS σ_v spread evenly over the band
+        // f₁–f₂ (the vibration model's tones) has the displacement RMS σ_v/(2π√(f₁f₂)), and the
+        // epoch's mean velocity is that displacement's difference over the epoch. In the turning
+        // body axes the mean also carries `ω_r × d`, which does not telescope: white.
+        let band = trajectory.vibration().copied().unwrap_or_default();
+        let lateral = field.vibration_lateral_m_s.max(band.drilling_lateral_m_s);
+        let displacement =
+            lateral / (2.0 * std::f64::consts::PI * (band.band_low_hz * band.band_high_hz).sqrt());
+        let rotation = field.rotary_rpm * 2.0 * std::f64::consts::PI / 60.0;
         let shock_threshold = if field.shock_rate_per_h > 0.0 && shock > 0.0 {
             (5.0 * vibration_accel).max(shock / 3.0).max(1.0)
         } else {
@@ -76,12 +107,45 @@ impl FieldTuning {
                 field.gyro_g_quadrature_deg_per_h_per_g,
             ]
             .map(|g| units::deg_h_to_rad_s(g) / G0 * (1.0 - field.gyro_g_compensation)),
+            // Along the hole: the rig's rate integrates to the block's travel, which measures a
+            // stand to the tally's error of a stand; the misfit within it (the string's stretch
+            // under the weight on bit) is of that size and does not accumulate.
+            //
+            // Across it the vibration's displacement is not taken (0): with it the deep
+            // stations' position turned optimistic (M4, the preset without its sensor effects,
+            // seeds 1–10: station NEES 2.6 at MD 10 but 7.6 at TD; docs/field.md, "What sets
+            // the shallow stations' 1σ"), so the white NHC noise still covers a lateral error
+            // that is not the vibration's.
+            displacement_sigma_m: [0.0, field.stand_tally_sigma_m],
+            vibration_displacement_m: displacement,
+            rig_misfit_time_s: RIG_MISFIT_TIME_S,
+            lateral_white_m_s: (rotation * displacement).max(crate::engine::NHC_FLOOR_M_S),
         }
     }
 
     /// The sag state can move (a sag is declared).
     pub fn sag_state(&self) -> bool {
         self.sag_sigma_rad > 0.0
+    }
+
+    /// The displacement states are on (either axis's 1σ is not 0).
+    pub fn displacement_states(&self) -> bool {
+        self.displacement_sigma_m.iter().any(|s| *s > 0.0)
+    }
+
+    /// The displacement's 1σ per body axis (`x`, tool axis, `z`; m) and its correlation over an
+    /// epoch of `dt` seconds ([`crate::filter::augmented::Augmented::next_displacement`]).
+    pub fn displacement(&self, dt: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let [lateral, axial] = self.displacement_sigma_m;
+        let phi = if self.rig_misfit_time_s > 0.0 {
+            (-dt / self.rig_misfit_time_s).exp()
+        } else {
+            0.0
+        };
+        (
+            Vector3::new(lateral, axial, lateral),
+            Vector3::new(0.0, phi, 0.0),
+        )
     }
 
     /// The g-sensitivity states are on (a g-sensitivity is declared and not all compensated).
@@ -113,6 +177,29 @@ impl FieldTuning {
             // 10 °/h per g, the field parameters' upper limit.
             check_range(name, sigma, 0.0, 5e-6, "rad/s per m/s²")?;
         }
+        for (name, sigma) in [
+            "field.displacement_sigma_m[0]",
+            "field.displacement_sigma_m[1]",
+        ]
+        .into_iter()
+        .zip(self.displacement_sigma_m)
+        {
+            check_range(name, sigma, 0.0, 1.0, "m")?;
+        }
+        check_range(
+            "field.rig_misfit_time_s",
+            self.rig_misfit_time_s,
+            0.0,
+            1e4,
+            "s",
+        )?;
+        check_range(
+            "field.lateral_white_m_s",
+            self.lateral_white_m_s,
+            0.0,
+            1.0,
+            "m/s",
+        )?;
         if self.shock_threshold_m_s2.is_nan() || self.shock_threshold_m_s2 <= 0.0 {
             return Err(ParamError::new(
                 "field.shock_threshold_m_s2",
