@@ -73,6 +73,20 @@ impl NavError {
     pub fn horizontal_m(&self) -> f64 {
         self.east_m.hypot(self.north_m)
     }
+
+    /// The errors in [`MaxErrors::values`]' order, with the horizontal one given.
+    fn values(&self, horizontal_m: f64) -> [f64; 8] {
+        [
+            self.inclination_deg,
+            self.toolface_deg,
+            self.azimuth_deg,
+            self.east_m,
+            self.north_m,
+            self.vertical_m,
+            horizontal_m,
+            self.velocity_m_s,
+        ]
+    }
 }
 
 /// Maximum absolute errors (the keys of `simulate --json`, docs/cli.md).
@@ -113,21 +127,36 @@ impl MaxErrors {
     /// [`MaxErrors::include`] with `e`'s horizontal error given (or any value that leaves the
     /// maximum as `e`'s would: see [`horizontal_or_zero`]).
     fn include_with_horizontal(&mut self, e: &NavError, horizontal_m: f64) {
-        fn fold(m: &mut f64, x: f64) {
-            let a = x.abs();
-            if a.is_nan() || a > *m {
-                *m = a;
-            }
+        for (m, x) in self.slots_mut().into_iter().zip(e.values(horizontal_m)) {
+            raise(m, x);
         }
-        fold(&mut self.inclination_deg, e.inclination_deg);
-        fold(&mut self.toolface_deg, e.toolface_deg);
-        fold(&mut self.azimuth_deg, e.azimuth_deg);
-        fold(&mut self.east_m, e.east_m);
-        fold(&mut self.north_m, e.north_m);
-        fold(&mut self.vertical_m, e.vertical_m);
-        fold(&mut self.horizontal_m, horizontal_m);
-        fold(&mut self.velocity_m_s, e.velocity_m_s);
     }
+
+    /// The maxima as [`MaxErrors::values`] orders them, to be raised.
+    fn slots_mut(&mut self) -> [&mut f64; 8] {
+        [
+            &mut self.inclination_deg,
+            &mut self.toolface_deg,
+            &mut self.azimuth_deg,
+            &mut self.east_m,
+            &mut self.north_m,
+            &mut self.vertical_m,
+            &mut self.horizontal_m,
+            &mut self.velocity_m_s,
+        ]
+    }
+}
+
+/// Raises the maximum `m` to `|x|` where it is larger; a NaN error makes it NaN (never hidden
+/// by `f64::max`). Returns whether it rose.
+#[inline]
+fn raise(m: &mut f64, x: f64) -> bool {
+    let a = x.abs();
+    let rises = a.is_nan() || a > *m;
+    if rises {
+        *m = a;
+    }
+    rises
 }
 
 /// `e`'s horizontal error, or 0 where its square is clearly below `limit²` (then the
@@ -191,44 +220,16 @@ impl RunMaxima {
         if after_first_connection {
             // The after-connection maxima never exceed the whole run's: what does not raise
             // one cannot raise the other.
-            let (after, whole) = (&mut self.after_first_connection, &mut self.whole_run);
-            let fold = |a: &mut f64, w: &mut f64, x: f64| {
-                let x = x.abs();
-                if x.is_nan() || x > *a {
-                    *a = x;
-                    if x.is_nan() || x > *w {
-                        *w = x;
-                    }
+            let slots = self
+                .after_first_connection
+                .slots_mut()
+                .into_iter()
+                .zip(self.whole_run.slots_mut());
+            for ((after, whole), x) in slots.zip(e.values(horizontal_m)) {
+                if raise(after, x) {
+                    raise(whole, x);
                 }
-            };
-            fold(
-                &mut after.inclination_deg,
-                &mut whole.inclination_deg,
-                e.inclination_deg,
-            );
-            fold(
-                &mut after.toolface_deg,
-                &mut whole.toolface_deg,
-                e.toolface_deg,
-            );
-            fold(
-                &mut after.azimuth_deg,
-                &mut whole.azimuth_deg,
-                e.azimuth_deg,
-            );
-            fold(&mut after.east_m, &mut whole.east_m, e.east_m);
-            fold(&mut after.north_m, &mut whole.north_m, e.north_m);
-            fold(&mut after.vertical_m, &mut whole.vertical_m, e.vertical_m);
-            fold(
-                &mut after.horizontal_m,
-                &mut whole.horizontal_m,
-                horizontal_m,
-            );
-            fold(
-                &mut after.velocity_m_s,
-                &mut whole.velocity_m_s,
-                e.velocity_m_s,
-            );
+            }
         } else {
             self.whole_run.include_with_horizontal(e, horizontal_m);
         }
