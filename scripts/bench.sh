@@ -66,7 +66,8 @@ fi
 # 2. Criterion.
 if [ "$criterion" = 1 ]; then
     cargo bench --bench engine -- --noplot 2> /dev/null \
-        | awk '/^[A-Za-z_\/0-9]+ *$/ {name=$1} /time:/ {sub(/^ +/, ""); printf "%-56s %s\n", name, $0}' \
+        | awk '/^[A-Za-z_\/0-9]+ *$/ {name=$1}
+               /time:/ {if ($0 !~ /^ /) name=$1; t=$0; sub(/^.*time: */, "", t); printf "%-52s %s\n", name, t}' \
         | sed 's/^/criterion  /'
     echo
 fi
