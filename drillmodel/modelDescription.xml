@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from drillmodel/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{5e0d2111-87ce-232e-aeeb-fe2419bd34cc}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DrillModel" guid="{b74be28c-5e10-f414-927d-9c3640de302e}" description="Drilling model: a drilling plan (rate of penetration, build and turn rates, connections every stand, string rotation, toolface indexing at connections) turned into the bottom-hole assembly's true motion and ideal IMU signals for FogMwd's external inputs" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DrillModel" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -23,6 +23,9 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m2/s4">
+      <BaseUnit m="2" s="-4"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -321,6 +324,18 @@
     <ScalarVariable name="field.sensor.gyroGCompensation" valueReference="60" causality="parameter" variability="fixed" initial="exact" description="Fraction of the FOG g-sensitivity the DSP removes with a calibrated coefficient from the measured specific force (0 = none, the preset: OWSG's figures are a calibrated tool's residual; 0.9 = a coefficient known to 10 %)">
       <Real unit="1" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="imu.vibrationMeanSquare[1]" valueReference="61" causality="output" variability="continuous" description="Mean square of the vibratory acceleration (the vibration's tones and the shocks) along body x, the mean over the last step's samples of each sample's: what a pendulous accelerometer rectifies">
+      <Real unit="m2/s4"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="imu.vibrationMeanSquare[2]" valueReference="62" causality="output" variability="continuous" description="Mean square of the vibratory acceleration along body y (the tool axis), mean over the last step">
+      <Real unit="m2/s4"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="imu.vibrationMeanSquare[3]" valueReference="63" causality="output" variability="continuous" description="Mean square of the vibratory acceleration along body z, mean over the last step">
+      <Real unit="m2/s4"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -346,6 +361,9 @@
       <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="19"/>
@@ -370,6 +388,9 @@
       <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from fmu/src/variables.rs by `fogmwd fmu`; do not edit by hand. -->
-<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{4dc63b73-36fd-c657-b1cf-f91ec4478589}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FogMwd" guid="{1428a436-33f0-1b76-7e2e-c2ac52fd96a6}" description="FOG measurement-while-drilling surveying: sensor model, strapdown INS and drilling-feature Kalman filter (the aiding methods of the Method type)" version="0.2.0" generationTool="fogmwd 0.2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FogMwd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" needsExecutionTool="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -20,6 +20,9 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m2/s4">
+      <BaseUnit m="2" s="-4"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -737,6 +740,22 @@
     <!-- 164 -->
     <ScalarVariable name="field.sensor.gyroGCompensation" valueReference="163" causality="parameter" variability="fixed" initial="exact" description="Fraction of the FOG g-sensitivity the DSP removes with a calibrated coefficient from the measured specific force (0 = none, the preset: OWSG's figures are a calibrated tool's residual; 0.9 = a coefficient known to 10 %)">
       <Real unit="1" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 165 -->
+    <ScalarVariable name="plan.totalDepth" valueReference="164" causality="parameter" variability="fixed" initial="exact" description="External mode in a field scenario: the measured depth the run drills from the tie-in to its last station, which sets the pipe stretch's share of the filter's depth-scale prior (the built-in trajectory takes its own; default: the standard well's 14 stands of 10 m)">
+      <Real unit="m" min="0.0" max="20000.0" start="140.0"/>
+    </ScalarVariable>
+    <!-- 166 -->
+    <ScalarVariable name="imu.vibrationMeanSquare[1]" valueReference="165" causality="input" variability="continuous" description="External mode in a field scenario: mean square of the vibratory acceleration along body x over the sample (DrillModel's output of the same name), for the accelerometers' vibration rectification; 0: none">
+      <Real unit="m2/s4" min="0.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 167 -->
+    <ScalarVariable name="imu.vibrationMeanSquare[2]" valueReference="166" causality="input" variability="continuous" description="External mode in a field scenario: mean square of the vibratory acceleration along body y (the tool axis)">
+      <Real unit="m2/s4" min="0.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 168 -->
+    <ScalarVariable name="imu.vibrationMeanSquare[3]" valueReference="167" causality="input" variability="continuous" description="External mode in a field scenario: mean square of the vibratory acceleration along body z">
+      <Real unit="m2/s4" min="0.0" max="1000000.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

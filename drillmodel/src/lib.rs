@@ -74,6 +74,8 @@ pub struct DrillModel {
     /// Mean ideal body rate and specific force over the last step's samples.
     gyro: Vector3<f64>,
     accel: Vector3<f64>,
+    /// Mean over the last step's samples of their vibration mean square (body, m²/s⁴).
+    vibration_mean_square: Vector3<f64>,
     tally_md: f64,
     /// The rig's tally of the well (the field hole's depth errors).
     tally: PipeTally,
@@ -93,9 +95,10 @@ impl DrillModel {
         // so a master that feeds FogMwd the outputs at t for the step [t, t + h] (Jacobi order)
         // starts from the true motion rather than from zeros (free fall).
         let first = trajectory.cursor().next_epoch(&trajectory);
-        let (gyro, accel) = first.map_or((Vector3::zeros(), Vector3::zeros()), |e| {
-            (e.imu.gyro, e.imu.accel)
-        });
+        let (gyro, accel, vibration_mean_square) = first.map_or(
+            (Vector3::zeros(), Vector3::zeros(), Vector3::zeros()),
+            |e| (e.imu.gyro, e.imu.accel, e.vibration_mean_square),
+        );
         let tally = PipeTally::for_trajectory(&trajectory, tie_in_md);
         Ok(DrillModel {
             cursor: trajectory.cursor(),
@@ -106,6 +109,7 @@ impl DrillModel {
             tie_in_md,
             gyro,
             accel,
+            vibration_mean_square,
             tally_md: tie_in_md,
             tally,
             connection: false,
@@ -129,6 +133,7 @@ impl DrillModel {
         let target = ((t_end - self.t0) / self.dt + 1e-6).floor();
         let target = if target > 0.0 { target as usize } else { 0 };
         let (mut gyro, mut accel, mut n) = (Vector3::zeros(), Vector3::zeros(), 0usize);
+        let mut mean_square = Vector3::zeros();
         let mut connection = false;
         let mut ended = false;
         while self.samples() < target {
@@ -138,6 +143,7 @@ impl DrillModel {
             };
             gyro += epoch.imu.gyro;
             accel += epoch.imu.accel;
+            mean_square += epoch.vibration_mean_square;
             n += 1;
             let t = epoch.truth;
             // The tally as FogMwd's built-in source forms it (scenario::tally).
@@ -159,6 +165,7 @@ impl DrillModel {
             let k = n as f64;
             self.gyro = gyro / k;
             self.accel = accel / k;
+            self.vibration_mean_square = mean_square / k;
             self.connection = connection;
         }
         !ended
@@ -168,6 +175,7 @@ impl DrillModel {
         for k in 0..3 {
             v.set(vr::RATE_X + k as u32, self.gyro[k]);
             v.set(vr::FORCE_X + k as u32, self.accel[k]);
+            v.set(vr::VIBRATION_MS_X + k as u32, self.vibration_mean_square[k]);
             v.set(vr::TRUTH_VEL_E + k as u32, self.truth.velocity[k]);
         }
         v.set(vr::TALLY_MD, self.tally_md);
@@ -194,7 +202,7 @@ impl fmi2::Model for DrillModel {
     const NAME: &'static str = "DrillModel";
     const DESCRIPTION: fmi2::Description = variables::DESCRIPTION;
     const STATE_MAGIC: &'static [u8; 16] = b"DRILLMODEL-STATE";
-    const STATE_VERSION: u32 = 2;
+    const STATE_VERSION: u32 = 3;
 
     fn initialize(values: &Values, _resources: Option<&Path>, t0: f64) -> Result<Self, String> {
         DrillModel::new(values, t0)

@@ -100,6 +100,13 @@ variables! {
     FIELD_GYRO_G_SENSITIVITY = field F::GYRO_G_SENSITIVITY, Parameter, Fixed;
     FIELD_GYRO_G_QUADRATURE = field F::GYRO_G_QUADRATURE, Parameter, Fixed;
     FIELD_GYRO_G_COMPENSATION = field F::GYRO_G_COMPENSATION, Parameter, Fixed;
+    // ---- outputs: the vibration FogMwd's sensors respond to (its external-mode inputs) ----
+    VIBRATION_MS_X = "imu.vibrationMeanSquare[1]", Real, Output, Continuous, "m2/s4", NO, [-INF, INF],
+        "Mean square of the vibratory acceleration (the vibration's tones and the shocks) along body x, the mean over the last step's samples of each sample's: what a pendulous accelerometer rectifies";
+    VIBRATION_MS_Y = "imu.vibrationMeanSquare[2]", Real, Output, Continuous, "m2/s4", NO, [-INF, INF],
+        "Mean square of the vibratory acceleration along body y (the tool axis), mean over the last step";
+    VIBRATION_MS_Z = "imu.vibrationMeanSquare[3]", Real, Output, Continuous, "m2/s4", NO, [-INF, INF],
+        "Mean square of the vibratory acceleration along body z, mean over the last step";
 }
 
 /// The `Scenario` enumeration's items: the core's FMU scenarios, in code order.
@@ -138,6 +145,7 @@ const UNITS: &[Unit] = &[
     units::M_PER_S,
     units::M_PER_MIN,
     units::M_PER_S2,
+    units::M2_PER_S4,
     units::RAD_PER_S,
     units::DEG,
     units::DEG_PER_S,
@@ -200,6 +208,9 @@ mod tests {
             "tally.md",
             "drilling.active",
             "drilling.rop",
+            "imu.vibrationMeanSquare[1]",
+            "imu.vibrationMeanSquare[2]",
+            "imu.vibrationMeanSquare[3]",
         ] {
             assert!(value_reference(name).is_some(), "{name}");
         }

@@ -56,6 +56,10 @@ CONNECTIONS = [
     ("tally.md", "tally.md"),
     ("drilling.active", "drilling.active"),
     ("drilling.rop", "drilling.rop"),
+    # The vibration's mean square, which FogMwd's accelerometers rectify in a field hole.
+    ("imu.vibrationMeanSquare[1]", "imu.vibrationMeanSquare[1]"),
+    ("imu.vibrationMeanSquare[2]", "imu.vibrationMeanSquare[2]"),
+    ("imu.vibrationMeanSquare[3]", "imu.vibrationMeanSquare[3]"),
 ]
 # Parameters of the tie-in that both FMUs take under the same name: set once, on both.
 SHARED = ["sampleRate", "initial.latitude", "initial.longitude", "initial.height",
@@ -195,13 +199,27 @@ def method_codes(model_description):
     return {item.name: int(item.value) for item in v.declaredType.items}
 
 
+def scenario_codes(model_description):
+    """{name: code} of the holes of FogMwd's `scenario` enumeration (Ideal, Field, Custom)."""
+    v = next(v for v in model_description.modelVariables if v.name == "scenario")
+    return {item.name: int(item.value) for item in v.declaredType.items}
+
+
 def run(drill_fmu, fogmwd_fmu, plan=None, method="M3", seed=1, step=0.01, compare_builtin=False,
-        order="gauss-seidel", start_inputs="outputs"):
+        order="gauss-seidel", start_inputs="outputs", scenario=None, field=None, total_depth=None,
+        fogmwd_hole=True):
     """Runs the coupled simulation over the plan; returns the per-step arrays, the stations and
     the summary (maxima, final errors, and with `compare_builtin` the replay check). `method` is
     a name of FogMwd's `method` enumeration (INS, M1, …) or its code. In Jacobi order FogMwd's
     first step takes DrillModel's outputs after initialization (`start_inputs="outputs"`), or
-    zeros (`"zeros"`, as fmpy's SSP simulator, whose connectors start at 0)."""
+    zeros (`"zeros"`, as fmpy's SSP simulator, whose connectors start at 0).
+
+    `scenario` (a name of the `Scenario` enumeration, or its code) and `field` (`field.*`
+    values) set the hole on both FMUs: DrillModel draws its effects from `field.seed` = `seed`,
+    FogMwd its sensors' from `sensor.seed` = `seed`, so a field hole replays the built-in source
+    too. `total_depth` is FogMwd's `plan.totalDepth` (its depth-stretch prior). With
+    `fogmwd_hole=False` only DrillModel gets the hole: FogMwd runs as in the ideal hole on
+    the field's motion (what its field states and sensor response change)."""
     if order not in ORDERS:
         raise ValueError(f"order {order!r} (accepted: {', '.join(ORDERS)})")
     if start_inputs not in ("outputs", "zeros"):
@@ -221,28 +239,51 @@ def run(drill_fmu, fogmwd_fmu, plan=None, method="M3", seed=1, step=0.01, compar
     if compare_builtin and other:
         raise ValueError(f"the built-in source has the paper's plan: {sorted(other)} cannot be "
                          "compared (accepted with compare_builtin: plan.standLength, plan.duration)")
+    hole = dict(field or {})
+    unknown = {k for k in hole if not k.startswith("field.")}
+    if unknown:
+        raise ValueError(f"field values {sorted(unknown)} (accepted: field.* parameters)")
+    if scenario is not None:
+        kinds = scenario_codes(read_model_description(fogmwd_fmu))
+        if isinstance(scenario, str):
+            by_name = {n.upper(): c for n, c in kinds.items()}
+            if scenario.upper() not in by_name:
+                raise ValueError(f"scenario {scenario!r} (accepted: {', '.join(kinds)})")
+            scenario = by_name[scenario.upper()]
+        elif scenario not in kinds.values():
+            raise ValueError(f"scenario {scenario!r} (accepted: {', '.join(kinds)} or codes)")
+        hole["scenario"] = scenario
+    if not fogmwd_hole and compare_builtin:
+        raise ValueError("compare_builtin needs the hole on FogMwd too (fogmwd_hole=True)")
+    fog_hole = hole if fogmwd_hole else {}
+    # The parameters each instance gets for the hole.
+    holes = {
+        "drill": {**hole, "field.seed": seed} if hole else {},
+        "fogmwd": {**fog_hole, **({} if total_depth is None else {"plan.totalDepth": total_depth})},
+        "builtin": fog_hole,
+    }
     workdir = tempfile.mkdtemp(prefix="coupled-")
     try:
         return _run(drill_fmu, fogmwd_fmu, tie_in, plan, (method, names[method]), seed, step,
-                    compare_builtin, (order, start_inputs), workdir)
+                    compare_builtin, (order, start_inputs), workdir, holes)
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
 
 
 def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builtin, order,
-         workdir):
+         workdir, holes):
     started = time.perf_counter()
     method, method_name = method
     order, start_inputs = order
     drill = Slave(drill_fmu, "drill", workdir)
-    drill.set({**tie_in, **plan})
+    drill.set({**tie_in, **plan, **holes["drill"]})
     drill.fmu.exitInitializationMode()
     duration = drill.get(["plan.duration"])["plan.duration"]
     start = drill.get([d for d, _ in INITIAL])
 
     fog = Slave(fogmwd_fmu, "fogmwd", workdir)
     fog.set({**tie_in, "source": 0, "method": method, "sensor.enabled": True, "sensor.seed": seed,
-             **{f: start[d] for d, f in INITIAL}})
+             **{f: start[d] for d, f in INITIAL}, **holes["fogmwd"]})
     fog.fmu.exitInitializationMode()
 
     builtin = None
@@ -252,7 +293,7 @@ def _run(drill_fmu, fogmwd_fmu, tie_in, plan, method, seed, step, compare_builti
         builtin = Slave(fogmwd_fmu, "builtin", workdir)
         builtin.set({**tie_in, "source": 1, "method": method, "sensor.seed": seed,
                      "plan.standLength": plan.get("plan.standLength", 10.0),
-                     "plan.duration": duration})
+                     "plan.duration": duration, **holes["builtin"]})
         builtin.fmu.exitInitializationMode()
 
     n = int(math.floor(duration / step + 1e-9))

@@ -55,6 +55,8 @@ pub mod units {
     pub const M_PER_S: Unit = unit("m/s", 1, -1, 0, 1.0);
     pub const M_PER_MIN: Unit = unit("m/min", 1, -1, 0, 1.0 / 60.0);
     pub const M_PER_S2: Unit = unit("m/s2", 1, -2, 0, 1.0);
+    /// A vibration's mean square acceleration.
+    pub const M2_PER_S4: Unit = unit("m2/s4", 2, -4, 0, 1.0);
     pub const RAD_PER_S: Unit = unit("rad/s", 0, -1, 1, 1.0);
     pub const DEG: Unit = unit("deg", 0, 0, 1, RAD_PER_DEG);
     pub const DEG_PER_S: Unit = unit("deg/s", 0, -1, 1, RAD_PER_DEG);

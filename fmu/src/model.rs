@@ -28,7 +28,7 @@ use fogmwd::sensor::{
 };
 use fogmwd::simulation::initial_state;
 use fogmwd::source::{Sensor, SensorSource};
-use fogmwd::survey::{DrillingInput, Engine, FilterTuning, Method, Solution};
+use fogmwd::survey::{DrillingInput, Engine, FieldPlan, FilterTuning, Method, Solution};
 use fogmwd::units::{deg_h_to_rad_s, m_per_min_to_m_s, rad_s_to_deg_h};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -48,7 +48,11 @@ enum Source {
         tally: PipeTally,
         sensitivity: Option<VibrationSensitivity>,
     },
-    External,
+    /// The held inputs; in a field hole the sensors' vibration sensitivities, drawn as the
+    /// built-in source draws them (the rectification takes `imu.vibrationMeanSquare`).
+    External {
+        sensitivity: Option<VibrationSensitivity>,
+    },
     /// FPGA frames, one per communication step; `origin_us` maps the FPGA clock to FMI time.
     Frames {
         stream: FrameStream,
@@ -218,6 +222,10 @@ impl Model {
             ..base_tuning
         };
         let tie_in_md = v.r(vr::INITIAL_MD);
+        let field = field::fmu_params(v.i(vr::SCENARIO), |i| v.r(vr::FIELD_DEPTH_SCALE + i as u32))
+            .map_err(|e| format!("{e} [scenario]"))?;
+        // The field hole's draws come from the sensor's seed, as `fogmwd simulate --seed`.
+        let field_seed = v.i(vr::SENSOR_SEED) as u64;
 
         let (source, initial) = if v.i(vr::SOURCE) == 1 {
             let params = TrajectoryParams {
@@ -232,11 +240,6 @@ impl Model {
                 sample_rate_hz: rate,
                 ..TrajectoryParams::default()
             };
-            let field =
-                field::fmu_params(v.i(vr::SCENARIO), |i| v.r(vr::FIELD_DEPTH_SCALE + i as u32))
-                    .map_err(|e| format!("{e} [scenario]"))?;
-            // The field hole's draws come from the sensor's seed, as `fogmwd simulate --seed`.
-            let field_seed = v.i(vr::SENSOR_SEED) as u64;
             let trajectory = Trajectory::new(params)
                 .and_then(|t| t.with_field(field, field_seed))
                 .map_err(|mut e| {
@@ -293,7 +296,23 @@ impl Model {
                     accel_hold: AccelHold::default(),
                 }
             } else {
-                Source::External
+                // The well's physics is outside (DrillModel, say): its field effects on the
+                // motion arrive in the inputs; the sensors' response to them and the filter's
+                // field states are ours, as with the built-in source.
+                if !field.is_ideal() {
+                    let plan = FieldPlan {
+                        md_end_m: v.r(vr::PLAN_TOTAL_DEPTH),
+                        stand_length_m: v.r(vr::PIPE_LENGTH),
+                        tool_vibration: None,
+                    };
+                    tuning = tuning.with_field_states_for(&field, &plan);
+                }
+                // Raw readings (sensor.enabled = false) already carry the sensors' response.
+                let sensitivity = v
+                    .b(vr::SENSOR_ENABLED)
+                    .then(|| VibrationSensitivity::draw(&field, field_seed))
+                    .flatten();
+                Source::External { sensitivity }
             };
             (source, initial)
         };
@@ -314,7 +333,7 @@ impl Model {
                 let error = NavError::with_angles(&solution.nav, &solution.angles, &sample);
                 Some(Truth { sample, error })
             }
-            Source::External | Source::Frames { .. } => None,
+            Source::External { .. } | Source::Frames { .. } => None,
         };
         Ok(Model {
             engine,
@@ -394,7 +413,7 @@ impl Model {
                     }
                 },
                 Source::Frames { .. } => unreachable!("frames are consumed above"),
-                Source::External => {
+                Source::External { sensitivity } => {
                     let k = self.samples + 1;
                     let ideal = ImuSample {
                         time: self.t0 + k as f64 * self.dt,
@@ -402,7 +421,17 @@ impl Model {
                         gyro: Vector3::new(v.r(vr::RATE_X), v.r(vr::RATE_Y), v.r(vr::RATE_Z)),
                         accel: Vector3::new(v.r(vr::FORCE_X), v.r(vr::FORCE_Y), v.r(vr::FORCE_Z)),
                     };
-                    let reading = self.sensor.apply(&ideal);
+                    let mean_square = Vector3::new(
+                        v.r(vr::VIBRATION_MS_X),
+                        v.r(vr::VIBRATION_MS_Y),
+                        v.r(vr::VIBRATION_MS_Z),
+                    );
+                    let reading = VibrationSensitivity::read(
+                        sensitivity.as_ref(),
+                        &ideal,
+                        &mean_square,
+                        |s| self.sensor.apply(s),
+                    );
                     self.step_with_inputs(&reading, v, first);
                     true
                 }

@@ -246,6 +246,15 @@ variables! {
     FIELD_GYRO_G_SENSITIVITY = field F::GYRO_G_SENSITIVITY, Parameter, Fixed;
     FIELD_GYRO_G_QUADRATURE = field F::GYRO_G_QUADRATURE, Parameter, Fixed;
     FIELD_GYRO_G_COMPENSATION = field F::GYRO_G_COMPENSATION, Parameter, Fixed;
+    // ---- external mode in a field hole ----
+    PLAN_TOTAL_DEPTH = "plan.totalDepth", Real, Parameter, Fixed, "m", R(140.0), [0.0, 20000.0],
+        "External mode in a field scenario: the measured depth the run drills from the tie-in to its last station, which sets the pipe stretch's share of the filter's depth-scale prior (the built-in trajectory takes its own; default: the standard well's 14 stands of 10 m)";
+    VIBRATION_MS_X = "imu.vibrationMeanSquare[1]", Real, Input, Continuous, "m2/s4", R(0.0), [0.0, 1.0e6],
+        "External mode in a field scenario: mean square of the vibratory acceleration along body x over the sample (DrillModel's output of the same name), for the accelerometers' vibration rectification; 0: none";
+    VIBRATION_MS_Y = "imu.vibrationMeanSquare[2]", Real, Input, Continuous, "m2/s4", R(0.0), [0.0, 1.0e6],
+        "External mode in a field scenario: mean square of the vibratory acceleration along body y (the tool axis)";
+    VIBRATION_MS_Z = "imu.vibrationMeanSquare[3]", Real, Input, Continuous, "m2/s4", R(0.0), [0.0, 1.0e6],
+        "External mode in a field scenario: mean square of the vibratory acceleration along body z";
 }
 
 /// The row of a value reference of the given type, if there is one.
@@ -308,6 +317,7 @@ const UNITS: &[Unit] = &[
     units::M,
     units::M_PER_S,
     units::M_PER_S2,
+    units::M2_PER_S4,
     units::RAD_PER_S,
     units::DEG,
     units::DEG_PER_H,

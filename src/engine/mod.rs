@@ -28,7 +28,7 @@ mod station;
 pub mod tuning;
 
 pub use crate::filter::error_state::correct;
-pub use field::{FieldCounts, FieldTuning};
+pub use field::{FieldCounts, FieldPlan, FieldTuning};
 pub use guard::{EngineEvent, EventCounts, MAX_COURSE_M};
 pub use method::{Aiding, EpochAid, Method, StationAid};
 pub use tuning::{

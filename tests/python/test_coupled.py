@@ -209,6 +209,33 @@ def test_replaying_the_standard_well_reproduces_the_builtin_source(fmus, master,
     assert r["summary"]["stations"] == 1
 
 
+def test_a_field_hole_replays_the_builtin_source(fmus, master):
+    # A field hole on both FMUs: DrillModel's motion carries the depth errors, rotation and
+    # shocks and its samples' vibration mean square; FogMwd adds its sensors' vibration response
+    # (g-sensitivity, the shocks' rectification) and runs its field states. The solution is the
+    # built-in source's, bit for bit, only if every part of that path is the same. Left out: the
+    # effects that move the tool at t = 0 (misalignment, sag, tortuosity, the vibration's
+    # displacement), since the master ties FogMwd in at the plan's start where the built-in
+    # source starts at the tool's true state, and the depth stretch, whose prior takes the TD
+    # (the trajectory's, or plan.totalDepth). Shocks every 6 s on average so the 300 s stand
+    # has some.
+    hole = {"field.misalignment.sigma": 0.0, "field.misalignment.sagSigma": 0.0,
+            "field.tortuosity.curvature": 0.0, "field.vibration.lateral": 0.0,
+            "field.vibration.rest": 0.0, "field.depth.stretchSigma": 0.0,
+            "field.shocks.rate": 600.0}
+    r = master.run(*fmus, plan={"plan.duration": 400.0}, method="M4", seed=3,
+                   compare_builtin=True, scenario="Custom", field=hole)
+    b = r["summary"]["builtin"]
+    assert b["truth_bit_identical"]
+    assert b["estimates_bit_identical"], b["largest_estimate_difference"]
+    assert r["summary"]["stations"] == 1
+    # Without FogMwd's part of the hole (its sensors' response, its field states) the same
+    # motion gives another solution.
+    ideal = master.run(*fmus, plan={"plan.duration": 400.0}, method="M4", seed=3,
+                       scenario="Custom", field=hole, fogmwd_hole=False)
+    assert not np.array_equal(ideal["estimate"]["azimuth"], r["estimate"]["azimuth"])
+
+
 def test_toolface_indexing_turns_the_tool_between_stations(fmus, master):
     # 90 deg turned during every connection (10 s, inside the 18 s at rest): each station, at
     # the start of its stop, sees the turns of the stops before it; FogMwd follows the tool.

@@ -15,7 +15,7 @@ impl Model {
     pub fn step_cost(&self, t_end: f64) -> f64 {
         match &self.source {
             Source::Frames { .. } => 1.0,
-            Source::External => self.samples_up_to(t_end),
+            Source::External { .. } => self.samples_up_to(t_end),
             Source::BuiltIn { trajectory, .. } => {
                 // The run ends with the trajectory: at most its remaining samples.
                 let left = trajectory.len() as f64 - self.samples as f64;
@@ -65,7 +65,7 @@ impl Model {
             ));
         }
         let source = match self.source {
-            Source::External => 0,
+            Source::External { .. } => 0,
             Source::BuiltIn { .. } => 1,
             Source::Frames { .. } => 2,
         };

@@ -6,7 +6,7 @@
 
 mod tuning;
 
-pub use tuning::FieldTuning;
+pub use tuning::{FieldPlan, FieldTuning};
 
 use super::{Engine, EpochAid, StationAid, MCM_ARC_MISFIT_M};
 use crate::aiding::field::{

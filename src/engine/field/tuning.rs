@@ -3,7 +3,7 @@
 
 use crate::error::ParamError;
 use crate::scenario::field::FieldParams;
-use crate::scenario::Trajectory;
+use crate::scenario::{Trajectory, VibrationParams};
 use crate::units;
 use nalgebra::Vector3;
 
@@ -52,6 +52,31 @@ pub struct FieldTuning {
     pub lateral_white_m_s: f64,
 }
 
+/// What the field tuning takes of the well besides its field effects: from a trajectory
+/// ([`FieldPlan::of`]), or declared where the motion comes from outside (the FMU's external
+/// inputs: `plan.totalDepth`, `plan.standLength`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldPlan {
+    /// The measured depth drilled from the tie-in to the last station (m): the pipe stretch's
+    /// share of the depth scale grows with it.
+    pub md_end_m: f64,
+    /// The stand length (m): the tortuosity's misfit across the hole per stand.
+    pub stand_length_m: f64,
+    /// The tool's own vibration model, if it has one (the field levels otherwise).
+    pub tool_vibration: Option<VibrationParams>,
+}
+
+impl FieldPlan {
+    /// The plan of `trajectory`'s well.
+    pub fn of(trajectory: &Trajectory) -> Self {
+        FieldPlan {
+            md_end_m: trajectory.connections().last().map_or(0.0, |c| c.md),
+            stand_length_m: trajectory.params().pipe_length_m,
+            tool_vibration: trajectory.vibration().copied(),
+        }
+    }
+}
+
 /// The correlation time of the rig's depth misfit (s): the string's elastic stretch follows
 /// the weight on bit, which an automatic driller holds over tens of seconds.
 pub const RIG_MISFIT_TIME_S: f64 = 30.0;
@@ -60,11 +85,10 @@ pub const RIG_MISFIT_TIME_S: f64 = 30.0;
 const G0: f64 = 9.80665;
 
 impl FieldTuning {
-    /// From the field effects the run declares and its well (the deepest measured depth and the
-    /// inclinations the plan passes through).
-    pub fn for_field(field: &FieldParams, trajectory: &Trajectory) -> Self {
-        let p = trajectory.params();
-        let md_end = trajectory.connections().last().map_or(0.0, |c| c.md);
+    /// From the field effects the run declares and its well's plan (the deepest measured depth,
+    /// the stand length, the tool's vibration).
+    pub fn for_field(field: &FieldParams, plan: &FieldPlan) -> Self {
+        let md_end = plan.md_end_m;
         // The stretch k·MD·TVD grows by at most 2k·MD per metre of MD (TVD ≤ MD).
         let stretch = 2.0 * field.depth_stretch_sigma_per_m * md_end;
         // A wander of RMS curvature κ and wavelength λ tilts the hole by κλ/2π about its mean:
@@ -83,7 +107,7 @@ impl FieldTuning {
         // f₁–f₂ (the vibration model's tones) has the displacement RMS σ_v/(2π√(f₁f₂)), and the
         // epoch's mean velocity is that displacement's difference over the epoch. In the turning
         // body axes the mean also carries `ω_r × d`, which does not telescope: white.
-        let band = trajectory.vibration().copied().unwrap_or_default();
+        let band = plan.tool_vibration.unwrap_or_default();
         let lateral = field.vibration_lateral_m_s.max(band.drilling_lateral_m_s);
         let displacement =
             lateral / (2.0 * std::f64::consts::PI * (band.band_low_hz * band.band_high_hz).sqrt());
@@ -99,7 +123,7 @@ impl FieldTuning {
             scale_sigma: (field.depth_scale_sigma.powi(2) + stretch.powi(2))
                 .sqrt()
                 .max(1e-6),
-            stand_lateral_sigma_m: p.pipe_length_m * tilt,
+            stand_lateral_sigma_m: plan.stand_length_m * tilt,
             depth_reference_sigma_m: field.depth_reference_sigma_m,
             shock_threshold_m_s2: shock_threshold,
             gyro_g_sigma: [
@@ -215,14 +239,19 @@ impl crate::engine::FilterTuning {
     /// This tuning with the field states on, for the field effects `field` of `trajectory`'s
     /// well: their priors ([`FieldTuning::for_field`]), the NHC and ZUPT noise of the declared
     /// vibration (when it declares any) and the tally's per-stand error.
-    pub fn with_field_states(mut self, field: &FieldParams, trajectory: &Trajectory) -> Self {
+    pub fn with_field_states(self, field: &FieldParams, trajectory: &Trajectory) -> Self {
+        self.with_field_states_for(field, &FieldPlan::of(trajectory))
+    }
+
+    /// As [`Self::with_field_states`], for a well known by its plan only (motion from outside).
+    pub fn with_field_states_for(mut self, field: &FieldParams, plan: &FieldPlan) -> Self {
         // The declared vibration: the field's levels, or the tool's vibration model. Its full
         // RMS, though the aiding sees the epoch's mean: the mean removes the tones above the
         // epoch rate, but those below it leave means correlated from epoch to epoch, which
         // white noise of the smaller RMS does not describe (with the mean's sinc gain, 0.42 on
         // a 2–20 Hz band, the M4 attitude NEES rose to 4.7 at TD: 11 of 14 stations inside the
         // 95 % interval, 20 seeds; with the full RMS 14 of 14).
-        let tool = trajectory.vibration().copied().unwrap_or_default();
+        let tool = plan.tool_vibration.unwrap_or_default();
         let lateral = field.vibration_lateral_m_s.max(tool.drilling_lateral_m_s);
         let rest = field.vibration_rest_m_s.max(tool.rest_m_s);
         if lateral > 0.0 {
@@ -236,7 +265,7 @@ impl crate::engine::FilterTuning {
         }
         // The FOGs' g-sensitivity is carried by its own states (`FieldTuning::gyro_g_sigma`):
         // the gyro-bias prior and random walk stay the sensor's own.
-        self.field = Some(FieldTuning::for_field(field, trajectory));
+        self.field = Some(FieldTuning::for_field(field, plan));
         self
     }
 }
