@@ -454,6 +454,11 @@ def main(argv=None):
     p.add_argument("--step", type=float, default=0.01, help="communication step (s)")
     p.add_argument("--compare-builtin", action="store_true",
                    help="also run FogMwd's built-in source on the same well and compare")
+    p.add_argument("--scenario", help="the hole on both FMUs: Ideal, Field (the preset), Custom")
+    p.add_argument("--field", default="{}",
+                   help='JSON object of field.* values, e.g. \'{"field.shocks.rate": 60}\'')
+    p.add_argument("--total-depth", type=float,
+                   help="FogMwd's plan.totalDepth (m drilled; the depth stretch's prior)")
     p.add_argument("--out", default=str(REPO / "out" / "coupled"))
     a = p.parse_args(argv)
     plan = json.loads(a.plan)
@@ -461,7 +466,8 @@ def main(argv=None):
         plan["plan.duration"] = a.duration
     method = int(a.method) if a.method.isdigit() else a.method
     result = run(a.drill_fmu, a.fogmwd_fmu, plan, method, a.seed, a.step, a.compare_builtin,
-                 a.order)
+                 a.order, scenario=a.scenario, field=json.loads(a.field),
+                 total_depth=a.total_depth)
     write(result, a.out)
     json.dump(result["summary"], sys.stdout, indent=2)
     print()
