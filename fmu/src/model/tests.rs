@@ -41,3 +41,33 @@ fn start_values_are_the_core_defaults() {
         assert_eq!(v.r(vr::ACCEL_BIAS), b.accel[k]);
     }
 }
+
+/// The external mode in a field hole: the sensors' vibration response is drawn (unless the
+/// inputs are raw readings) and the filter carries its field states; the ideal hole has neither.
+#[test]
+fn the_external_mode_takes_the_field_hole() {
+    let external = |scenario: i32, sensor: bool| {
+        let mut v = Values::start(crate::variables::VARIABLES);
+        v.integer[vr::SOURCE as usize] = 0;
+        v.integer[vr::SCENARIO as usize] = scenario;
+        v.boolean[vr::SENSOR_ENABLED as usize] = sensor;
+        Model::new(&v, None, 0.0).unwrap()
+    };
+    let drawn = |m: &Model| {
+        matches!(
+            m.source,
+            Source::External {
+                sensitivity: Some(_)
+            }
+        )
+    };
+    let field = external(1, true);
+    assert!(drawn(&field));
+    assert!(field.engine.field_gyro_g().is_some());
+    let raw = external(1, false);
+    assert!(!drawn(&raw));
+    assert!(raw.engine.field_gyro_g().is_some());
+    let ideal = external(0, true);
+    assert!(!drawn(&ideal));
+    assert!(ideal.engine.field_gyro_g().is_none());
+}
