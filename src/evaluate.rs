@@ -2,7 +2,7 @@
 //! Tables 5 and 6 (over the whole run, and again after the first pipe connection: docs/results.md).
 
 use crate::nav::angles::{angle_difference, SurveyAngles};
-use crate::nav::trig::GridSinCos;
+use crate::nav::trig::FineSinCos;
 use crate::nav::NavState;
 use crate::scenario::TruthSample;
 use nalgebra::UnitQuaternion;
@@ -30,12 +30,12 @@ impl NavError {
 
     /// As [`NavError::between`], with the solution's survey angles already extracted.
     pub fn with_angles(solution: &NavState, angles: &SurveyAngles, truth: &TruthSample) -> Self {
-        let lat_trig = GridSinCos::default().sin_cos(truth.position.latitude);
+        let lat_trig = FineSinCos::default().sin_cos(truth.position.latitude);
         Self::with_angles_and_trig(solution, angles, truth, lat_trig)
     }
 
     /// [`NavError::with_angles`] with the truth latitude's sine and cosine given (by
-    /// [`GridSinCos`], whose values depend on the angle alone: every path gives the same bits).
+    /// [`FineSinCos`], whose values depend on the angle alone: every path gives the same bits).
     fn with_angles_and_trig(
         solution: &NavState,
         angles: &SurveyAngles,
@@ -271,7 +271,7 @@ pub struct LazyMaxima {
     anchor: Option<AngleAnchor>,
     /// The truth latitude's sine and cosine (a pure function of it: a restored run's are the
     /// same).
-    latitude: GridSinCos,
+    latitude: FineSinCos,
 }
 
 /// The last sample whose survey angles were derived.
