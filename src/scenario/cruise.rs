@@ -17,7 +17,10 @@
 //! which move smoothly and by little over a sample, so the average misses the middle's value by
 //! `ẍ dt²/8`. Gravity's is the one that counts (`−2g/a` per metre up times the height's
 //! curvature `v² b sin I`: 7e-15 relative in a 12°/30 m build at 6 m/min sampled at 20 Hz) and is
-//! taken off; the others' are below 1e-17 relative.
+//! taken off; the others' are below 1e-17 relative. The interval's latitude step comes before
+//! the end's own Earth quantities, so its position rates at the end and the middle take the
+//! radii at the end's latitude extrapolated from the start's (its sine and cosine the start's
+//! turned by `L̇ dt` to second order, no trigonometry) and their average with the start's.
 //!
 //! Simpson's rule is of fourth order where the Gauss rule is of sixth: for a component turning at
 //! `ω` it overstates the interval's mean by `(ω dt)⁴ / 2880` relative (the mean of `cos ωt` over
@@ -32,7 +35,7 @@ use super::profile::DepthState;
 use super::{Epoch, Trajectory};
 use crate::nav::angles::{AngleTrig, SurveyAngles};
 use crate::nav::earth;
-use crate::nav::trig::{sin_cos_near, NearStep, NEAR_LIMIT_RAD};
+use crate::nav::trig::{NearStep, NEAR_LIMIT_RAD};
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 
@@ -292,25 +295,31 @@ impl EpochCursor {
         } = &mut self.memo;
         let (steps, p) = fast.cruise_parts();
         let end = &p.end;
-        let (sin_l0, cos_l0) = latitude.sin_cos(l0);
-        // The end's position rate at its latitude extrapolated from the start's (the radii change
-        // by 1e-13 relative over the interval; the extrapolation errs by `L̈ dt²`).
-        let (sin_e, cos_e) = sin_cos_near(sin_l0, cos_l0, l0, l0 + rate0.0 * dt);
+        // The end's position rate at its latitude extrapolated from the start's by `d = L̇ dt`
+        // (the radii change by 1e-13 relative over the interval; the extrapolation errs by
+        // `L̈ dt²`), its sine and cosine the start's turned by `d` to second order (`d = v dt/R`,
+        // 8e-10 rad in the fastest well tested: the third order, `d³/6`, is below 1e-28).
+        let d = rate0.0 * dt;
+        let h = 0.5 * d * d;
+        let (sin_l0, cos_l0) = (start_loc.sin_lat, start_loc.cos_lat);
+        let sin_e = sin_l0 + (cos_l0 * d - sin_l0 * h);
+        let cos_e = cos_l0 - (sin_l0 * d + cos_l0 * h);
         let loc_e = earth::Local::with_trig(sin_e, cos_e, end.height);
         let rate_e = loc_e.position_rate(&end.velocity);
-        // The middle: the end turned back by half a sample, its Earth quantities the start's and
-        // the end's averaged (the module docs).
+        // The middle: the end turned back by half a sample; its radii for the position rate the
+        // start's and the extrapolated end's averaged, its Earth quantities for the sensors the
+        // start's and the end's own averaged (the module docs).
         let trig_m = steps.half_back.trig(&end.trig);
         let motion_m = hole_motion(&trig_m, tr.build, tr.turn, &end.depth);
-        let loc_m = midway(&start_loc, &loc_e, steps.gravity_curvature * trig_m.si);
-        let (gyro_m, accel_m) = sensors(tr, &trig_m, (&motion_m.0, &motion_m.1), &loc_m);
-        let rate_m = loc_m.position_rate(&motion_m.0);
+        let rate_m = midway(&start_loc, &loc_e, 0.0).position_rate(&motion_m.0);
         let l1 = l0 + (rate0.0 + 4.0 * rate_m.x + rate_e.x) * (dt / 6.0);
         let n1 = n0 + (rate0.1 + 4.0 * rate_m.y + rate_e.y) * (dt / 6.0);
-
-        // The end's sensors at its own latitude: the next interval's start.
         let (sin_l1, cos_l1) = latitude.sin_cos(l1);
         let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
+        let loc_m = midway(&start_loc, &loc1, steps.gravity_curvature * trig_m.si);
+        let (gyro_m, accel_m) = sensors(tr, &trig_m, (&motion_m.0, &motion_m.1), &loc_m);
+
+        // The end's sensors at its own latitude: the next interval's start.
         let (gyro_1, accel_1) = sensors(tr, &end.trig, (&end.velocity, &end.accel), &loc1);
         p.loc = loc1;
         self.rate_at_start = Trajectory::position_rate(end, &loc1);
