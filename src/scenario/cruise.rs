@@ -297,8 +297,9 @@ impl EpochCursor {
         let end = &p.end;
         // The end's position rate at its latitude extrapolated from the start's by `d = L̇ dt`
         // (the radii change by 1e-13 relative over the interval; the extrapolation errs by
-        // `L̈ dt²`), its sine and cosine the start's turned by `d` to second order (`d = v dt/R`,
-        // 8e-10 rad in the fastest well tested: the third order, `d³/6`, is below 1e-28).
+        // `L̈ dt²`), its sine and cosine the start's turned by `d` to second order (`|d| ≤ v dt/R`,
+        // at most 2.6e-8 rad within the parameters' ranges: the third order, `d³/6`, is below
+        // 3e-24).
         let d = rate0.0 * dt;
         let h = 0.5 * d * d;
         let (sin_l0, cos_l0) = (start_loc.sin_lat, start_loc.cos_lat);
