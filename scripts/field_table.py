@@ -12,7 +12,7 @@ Three tables, each stamped with the commit and the exact commands (with their wa
 
     .venv/bin/python scripts/field_table.py              # 100 seeds per row (long: see the stamp)
     .venv/bin/python scripts/field_table.py --runs 10    # a quick look
-    python3 scripts/field_table.py --quick --out /tmp/field.md   # a smoke run: 2 seeds, a short well
+    python3 scripts/field_table.py --quick --out target/field.md  # a smoke run: 2 seeds, a short well
 """
 
 from __future__ import annotations

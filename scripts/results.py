@@ -7,7 +7,7 @@ Python 3.11 beside a built `fogmwd` binary:
 
     bash scripts/results.sh                 # the full tables (100 seeds each; about an hour on 2 cores)
     bash scripts/results.sh --runs 10       # fewer seeds, for a quick look
-    python3 scripts/results.py --quick --out /tmp/results.md   # a smoke run (a short well, 2 seeds)
+    python3 scripts/results.py --quick --out target/results.md  # a smoke run (a short well, 2 seeds)
 
 The figures in docs/figures/ are drawn by the same run (unless --no-figures).
 """
@@ -268,6 +268,8 @@ def figures(run: Runner, out: pathlib.Path) -> list[str]:
                     json_out=False)
         shutil.copy(f"{tmp}/simulate/error_horizontal.png", out / "error_horizontal.png")
         shutil.copy(f"{tmp}/survey/plan_view.png", out / "plan_view.png")
+    # The commands as a reader runs them: the plot folder, not this run's temporary one.
+    s1, s2 = (s.replace(tmp, "DIR") for s in (s1, s2))
     return ["## Figures", "", f"`docs/figures/error_horizontal.png`: {s1}.",
             f"`docs/figures/plan_view.png`: {s2}.", ""]
 

@@ -365,7 +365,8 @@ def test_instantiate_refuses_a_foreign_guid_and_null_callbacks(model):
         fmu.instantiate(callbacks=log.callbacks)
     assert "GUID" in log.last()
     f = fmu._functions["fmi2Instantiate"]
-    assert f(b"x", 1, md.guid.encode(), b"file:///tmp", None, 0, 0) is None
+    resources = (pathlib.Path(tmp) / "resources").as_uri().encode()
+    assert f(b"x", 1, md.guid.encode(), resources, None, 0, 0) is None
     fmu.freeLibrary()
 
 
