@@ -21,7 +21,7 @@
 //! * position: mid-point rule with the mean of the old and new velocity.
 
 use super::earth::{self, Position};
-use super::trig::{sin_cos_near, GridSinCos};
+use super::trig::{sin_cos_near, FineSinCos};
 use crate::sensor::ImuSample;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
@@ -44,10 +44,12 @@ pub struct Strapdown {
     state: NavState,
     previous: Option<PreviousIncrements>,
     /// Caches of pure functions of the state (not saved: a restored integrator recomputes
-    /// them and continues bit for bit): the start latitude's sine and cosine, and `C_b^n` of
-    /// the attitude, which the next step starts from and the engine's mean attitude reads.
+    /// them and continues bit for bit): the start latitude's sine and cosine (`FineSinCos`: the
+    /// latitude moves little from sample to sample, so a grid point's `sin_cos` serves many
+    /// and two terms of each series the rest), and `C_b^n` of the attitude,
+    /// which the next step starts from and the engine's mean attitude reads.
     #[serde(skip)]
-    latitude_trig: GridSinCos,
+    latitude_trig: FineSinCos,
     #[serde(skip)]
     c_bn: AttitudeMatrix,
 }
@@ -76,7 +78,7 @@ impl Strapdown {
         Strapdown {
             state: initial,
             previous: None,
-            latitude_trig: GridSinCos::default(),
+            latitude_trig: FineSinCos::default(),
             c_bn: AttitudeMatrix::default(),
         }
     }
