@@ -253,32 +253,19 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
             s[i][9 + j] = tr;
         }
     }
-    let br = |i: usize, j: usize| {
-        let x = d[i] * p22[j][i] * d[j];
-        if i == j {
-            x + q.sensor[i]
-        } else {
-            x
-        }
-    };
-    // `½(D P₂₂ D + (D P₂₂ D)ᵀ)` is symmetric in its formula, so its upper triangle is
-    // mirrored. Where both states' `D` is exactly 1 (the random-walk biases: all but the
-    // decaying `β`) `d_i p_ij d_j` is `p_ij`, and the entry is formed without the products: the
-    // same values.
+    // `½(D P₂₂ D + (D P₂₂ D)ᵀ)`: entry `(i, j)` is `½(d_i p_ij d_j + d_j p_ji d_i)`, and entry
+    // `(j, i)` the same two terms added the other way round, which is the same number: the
+    // whole block is formed column by column (whole vectors, no branch), symmetric as the
+    // upper triangle mirrored was. On the diagonal `½(y + y)` is `y = d_i p_ii d_i + q_i`
+    // exactly. Where `D` is exactly 1 (the random-walk biases) the products by it are exact.
+    let p22t: [[f64; 9]; 9] = std::array::from_fn(|j| std::array::from_fn(|i| p22[i][j]));
     for j in 0..SENSOR {
-        for i in 0..=j {
-            let v = if d[i] == 1.0 && d[j] == 1.0 {
-                if i == j {
-                    p22[j][i] + q.sensor[i]
-                } else {
-                    0.5 * (p22[j][i] + p22[i][j])
-                }
-            } else {
-                0.5 * (br(i, j) + br(j, i))
-            };
-            s[9 + j][9 + i] = v;
-            s[9 + i][9 + j] = v;
+        let mut col = [0.0; SENSOR];
+        for i in 0..SENSOR {
+            col[i] = 0.5 * (d[i] * p22[j][i] * d[j] + d[j] * p22t[j][i] * d[i]);
         }
+        col[j] = d[j] * p22[j][j] * d[j] + q.sensor[j];
+        s[9 + j][9..9 + SENSOR].copy_from_slice(&col);
     }
     let (Some(nc), Some(p2c)) = (nc, p2c) else {
         return;
