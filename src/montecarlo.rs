@@ -230,6 +230,59 @@ pub fn station_nees(runs: &[MethodRun]) -> Vec<StationNees> {
         .collect()
 }
 
+/// One station's position error over the runs split into the hole frame of the truth's hole
+/// (along the hole, high side, lateral; [`crate::nav::angles::hole_frame_enu`]): the RMS error and
+/// the root of the mean variance (the filter's mean 1σ) per axis (m), and the mean error.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StationAxes {
+    pub md_m: f64,
+    pub rms_error_m: [f64; 3],
+    pub mean_sigma_m: [f64; 3],
+    pub mean_error_m: [f64; 3],
+}
+
+/// [`StationAxes`] at each station of `runs` (one method's).
+pub fn station_hole_axes(runs: &[MethodRun]) -> Vec<StationAxes> {
+    use crate::filter::error_state::LocalMetres;
+    use nalgebra::{Matrix3, Vector3};
+    let n = runs.len() as f64;
+    let stations = runs.iter().map(|r| r.stations.len()).min().unwrap_or(0);
+    (0..stations)
+        .map(|i| {
+            let (mut e2, mut s2, mut mean) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+            for r in runs {
+                let s = &r.stations[i];
+                let t = LocalMetres::at(&s.truth.position).matrix();
+                let (p, q) = (&s.nav.position, &s.truth.position);
+                let e = t * Vector3::new(
+                    p.latitude - q.latitude,
+                    p.longitude - q.longitude,
+                    p.height - q.height,
+                );
+                let cov = t * s.position_covariance * t.transpose();
+                let [high, lateral, along] = crate::nav::angles::hole_frame_enu(
+                    s.truth.hole.inclination,
+                    s.truth.hole.azimuth,
+                );
+                let axes =
+                    Matrix3::from_rows(&[along.transpose(), high.transpose(), lateral.transpose()]);
+                let (e, cov) = (axes * e, axes * cov * axes.transpose());
+                for k in 0..3 {
+                    e2[k] += e[k] * e[k];
+                    s2[k] += cov[(k, k)];
+                    mean[k] += e[k];
+                }
+            }
+            StationAxes {
+                md_m: runs[0].stations[i].md,
+                rms_error_m: e2.map(|v| (v / n).sqrt()),
+                mean_sigma_m: s2.map(|v| (v / n).sqrt()),
+                mean_error_m: mean.map(|v| v / n),
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

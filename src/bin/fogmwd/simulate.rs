@@ -7,7 +7,9 @@ use crate::sensor_args::{self, Noise, SensorArgs};
 use crate::well_args::{flag_error, FieldStatesArgs, WellArgs};
 use fogmwd::engine::lockout::LOCKOUT_REJECTIONS;
 use fogmwd::evaluate::{MaxErrors, NavError};
-use fogmwd::montecarlo::{maxima_percentile, monte_carlo, smoothed_runs, station_nees, RunOptions};
+use fogmwd::montecarlo::{
+    maxima_percentile, monte_carlo, smoothed_runs, station_hole_axes, station_nees, RunOptions,
+};
 use fogmwd::scenario::Trajectory;
 use fogmwd::sensor::ImuSample;
 use fogmwd::simulation::{MethodRun, Perturbations, RunError};
@@ -253,6 +255,14 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
             obj.insert(
                 "event_counts_first_run".into(),
                 serde_json::to_value(counts[0]).expect("plain numbers"),
+            );
+        }
+        // A field hole's stations split into the hole frame (the ideal hole's output is as it
+        // was).
+        if let (Value::Object(obj), false) = (&mut v, trajectory.field().0.is_ideal()) {
+            obj.insert(
+                "station_hole_axes".into(),
+                serde_json::to_value(station_hole_axes(runs)).expect("plain numbers"),
             );
         }
         per_method.insert(name.clone(), v);

@@ -175,6 +175,11 @@ pub struct FieldStatesArgs {
     /// on | off; default on in a field scenario, off in the ideal hole
     #[arg(long, value_name = "on|off")]
     pub field_states: Option<String>,
+    /// With the field states, the NHC's noise across the hole: white (the declared lateral
+    /// vibration's RMS, the default) | displacement (the difference of the vibration's bounded
+    /// displacement, docs/field.md "The aids' noise as a displacement's difference")
+    #[arg(long, value_name = "white|displacement")]
+    pub field_lateral: Option<String>,
 }
 
 impl FieldStatesArgs {
@@ -198,11 +203,23 @@ impl FieldStatesArgs {
                 ))
             }
         };
-        Ok(if on {
-            tuning.with_field_states(&field, trajectory)
-        } else {
-            tuning
-        })
+        let displacement = match self.field_lateral.as_deref() {
+            None | Some("white") => false,
+            Some("displacement") => true,
+            Some(other) => {
+                return Err(format!(
+                    "invalid field_lateral: {other} (accepted: white or displacement) [flag --field-lateral]"
+                ))
+            }
+        };
+        if !on {
+            return Ok(tuning);
+        }
+        let mut tuning = tuning.with_field_states(&field, trajectory);
+        if displacement {
+            tuning.field = tuning.field.map(|f| f.with_lateral_displacement());
+        }
+        Ok(tuning)
     }
 }
 

@@ -123,6 +123,15 @@ impl FieldTuning {
         }
     }
 
+    /// This tuning with the NHC's noise across the hole as the lateral vibration's displacement's
+    /// difference (`displacement_sigma_m[0]` = `vibration_displacement_m`) instead of white
+    /// (`--field-lateral displacement`; docs/field.md, "The aids' noise as a displacement's
+    /// difference").
+    pub fn with_lateral_displacement(mut self) -> Self {
+        self.displacement_sigma_m[0] = self.vibration_displacement_m;
+        self
+    }
+
     /// The sag state can move (a sag is declared).
     pub fn sag_state(&self) -> bool {
         self.sag_sigma_rad > 0.0
