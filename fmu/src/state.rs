@@ -4,7 +4,7 @@
 /// The 16 bytes a serialized FogMwd state starts with.
 pub const MAGIC: &[u8; 16] = b"FOGMWD-FMU-STATE";
 /// Bump when `Saved` (or anything in it) changes shape.
-pub const FORMAT_VERSION: u32 = 6;
+pub const FORMAT_VERSION: u32 = 5;
 
 pub fn encode(saved: &crate::Saved) -> Result<Vec<u8>, String> {
     fmi2::state::encode(saved)

@@ -23,25 +23,8 @@ use nalgebra::{Matrix3, SMatrix, Vector2, Vector3};
 /// The field states' estimate `[μ̂_x, μ̂_z, ŝ, Ĝ, ĝ]` ([`crate::filter::augmented`]'s layout).
 pub type FieldEstimate = FieldVec;
 
-/// The epoch's mean body velocity as the navigation states make it: `T C_n^b v + (I − T) v̄_b`,
-/// `T` the epoch's mean body axes from its last ([`SagDirection::at`]) and `v̄_b` the mean
-/// measured. Each sample's body velocity is `C_n^b,k v_k`, so an error `δv` of the (slowly
-/// varying) navigation-frame velocity, and `φ` of the attitude, move the mean by
-/// `(1/n) Σ C_n^b,k` (`T C_n^b`) times their instant effect, not by `C_n^b` of the epoch's last
-/// attitude: under string rotation the body's lateral axes turn by 48° in an epoch at 80 rpm, and
-/// the last attitude's rows would point the NHC's lateral update 24° off the direction it
-/// observes. At the estimate this is `v̄_b`; with `T = I` it is the instant `C_n^b v`.
-fn mean_body_velocity(
-    nav: &NavState,
-    turn: &Matrix3<f64>,
-    epoch_body: &Vector3<f64>,
-) -> Vector3<f64> {
-    turn * body_velocity(nav) + (Matrix3::identity() - turn) * epoch_body
-}
-
-/// `∂/∂(δv, φ)` of [`mean_body_velocity`]: `T C_n^b` and `−T C_n^b [v×]`.
-fn body_velocity_rows(nav: &NavState, turn: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
-    let c_nb = turn * nav.attitude.to_rotation_matrix().into_inner().transpose();
+fn body_velocity_rows(nav: &NavState) -> (Matrix3<f64>, Matrix3<f64>) {
+    let c_nb = nav.attitude.to_rotation_matrix().into_inner().transpose();
     (c_nb, -c_nb * nav.velocity.cross_matrix())
 }
 
@@ -123,8 +106,6 @@ pub struct MisalignedNhc {
     pub sigma_m_s: f64,
     /// The epoch's mean body axes from its last ([`SagDirection::at`]).
     pub turn: Matrix3<f64>,
-    /// The epoch's mean body velocity measured (m/s; [`mean_body_velocity`]).
-    pub epoch_body_m_s: Vector3<f64>,
     /// `1/Δt` on the body axes (`x`, `y`, `z`) whose noise is the displacement's difference
     /// ([`crate::filter::augmented::DISP`]), 0 on the others.
     pub displacement_rate: Vector3<f64>,
@@ -132,7 +113,7 @@ pub struct MisalignedNhc {
 
 impl MisalignedNhc {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector2<f64> {
-        let v = mean_body_velocity(nav, &self.turn, &self.epoch_body_m_s);
+        let v = body_velocity(nav);
         let m = SagDirection::at(nav, &self.turn).offset(a);
         let d = displacement_velocity(a, &self.displacement_rate);
         Vector2::new(v.x - m.x * v.y - d.x, v.z - m.y * v.y - d.z)
@@ -143,8 +124,8 @@ impl MisalignedNhc {
         nav: &NavState,
         a: &FieldEstimate,
     ) -> (Observation<2>, SMatrix<f64, 2, A>) {
-        let (h_v, h_phi) = body_velocity_rows(nav, &self.turn);
-        let v = mean_body_velocity(nav, &self.turn, &self.epoch_body_m_s);
+        let (h_v, h_phi) = body_velocity_rows(nav);
+        let v = body_velocity(nav);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
         let mut h = SMatrix::<f64, 2, N>::zeros();
@@ -179,8 +160,6 @@ pub struct MisalignedAxialSpeed {
     pub axial_sigma_m_s: f64,
     /// The epoch's mean body axes from its last ([`SagDirection::at`]).
     pub turn: Matrix3<f64>,
-    /// As [`MisalignedNhc::epoch_body_m_s`].
-    pub epoch_body_m_s: Vector3<f64>,
     /// As [`MisalignedNhc::displacement_rate`].
     pub displacement_rate: Vector3<f64>,
 }
@@ -189,7 +168,7 @@ impl MisalignedAxialSpeed {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector3<f64> {
         let speed = self.speed_m_s / (1.0 + a[SCALE]);
         let m = SagDirection::at(nav, &self.turn).offset(a);
-        mean_body_velocity(nav, &self.turn, &self.epoch_body_m_s)
+        body_velocity(nav)
             - speed * Vector3::new(m.x, 1.0, m.y)
             - displacement_velocity(a, &self.displacement_rate)
     }
@@ -199,7 +178,7 @@ impl MisalignedAxialSpeed {
         nav: &NavState,
         a: &FieldEstimate,
     ) -> (Observation<3>, SMatrix<f64, 3, A>) {
-        let (h_v, h_phi) = body_velocity_rows(nav, &self.turn);
+        let (h_v, h_phi) = body_velocity_rows(nav);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
         let speed = self.speed_m_s / (1.0 + a[SCALE]);
@@ -382,7 +361,6 @@ mod tests {
                 let m = MisalignedNhc {
                     sigma_m_s: 0.01,
                     turn,
-                    epoch_body_m_s: body_velocity(&nav()),
                     displacement_rate,
                 };
                 let (obs, h_a) = m.observe(&nav(), &estimate());
@@ -397,7 +375,6 @@ mod tests {
         let m = MisalignedNhc {
             sigma_m_s: 0.01,
             turn: Matrix3::identity(),
-            epoch_body_m_s: Vector3::zeros(),
             displacement_rate: Vector3::zeros(),
         };
         let mut moving = nav();
@@ -415,7 +392,6 @@ mod tests {
                     lateral_sigma_m_s: 0.01,
                     axial_sigma_m_s: 0.02,
                     turn,
-                    epoch_body_m_s: body_velocity(&nav()),
                     displacement_rate,
                 };
                 let (obs, h_a) = m.observe(&nav(), &estimate());
@@ -456,44 +432,6 @@ mod tests {
         let hole = hole_angles(&from, &zero, 0.0);
         assert!((hole.inclination - tool.inclination).abs() < 1e-12);
         assert!((hole.azimuth - tool.azimuth).abs() < 1e-12);
-    }
-
-    /// Under string rotation the NHC sees the epoch's mean body velocity, `(1/n) Σ C_n^b,k v`: a
-    /// navigation-frame velocity error moves it by the mean body axes, which the rows with the
-    /// epoch's `turn` give; the last attitude's rows (`turn = I`) point 24° off at 48° an epoch.
-    #[test]
-    fn the_nhc_rows_follow_the_epochs_mean_body_axes() {
-        let last = nav();
-        let c_last = last.attitude.to_rotation_matrix().into_inner().transpose();
-        // Ten samples turning 4.8° each about the tool axis (80 rpm at 100 Hz), ending at `last`.
-        let c = |k: usize| {
-            let back = (9 - k) as f64 * 4.8f64.to_radians();
-            nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), back).into_inner() * c_last
-        };
-        let mean_c = (0..10).map(c).sum::<Matrix3<f64>>() / 10.0;
-        let turn = mean_c * c_last.transpose();
-        let mean = |v: &Vector3<f64>| (0..10).map(|k| c(k) * v).sum::<Vector3<f64>>() / 10.0;
-        let epoch_body = mean(&last.velocity);
-        let mean_b = NavState {
-            velocity: last.attitude * epoch_body,
-            ..last
-        };
-        let dv = Vector3::new(3e-3, -2e-3, 4e-3);
-        let seen = mean(&(last.velocity + dv)) - epoch_body;
-        let lateral = |v: Vector3<f64>| Vector2::new(v.x, v.z);
-        let row = |turn: Matrix3<f64>| {
-            let m = MisalignedNhc {
-                sigma_m_s: 0.01,
-                turn,
-                epoch_body_m_s: epoch_body,
-                displacement_rate: Vector3::zeros(),
-            };
-            let (obs, _) = m.observe(&mean_b, &FieldEstimate::zeros());
-            assert!((obs.z - lateral(epoch_body)).norm() < 1e-15);
-            obs.h.fixed_view::<2, 3>(0, VEL) * dv
-        };
-        assert!((row(turn) - lateral(seen)).norm() < 1e-12 * dv.norm());
-        assert!((row(Matrix3::identity()) - lateral(seen)).norm() > 0.3 * lateral(seen).norm());
     }
 
     /// The truth's sag ([`crate::scenario`]'s hole frame): the tool reads the inclination

@@ -52,8 +52,8 @@ pub struct FieldFilter {
     sum_v_b: Vector3<f64>,
     samples: usize,
     sum_f_b: Vector3<f64>,
-    /// The sum of the epoch's `C_n^b`: the mean body axes over the epoch, which the mean body
-    /// velocity's rows and the sag's mean direction take ([`crate::aiding::field::SagDirection`]).
+    /// The sum of the epoch's `C_n^b` (summed only with the sag state): the sag's mean direction
+    /// in body axes over the epoch.
     #[serde(default)]
     sum_c_nb: Matrix3<f64>,
     mean_f_b: Option<Vector3<f64>>,
@@ -144,7 +144,9 @@ impl FieldFilter {
         }
         self.sum_v_n += nav.velocity;
         self.sum_v_b += nav.attitude.inverse_transform_vector(&nav.velocity);
-        self.sum_c_nb += nav.attitude.to_rotation_matrix().into_inner().transpose();
+        if self.tuning.sag_state() {
+            self.sum_c_nb += nav.attitude.to_rotation_matrix().into_inner().transpose();
+        }
         self.samples += 1;
         self.sum_f_b += corrected.accel;
         if let Some(mean) = self.mean_f_b {
@@ -177,7 +179,7 @@ impl FieldFilter {
             velocity: nav.attitude * (self.sum_v_b / n),
             ..*nav
         };
-        let turn = if self.samples > 0 {
+        let turn = if self.tuning.sag_state() && self.samples > 0 {
             let c_nb = nav.attitude.to_rotation_matrix().into_inner().transpose();
             self.sum_c_nb / n * c_nb.transpose()
         } else {
@@ -208,7 +210,6 @@ impl Engine {
             return;
         };
         let (mean_n, mean_b, turn, shock) = field.close_epoch(&nav);
-        let epoch_body = crate::aiding::body_velocity(&mean_b);
         // The epoch's displacement noise is drawn whether or not an aid uses it.
         let dt = self.rate_scale.powi(2) / crate::engine::AIDING_REFERENCE_RATE_HZ;
         let displacement = field.tuning.displacement_states();
@@ -250,7 +251,6 @@ impl Engine {
             MisalignedNhc {
                 sigma_m_s: lateral,
                 turn,
-                epoch_body_m_s: epoch_body,
                 displacement_rate: lateral_rate,
             }
             .observe(&mean_b, &e.field_estimate())
@@ -288,7 +288,6 @@ impl Engine {
                             lateral_sigma_m_s: lateral,
                             axial_sigma_m_s: axial * self.rate_scale,
                             turn,
-                            epoch_body_m_s: epoch_body,
                             displacement_rate: rate,
                         }
                         .observe(&mean_b, &a);
