@@ -175,6 +175,10 @@ pub struct FieldStatesArgs {
     /// on | off; default on in a field scenario, off in the ideal hole
     #[arg(long, value_name = "on|off")]
     pub field_states: Option<String>,
+    /// With the field states: the NHC's noise across the hole as the vibration's displacement's
+    /// difference too (`FieldTuning::displacement_sigma_m[0]`; off by default)
+    #[arg(long)]
+    pub across_hole_displacement: bool,
 }
 
 impl FieldStatesArgs {
@@ -198,11 +202,20 @@ impl FieldStatesArgs {
                 ))
             }
         };
-        Ok(if on {
+        let mut tuning = if on {
             tuning.with_field_states(&field, trajectory)
         } else {
             tuning
-        })
+        };
+        if self.across_hole_displacement {
+            let Some(f) = tuning.field.as_mut() else {
+                return Err(
+                    "--across-hole-displacement needs the field states (--field-states on)".into(),
+                );
+            };
+            f.displacement_sigma_m[0] = f.vibration_displacement_m;
+        }
+        Ok(tuning)
     }
 }
 
