@@ -340,7 +340,7 @@ impl Engine {
             model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
         let half = model::half_noise(&self.tuning.process, &c_bn, dt);
         self.kf.predict_trapezoid(&phi, &half);
-        let coupling = self
+        let gamma = self
             .field
             .as_mut()
             .and_then(|f| f.predict(&mut self.kf, &phi, dt));
@@ -358,8 +358,8 @@ impl Engine {
                     c_bn_mean: Some(c_bn_mean),
                 };
                 h.open_epoch(propagation, &p, &nav, &estimates);
-                if let Some(c) = coupling.as_ref() {
-                    h.field_coupling(c);
+                if let Some(f) = self.field.as_ref() {
+                    h.field_predict(&f.aug, gamma.as_ref());
                 }
             }
         }
@@ -476,13 +476,28 @@ impl Engine {
     /// the current state on; a few hundred bytes per epoch ([`History`]).
     pub fn record_history(&mut self) {
         if self.history.is_none() {
-            self.history = Some(History::new(
-                self.tuning.process,
-                &self.kf.p,
-                self.ins.state(),
-                &self.estimates(),
-            ));
+            let (noise, nav, estimates) = (self.tuning.process, self.ins.state(), self.estimates());
+            self.history = Some(match self.field.as_ref() {
+                Some(f) => History::new_joint(noise, &self.kf.p, &f.aug, nav, &estimates),
+                None => History::new(noise, &self.kf.p, nav, &estimates),
+            });
         }
+    }
+
+    /// The joint covariance of the 21 states and the field states, when these are on (tests).
+    #[cfg(test)]
+    pub(crate) fn joint_covariance(
+        &self,
+    ) -> Option<
+        nalgebra::SMatrix<
+            f64,
+            { model::N + crate::filter::augmented::A },
+            { model::N + crate::filter::augmented::A },
+        >,
+    > {
+        self.field
+            .as_ref()
+            .map(|f| crate::filter::augmented::joint(&self.kf, &f.aug))
     }
 
     /// Filter epochs recorded so far (0 unless [`Engine::record_history`] was called).

@@ -25,14 +25,13 @@
 //! pass replays one such segment at a time with the filter's own functions, so `Φ`, `P⁻` and
 //! `P⁺` are those the filter had, to the bit.
 //!
-//! With the field states' g-sensitivity on, each epoch also keeps their drive's share of `P⁻`
-//! and of the gain (two 6 × 21 blocks, [`super::augmented::Coupling`]: 2 KB per epoch), and the
-//! gain is `(Φ P⁺ + Γ P_xaᵀ)(P⁻)⁻¹` (docs/algorithms.md §10.6).
+//! With the field states ([`super::augmented`]) the recursion is over the joint error, the 21
+//! states and the field states together ([`joint`]): the displacement states change every
+//! epoch and the aids observe them with the 21 states, so the 21 states' marginal is not
+//! Markov and its recursion would not be the RTS smoother (docs/algorithms.md §10.5).
 
-use super::augmented::{add_coupling_rows, Coupling, CouplingRows, COUPLED};
 use super::error_state::{scale_navigation_block, ErrorState, SensorEstimates};
 use super::kalman::{Kalman, Observation};
-use super::model::VEL;
 use super::model::{self, ProcessNoise, StateMat, StateVec, Transition, CHAIN, N};
 use crate::nav::NavState;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -119,14 +118,6 @@ struct EpochRecord {
 /// Tags of the covariance operations in [`History::ops`].
 const OP_CHAIN_NOISE: f64 = 1.0;
 const OP_UPDATE: f64 = 2.0;
-/// With the field states ([`super::augmented`]): an update given by its `U = P Hᵀ` (N × M) and
-/// `S` (M × M), and the chain's rows of the covariance after a stand's `δc += G δa`.
-const OP_JOINT_UPDATE: f64 = 3.0;
-const OP_CHAIN_ROWS: f64 = 4.0;
-/// The field states' share of the epoch's prediction (their drive `Γ` of the 21 states): the
-/// covariance's added rows ([`super::augmented::add_coupling_rows`]; part of the checkpoint
-/// when the epoch has one) and the cross-covariance's ([`Coupling`]).
-const OP_FIELD_COUPLING: f64 = 5.0;
 /// The navigation block scaled after a gate lockout ([`scale_navigation_block`]; never part of
 /// the epoch's checkpoint).
 const OP_NAV_SCALE: f64 = 6.0;
@@ -142,6 +133,8 @@ pub struct History {
     ops: Vec<f64>,
     /// The covariance right after the propagation of every [`CHECKPOINT_EPOCHS`]-th epoch.
     checkpoints: Vec<StateMat>,
+    /// With the field states: what the joint replay needs besides ([`joint`]).
+    field: Option<joint::FieldRecord>,
 }
 
 impl History {
@@ -157,6 +150,7 @@ impl History {
             epochs: Vec::new(),
             ops: Vec::new(),
             checkpoints: Vec::new(),
+            field: None,
         };
         h.push(None, p, nav, estimates);
         h
@@ -230,42 +224,6 @@ impl History {
         last.estimates = *estimates;
     }
 
-    /// An accepted update with the field states: the 21-state covariance step is
-    /// `P − K Uᵀ + (K S − U) Kᵀ`, `K = U S⁻¹`, whatever the field states' share of `U`, so `U`
-    /// and `S` replay it to the bit. The smoother then treats the 21 states as the filter's
-    /// marginal: the field states, random constants, are not smoothed.
-    pub fn joint_update<const M: usize>(
-        &mut self,
-        u: &SMatrix<f64, N, M>,
-        s: &SMatrix<f64, M, M>,
-        x: &StateVec,
-        nav: &NavState,
-        estimates: &SensorEstimates,
-    ) {
-        self.ops.push(OP_JOINT_UPDATE);
-        self.ops.push(M as f64);
-        self.ops.extend(u.iter());
-        self.ops.extend(s.iter());
-        let last = self.epochs.last_mut().expect("epoch 0 is always present");
-        last.correction += x;
-        last.nav = *nav;
-        last.estimates = *estimates;
-    }
-
-    /// The field states' terms of the current epoch's prediction, right after
-    /// [`History::open_epoch`] (the covariance given there includes them).
-    pub fn field_coupling(&mut self, coupling: &Coupling) {
-        self.ops.push(OP_FIELD_COUPLING);
-        self.ops.extend(coupling.added.iter());
-        self.ops.extend(coupling.cross.iter());
-    }
-
-    /// The chain's rows of the covariance after a stand's field-state transition.
-    pub fn chain_rows(&mut self, rows: &SMatrix<f64, 3, N>) {
-        self.ops.push(OP_CHAIN_ROWS);
-        self.ops.extend(rows.iter());
-    }
-
     /// Filter epochs recorded.
     pub fn len(&self) -> usize {
         self.epochs.len()
@@ -283,7 +241,7 @@ impl History {
     /// Replays epoch `k`'s covariance on `kf` (which holds `P⁺_{k−1}`, or anything when `k`
     /// starts a segment: the checkpoint is loaded). Returns `Φ_k` and `P⁻_k`; `kf` then holds
     /// `P⁺_k`.
-    fn replay(&self, k: usize, kf: &mut Kalman) -> (StateMat, StateMat, Option<CouplingRows>) {
+    fn replay(&self, k: usize, kf: &mut Kalman) -> (StateMat, StateMat) {
         let e = &self.epochs[k];
         let checkpoint = k % CHECKPOINT_EPOCHS == 0;
         let phi = match &e.propagation {
@@ -309,18 +267,8 @@ impl History {
             .map_or(self.ops.len(), |n| n.ops_start);
         let mut i = e.ops_start;
         let mut p_predicted = None;
-        let mut cross = None;
         while i < end {
-            if self.ops[i] == OP_FIELD_COUPLING {
-                let len = COUPLED * N;
-                if !checkpoint {
-                    let rows = CouplingRows::from_column_slice(&self.ops[i + 1..i + 1 + len]);
-                    add_coupling_rows(&mut kf.p, &rows);
-                }
-                let at = i + 1 + len;
-                cross = Some(CouplingRows::from_column_slice(&self.ops[at..at + len]));
-                i += 1 + 2 * len;
-            } else if self.ops[i] == OP_CHAIN_NOISE {
+            if self.ops[i] == OP_CHAIN_NOISE {
                 let q = Matrix3::from_column_slice(&self.ops[i + 1..i + 10]);
                 let mut block = kf.p.fixed_view_mut::<3, 3>(CHAIN, CHAIN);
                 block += q;
@@ -328,21 +276,6 @@ impl History {
             } else if self.ops[i] == OP_NAV_SCALE {
                 scale_navigation_block(&mut kf.p, self.ops[i + 1]);
                 i += 2;
-            } else if self.ops[i] == OP_CHAIN_ROWS {
-                let rows = SMatrix::<f64, 3, N>::from_column_slice(&self.ops[i + 1..i + 1 + 3 * N]);
-                kf.p.fixed_rows_mut::<3>(CHAIN).copy_from(&rows);
-                kf.p.fixed_columns_mut::<3>(CHAIN)
-                    .copy_from(&rows.transpose());
-                i += 1 + 3 * N;
-            } else if self.ops[i] == OP_JOINT_UPDATE {
-                p_predicted.get_or_insert(kf.p);
-                let m = self.ops[i + 1] as usize;
-                i += match m {
-                    1 => self.replay_joint::<1>(i, kf),
-                    2 => self.replay_joint::<2>(i, kf),
-                    3 => self.replay_joint::<3>(i, kf),
-                    _ => unreachable!("updates of 1 to 3 rows are recorded"),
-                };
             } else {
                 // P⁻ is the covariance before the epoch's first update.
                 p_predicted.get_or_insert(kf.p);
@@ -355,20 +288,7 @@ impl History {
                 };
             }
         }
-        (phi, p_predicted.unwrap_or(kf.p), cross)
-    }
-
-    /// Replays the joint update recorded at `ops[i]` on `kf` (as
-    /// [`super::augmented::Augmented::update`] did it); returns its length in `ops`.
-    fn replay_joint<const M: usize>(&self, i: usize, kf: &mut Kalman) -> usize {
-        let u = SMatrix::<f64, N, M>::from_column_slice(&self.ops[i + 2..i + 2 + N * M]);
-        let s_start = i + 2 + N * M;
-        let s = SMatrix::<f64, M, M>::from_column_slice(&self.ops[s_start..s_start + M * M]);
-        if let Some(chol) = s.cholesky() {
-            let k = chol.solve(&u.transpose()).transpose();
-            kf.joseph(&k, &u, &s);
-        }
-        2 + N * M + M * M
+        (phi, p_predicted.unwrap_or(kf.p))
     }
 
     /// Replays the update recorded at `ops[i]` on `kf`; returns its length in `ops`.
@@ -400,15 +320,7 @@ impl History {
 /// `P⁺ Φᵀ (P⁻)⁻¹`, solved through the Cholesky factor of the diagonally equilibrated `P⁻`. A
 /// state of zero variance (the `β` of a gyro without bias instability) is uncorrelated with
 /// everything, so its gain column is zero; a unit diagonal there keeps the factor defined.
-/// With the field states' drive (`cross`, [`Coupling::cross`]) the covariance of the predicted
-/// error with the previous one is `Φ P⁺ + Γ P_xaᵀ`, not `Φ P⁺`: the gain is that times `(P⁻)⁻¹`
-/// (the RTS step of the pair, the field states marginalised).
-fn gain(
-    p_updated: &StateMat,
-    phi: &StateMat,
-    p_predicted: &StateMat,
-    cross: Option<&CouplingRows>,
-) -> Option<StateMat> {
+fn gain(p_updated: &StateMat, phi: &StateMat, p_predicted: &StateMat) -> Option<StateMat> {
     let diag = p_predicted.diagonal();
     let d = diag.map(|v| if v > 0.0 { 1.0 / v.sqrt() } else { 1.0 });
     let mut scaled = StateMat::from_fn(|i, j| p_predicted[(i, j)] * d[i] * d[j]);
@@ -419,11 +331,7 @@ fn gain(
     }
     let chol = scaled.cholesky()?;
     // Aᵀ = (P⁻)⁻¹ Φ P⁺ = D (D P⁻ D)⁻¹ D Φ P⁺.
-    let mut m = phi * p_updated;
-    if let Some(c) = cross {
-        let mut rows = m.fixed_rows_mut::<COUPLED>(VEL);
-        rows += c;
-    }
+    let m = phi * p_updated;
     let rhs = StateMat::from_fn(|i, j| d[i] * m[(i, j)]);
     let at = chol.solve(&rhs);
     Some(StateMat::from_fn(|i, j| at[(j, i)] * d[j]))
@@ -432,7 +340,6 @@ fn gain(
 /// What the recursion carries from epoch `k+1` down to `k`.
 struct Later {
     phi: StateMat,
-    cross: Option<CouplingRows>,
     p_predicted: StateMat,
     correction: StateVec,
     time: f64,
@@ -450,24 +357,27 @@ pub fn smooth_each(
     if n == 0 {
         return Err(SmootherError::Empty);
     }
+    if history.field.is_some() {
+        return joint::smooth_each(history, visit);
+    }
     let mut later: Option<Later> = None;
     let mut kf = Kalman::new(StateMat::zeros());
-    type Replayed = (StateMat, StateMat, StateMat, Option<CouplingRows>);
+    type Replayed = (StateMat, StateMat, StateMat);
     let mut segment: Vec<Replayed> = Vec::with_capacity(CHECKPOINT_EPOCHS);
     for start in (0..n).step_by(CHECKPOINT_EPOCHS).rev() {
         let end = (start + CHECKPOINT_EPOCHS).min(n);
         segment.clear();
         for k in start..end {
-            let (phi, p_predicted, cross) = history.replay(k, &mut kf);
-            segment.push((phi, p_predicted, kf.p, cross));
+            let (phi, p_predicted) = history.replay(k, &mut kf);
+            segment.push((phi, p_predicted, kf.p));
         }
         for k in (start..end).rev() {
             let cur = &history.epochs[k];
-            let (phi, p_predicted, p_updated, cross) = &segment[k - start];
+            let (phi, p_predicted, p_updated) = &segment[k - start];
             let (e, p) = match &later {
                 None => (StateVec::zeros(), *p_updated),
                 Some(l) => {
-                    let a = gain(p_updated, &l.phi, &l.p_predicted, l.cross.as_ref()).ok_or(
+                    let a = gain(p_updated, &l.phi, &l.p_predicted).ok_or(
                         SmootherError::NotPositiveDefinite {
                             epoch: k + 1,
                             time: l.time,
@@ -502,7 +412,6 @@ pub fn smooth_each(
             );
             later = Some(Later {
                 phi: *phi,
-                cross: *cross,
                 p_predicted: *p_predicted,
                 correction: cur.correction,
                 time: cur.nav.time,
@@ -523,5 +432,6 @@ pub fn smooth(history: &History) -> Result<Vec<SmoothedEpoch>, SmootherError> {
     Ok(out)
 }
 
+pub(crate) mod joint;
 #[cfg(test)]
 mod tests;

@@ -15,7 +15,7 @@ use crate::aiding::field::{
 };
 use crate::aiding::{StationAlongHole, StationPosition, Zupt};
 use crate::filter::augmented::{
-    Augmented, Coupling, FieldVec, GCoupling, A, DISP, DISP_PREV, GYRO_G, MIS_X, MIS_Z, SAG, SCALE,
+    Augmented, CrossMat, FieldVec, GCoupling, A, DISP, DISP_PREV, GYRO_G, MIS_X, MIS_Z, SAG, SCALE,
 };
 use crate::filter::error_state::LocalMetres;
 use crate::filter::kalman::{chi2_gate_9999, Kalman};
@@ -154,15 +154,16 @@ impl FieldFilter {
         }
     }
 
-    /// The field states' prediction over the epoch (after `kf`'s own): the g-sensitivity's
-    /// drive, when on, adds to `kf`'s covariance the rows returned.
-    pub fn predict(&mut self, kf: &mut Kalman, phi: &Transition, dt: f64) -> Option<Coupling> {
+    /// The field states' prediction over the epoch (after `kf`'s own); returns the
+    /// g-sensitivity's drive `Γ` of the 21 states, when on (for the smoother's record).
+    pub fn predict(&mut self, kf: &mut Kalman, phi: &Transition, dt: f64) -> Option<CrossMat> {
         let gamma = self
             .tuning
             .gyro_g_states()
             .then(|| self.coupling.gamma(phi));
         self.coupling = GCoupling::default();
-        self.aug.predict(kf, phi, gamma.as_ref(), dt)
+        self.aug.predict(kf, phi, gamma.as_ref(), dt);
+        gamma
     }
 
     /// The epoch's mean velocity as navigation states: `(n-frame mean, body mean)` (the body
@@ -216,6 +217,9 @@ impl Engine {
         if displacement {
             let (sigma, phi) = field.tuning.displacement(dt);
             field.aug.next_displacement(&phi, &sigma);
+            if let Some(h) = self.history.as_mut() {
+                h.displacement(&phi, &sigma);
+            }
         }
         let [lateral_d, axial_d] =
             field
@@ -344,10 +348,10 @@ impl Engine {
             0.0
         };
         if chain_state {
-            let rows = field.aug.chain_transition(&mut self.kf, &g);
+            field.aug.chain_transition(&mut self.kf, &g);
             self.sigmas = None;
             if let Some(h) = self.history.as_mut() {
-                h.chain_rows(&rows);
+                h.field_stand(&g);
             }
             // Tortuosity: the arc misses the hole across it.
             // and the first course carries the depth reference error along it.
@@ -429,7 +433,7 @@ impl Engine {
                 if self.history.is_some() {
                     let (nav, estimates) = (*self.ins.state(), self.estimates());
                     if let Some(h) = self.history.as_mut() {
-                        h.joint_update(&out.u, &out.s, &x, &nav, &estimates);
+                        h.field_update(obs, h_a, (&x, &da), &nav, &estimates);
                     }
                 }
             }
