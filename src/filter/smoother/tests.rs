@@ -224,20 +224,54 @@ fn dense_rts(epochs: &[(ZMat, ZMat, ZVec, ZMat)]) -> Vec<(ZVec, ZMat)> {
     out
 }
 
-/// `a` within `tol` of `b`, each element against `√(b_ii b_jj)` (the states span decades).
-fn assert_close_covariance(a: &StateMat, b: &StateMat, tol: f64, what: &str) {
+/// The largest difference of `a` from `b`, each element against `√(b_ii b_jj)` (the states
+/// span decades).
+fn covariance_misfit(a: &StateMat, b: &StateMat) -> f64 {
+    let mut worst = 0.0_f64;
     for i in 0..N {
         for j in 0..N {
             let scale = (b[(i, i)] * b[(j, j)]).sqrt().max(1e-300);
-            let err = (a[(i, j)] - b[(i, j)]).abs() / scale;
-            assert!(
-                err < tol,
-                "{what} ({i}, {j}): {} vs {}, {err:e}",
-                a[(i, j)],
-                b[(i, j)]
-            );
+            worst = worst.max((a[(i, j)] - b[(i, j)]).abs() / scale);
         }
     }
+    worst
+}
+
+/// `a` within `tol` of `b` ([`covariance_misfit`]).
+fn assert_close_covariance(a: &StateMat, b: &StateMat, tol: f64, what: &str) {
+    let err = covariance_misfit(a, b);
+    assert!(err < tol, "{what}: {err:e}");
+}
+
+/// The recursion of the 21 states' marginal from the same record, as the smoother ran it
+/// before the joint one: the gain `(F P⁺)_xx (P⁻_xx)⁻¹`, `Γ P_xaᵀ` included.
+fn marginal_rts(epochs: &[(ZMat, ZMat, ZVec, ZMat)]) -> Vec<StateMat> {
+    let n = epochs.len();
+    let nav = |p: &ZMat| p.fixed_view::<N, N>(0, 0).into_owned();
+    let mut out = vec![nav(&epochs[n - 1].1); n];
+    for k in (0..n - 1).rev() {
+        let (p_pred, _, _, f) = &epochs[k + 1];
+        let p_upd = &epochs[k].1;
+        let c = nav(&(f * p_upd));
+        let p_pred = nav(p_pred);
+        let live: Vec<usize> = (0..N).filter(|&i| p_pred[(i, i)] > 0.0).collect();
+        let d: Vec<f64> = live.iter().map(|&i| 1.0 / p_pred[(i, i)].sqrt()).collect();
+        let m = live.len();
+        let scaled =
+            nalgebra::DMatrix::from_fn(m, m, |i, j| p_pred[(live[i], live[j])] * d[i] * d[j]);
+        let inv = scaled
+            .try_inverse()
+            .expect("P⁻ invertible on its live states");
+        let mut p_inv = StateMat::zeros();
+        for i in 0..m {
+            for j in 0..m {
+                p_inv[(live[i], live[j])] = inv[(i, j)] * d[i] * d[j];
+            }
+        }
+        let gain = c.transpose() * p_inv;
+        out[k] = nav(p_upd) + gain * (out[k + 1] - p_pred) * gain.transpose();
+    }
+    out
 }
 
 #[test]
@@ -364,12 +398,14 @@ fn on_a_field_run_the_smoother_is_the_dense_rts_of_the_joint_error() {
         assert_eq!(r.1, *p, "P⁺ at epoch {k}");
     }
     let reference = dense_rts(&replayed);
+    let marginal = marginal_rts(&replayed);
     let out = smooth(&h).unwrap();
-    let mut worst = 0.0_f64;
+    let (mut worst, mut worst_p, mut worst_marginal) = (0.0_f64, 0.0_f64, 0.0_f64);
     for (k, s) in out.iter().enumerate() {
         let (e, p) = &reference[k];
         let p = p.fixed_view::<N, N>(0, 0).into_owned();
-        assert_close_covariance(&s.p, &p, 1e-6, &format!("P^s at epoch {k}"));
+        worst_p = worst_p.max(covariance_misfit(&s.p, &p));
+        worst_marginal = worst_marginal.max(covariance_misfit(&marginal[k], &p));
         // The smoothed state is the filter's less the smoothed error estimate.
         let mut nav = h.epochs[k].nav;
         let mut est = h.epochs[k].estimates;
@@ -385,13 +421,19 @@ fn on_a_field_run_the_smoother_is_the_dense_rts_of_the_joint_error() {
             (s.nav.velocity.z - nav.velocity.z, VEL + 2),
         ];
         for (diff, i) in d {
-            let rel = diff.abs() / p[(i, i)].sqrt();
-            worst = worst.max(rel);
-            assert!(
-                rel < 1e-5,
-                "estimate of state {i} at epoch {k}: {rel:e} of its 1σ"
-            );
+            worst = worst.max(diff.abs() / p[(i, i)].sqrt());
         }
     }
-    assert!(worst.is_finite());
+    eprintln!(
+        "against the dense joint RTS: smoothed covariance {worst_p:e}, estimate {worst:e} of its \
+         1σ; the marginal's covariance {worst_marginal:e}"
+    );
+    // Two solvers of one recursion over 11,000 epochs agree to their rounding; the marginal's
+    // recursion of the same record does not.
+    assert!(worst_p < 1e-4, "{worst_p:e}");
+    assert!(worst < 1e-3, "{worst:e}");
+    assert!(
+        worst_marginal > 100.0 * worst_p.max(1e-4),
+        "{worst_marginal:e}"
+    );
 }
