@@ -178,21 +178,18 @@ impl History {
         let checkpoint = k % CHECKPOINT_EPOCHS == 0;
         let mut steps = Vec::new();
         let mut transition = None;
-        match &e.propagation {
-            Some(pr) => {
-                let (phi, c_bn) =
-                    Transition::over(&pr.nav, &pr.f_n, pr.c_bn_mean.as_ref(), &self.noise, pr.dt);
-                if !checkpoint {
-                    let half = model::half_noise(&self.noise, &c_bn, pr.dt);
-                    kf.predict_trapezoid(&phi, &half);
-                }
-                steps.push(Step::Predict {
-                    phi: phi.full(),
-                    gamma: None,
-                });
-                transition = Some((phi, pr.dt));
+        if let Some(pr) = &e.propagation {
+            let (phi, c_bn) =
+                Transition::over(&pr.nav, &pr.f_n, pr.c_bn_mean.as_ref(), &self.noise, pr.dt);
+            if !checkpoint {
+                let half = model::half_noise(&self.noise, &c_bn, pr.dt);
+                kf.predict_trapezoid(&phi, &half);
             }
-            None => {}
+            steps.push(Step::Predict {
+                phi: phi.full(),
+                gamma: None,
+            });
+            transition = Some((phi, pr.dt));
         }
         if checkpoint {
             kf.p = self.checkpoints[k / CHECKPOINT_EPOCHS];
