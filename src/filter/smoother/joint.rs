@@ -65,10 +65,10 @@ pub(super) struct FieldRecord {
 }
 
 /// A linear step of the joint error between two epochs' covariances.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 enum Step {
     Predict {
-        phi: StateMat,
+        phi: Box<StateMat>,
         gamma: Option<GammaBlock>,
     },
     Displacement(Vector3<f64>),
@@ -186,7 +186,7 @@ impl History {
                 kf.predict_trapezoid(&phi, &half);
             }
             steps.push(Step::Predict {
-                phi: phi.full(),
+                phi: Box::new(phi.full()),
                 gamma: None,
             });
             transition = Some((phi, pr.dt));
@@ -317,7 +317,7 @@ fn cross_covariance(steps: &[Step], p: &ZMat) -> ZMat {
     for step in steps {
         match step {
             Step::Predict { phi, gamma } => {
-                let mut top = phi * m.fixed_rows::<N>(0);
+                let mut top = **phi * m.fixed_rows::<N>(0);
                 if let Some(g) = gamma {
                     let mut rows = top.fixed_rows_mut::<COUPLED>(VEL);
                     rows += g * m.fixed_rows::<9>(N + GYRO_G);
@@ -452,7 +452,7 @@ pub(crate) fn dense_record(history: &History) -> Vec<(ZMat, ZMat, ZVec, ZMat)> {
                 let mut s = ZMat::identity();
                 match step {
                     Step::Predict { phi, gamma } => {
-                        s.fixed_view_mut::<N, N>(0, 0).copy_from(phi);
+                        s.fixed_view_mut::<N, N>(0, 0).copy_from(&**phi);
                         if let Some(g) = gamma {
                             s.fixed_view_mut::<COUPLED, 9>(VEL, N + GYRO_G).copy_from(g);
                         }
