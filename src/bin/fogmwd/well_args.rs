@@ -213,6 +213,11 @@ impl FieldStatesArgs {
             }
         };
         if !on {
+            if displacement {
+                return Err(
+                    "--field-lateral displacement needs the field states (--field-states on)".into(),
+                );
+            }
             return Ok(tuning);
         }
         let mut tuning = tuning.with_field_states(&field, trajectory);
