@@ -123,6 +123,7 @@ pub fn smoothed_runs(runs: &[MethodRun]) -> Option<Vec<MethodRun>> {
                 counts: r.counts,
                 smoothed: None,
                 field_states: r.field_states,
+                azimuth_max_at: s.azimuth_max_at,
             })
         })
         .collect()

@@ -167,6 +167,27 @@ pub struct MethodRun {
     pub smoothed: Option<SmoothedRun>,
     /// With the field states on: their estimate at the end of the run against the truth.
     pub field_states: Option<FieldStateCheck>,
+    /// Where the whole run's azimuth maximum was reached (its first sample).
+    pub azimuth_max_at: MaxAt,
+}
+
+/// The instant of a run maximum: time (s) and the truth's MD (m) there.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct MaxAt {
+    pub time_s: f64,
+    pub md_m: f64,
+}
+
+impl MaxAt {
+    /// Moves to `t` where the maximum `after` rose above `before`.
+    fn update(&mut self, before: f64, after: f64, t: &TruthSample) {
+        if after != before {
+            *self = MaxAt {
+                time_s: t.time,
+                md_m: t.md,
+            };
+        }
+    }
 }
 
 /// The field states at the end of a run: estimate, 1σ and truth of `[μ_x, μ_z, s]` (the hole's
@@ -222,6 +243,8 @@ pub struct SmoothedRun {
     pub stations: Vec<StationCheck>,
     /// The filter's maxima over the same filter epochs.
     pub filter_maxima_at_epochs: RunMaxima,
+    /// Where the smoothed azimuth's whole-run maximum was reached (the latest such epoch).
+    pub azimuth_max_at: MaxAt,
 }
 
 /// `xᵀ P⁻¹ x`, or infinity when `P` is singular.
@@ -358,6 +381,7 @@ pub fn run_method_smoothed_on(
         ));
     }
     let mut maxima = LazyMaxima::default();
+    let mut azimuth_max_at = MaxAt::default();
     let mut stations = Vec::new();
     let mut history = Vec::new();
     let mut connections = 0;
@@ -389,7 +413,9 @@ pub fn run_method_smoothed_on(
         engine.advance(&reading, &input);
         last_truth = Some(*t);
         let nav = engine.nav();
+        let azimuth_before = maxima.maxima.whole_run.azimuth_deg;
         let evaluated = maxima.include(nav, t, || engine.angles());
+        azimuth_max_at.update(azimuth_before, maxima.maxima.whole_run.azimuth_deg, t);
         let new_epoch = smooth && engine.history_len() > epoch_truth.len();
         let recorded = history_every.is_some_and(|n| k % n == 0);
         if !(new_epoch || t.connection || recorded) {
@@ -439,6 +465,7 @@ pub fn run_method_smoothed_on(
             final_error: NavError::default(),
             stations: Vec::new(),
             filter_maxima_at_epochs: RunMaxima::default(),
+            azimuth_max_at: MaxAt::default(),
         };
         let mut last = true;
         crate::smoother::smooth_each(&history, |k, s| {
@@ -448,7 +475,10 @@ pub fn run_method_smoothed_on(
             let angles = SurveyAngles::from_q_bn(&s.nav.attitude, filter_angles.azimuth);
             let error = NavError::with_angles(&s.nav, &angles, t);
             let after = k >= first_connection;
+            let azimuth_before = run.maxima.whole_run.azimuth_deg;
             run.maxima.include_at(&error, after);
+            run.azimuth_max_at
+                .update(azimuth_before, run.maxima.whole_run.azimuth_deg, t);
             if last {
                 run.final_error = error;
                 last = false;
@@ -505,6 +535,7 @@ pub fn run_method_smoothed_on(
     });
     Ok(MethodRun {
         field_states,
+        azimuth_max_at,
         method,
         maxima,
         final_error,

@@ -241,6 +241,10 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
                             .collect();
                         o.insert("station_nees".into(), json!(nees));
                         o.insert("event_counts".into(), json!(r.counts));
+                        // Where the azimuth's whole-run maximum lies, and the azimuth error at
+                        // the end (TD): whether a run's maximum is its end's.
+                        o.insert("azimuth_max_at".into(), json!(r.azimuth_max_at));
+                        o.insert("final_azimuth_deg".into(), json!(r.final_error.azimuth_deg));
                     }
                     if let (Some(f), Value::Object(o)) = (&r.field_states, &mut run) {
                         o.insert("field_states".into(), json!(f));
