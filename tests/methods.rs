@@ -75,3 +75,36 @@ fn the_same_seed_gives_bit_identical_runs_in_parallel_and_alone() {
     }
     assert_ne!(parallel[0][0], parallel[0][1]);
 }
+
+#[test]
+fn the_azimuth_maximum_is_placed_at_its_first_sample() {
+    // Every sample in the history: the sample `azimuth_max_at` names holds the maximum, and no
+    // sample before it reaches it.
+    let tr = Trajectory::new(TrajectoryParams {
+        duration_s: 700.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let run = run_method(
+        &tr,
+        Method::M4,
+        &FilterTuning::default(),
+        sensor(3),
+        Some(1),
+    )
+    .unwrap();
+    let max = run.maxima.whole_run.azimuth_deg;
+    let at = run.azimuth_max_at;
+    assert!(max > 0.0);
+    let k = run
+        .history
+        .iter()
+        .position(|h| h.time == at.time_s)
+        .expect("a sample's time");
+    assert_eq!(run.history[k].md, at.md_m);
+    assert_eq!(run.history[k].error.azimuth_deg.abs(), max);
+    assert!(run.history[..k]
+        .iter()
+        .all(|h| h.error.azimuth_deg.abs() < max));
+    assert!(run.history.iter().all(|h| h.error.azimuth_deg.abs() <= max));
+}
