@@ -215,7 +215,8 @@ impl FieldStatesArgs {
         if !on {
             if displacement {
                 return Err(
-                    "--field-lateral displacement needs the field states (--field-states on)".into(),
+                    "--field-lateral displacement needs the field states (--field-states on)"
+                        .into(),
                 );
             }
             return Ok(tuning);
