@@ -67,6 +67,26 @@ pub enum SmootherError {
     },
 }
 
+/// One RTS step back with the gain `a`: from the later epoch's smoothed error plus its
+/// feedback `e_c`, its smoothed and predicted covariances, to this epoch's smoothed error and
+/// covariance (symmetrised; any non-finite value refused, naming `epoch` and `time`). Shared by
+/// the 21-state recursion and the joint one ([`joint`]).
+fn backward<const M: usize>(
+    a: &SMatrix<f64, M, M>,
+    p_updated: &SMatrix<f64, M, M>,
+    (e_c, p_next, p_predicted): (SVector<f64, M>, &SMatrix<f64, M, M>, &SMatrix<f64, M, M>),
+    epoch: usize,
+    time: f64,
+) -> Result<(SVector<f64, M>, SMatrix<f64, M, M>), SmootherError> {
+    let e = a * e_c;
+    let p = p_updated + a * (p_next - p_predicted) * a.transpose();
+    let p = 0.5 * (p + p.transpose());
+    if !(e.iter().all(|v| v.is_finite()) && p.iter().all(|v| v.is_finite())) {
+        return Err(SmootherError::NotFinite { epoch, time });
+    }
+    Ok((e, p))
+}
+
 impl fmt::Display for SmootherError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -383,16 +403,8 @@ pub fn smooth_each(
                             time: l.time,
                         },
                     )?;
-                    let e = a * (l.e + l.correction);
-                    let p = p_updated + a * (l.p - l.p_predicted) * a.transpose();
-                    let p = 0.5 * (p + p.transpose());
-                    if !(e.iter().all(|v| v.is_finite()) && p.iter().all(|v| v.is_finite())) {
-                        return Err(SmootherError::NotFinite {
-                            epoch: k,
-                            time: cur.nav.time,
-                        });
-                    }
-                    (e, p)
+                    let later = (l.e + l.correction, &l.p, &l.p_predicted);
+                    backward(&a, p_updated, later, k, cur.nav.time)?
                 }
             };
             let mut nav = cur.nav;

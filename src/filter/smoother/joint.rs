@@ -27,7 +27,8 @@
 //! [`Augmented::chain_transition`]), so `P⁻` and `P⁺` are the filter's to the bit.
 
 use super::{
-    History, SmoothedEpoch, SmootherError, CHECKPOINT_EPOCHS, OP_CHAIN_NOISE, OP_NAV_SCALE,
+    backward, History, SmoothedEpoch, SmootherError, CHECKPOINT_EPOCHS, OP_CHAIN_NOISE,
+    OP_NAV_SCALE,
 };
 use crate::filter::augmented::{
     joint, Augmented, CrossMat, FieldMat, FieldVec, A, COUPLED, DISP, DISP_PREV, GYRO_G,
@@ -398,16 +399,8 @@ pub(super) fn smooth_each(
                             time: l.time,
                         },
                     )?;
-                    let e = a * (l.e + l.correction);
-                    let p = r.p_updated + a * (l.p - l.p_predicted) * a.transpose();
-                    let p = 0.5 * (p + p.transpose());
-                    if !(e.iter().all(|v| v.is_finite()) && p.iter().all(|v| v.is_finite())) {
-                        return Err(SmootherError::NotFinite {
-                            epoch: k,
-                            time: cur.nav.time,
-                        });
-                    }
-                    (e, p)
+                    let later = (l.e + l.correction, &l.p, &l.p_predicted);
+                    backward(&a, &r.p_updated, later, k, cur.nav.time)?
                 }
             };
             let mut nav = cur.nav;
