@@ -192,6 +192,25 @@ fn recorded_joint_run(n: usize) -> (History, Vec<(ZMat, ZMat, ZMat)>) {
     (h, out)
 }
 
+/// The inverse of a covariance restricted to its states of non-zero variance (zero elsewhere),
+/// equilibrated by its diagonal before a dense inverse.
+fn live_inverse<const M: usize>(p: &SMatrix<f64, M, M>) -> SMatrix<f64, M, M> {
+    let live: Vec<usize> = (0..M).filter(|&i| p[(i, i)] > 0.0).collect();
+    let d: Vec<f64> = live.iter().map(|&i| 1.0 / p[(i, i)].sqrt()).collect();
+    let m = live.len();
+    let scaled = nalgebra::DMatrix::from_fn(m, m, |i, j| p[(live[i], live[j])] * d[i] * d[j]);
+    let inv = scaled
+        .try_inverse()
+        .expect("P⁻ invertible on its live states");
+    let mut p_inv = SMatrix::<f64, M, M>::zeros();
+    for i in 0..m {
+        for j in 0..m {
+            p_inv[(live[i], live[j])] = inv[(i, j)] * d[i] * d[j];
+        }
+    }
+    p_inv
+}
+
 /// The dense RTS recursion of the joint error from each epoch's `P⁻`, `P⁺`, `F` and feedback,
 /// through the inverse of `P⁻` restricted to its states of non-zero variance: each epoch's
 /// smoothed error estimate and covariance.
@@ -201,21 +220,7 @@ fn dense_rts(epochs: &[(ZMat, ZMat, ZVec, ZMat)]) -> Vec<(ZVec, ZMat)> {
     for k in (0..n - 1).rev() {
         let (p_pred, _, c, f) = &epochs[k + 1];
         let p_upd = &epochs[k].1;
-        let live: Vec<usize> = (0..Z).filter(|&i| p_pred[(i, i)] > 0.0).collect();
-        let d: Vec<f64> = live.iter().map(|&i| 1.0 / p_pred[(i, i)].sqrt()).collect();
-        let m = live.len();
-        let scaled =
-            nalgebra::DMatrix::from_fn(m, m, |i, j| p_pred[(live[i], live[j])] * d[i] * d[j]);
-        let inv = scaled
-            .try_inverse()
-            .expect("P⁻ invertible on its live states");
-        let mut p_inv = ZMat::zeros();
-        for i in 0..m {
-            for j in 0..m {
-                p_inv[(live[i], live[j])] = inv[(i, j)] * d[i] * d[j];
-            }
-        }
-        let gain = p_upd * f.transpose() * p_inv;
+        let gain = p_upd * f.transpose() * live_inverse(p_pred);
         let (e_next, p_next) = &out[k + 1];
         let e = gain * (e_next + c);
         let p = p_upd + gain * (p_next - p_pred) * gain.transpose();
@@ -254,21 +259,7 @@ fn marginal_rts(epochs: &[(ZMat, ZMat, ZVec, ZMat)]) -> Vec<StateMat> {
         let p_upd = &epochs[k].1;
         let c = nav(&(f * p_upd));
         let p_pred = nav(p_pred);
-        let live: Vec<usize> = (0..N).filter(|&i| p_pred[(i, i)] > 0.0).collect();
-        let d: Vec<f64> = live.iter().map(|&i| 1.0 / p_pred[(i, i)].sqrt()).collect();
-        let m = live.len();
-        let scaled =
-            nalgebra::DMatrix::from_fn(m, m, |i, j| p_pred[(live[i], live[j])] * d[i] * d[j]);
-        let inv = scaled
-            .try_inverse()
-            .expect("P⁻ invertible on its live states");
-        let mut p_inv = StateMat::zeros();
-        for i in 0..m {
-            for j in 0..m {
-                p_inv[(live[i], live[j])] = inv[(i, j)] * d[i] * d[j];
-            }
-        }
-        let gain = c.transpose() * p_inv;
+        let gain = c.transpose() * live_inverse(&p_pred);
         out[k] = nav(p_upd) + gain * (out[k + 1] - p_pred) * gain.transpose();
     }
     out
