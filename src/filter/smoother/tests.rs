@@ -1,7 +1,7 @@
 //! Tests of the smoother: the replay reproduces the filter to the bit, the smoothed covariance
 //! is bounded by the filter's, and the history stays compact.
 
-use super::joint::{ZMat, ZVec, Z};
+use super::joint::{ZMat, ZVec};
 use super::*;
 use crate::filter::augmented::A;
 use crate::filter::model::{ProcessNoise, POS, VEL};
