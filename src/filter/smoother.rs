@@ -337,24 +337,33 @@ impl History {
     }
 }
 
-/// `P⁺ Φᵀ (P⁻)⁻¹`, solved through the Cholesky factor of the diagonally equilibrated `P⁻`. A
-/// state of zero variance (the `β` of a gyro without bias instability) is uncorrelated with
-/// everything, so its gain column is zero; a unit diagonal there keeps the factor defined.
+/// `P⁺ Φᵀ (P⁻)⁻¹` ([`solve_gain`] of `Φ P⁺`).
 fn gain(p_updated: &StateMat, phi: &StateMat, p_predicted: &StateMat) -> Option<StateMat> {
+    solve_gain(&(phi * p_updated), p_predicted)
+}
+
+/// `Cᵀ (P⁻)⁻¹`, solved through the Cholesky factor of the diagonally equilibrated `P⁻`: `P⁻`
+/// spans some twenty decades. A state of zero variance (the `β` of a gyro without bias
+/// instability, a field state not declared) is uncorrelated with everything, so its gain column
+/// is zero; a unit diagonal there keeps the factor defined. The 21 states' and the joint
+/// recursion's ([`joint`]).
+fn solve_gain<const M: usize>(
+    c: &SMatrix<f64, M, M>,
+    p_predicted: &SMatrix<f64, M, M>,
+) -> Option<SMatrix<f64, M, M>> {
     let diag = p_predicted.diagonal();
     let d = diag.map(|v| if v > 0.0 { 1.0 / v.sqrt() } else { 1.0 });
-    let mut scaled = StateMat::from_fn(|i, j| p_predicted[(i, j)] * d[i] * d[j]);
+    let mut scaled = SMatrix::<f64, M, M>::from_fn(|i, j| p_predicted[(i, j)] * d[i] * d[j]);
     for (i, v) in diag.iter().enumerate() {
         if *v <= 0.0 {
             scaled[(i, i)] = 1.0;
         }
     }
     let chol = scaled.cholesky()?;
-    // Aᵀ = (P⁻)⁻¹ Φ P⁺ = D (D P⁻ D)⁻¹ D Φ P⁺.
-    let m = phi * p_updated;
-    let rhs = StateMat::from_fn(|i, j| d[i] * m[(i, j)]);
+    // Aᵀ = (P⁻)⁻¹ C = D (D P⁻ D)⁻¹ D C.
+    let rhs = SMatrix::<f64, M, M>::from_fn(|i, j| d[i] * c[(i, j)]);
     let at = chol.solve(&rhs);
-    Some(StateMat::from_fn(|i, j| at[(j, i)] * d[j]))
+    Some(SMatrix::<f64, M, M>::from_fn(|i, j| at[(j, i)] * d[j]))
 }
 
 /// What the recursion carries from epoch `k+1` down to `k`.

@@ -27,7 +27,7 @@
 //! [`Augmented::chain_transition`]), so `P⁻` and `P⁺` are the filter's to the bit.
 
 use super::{
-    backward, History, SmoothedEpoch, SmootherError, CHECKPOINT_EPOCHS, OP_CHAIN_NOISE,
+    backward, solve_gain, History, SmoothedEpoch, SmootherError, CHECKPOINT_EPOCHS, OP_CHAIN_NOISE,
     OP_NAV_SCALE,
 };
 use crate::filter::augmented::{
@@ -342,24 +342,6 @@ fn cross_covariance(steps: &[Step], p: &ZMat) -> ZMat {
     m
 }
 
-/// `Cᵀ (P⁻)⁻¹` (`C = F P⁺`), solved as the 21 states' gain ([`super::gain`]): through the
-/// Cholesky factor of the diagonally equilibrated `P⁻`, a state of zero variance (a field state
-/// not declared) given a unit diagonal and a zero gain column.
-fn joint_gain(c: &ZMat, p_predicted: &ZMat) -> Option<ZMat> {
-    let diag = p_predicted.diagonal();
-    let d = diag.map(|v| if v > 0.0 { 1.0 / v.sqrt() } else { 1.0 });
-    let mut scaled = ZMat::from_fn(|i, j| p_predicted[(i, j)] * d[i] * d[j]);
-    for (i, v) in diag.iter().enumerate() {
-        if *v <= 0.0 {
-            scaled[(i, i)] = 1.0;
-        }
-    }
-    let chol = scaled.cholesky()?;
-    let rhs = ZMat::from_fn(|i, j| d[i] * c[(i, j)]);
-    let at = chol.solve(&rhs);
-    Some(ZMat::from_fn(|i, j| at[(j, i)] * d[j]))
-}
-
 /// What the recursion carries from epoch `k+1` down to `k`.
 struct Later {
     steps: Vec<Step>,
@@ -393,7 +375,7 @@ pub(super) fn smooth_each(
                 None => (ZVec::zeros(), r.p_updated),
                 Some(l) => {
                     let c = cross_covariance(&l.steps, &r.p_updated);
-                    let a = joint_gain(&c, &l.p_predicted).ok_or(
+                    let a = solve_gain(&c, &l.p_predicted).ok_or(
                         SmootherError::NotPositiveDefinite {
                             epoch: k + 1,
                             time: l.time,
