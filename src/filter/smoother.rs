@@ -135,6 +135,25 @@ struct EpochRecord {
     estimates: SensorEstimates,
 }
 
+impl EpochRecord {
+    /// This epoch's filter solution with the smoothed error `e` removed (`None` at the last
+    /// epoch, where the smoother is the filter), and the smoothed covariance `p`.
+    fn smoothed(&self, e: Option<StateVec>, p: StateMat) -> SmoothedEpoch {
+        let mut nav = self.nav;
+        let mut estimates = self.estimates;
+        if let Some(e) = e {
+            ErrorState(e).remove_from(&mut nav, &mut estimates);
+        }
+        SmoothedEpoch {
+            nav,
+            accel_bias: estimates.accel,
+            gyro_bias: estimates.gyro,
+            gyro_gm: estimates.gyro_gm,
+            p,
+        }
+    }
+}
+
 /// Tags of the covariance operations in [`History::ops`].
 const OP_CHAIN_NOISE: f64 = 1.0;
 const OP_UPDATE: f64 = 2.0;
@@ -416,21 +435,7 @@ pub fn smooth_each(
                     backward(&a, p_updated, later, k, cur.nav.time)?
                 }
             };
-            let mut nav = cur.nav;
-            let mut estimates = cur.estimates;
-            if later.is_some() {
-                ErrorState(e).remove_from(&mut nav, &mut estimates);
-            }
-            visit(
-                k,
-                &SmoothedEpoch {
-                    nav,
-                    accel_bias: estimates.accel,
-                    gyro_bias: estimates.gyro,
-                    gyro_gm: estimates.gyro_gm,
-                    p,
-                },
-            );
+            visit(k, &cur.smoothed(later.as_ref().map(|_| e), p));
             later = Some(Later {
                 phi: *phi,
                 p_predicted: *p_predicted,

@@ -33,7 +33,7 @@ use super::{
 use crate::filter::augmented::{
     joint, Augmented, CrossMat, FieldMat, FieldVec, A, COUPLED, DISP, DISP_PREV, GYRO_G,
 };
-use crate::filter::error_state::{scale_navigation_block, ErrorState, SensorEstimates};
+use crate::filter::error_state::{scale_navigation_block, SensorEstimates};
 use crate::filter::kalman::{Kalman, Observation};
 use crate::filter::model::{self, ProcessNoise, StateMat, StateVec, Transition, CHAIN, N, VEL};
 use crate::nav::NavState;
@@ -385,20 +385,10 @@ pub(super) fn smooth_each(
                     backward(&a, &r.p_updated, later, k, cur.nav.time)?
                 }
             };
-            let mut nav = cur.nav;
-            let mut estimates = cur.estimates;
-            if later.is_some() {
-                ErrorState(e.fixed_rows::<N>(0).into_owned()).remove_from(&mut nav, &mut estimates);
-            }
+            let e_nav = later.as_ref().map(|_| e.fixed_rows::<N>(0).into_owned());
             visit(
                 k,
-                &SmoothedEpoch {
-                    nav,
-                    accel_bias: estimates.accel,
-                    gyro_bias: estimates.gyro,
-                    gyro_gm: estimates.gyro_gm,
-                    p: p.fixed_view::<N, N>(0, 0).into_owned(),
-                },
+                &cur.smoothed(e_nav, p.fixed_view::<N, N>(0, 0).into_owned()),
             );
             later = Some(Later {
                 steps: r.steps,
