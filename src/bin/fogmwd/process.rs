@@ -5,22 +5,17 @@
 use crate::listing_args::ListingArgs;
 use crate::other_listing::{angles_of, read_listing, tie_in_stations};
 use crate::plot::{self, Figure, Series};
-use crate::well_args::flag_error;
+use crate::well_args::StartArgs;
 use fogmwd::listing::{covariance_nev, station_listing, ListedStation};
-use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::recorded::inout::{self, Angles};
 use fogmwd::recorded::{self, depth, Options, Processed, TieIn};
-use fogmwd::scenario::{spec, TrajectoryParams, Trip};
+use fogmwd::scenario::Trip;
 use fogmwd::survey::{FilterTuning, Method};
 use nalgebra::{Matrix2, Matrix2x3, Vector3};
 use serde_json::json;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-fn d() -> TrajectoryParams {
-    TrajectoryParams::default()
-}
 
 #[derive(clap::Args)]
 pub struct ProcessArgs {
@@ -41,24 +36,8 @@ pub struct ProcessArgs {
     /// Write plan_view.png, section_view.png and qc_timeline.png into this folder
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Tie-in latitude (deg)
-    #[arg(long, default_value_t = d().start_latitude_deg, allow_hyphen_values = true)]
-    pub start_latitude_deg: f64,
-    /// Tie-in longitude (deg)
-    #[arg(long, default_value_t = d().start_longitude_deg, allow_hyphen_values = true)]
-    pub start_longitude_deg: f64,
-    /// Tie-in height above the WGS-84 ellipsoid (m)
-    #[arg(long, default_value_t = d().start_height_m, allow_hyphen_values = true)]
-    pub start_height_m: f64,
-    /// Tie-in reference survey: inclination (deg)
-    #[arg(long, default_value_t = d().start_inclination_deg)]
-    pub start_inclination_deg: f64,
-    /// Tie-in reference survey: azimuth (deg)
-    #[arg(long, default_value_t = d().start_azimuth_deg)]
-    pub start_azimuth_deg: f64,
-    /// Tie-in reference survey: toolface (deg)
-    #[arg(long, default_value_t = d().start_toolface_deg, allow_hyphen_values = true)]
-    pub start_toolface_deg: f64,
+    #[command(flatten)]
+    pub start: StartArgs,
     /// Tie-in measured depth (m)
     #[arg(long, default_value_t = 0.0)]
     pub start_md_m: f64,
@@ -97,17 +76,7 @@ fn check(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
 
 pub fn run(args: &ProcessArgs) -> Result<(), String> {
     let method = args.listing.method()?;
-    // The tie-in's ranges are the well's start's (one spec each, src/scenario/spec.rs).
-    for (spec, value) in [
-        (spec::START_LATITUDE, args.start_latitude_deg),
-        (spec::START_LONGITUDE, args.start_longitude_deg),
-        (spec::START_HEIGHT, args.start_height_m),
-        (spec::START_INCLINATION, args.start_inclination_deg),
-        (spec::START_AZIMUTH, args.start_azimuth_deg),
-        (spec::START_TOOLFACE, args.start_toolface_deg),
-    ] {
-        spec.check(value).map_err(flag_error)?;
-    }
+    args.start.check()?;
     check("start_md_m", args.start_md_m, 0.0, 20_000.0)?;
     check("clock_offset_guess_s", args.clock_offset_guess_s, -1e6, 1e6)?;
     let read = |p: &Path| {
@@ -135,16 +104,8 @@ pub fn run(args: &ProcessArgs) -> Result<(), String> {
         ));
     }
     let tie_in = TieIn {
-        position: Position::from_degrees(
-            args.start_latitude_deg,
-            args.start_longitude_deg,
-            args.start_height_m,
-        ),
-        angles: SurveyAngles::from_degrees(
-            args.start_inclination_deg,
-            args.start_azimuth_deg,
-            args.start_toolface_deg,
-        ),
+        position: args.start.position(),
+        angles: args.start.angles(),
         md_m: args.start_md_m,
         gyrocompass: args.gyrocompass_at_first_stop,
     };

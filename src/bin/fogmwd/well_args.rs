@@ -1,33 +1,76 @@
 //! The trajectory generator's parameters as command-line flags (defaults: the paper's well).
 
+use fogmwd::nav::angles::SurveyAngles;
+use fogmwd::nav::earth::Position;
 use fogmwd::scenario::field::{FieldEffect, FieldParams, Scenario};
-use fogmwd::scenario::{Trajectory, TrajectoryParams, VibrationParams};
+use fogmwd::scenario::{spec, Trajectory, TrajectoryParams, VibrationParams};
 
 fn d() -> TrajectoryParams {
     TrajectoryParams::default()
 }
 
+/// Where the survey starts: a generated well's first point, a recorded run's tie-in (its
+/// reference survey); each flag is checked against its spec (src/scenario/spec.rs).
+#[derive(clap::Args, Debug, Clone)]
+pub struct StartArgs {
+    /// Start (tie-in) latitude (deg)
+    #[arg(long, default_value_t = d().start_latitude_deg, allow_hyphen_values = true)]
+    pub start_latitude_deg: f64,
+    /// Start (tie-in) longitude (deg)
+    #[arg(long, default_value_t = d().start_longitude_deg, allow_hyphen_values = true)]
+    pub start_longitude_deg: f64,
+    /// Start (tie-in) height above the WGS-84 ellipsoid (m)
+    #[arg(long, default_value_t = d().start_height_m, allow_hyphen_values = true)]
+    pub start_height_m: f64,
+    /// Start (tie-in) inclination (deg, 0 = straight down)
+    #[arg(long, default_value_t = d().start_inclination_deg)]
+    pub start_inclination_deg: f64,
+    /// Start (tie-in) azimuth (deg from true north, clockwise)
+    #[arg(long, default_value_t = d().start_azimuth_deg)]
+    pub start_azimuth_deg: f64,
+    /// Start (tie-in) toolface (deg from the high side)
+    #[arg(long, default_value_t = d().start_toolface_deg, allow_hyphen_values = true)]
+    pub start_toolface_deg: f64,
+}
+
+impl StartArgs {
+    /// Each value against its spec, the flag named in the error.
+    pub fn check(&self) -> Result<(), String> {
+        for (spec, value) in [
+            (spec::START_LATITUDE, self.start_latitude_deg),
+            (spec::START_LONGITUDE, self.start_longitude_deg),
+            (spec::START_HEIGHT, self.start_height_m),
+            (spec::START_INCLINATION, self.start_inclination_deg),
+            (spec::START_AZIMUTH, self.start_azimuth_deg),
+            (spec::START_TOOLFACE, self.start_toolface_deg),
+        ] {
+            spec.check(value).map_err(flag_error)?;
+        }
+        Ok(())
+    }
+
+    pub fn position(&self) -> Position {
+        Position::from_degrees(
+            self.start_latitude_deg,
+            self.start_longitude_deg,
+            self.start_height_m,
+        )
+    }
+
+    pub fn angles(&self) -> SurveyAngles {
+        SurveyAngles::from_degrees(
+            self.start_inclination_deg,
+            self.start_azimuth_deg,
+            self.start_toolface_deg,
+        )
+    }
+}
+
 /// Flags that shape the generated well; each maps to the `TrajectoryParams` field of the same name.
 #[derive(clap::Args, Debug, Clone)]
 pub struct WellArgs {
-    /// Start latitude (deg; every well flag is checked against its spec, src/scenario/spec.rs)
-    #[arg(long, default_value_t = d().start_latitude_deg, allow_hyphen_values = true)]
-    pub start_latitude_deg: f64,
-    /// Start longitude (deg)
-    #[arg(long, default_value_t = d().start_longitude_deg, allow_hyphen_values = true)]
-    pub start_longitude_deg: f64,
-    /// Start height above the WGS-84 ellipsoid (m)
-    #[arg(long, default_value_t = d().start_height_m, allow_hyphen_values = true)]
-    pub start_height_m: f64,
-    /// Start inclination (deg, 0 = straight down)
-    #[arg(long, default_value_t = d().start_inclination_deg)]
-    pub start_inclination_deg: f64,
-    /// Start azimuth (deg from true north, clockwise)
-    #[arg(long, default_value_t = d().start_azimuth_deg)]
-    pub start_azimuth_deg: f64,
-    /// Start toolface (deg from the high side)
-    #[arg(long, default_value_t = d().start_toolface_deg, allow_hyphen_values = true)]
-    pub start_toolface_deg: f64,
+    #[command(flatten)]
+    pub start: StartArgs,
     /// Build rate (deg per 30 m of measured depth)
     #[arg(long, default_value_t = d().build_rate_deg_per_30m, allow_hyphen_values = true)]
     pub build_rate_deg_per_30m: f64,
@@ -92,12 +135,12 @@ pub struct WellArgs {
 impl WellArgs {
     pub fn params(&self) -> TrajectoryParams {
         TrajectoryParams {
-            start_latitude_deg: self.start_latitude_deg,
-            start_longitude_deg: self.start_longitude_deg,
-            start_height_m: self.start_height_m,
-            start_inclination_deg: self.start_inclination_deg,
-            start_azimuth_deg: self.start_azimuth_deg,
-            start_toolface_deg: self.start_toolface_deg,
+            start_latitude_deg: self.start.start_latitude_deg,
+            start_longitude_deg: self.start.start_longitude_deg,
+            start_height_m: self.start.start_height_m,
+            start_inclination_deg: self.start.start_inclination_deg,
+            start_azimuth_deg: self.start.start_azimuth_deg,
+            start_toolface_deg: self.start.start_toolface_deg,
             build_rate_deg_per_30m: self.build_rate_deg_per_30m,
             turn_rate_deg_per_30m: self.turn_rate_deg_per_30m,
             toolface_rate_deg_per_s: self.toolface_rate_deg_per_s,
