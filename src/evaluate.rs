@@ -255,16 +255,16 @@ impl RunMaxima {
 /// survey angles (three `atan2` and a `hypot`) only where an angle maximum may change.
 ///
 /// From the last sample whose angles were derived (the anchor: attitude `q_j`, errors `e_j`),
-/// the attitude `q_k` has turned by `θ` with `sin(θ/2) = |vec(q_j⁻¹ q_k)|`; the body `y` axis
-/// and the up direction in body axes then moved by at most the chord `2 sin(θ/2)`. So the
-/// inclination (the `y` axis' angle from the down direction) moved by at most `θ ≤ π sin(θ/2)`,
-/// and the azimuth and toolface (the angles of the `y` axis' horizontal part and of the up
-/// direction's part across the tool, of length `r_j ≈ sin I`) by at most
-/// `asin(2 sin(θ/2) / r_j) ≤ π sin(θ/2) / r_j` while the chord is below `r_j / 2`. With the
-/// truth's own change, `|e_k| ≤ |e_j| + (solution's change) + (truth's change)`; where all
-/// three bounds (with a margin for rounding) are below the maxima the sample is folded into,
-/// its angle errors cannot raise them and are not derived. The maxima are those of deriving
-/// every sample's angles, bit for bit.
+/// the attitude `q_k` has turned by `θ` with `sin(θ/2) ≤ |q_k − q_j|` (the chord: `|q_k − q_j|² =
+/// 2 − 2 q_j·q_k ≥ 1 − (q_j·q_k)²`, either sign); the body `y` axis and the up direction in body
+/// axes then moved by at most the chord `2 sin(θ/2)`. So the inclination (the `y` axis' angle
+/// from the down direction) moved by at most `θ ≤ π sin(θ/2)`, and the azimuth and toolface (the
+/// angles of the `y` axis' horizontal part and of the up direction's part across the tool, of
+/// length `r_j ≈ sin I`) by at most `asin(2 sin(θ/2) / r_j) ≤ π sin(θ/2) / r_j` while the chord
+/// is below `r_j / 2`. With the truth's own change, `|e_k| ≤ |e_j| + (solution's change) +
+/// (truth's change)`; where all three bounds (with a margin for rounding) are below the maxima the
+/// sample is folded into, its angle errors cannot raise them and are not derived. The maxima are
+/// those of deriving every sample's angles, bit for bit.
 #[derive(Debug, Clone, Default)]
 pub struct LazyMaxima {
     pub maxima: RunMaxima,
@@ -281,10 +281,17 @@ struct AngleAnchor {
     truth: SurveyAngles,
     /// |inclination|, |toolface|, |azimuth| errors (rad).
     error: [f64; 3],
-    /// The lengths of the body `y` axis' horizontal part (the azimuth's vector) and of the up
-    /// direction's part across the tool (the toolface's vector).
-    y_horizontal: f64,
-    up_across: f64,
+    /// The largest chord for which the bounds apply (a quarter of the smaller radius: the
+    /// lengths of the body `y` axis' horizontal part, the azimuth's vector, and of the up
+    /// direction's part across the tool, the toolface's), or −1 where they never do.
+    chord_limit: f64,
+    /// Each angle's bound per unit of the chord: `π`, `π / r_toolface`, `π / r_azimuth`.
+    per_chord: [f64; 3],
+    /// How far (rad) each angle's solution and truth turns together may go before its bound
+    /// reaches the maxima it was taken against (the whole run's, `false`, or the
+    /// after-connection ones, `true`): those only rise, so the slack stays on the safe side
+    /// until the sample is folded into the other maxima; taken again where it does not suffice.
+    slack: Option<(bool, [f64; 3])>,
 }
 
 /// Below this radius (and within twice the chord of it) the azimuth and toolface are derived:
@@ -293,31 +300,39 @@ const MIN_RADIUS: f64 = 1e-3;
 
 impl AngleAnchor {
     fn at(attitude: &UnitQuaternion<f64>, angles: &SurveyAngles, truth: &SurveyAngles) -> Self {
+        use std::f64::consts::PI;
         let c = attitude.to_rotation_matrix();
         let c = c.matrix();
         // `C_b^n`: its column 1 is the body y axis in n, its row 2 the up direction in b.
+        let y_horizontal = c[(0, 1)].hypot(c[(1, 1)]);
+        let up_across = c[(2, 0)].hypot(c[(2, 2)]);
+        let radius = y_horizontal.min(up_across);
         AngleAnchor {
             attitude: *attitude,
             truth: *truth,
             error: angle_errors(angles, truth).map(f64::abs),
-            y_horizontal: c[(0, 1)].hypot(c[(1, 1)]),
-            up_across: c[(2, 0)].hypot(c[(2, 2)]),
+            // NaN fails this too.
+            chord_limit: if radius >= MIN_RADIUS {
+                0.25 * radius
+            } else {
+                -1.0
+            },
+            per_chord: [PI, PI / up_across, PI / y_horizontal],
+            slack: None,
         }
     }
 
-    /// Upper bounds (deg) of the inclination, toolface and azimuth errors at `attitude` against
-    /// `truth`, or `None` where the bound does not apply.
-    fn bounds_deg(&self, attitude: &UnitQuaternion<f64>, truth: &SurveyAngles) -> Option<[f64; 3]> {
+    /// The solution's and the truth's turns since the anchor (rad) as they enter the
+    /// inclination, toolface and azimuth bounds, or `None` where the bounds do not apply.
+    #[inline]
+    fn turns(&self, attitude: &UnitQuaternion<f64>, truth: &SurveyAngles) -> Option<[f64; 3]> {
         use std::f64::consts::PI;
-        let half_sine = (self.attitude.quaternion().conjugate() * attitude.quaternion())
-            .imag()
-            .norm();
-        let radius = self.y_horizontal.min(self.up_across);
+        let (a, b) = (self.attitude.quaternion(), attitude.quaternion());
+        let chord = (b.coords - a.coords).norm();
         // NaN fails this too.
-        if !(radius >= MIN_RADIUS && 2.0 * half_sine <= 0.5 * radius) {
+        if !(chord <= self.chord_limit) {
             return None;
         }
-        let turn = PI * half_sine;
         // The truth's turn since the anchor, unwrapped only past ±π: inside, `a − b` is the
         // wrapped difference to a rounding the bounds' margin covers.
         let truth_turn = |a: f64, b: f64| {
@@ -328,14 +343,38 @@ impl AngleAnchor {
                 angle_difference(a, b).abs()
             }
         };
-        let rad = [
-            self.error[0] + turn + (truth.inclination - self.truth.inclination).abs(),
-            self.error[1] + turn / self.up_across + truth_turn(truth.toolface, self.truth.toolface),
-            self.error[2]
-                + turn / self.y_horizontal
-                + truth_turn(truth.azimuth, self.truth.azimuth),
-        ];
-        Some(rad.map(|r| r.to_degrees() * (1.0 + 1e-9) + 1e-9))
+        let [p0, p1, p2] = self.per_chord;
+        Some([
+            chord * p0 + (truth.inclination - self.truth.inclination).abs(),
+            chord * p1 + truth_turn(truth.toolface, self.truth.toolface),
+            chord * p2 + truth_turn(truth.azimuth, self.truth.azimuth),
+        ])
+    }
+
+    /// The turns each bound allows against the maxima `m` (deg): the bound `(e + turn) · (1 +
+    /// 1e-9) + 1e-9` (deg) stays below `m`.
+    fn slack(&self, m: &MaxErrors) -> [f64; 3] {
+        let allowed = |m: f64, e: f64| ((m - 1e-9) / (1.0 + 1e-9)).to_radians() - e;
+        [
+            allowed(m.inclination_deg, self.error[0]),
+            allowed(m.toolface_deg, self.error[1]),
+            allowed(m.azimuth_deg, self.error[2]),
+        ]
+    }
+
+    /// Whether the turns `t` ([`Self::turns`]) leave every angle error below the maxima `m`
+    /// (the after-connection ones if `after`).
+    #[inline]
+    fn below(&mut self, t: &[f64; 3], m: &MaxErrors, after: bool) -> bool {
+        let fits = |s: &[f64; 3]| t[0] < s[0] && t[1] < s[1] && t[2] < s[2];
+        if let Some((key, s)) = &self.slack {
+            if *key == after && fits(s) {
+                return true;
+            }
+        }
+        let s = self.slack(m);
+        self.slack = Some((after, s));
+        fits(&s)
     }
 }
 
@@ -350,16 +389,14 @@ impl LazyMaxima {
         angles: impl FnOnce() -> SurveyAngles,
     ) -> Option<NavError> {
         let lat_trig = self.latitude.sin_cos(truth.position.latitude);
-        if let Some(b) = self
-            .anchor
-            .as_ref()
-            .and_then(|a| a.bounds_deg(&nav.attitude, &truth.angles))
-        {
-            let m = self.maxima.limits(truth);
-            if b[0] < m.inclination_deg && b[1] < m.toolface_deg && b[2] < m.azimuth_deg {
-                self.maxima
-                    .include(&NavError::without_angles(nav, truth, lat_trig), truth);
-                return None;
+        if let Some(anchor) = self.anchor.as_mut() {
+            if let Some(t) = anchor.turns(&nav.attitude, &truth.angles) {
+                let after = self.maxima.seen_connection || truth.connection;
+                if anchor.below(&t, self.maxima.limits(truth), after) {
+                    self.maxima
+                        .include(&NavError::without_angles(nav, truth, lat_trig), truth);
+                    return None;
+                }
             }
         }
         let angles = angles();
