@@ -30,7 +30,9 @@
 
 use super::cursor::EpochCursor;
 use super::fast::Path;
-use super::kinematics::{hole_motion, sensors_at, Kinematics, ToolFrame, TrigMemo, TvdStep};
+use super::kinematics::{
+    sensors_at, steady_hole_motion, Kinematics, ToolFrame, TrigMemo, TvdStep,
+};
 use super::profile::DepthState;
 use super::{Epoch, Trajectory};
 use crate::nav::angles::{AngleTrig, SurveyAngles};
@@ -222,7 +224,7 @@ impl Trajectory {
         e.tool.inclination = e.angles.inclination;
         e.tool.si = trig.si;
         e.tool.ci = trig.ci;
-        (e.velocity, e.accel) = hole_motion(&trig, self.build, self.turn, &e.depth);
+        (e.velocity, e.accel) = steady_hole_motion(&trig, self.build, self.turn, e.depth.speed);
         e.tvd = tvd;
         e.height = self.start.height - tvd;
         p.k = k;
@@ -234,6 +236,8 @@ impl EpochCursor {
     /// the cruise's first sample).
     fn cruise_anchor(&mut self, tr: &Trajectory, p: &mut CruisePoint, k: usize) {
         p.end = tr.kinematics_memo::<false>(k as f64 * tr.dt, &mut self.memo, None);
+        // The cruise's constant speed: its motion is [`steady_hole_motion`]'s.
+        debug_assert_eq!(p.end.depth.accel, 0.0);
         p.anchor = (k, p.end.depth.md, p.end.angles.toolface);
         p.k = k;
     }
@@ -311,7 +315,7 @@ impl EpochCursor {
         // start's and the extrapolated end's averaged, its Earth quantities for the sensors the
         // start's and the end's own averaged (the module docs).
         let trig_m = steps.half_back.trig(&end.trig);
-        let motion_m = hole_motion(&trig_m, tr.build, tr.turn, &end.depth);
+        let motion_m = steady_hole_motion(&trig_m, tr.build, tr.turn, end.depth.speed);
         let rate_m = midway(&start_loc, &loc_e, 0.0).position_rate(&motion_m.0);
         let l1 = l0 + (rate0.0 + 4.0 * rate_m.x + rate_e.x) * (dt / 6.0);
         let n1 = n0 + (rate0.1 + 4.0 * rate_m.y + rate_e.y) * (dt / 6.0);

@@ -389,19 +389,38 @@ pub(super) fn hole_motion(
     turn: f64,
     depth: &DepthState,
 ) -> (Vector3<f64>, Vector3<f64>) {
+    let (velocity, turning) = steady_hole_motion(trig, build, turn, depth.speed);
+    let u = trig.hole_direction_enu();
+    (velocity, depth.accel * u + turning)
+}
+
+/// [`hole_motion`] at a constant `speed` along the hole (no acceleration along it: the cruise's):
+/// the velocity and the acceleration of the direction's turn, `v² du/dMD`. By component: the
+/// turn's vertical part is zero, whose product the compiler would keep (signed zeros, NaN).
+#[inline]
+pub(super) fn steady_hole_motion(
+    trig: &AngleTrig,
+    build: f64,
+    turn: f64,
+    speed: f64,
+) -> (Vector3<f64>, Vector3<f64>) {
     let AngleTrig { si, ci, sa, ca, .. } = *trig;
     let u = trig.hole_direction_enu();
-    let du_dmd =
-        build * Vector3::new(ci * sa, ci * ca, si) + turn * Vector3::new(si * ca, -si * sa, 0.0);
-    (
-        depth.speed * u,
-        depth.accel * u + depth.speed * depth.speed * du_dmd,
-    )
+    let v2 = speed * speed;
+    let du_dmd = Vector3::new(
+        build * (ci * sa) + turn * (si * ca),
+        build * (ci * ca) + turn * -(si * sa),
+        build * si,
+    );
+    (speed * u, v2 * du_dmd)
 }
 
 /// `ω_ib^b` and `f^b` of a tool at the attitude `trig` turning at the angle rates `rates`
 /// (inclination, azimuth, toolface; rad/s), moving at the ENU `velocity` with the acceleration
-/// `accel`, at the point of `loc`.
+/// `accel`, at the point of `loc`. By component: the Earth rate's east component and gravity's
+/// horizontal ones are zero, whose products and sums the compiler would keep (signed zeros,
+/// NaN); the rest in the order of the vector expressions `C_n^b (ω_ie + ω_en) + ω_nb` and
+/// `C_n^b (a + (2ω_ie + ω_en) × v − g)`.
 #[inline]
 pub(super) fn sensors_at(
     trig: &AngleTrig,
@@ -410,13 +429,28 @@ pub(super) fn sensors_at(
     [inclination_rate, azimuth_rate, toolface_rate]: [f64; 3],
     loc: &earth::Local,
 ) -> (Vector3<f64>, Vector3<f64>) {
+    let (v, a) = (velocity, accel);
     let w_ie = loc.earth_rate();
     let w_en = loc.transport_rate(velocity);
-    let gravity = Vector3::new(0.0, 0.0, -loc.g);
-    let f_n = accel + (2.0 * w_ie + w_en).cross(velocity) - gravity;
-    let c_nb = trig.c_nb();
+    // ω_ie + ω_en and 2ω_ie + ω_en (east: ω_en's alone).
+    let w_in = [w_en.x, w_ie.y + w_en.y, w_ie.z + w_en.z];
+    let c = [w_en.x, 2.0 * w_ie.y + w_en.y, 2.0 * w_ie.z + w_en.z];
+    let f_n = [
+        a.x + (c[1] * v.z - c[2] * v.y),
+        a.y + (c[2] * v.x - c[0] * v.z),
+        a.z + (c[0] * v.y - c[1] * v.x) + loc.g,
+    ];
+    let m = trig.c_nb();
     let w_nb = trig.body_rate(inclination_rate, azimuth_rate, toolface_rate);
-    (c_nb * (w_ie + w_en) + w_nb, c_nb * f_n)
+    let row = |i: usize, x: &[f64; 3]| m[(i, 0)] * x[0] + m[(i, 1)] * x[1] + m[(i, 2)] * x[2];
+    (
+        Vector3::new(
+            row(0, &w_in) + w_nb.x,
+            row(1, &w_in) + w_nb.y,
+            row(2, &w_in) + w_nb.z,
+        ),
+        Vector3::new(row(0, &f_n), row(1, &f_n), row(2, &f_n)),
+    )
 }
 
 /// `∫₀^Δ cos(I + b s) ds`: the vertical depth drilled over `Δ` (m) of measured depth from the
