@@ -140,6 +140,10 @@ impl Trajectory {
 
     /// [`Self::interval_path`] of the interval ending at sample `k` (`t1 = k dt`), with the
     /// piece of its start from `memo` when the interval before it was asked for.
+    ///
+    /// Inside the cruise of the interval before (most samples) the answer is two comparisons,
+    /// taken inline; the profile is asked out of line.
+    #[inline]
     pub(super) fn interval_path_memo(
         &self,
         t0: f64,
@@ -154,6 +158,12 @@ impl Trajectory {
         if first < k && k <= last {
             return Path::Cruise;
         }
+        self.interval_path_asked(t0, t1, memo, k)
+    }
+
+    /// [`Self::interval_path_memo`] outside the last cruise's span: from the profile's pieces.
+    #[inline(never)]
+    fn interval_path_asked(&self, t0: f64, t1: f64, memo: &mut FastMemo, k: usize) -> Path {
         let (p0, c0) = match memo.piece {
             Some((j, piece)) if j + 1 == k => piece,
             _ => self.profile.piece(t0),
