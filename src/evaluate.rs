@@ -413,11 +413,11 @@ mod tests {
     use crate::nav::earth::Position;
     use nalgebra::Vector3;
 
-    #[test]
-    fn lazy_maxima_equal_the_maxima_of_every_sample() {
-        // A solution whose attitude wanders about a slowly turning truth (and once through a
-        // large jump), with a connection half way: the maxima are the same bits, and the angles
-        // are derived at only some of the samples.
+    /// The lazy maxima against every sample's over a solution whose attitude wanders about a
+    /// slowly turning truth (and once through a large jump), with a connection half way; the
+    /// attitude's quaternion negated (the same rotation) at the samples `flip` picks. Returns how
+    /// many samples' angles were derived.
+    fn lazy_against_every_sample(flip: impl Fn(usize) -> bool) -> usize {
         let mut lazy = LazyMaxima::default();
         let mut every = RunMaxima::default();
         let mut derived = 0;
@@ -425,16 +425,21 @@ mod tests {
             let t = k as f64;
             let truth_angles = SurveyAngles::from_degrees(30.0 + 1e-3 * t, 120.0 - 2e-3 * t, 45.0);
             let wobble = 1e-4 * (0.01 * t).sin() + if k == 3000 { 0.05 } else { 0.0 };
+            let q = SurveyAngles {
+                inclination: truth_angles.inclination + wobble,
+                azimuth: truth_angles.azimuth - 0.5 * wobble,
+                toolface: truth_angles.toolface + 2.0 * wobble,
+            }
+            .q_bn();
             let nav = NavState {
                 time: t,
                 position: Position::from_degrees(35.0, 116.0 + 1e-9 * t, -1000.0 - 0.1 * t),
                 velocity: Vector3::new(0.0, 1e-3 * (0.003 * t).cos(), 0.0),
-                attitude: SurveyAngles {
-                    inclination: truth_angles.inclination + wobble,
-                    azimuth: truth_angles.azimuth - 0.5 * wobble,
-                    toolface: truth_angles.toolface + 2.0 * wobble,
-                }
-                .q_bn(),
+                attitude: if flip(k) {
+                    UnitQuaternion::new_unchecked(-q.into_inner())
+                } else {
+                    q
+                },
             };
             let truth = TruthSample {
                 time: t,
@@ -457,6 +462,23 @@ mod tests {
             }
         }
         assert_eq!(lazy.maxima, every);
+        derived
+    }
+
+    #[test]
+    fn lazy_maxima_equal_the_maxima_of_every_sample() {
+        // The angles are derived at only some of the samples.
+        let derived = lazy_against_every_sample(|_| false);
         assert!(derived < 4000, "{derived} of 5000 samples derived");
+    }
+
+    #[test]
+    fn lazy_maxima_hold_across_a_quaternions_change_of_sign() {
+        // The chord to a negated quaternion is near 2: those samples are derived, none skipped
+        // wrongly.
+        let derived = lazy_against_every_sample(|k| k % 7 == 3);
+        let flips = (0..5000).filter(|k| k % 7 == 3).count();
+        assert!(derived >= flips, "{derived} derived, {flips} flipped");
+        assert!(derived < 4000 + flips, "{derived} of 5000 samples derived");
     }
 }

@@ -30,9 +30,7 @@
 
 use super::cursor::EpochCursor;
 use super::fast::Path;
-use super::kinematics::{
-    sensors_at, steady_hole_motion, Kinematics, ToolFrame, TrigMemo, TvdStep,
-};
+use super::kinematics::{sensors_at, steady_hole_motion, Kinematics, ToolFrame, TrigMemo, TvdStep};
 use super::profile::DepthState;
 use super::{Epoch, Trajectory};
 use crate::nav::angles::{AngleTrig, SurveyAngles};
