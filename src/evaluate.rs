@@ -329,8 +329,8 @@ impl AngleAnchor {
         use std::f64::consts::PI;
         let (a, b) = (self.attitude.quaternion(), attitude.quaternion());
         let chord = (b.coords - a.coords).norm();
-        // NaN fails this too.
-        if !(chord <= self.chord_limit) {
+        // The limit is never NaN.
+        if chord.is_nan() || chord > self.chord_limit {
             return None;
         }
         // The truth's turn since the anchor, unwrapped only past ±π: inside, `a − b` is the
