@@ -21,13 +21,13 @@
 //! the result is added to the ideal signals; the record is replayed from its start and wraps
 //! around when the run is longer, see [`SensorModel::recorded_wraps`]).
 
-use super::params::{SensorErrorParams, STANDARD_GRAVITY_M_S2};
+use super::params::SensorErrorParams;
 use super::process::{GaussMarkov, NormalStream, RandomWalk, WhiteNoise};
 use super::recorded::RecordedNoise;
 use super::temperature::TemperatureField;
 use super::{FixedBias, ImuSample};
 use crate::error::{check_positive, ParamError};
-use crate::units::{self, arcsec_to_rad, deg_h_to_rad_s};
+use crate::units::{self, deg_h_to_rad_s};
 use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
 
@@ -339,11 +339,7 @@ impl SensorModel {
                     ..*ideal
                 }
             }
-            Source::Synthetic(s) => {
-                let (sample, flags) = s.apply(&self.params, ideal);
-                self.flags = flags;
-                sample
-            }
+            Source::Synthetic(s) => s.apply(&self.params, ideal, &mut self.flags),
         }
     }
 
@@ -398,83 +394,17 @@ impl SensorModel {
 }
 
 impl Synthetic {
-    /// The terms at Δt `dt` and the current temperatures; also sets the scale-factor truths.
-    fn compute_terms(&mut self, p: &SensorErrorParams, dt: f64) -> Terms {
-        // ΔT per sensor from the reference.
-        let (gyro_dt_c, accel_dt_c) = match &self.temperature {
-            Some(t) => {
-                let c = t.true_c();
-                let r = t.params().reference_c;
-                (
-                    Vector3::new(c[0] - r, c[1] - r, c[2] - r),
-                    Vector3::new(c[3] - r, c[4] - r, c[5] - r),
-                )
-            }
-            None => (Vector3::zeros(), Vector3::zeros()),
-        };
-        let mut gyro_temperature_bias = Vector3::zeros();
-        for k in 0..3 {
-            let g = &p.gyro[k];
-            gyro_temperature_bias[k] =
-                deg_h_to_rad_s(g.bias_temperature_coefficient_deg_per_h_per_c * gyro_dt_c[k]);
-            self.gyro_scale_factor_error[k] = 1e-6
-                * (g.scale_factor_error_ppm
-                    + g.scale_factor_temperature_coefficient_ppm_per_c * gyro_dt_c[k]);
-        }
-        let gyro_matrix = self.gyro_misalignment
-            + Matrix3::from_diagonal(&self.gyro_scale_factor_error)
-            + Matrix3::identity();
-        let mut t = Terms {
-            dt_s: dt,
-            gyro_temperature_bias,
-            gyro_matrix,
-            gyro_quantum_rad: arcsec_to_rad(p.gyro_angle_quantum_arcsec),
-            accel_fixed_and_temperature_bias: Vector3::zeros(),
-            accel_sf_ratio: Vector3::zeros(),
-            mux_lag_over_dt: Vector3::zeros(),
-            accel_range_m_s2: p.accel_range_g * STANDARD_GRAVITY_M_S2,
-            chain_v_per_m_s2: Vector3::zeros(),
-            adc_lsb_v: 0.0,
-            adc_max_word: 0.0,
-        };
-        for k in 0..3 {
-            let a = &p.accel[k];
-            t.accel_fixed_and_temperature_bias[k] = self.accel_fixed_bias[k]
-                + a.bias_temperature_coefficient_ug_per_c
-                    * 1e-6
-                    * STANDARD_GRAVITY_M_S2
-                    * accel_dt_c[k];
-            // K_true(T)/K_cal with K_cal = K/(1 + error): Table 1's sensitivity coefficient.
-            t.accel_sf_ratio[k] = (1.0 + 1e-6 * a.scale_factor_error_ppm)
-                * (1.0 + 1e-6 * a.scale_factor_temperature_coefficient_ppm_per_c * accel_dt_c[k]);
-            self.accel_scale_factor_error[k] = t.accel_sf_ratio[k] - 1.0;
-            if let Some(acq) = &p.acquisition {
-                let lag = (2 - k) as f64 * acq.mux_channel_offset_s;
-                t.mux_lag_over_dt[k] = lag / dt;
-                // Fig. 3: I = K_true·a/g → V = I·R·G → A/D word → the DSP divides by the
-                // calibrated chain, K_cal = K_true/(K_true/K_cal) (mA/g, Table 1).
-                t.chain_v_per_m_s2[k] = 1e-3 * a.scale_factor_ma_per_g / STANDARD_GRAVITY_M_S2
-                    * acq.sampling_resistor_ohm
-                    * acq.amplifier_gain;
-                t.adc_lsb_v = 2.0 * acq.adc_full_scale_v / (1u64 << acq.adc_bits) as f64;
-                t.adc_max_word = ((1u64 << (acq.adc_bits - 1)) - 1) as f64;
-            }
-        }
-        t
-    }
-
     #[inline]
-    fn apply(&mut self, p: &SensorErrorParams, ideal: &ImuSample) -> (ImuSample, SampleFlags) {
+    fn apply(
+        &mut self,
+        p: &SensorErrorParams,
+        ideal: &ImuSample,
+        flags: &mut SampleFlags,
+    ) -> ImuSample {
         let dt = ideal.dt;
-        if dt != self.dt_s {
-            self.dt_s = dt;
-            self.inv_sqrt_dt = 1.0 / dt.sqrt();
-        }
-        let isd = self.inv_sqrt_dt;
-        let sqrt_dt = dt * isd;
-        let mut flags = SampleFlags::default();
+        *flags = SampleFlags::default();
 
-        // 1. Temperatures; the terms that follow them change only when they are read.
+        // 1. Temperatures; the terms that follow them (and Δt) change only when they are read.
         let ticked = match &mut self.temperature {
             Some(t) => t.update(ideal.time),
             None => false,
@@ -484,22 +414,37 @@ impl Synthetic {
         }
         let t = &self.terms;
 
-        // 2. FOG (IEEE 952 §6): scale factor and misalignment, then the biases and noise.
+        // 2. FOG (IEEE 952 §6): scale factor and misalignment, then the biases and noise. The
+        // processes that are off add zero (a random walk its value), as their own steps do.
         let mut gyro_bias = self.gyro_fixed_bias;
         let mut gyro = ideal.gyro;
         for k in 0..3 {
-            gyro_bias[k] += t.gyro_temperature_bias[k]
-                + self.gyro_gm[k].step(dt)
-                + self.gyro_random_walk[k].step(sqrt_dt);
+            let gm = if t.gyro_gm_on[k] {
+                self.gyro_gm[k].advance()
+            } else {
+                0.0
+            };
+            let walk = &mut self.gyro_random_walk[k];
+            let rw = if t.gyro_random_walk.on[k] {
+                walk.advance(t.gyro_random_walk.sigma[k])
+            } else {
+                walk.value()
+            };
+            gyro_bias[k] += t.gyro_temperature_bias[k] + gm + rw;
         }
         if self.has_gyro_matrix {
             gyro = t.gyro_matrix * gyro;
         }
         for k in 0..3 {
-            gyro[k] += gyro_bias[k] + self.gyro_white[k].sample(isd);
+            let white = if t.gyro_white.on[k] {
+                self.gyro_white[k].sample_with(t.gyro_white.sigma[k])
+            } else {
+                0.0
+            };
+            gyro[k] += gyro_bias[k] + white;
         }
         self.gyro_bias = gyro_bias;
-        if p.gyro_angle_quantum_arcsec > 0.0 {
+        if t.quantize {
             // Integrating read-out: the quantum is taken off the accumulated angle, the rest
             // carried to the next sample.
             let q = t.gyro_quantum_rad;
@@ -514,7 +459,7 @@ impl Synthetic {
         // 3. Accelerometer. Multiplexer skew: channel k is read (2 − k)·offset before the frame
         // time; the interval means are treated as samples of a piecewise-linear signal.
         let mut f = ideal.accel;
-        if p.acquisition.is_some() {
+        if t.acquisition {
             let prev = self.prev_accel.unwrap_or(ideal.accel);
             for k in 0..3 {
                 f[k] -= t.mux_lag_over_dt[k] * (ideal.accel[k] - prev[k]);
@@ -527,18 +472,32 @@ impl Synthetic {
         let range = t.accel_range_m_s2;
         let mut accel = Vector3::zeros();
         for k in 0..3 {
-            let bias = t.accel_fixed_and_temperature_bias[k]
-                + self.accel_gm[k].step(dt)
-                + self.accel_random_walk[k].step(sqrt_dt);
+            let gm = if t.accel_gm_on[k] {
+                self.accel_gm[k].advance()
+            } else {
+                0.0
+            };
+            let walk = &mut self.accel_random_walk[k];
+            let rw = if t.accel_random_walk.on[k] {
+                walk.advance(t.accel_random_walk.sigma[k])
+            } else {
+                walk.value()
+            };
+            let bias = t.accel_fixed_and_temperature_bias[k] + gm + rw;
             self.accel_bias[k] = bias;
+            let white = if t.accel_white.on[k] {
+                self.accel_white[k].sample_with(t.accel_white.sigma[k])
+            } else {
+                0.0
+            };
             // The proof mass stops at the range: the sensor's input is clipped there.
-            let mut input = f[k] + bias + self.accel_white[k].sample(isd);
+            let mut input = f[k] + bias + white;
             if input.abs() > range {
                 input = input.clamp(-range, range);
                 flags.accel_saturated[k] = true;
             }
             let mut out = t.accel_sf_ratio[k] * input;
-            if p.acquisition.is_some() {
+            if t.acquisition {
                 let chain_v_per_m_s2 = t.chain_v_per_m_s2[k];
                 let (lsb, max_word) = (t.adc_lsb_v, t.adc_max_word);
                 let volts = out * chain_v_per_m_s2;
@@ -551,13 +510,10 @@ impl Synthetic {
             }
             accel[k] = out;
         }
-        (
-            ImuSample {
-                gyro,
-                accel,
-                ..*ideal
-            },
-            flags,
-        )
+        ImuSample {
+            gyro,
+            accel,
+            ..*ideal
+        }
     }
 }

@@ -227,17 +227,35 @@ impl GaussMarkov {
         self.state
     }
 
+    /// Whether the process runs: a zero σ draws nothing and is zero.
+    pub fn is_on(&self) -> bool {
+        self.sigma != 0.0
+    }
+
     /// Advances by `dt_s` and returns the new value.
     #[inline]
     pub fn step(&mut self, dt_s: f64) -> f64 {
         if self.sigma == 0.0 {
             return 0.0;
         }
+        self.set_interval(dt_s);
+        self.advance()
+    }
+
+    /// The coefficients for steps of `dt_s`, recomputed only when it changes (for
+    /// [`GaussMarkov::advance`]).
+    pub fn set_interval(&mut self, dt_s: f64) {
         if dt_s != self.dt_s {
             self.dt_s = dt_s;
             self.a = (-dt_s / self.correlation_time_s).exp();
             self.drive = self.sigma * (1.0 - self.a * self.a).max(0.0).sqrt();
         }
+    }
+
+    /// One step of the interval last set ([`GaussMarkov::set_interval`]) of a process that is
+    /// on ([`GaussMarkov::is_on`]); returns the new value. [`GaussMarkov::step`] is the two.
+    #[inline]
+    pub fn advance(&mut self) -> f64 {
         self.state = self.a * self.state + self.drive * self.noise.draw();
         self.state
     }
@@ -265,13 +283,30 @@ impl WhiteNoise {
         self.noise.check_restored()
     }
 
+    /// Whether the process runs: a zero density draws nothing and is zero.
+    pub fn is_on(&self) -> bool {
+        self.density_per_sqrt_s != 0.0
+    }
+
+    /// 1σ of the interval mean over `dt_s`, `inv_sqrt_dt` = `1/√dt_s` (for
+    /// [`WhiteNoise::sample_with`]).
+    pub fn sigma(&self, inv_sqrt_dt: f64) -> f64 {
+        self.density_per_sqrt_s * inv_sqrt_dt
+    }
+
     /// One interval mean over `dt_s`; `inv_sqrt_dt` = `1/√dt_s`, precomputed by the caller.
     #[inline]
     pub fn sample(&mut self, inv_sqrt_dt: f64) -> f64 {
         if self.density_per_sqrt_s == 0.0 {
             return 0.0;
         }
-        self.density_per_sqrt_s * inv_sqrt_dt * self.noise.draw()
+        self.sample_with(self.sigma(inv_sqrt_dt))
+    }
+
+    /// One interval mean of 1σ `sigma` ([`WhiteNoise::sigma`]) of a process that is on.
+    #[inline]
+    pub fn sample_with(&mut self, sigma: f64) -> f64 {
+        sigma * self.noise.draw()
     }
 }
 
@@ -298,13 +333,38 @@ impl RandomWalk {
         self.noise.check_restored()
     }
 
+    /// Whether the process runs: a zero density draws nothing and stays where it is.
+    pub fn is_on(&self) -> bool {
+        self.density_per_sqrt_s != 0.0
+    }
+
+    /// Current value.
+    #[inline]
+    pub fn value(&self) -> f64 {
+        self.state
+    }
+
+    /// 1σ of one step over an interval whose square root is `sqrt_dt_s` (for
+    /// [`RandomWalk::advance`]).
+    pub fn step_sigma(&self, sqrt_dt_s: f64) -> f64 {
+        self.density_per_sqrt_s * sqrt_dt_s
+    }
+
     /// Advances by an interval whose square root is `sqrt_dt_s` and returns the new value. A
     /// zero density draws nothing (the stream stays where it was).
     #[inline]
     pub fn step(&mut self, sqrt_dt_s: f64) -> f64 {
         if self.density_per_sqrt_s != 0.0 {
-            self.state += self.density_per_sqrt_s * sqrt_dt_s * self.noise.draw();
+            self.advance(self.step_sigma(sqrt_dt_s));
         }
+        self.state
+    }
+
+    /// One step of 1σ `step_sigma` ([`RandomWalk::step_sigma`]) of a process that is on;
+    /// returns the new value.
+    #[inline]
+    pub fn advance(&mut self, step_sigma: f64) -> f64 {
+        self.state += step_sigma * self.noise.draw();
         self.state
     }
 }
