@@ -20,8 +20,9 @@ const NORMAL_BLOCK: usize = 64;
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct NormalStream {
     rng: ChaCha8Rng,
+    /// The draws as `f64` bytes; while a block is refilled, also its generator words in place.
     #[serde(with = "block_serde")]
-    block: [f64; NORMAL_BLOCK],
+    block: [[u8; 8]; NORMAL_BLOCK],
     next: usize,
 }
 
@@ -31,7 +32,7 @@ impl NormalStream {
         rng.set_stream(stream);
         NormalStream {
             rng,
-            block: [0.0; NORMAL_BLOCK],
+            block: [[0; 8]; NORMAL_BLOCK],
             next: NORMAL_BLOCK,
         }
     }
@@ -42,7 +43,7 @@ impl NormalStream {
         if self.next == NORMAL_BLOCK {
             self.refill();
         }
-        let v = self.block[self.next];
+        let v = f64::from_ne_bytes(self.block[self.next]);
         self.next += 1;
         v
     }
@@ -61,29 +62,30 @@ impl NormalStream {
     #[inline(never)]
     fn refill(&mut self) {
         // A ziggurat draw takes one 64-bit word, rarely more (rejections), never less: a block
-        // takes at least NORMAL_BLOCK words, so they are copied out in one call and the few
-        // extra words come from the generator where the copy ended. The words, their order and
-        // the generator's position after the block are those of drawing one by one.
-        let mut words = Words {
-            words: [[0u8; 8]; NORMAL_BLOCK],
-            next: 0,
-            rng: &mut self.rng,
-        };
-        words.rng.fill_bytes(words.words.as_flattened_mut());
+        // takes at least NORMAL_BLOCK words, so they are copied out in one call, into the block
+        // itself, and the few extra words come from the generator where the copy ended. Draw j
+        // is written over word j once the words up to j and beyond are read. The words, their
+        // order and the generator's position after the block are those of drawing one by one.
+        let block = &mut self.block;
+        self.rng.fill_bytes(block.as_flattened_mut());
         // While every word passes the first test, word j gives draw j: a tight loop over the
         // words, left at the first that does not.
         let mut v = 0;
         while v < NORMAL_BLOCK {
-            match fast_normal(u64::from_le_bytes(words.words[v])) {
-                Some(x) => self.block[v] = x,
+            match fast_normal(u64::from_le_bytes(block[v])) {
+                Some(x) => block[v] = x.to_ne_bytes(),
                 None => break,
             }
             v += 1;
         }
-        words.next = v;
-        for slot in self.block[v..].iter_mut() {
+        let mut words = Words {
+            words: block,
+            next: v,
+            rng: &mut self.rng,
+        };
+        for slot in v..NORMAL_BLOCK {
             let w = words.next_u64();
-            *slot = match fast_normal(w) {
+            let x = match fast_normal(w) {
                 Some(x) => x,
                 None => Replay {
                     first: Some(w),
@@ -91,6 +93,8 @@ impl NormalStream {
                 }
                 .sample(StandardNormal),
             };
+            // Draw `slot` read word `slot` at the latest: `words.next > slot`.
+            words.words[slot] = x.to_ne_bytes();
         }
         self.next = 0;
     }
@@ -139,7 +143,7 @@ fn fill_by_words(
 /// `NormalStream::refill`). A ChaCha 64-bit word is two consecutive 32-bit words, low first,
 /// which is also how `fill_bytes` lays them out, so the words are the generator's `next_u64`s.
 struct Words<'a> {
-    words: [[u8; 8]; NORMAL_BLOCK],
+    words: &'a mut [[u8; 8]; NORMAL_BLOCK],
     next: usize,
     rng: &'a mut ChaCha8Rng,
 }
@@ -174,15 +178,20 @@ mod block_serde {
     use super::NORMAL_BLOCK;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    pub fn serialize<S: Serializer>(b: &[f64; NORMAL_BLOCK], s: S) -> Result<S::Ok, S::Error> {
-        b.as_slice().serialize(s)
+    /// The draws as numbers (the block holds their bytes).
+    pub fn serialize<S: Serializer>(b: &[[u8; 8]; NORMAL_BLOCK], s: S) -> Result<S::Ok, S::Error> {
+        b.map(f64::from_ne_bytes).as_slice().serialize(s)
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; NORMAL_BLOCK], D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<[[u8; 8]; NORMAL_BLOCK], D::Error> {
         let v = Vec::<f64>::deserialize(d)?;
         let n = v.len();
-        v.try_into()
-            .map_err(|_| serde::de::Error::invalid_length(n, &"a block of NORMAL_BLOCK draws"))
+        let draws: [f64; NORMAL_BLOCK] = v
+            .try_into()
+            .map_err(|_| serde::de::Error::invalid_length(n, &"a block of NORMAL_BLOCK draws"))?;
+        Ok(draws.map(f64::to_ne_bytes))
     }
 }
 
