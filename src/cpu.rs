@@ -34,6 +34,23 @@ fn decide() -> bool {
     avx
 }
 
+/// Whether the AVX2 builds run: [`avx`] and the CPU has AVX2 (the standard library caches
+/// the CPU's answer).
+#[inline]
+pub fn avx2() -> bool {
+    avx() && cpu_has_avx2()
+}
+
+#[cfg(target_arch = "x86_64")]
+fn cpu_has_avx2() -> bool {
+    std::is_x86_feature_detected!("avx2")
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn cpu_has_avx2() -> bool {
+    false
+}
+
 #[cfg(target_arch = "x86_64")]
 fn cpu_has_avx() -> bool {
     std::is_x86_feature_detected!("avx")

@@ -9,7 +9,7 @@ use rand::{Rng, RngExt, SeedableRng, TryRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use super::ziggurat::fast_normal;
+use super::ziggurat::{fast_normal, fast_run};
 
 /// Draws generated per refill of a [`NormalStream`]: filling a block in a tight loop is about
 /// twice as fast as drawing one number at a time through several interleaved generators.
@@ -64,26 +64,25 @@ impl NormalStream {
         // A ziggurat draw takes one 64-bit word, rarely more (rejections), never less: a block
         // takes at least NORMAL_BLOCK words, so they are copied out in one call, into the block
         // itself, and the few extra words come from the generator where the copy ended. Draw j
-        // is written over word j once the words up to j and beyond are read. The words, their
+        // is written over word j, read by then (by draw j or an earlier one). The words, their
         // order and the generator's position after the block are those of drawing one by one.
         let block = &mut self.block;
         self.rng.fill_bytes(block.as_flattened_mut());
-        // While every word passes the first test, word j gives draw j: a tight loop over the
-        // words, left at the first that does not.
-        let mut v = 0;
-        while v < NORMAL_BLOCK {
-            match fast_normal(u64::from_le_bytes(block[v])) {
-                Some(x) => block[v] = x.to_ne_bytes(),
-                None => break,
-            }
-            v += 1;
-        }
         let mut words = Words {
             words: block,
-            next: v,
+            next: 0,
             rng: &mut self.rng,
         };
-        for slot in v..NORMAL_BLOCK {
+        let mut slot = 0;
+        loop {
+            // The words that pass the first test give the next draws in a tight loop; the
+            // first that does not, or a word beyond the copied ones, goes the whole way.
+            let n = fast_run(words.words, slot, words.next);
+            slot += n;
+            words.next += n;
+            if slot == NORMAL_BLOCK {
+                break;
+            }
             let w = words.next_u64();
             let x = match fast_normal(w) {
                 Some(x) => x,
@@ -95,6 +94,7 @@ impl NormalStream {
             };
             // Draw `slot` read word `slot` at the latest: `words.next > slot`.
             words.words[slot] = x.to_ne_bytes();
+            slot += 1;
         }
         self.next = 0;
     }
