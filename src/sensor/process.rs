@@ -40,12 +40,15 @@ impl NormalStream {
     /// One draw from N(0, 1).
     #[inline]
     pub fn draw(&mut self) -> f64 {
-        if self.next == NORMAL_BLOCK {
+        // The position kept in a register: known below the block's length after the refill,
+        // without reading it back.
+        let mut i = self.next;
+        if i >= NORMAL_BLOCK {
             self.refill();
+            i = 0;
         }
-        let v = f64::from_ne_bytes(self.block[self.next]);
-        self.next += 1;
-        v
+        self.next = i + 1;
+        f64::from_ne_bytes(self.block[i])
     }
 
     /// Checks a restored stream (FMU state): the read position inside its block.
