@@ -9,7 +9,7 @@ use rand::{Rng, RngExt, SeedableRng, TryRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use super::ziggurat::fast_normal;
+use super::ziggurat::{fast_normal, fast_run};
 
 /// Draws generated per refill of a [`NormalStream`]: filling a block in a tight loop is about
 /// twice as fast as drawing one number at a time through several interleaved generators.
@@ -20,8 +20,9 @@ const NORMAL_BLOCK: usize = 64;
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct NormalStream {
     rng: ChaCha8Rng,
+    /// The draws as `f64` bytes; while a block is refilled, also its generator words in place.
     #[serde(with = "block_serde")]
-    block: [f64; NORMAL_BLOCK],
+    block: [[u8; 8]; NORMAL_BLOCK],
     next: usize,
 }
 
@@ -31,7 +32,7 @@ impl NormalStream {
         rng.set_stream(stream);
         NormalStream {
             rng,
-            block: [0.0; NORMAL_BLOCK],
+            block: [[0; 8]; NORMAL_BLOCK],
             next: NORMAL_BLOCK,
         }
     }
@@ -39,12 +40,15 @@ impl NormalStream {
     /// One draw from N(0, 1).
     #[inline]
     pub fn draw(&mut self) -> f64 {
-        if self.next == NORMAL_BLOCK {
+        // The position kept in a register: known below the block's length after the refill,
+        // without reading it back.
+        let mut i = self.next;
+        if i >= NORMAL_BLOCK {
             self.refill();
+            i = 0;
         }
-        let v = self.block[self.next];
-        self.next += 1;
-        v
+        self.next = i + 1;
+        f64::from_ne_bytes(self.block[i])
     }
 
     /// Checks a restored stream (FMU state): the read position inside its block.
@@ -61,29 +65,29 @@ impl NormalStream {
     #[inline(never)]
     fn refill(&mut self) {
         // A ziggurat draw takes one 64-bit word, rarely more (rejections), never less: a block
-        // takes at least NORMAL_BLOCK words, so they are copied out in one call and the few
-        // extra words come from the generator where the copy ended. The words, their order and
-        // the generator's position after the block are those of drawing one by one.
+        // takes at least NORMAL_BLOCK words, so they are copied out in one call, into the block
+        // itself, and the few extra words come from the generator where the copy ended. Draw j
+        // is written over word j, read by then (by draw j or an earlier one). The words, their
+        // order and the generator's position after the block are those of drawing one by one.
+        let block = &mut self.block;
+        self.rng.fill_bytes(block.as_flattened_mut());
         let mut words = Words {
-            words: [[0u8; 8]; NORMAL_BLOCK],
+            words: block,
             next: 0,
             rng: &mut self.rng,
         };
-        words.rng.fill_bytes(words.words.as_flattened_mut());
-        // While every word passes the first test, word j gives draw j: a tight loop over the
-        // words, left at the first that does not.
-        let mut v = 0;
-        while v < NORMAL_BLOCK {
-            match fast_normal(u64::from_le_bytes(words.words[v])) {
-                Some(x) => self.block[v] = x,
-                None => break,
+        let mut slot = 0;
+        loop {
+            // The words that pass the first test give the next draws in a tight loop; the
+            // first that does not, or a word beyond the copied ones, goes the whole way.
+            let n = fast_run(words.words, slot, words.next);
+            slot += n;
+            words.next += n;
+            if slot == NORMAL_BLOCK {
+                break;
             }
-            v += 1;
-        }
-        words.next = v;
-        for slot in self.block[v..].iter_mut() {
             let w = words.next_u64();
-            *slot = match fast_normal(w) {
+            let x = match fast_normal(w) {
                 Some(x) => x,
                 None => Replay {
                     first: Some(w),
@@ -91,6 +95,9 @@ impl NormalStream {
                 }
                 .sample(StandardNormal),
             };
+            // Draw `slot` read word `slot` at the latest: `words.next > slot`.
+            words.words[slot] = x.to_ne_bytes();
+            slot += 1;
         }
         self.next = 0;
     }
@@ -139,7 +146,7 @@ fn fill_by_words(
 /// `NormalStream::refill`). A ChaCha 64-bit word is two consecutive 32-bit words, low first,
 /// which is also how `fill_bytes` lays them out, so the words are the generator's `next_u64`s.
 struct Words<'a> {
-    words: [[u8; 8]; NORMAL_BLOCK],
+    words: &'a mut [[u8; 8]; NORMAL_BLOCK],
     next: usize,
     rng: &'a mut ChaCha8Rng,
 }
@@ -174,15 +181,20 @@ mod block_serde {
     use super::NORMAL_BLOCK;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    pub fn serialize<S: Serializer>(b: &[f64; NORMAL_BLOCK], s: S) -> Result<S::Ok, S::Error> {
-        b.as_slice().serialize(s)
+    /// The draws as numbers (the block holds their bytes).
+    pub fn serialize<S: Serializer>(b: &[[u8; 8]; NORMAL_BLOCK], s: S) -> Result<S::Ok, S::Error> {
+        b.map(f64::from_ne_bytes).as_slice().serialize(s)
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; NORMAL_BLOCK], D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<[[u8; 8]; NORMAL_BLOCK], D::Error> {
         let v = Vec::<f64>::deserialize(d)?;
         let n = v.len();
-        v.try_into()
-            .map_err(|_| serde::de::Error::invalid_length(n, &"a block of NORMAL_BLOCK draws"))
+        let draws: [f64; NORMAL_BLOCK] = v
+            .try_into()
+            .map_err(|_| serde::de::Error::invalid_length(n, &"a block of NORMAL_BLOCK draws"))?;
+        Ok(draws.map(f64::to_ne_bytes))
     }
 }
 
@@ -227,17 +239,35 @@ impl GaussMarkov {
         self.state
     }
 
+    /// Whether the process runs: a zero σ draws nothing and is zero.
+    pub fn is_on(&self) -> bool {
+        self.sigma != 0.0
+    }
+
     /// Advances by `dt_s` and returns the new value.
     #[inline]
     pub fn step(&mut self, dt_s: f64) -> f64 {
         if self.sigma == 0.0 {
             return 0.0;
         }
+        self.set_interval(dt_s);
+        self.advance()
+    }
+
+    /// The coefficients for steps of `dt_s`, recomputed only when it changes (for
+    /// [`GaussMarkov::advance`]).
+    pub fn set_interval(&mut self, dt_s: f64) {
         if dt_s != self.dt_s {
             self.dt_s = dt_s;
             self.a = (-dt_s / self.correlation_time_s).exp();
             self.drive = self.sigma * (1.0 - self.a * self.a).max(0.0).sqrt();
         }
+    }
+
+    /// One step of the interval last set ([`GaussMarkov::set_interval`]) of a process that is
+    /// on ([`GaussMarkov::is_on`]); returns the new value. [`GaussMarkov::step`] is the two.
+    #[inline]
+    pub fn advance(&mut self) -> f64 {
         self.state = self.a * self.state + self.drive * self.noise.draw();
         self.state
     }
@@ -265,13 +295,30 @@ impl WhiteNoise {
         self.noise.check_restored()
     }
 
+    /// Whether the process runs: a zero density draws nothing and is zero.
+    pub fn is_on(&self) -> bool {
+        self.density_per_sqrt_s != 0.0
+    }
+
+    /// 1σ of the interval mean over `dt_s`, `inv_sqrt_dt` = `1/√dt_s` (for
+    /// [`WhiteNoise::sample_with`]).
+    pub fn sigma(&self, inv_sqrt_dt: f64) -> f64 {
+        self.density_per_sqrt_s * inv_sqrt_dt
+    }
+
     /// One interval mean over `dt_s`; `inv_sqrt_dt` = `1/√dt_s`, precomputed by the caller.
     #[inline]
     pub fn sample(&mut self, inv_sqrt_dt: f64) -> f64 {
         if self.density_per_sqrt_s == 0.0 {
             return 0.0;
         }
-        self.density_per_sqrt_s * inv_sqrt_dt * self.noise.draw()
+        self.sample_with(self.sigma(inv_sqrt_dt))
+    }
+
+    /// One interval mean of 1σ `sigma` ([`WhiteNoise::sigma`]) of a process that is on.
+    #[inline]
+    pub fn sample_with(&mut self, sigma: f64) -> f64 {
+        sigma * self.noise.draw()
     }
 }
 
@@ -298,13 +345,38 @@ impl RandomWalk {
         self.noise.check_restored()
     }
 
+    /// Whether the process runs: a zero density draws nothing and stays where it is.
+    pub fn is_on(&self) -> bool {
+        self.density_per_sqrt_s != 0.0
+    }
+
+    /// Current value.
+    #[inline]
+    pub fn value(&self) -> f64 {
+        self.state
+    }
+
+    /// 1σ of one step over an interval whose square root is `sqrt_dt_s` (for
+    /// [`RandomWalk::advance`]).
+    pub fn step_sigma(&self, sqrt_dt_s: f64) -> f64 {
+        self.density_per_sqrt_s * sqrt_dt_s
+    }
+
     /// Advances by an interval whose square root is `sqrt_dt_s` and returns the new value. A
     /// zero density draws nothing (the stream stays where it was).
     #[inline]
     pub fn step(&mut self, sqrt_dt_s: f64) -> f64 {
         if self.density_per_sqrt_s != 0.0 {
-            self.state += self.density_per_sqrt_s * sqrt_dt_s * self.noise.draw();
+            self.advance(self.step_sigma(sqrt_dt_s));
         }
+        self.state
+    }
+
+    /// One step of 1σ `step_sigma` ([`RandomWalk::step_sigma`]) of a process that is on;
+    /// returns the new value.
+    #[inline]
+    pub fn advance(&mut self, step_sigma: f64) -> f64 {
+        self.state += step_sigma * self.noise.draw();
         self.state
     }
 }
