@@ -336,14 +336,16 @@ impl Engine {
         };
         let nav = *self.ins.state();
         let c_bn_mean = self.sum_c_bn_dt / dt;
-        let (phi, c_bn) =
+        // Borrowed from the returned pair, not moved out of it (a copy of `Φ`'s blocks).
+        let transition =
             model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
-        let half = model::half_noise(&self.tuning.process, &c_bn, dt);
-        self.kf.predict_trapezoid(&phi, &half);
+        let (phi, c_bn) = (&transition.0, &transition.1);
+        let half = model::half_noise(&self.tuning.process, c_bn, dt);
+        self.kf.predict_trapezoid(phi, &half);
         let gamma = self
             .field
             .as_mut()
-            .and_then(|f| f.predict(&mut self.kf, &phi, dt));
+            .and_then(|f| f.predict(&mut self.kf, phi, dt));
         self.sigmas = None;
         // The estimate decays with its model, so the error state β follows Φ's decay too.
         self.gyro_gm.component_mul_assign(&phi.gm_decay());
