@@ -385,13 +385,20 @@ pub fn run_method_smoothed_on(
     let mut stations = Vec::new();
     let mut history = Vec::new();
     let mut connections = 0;
-    let mut last_truth = None;
     // The rig's tally of this well (its field depth errors) under the perturbations' own.
     let mut rig = PipeTally::for_trajectory(trajectory, 0.0);
     let (field, field_seed) = trajectory.field();
     let sensitivity = VibrationSensitivity::draw(field, field_seed);
     let planned_speed = crate::units::m_per_min_to_m_s(trajectory.params().speed_m_per_min);
-    for (k, epoch) in epochs.into_iter().enumerate() {
+    // The iterator writes each epoch into one of two slots in turn, where the loop reads it in
+    // place: no copy of the epoch per sample, and the last one is still held after the loop.
+    let mut slots: [Option<Epoch>; 2] = [None, None];
+    let mut epochs = epochs.into_iter();
+    for k in 0.. {
+        slots[k % 2] = epochs.next();
+        let Some(epoch) = &slots[k % 2] else {
+            break;
+        };
         let t = &epoch.truth;
         connections += usize::from(t.connection);
         let input = DrillingInput {
@@ -411,7 +418,6 @@ pub fn run_method_smoothed_on(
         );
         // The solution's survey angles only where something uses them (`Engine::advance`).
         engine.advance(&reading, &input);
-        last_truth = Some(*t);
         let nav = engine.nav();
         let azimuth_before = maxima.maxima.whole_run.azimuth_deg;
         let evaluated = maxima.include(nav, t, || engine.angles());
@@ -446,6 +452,8 @@ pub fn run_method_smoothed_on(
             });
         }
     }
+    // The slot the iterator's end left empty is the one after the last epoch's.
+    let last_truth = slots.iter().flatten().next().map(|e| e.truth);
     // The last sample's error (none before the first sample: the default, as before).
     let final_error = last_truth.map_or_else(NavError::default, |t| {
         NavError::with_angles(engine.nav(), &engine.angles(), &t)
