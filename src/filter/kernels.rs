@@ -147,32 +147,36 @@ fn upper_product_sum(
 #[inline(always)]
 fn add<const C: usize>(a: &Cols<C>, b: &Cols<C>) -> Cols<C> {
     let mut out = *a;
-    for (o, bj) in out.iter_mut().zip(b) {
+    add_to(&mut out, b);
+    out
+}
+
+/// [`add`] into its first operand, which is not copied.
+#[inline(always)]
+fn add_to<const C: usize>(a: &mut Cols<C>, b: &Cols<C>) {
+    for (o, bj) in a.iter_mut().zip(b) {
         for i in 0..ROWS {
             o[i] += bj[i];
         }
     }
-    out
 }
 
 /// The 9 × `C` block of `p` at rows `r`…`r + 8`, columns `c`…, padded.
 #[inline(always)]
 fn load<const C: usize>(p: &[[f64; N]; N], r: usize, c: usize) -> Cols<C> {
-    let mut out = [[0.0; ROWS]; C];
-    for (j, o) in out.iter_mut().enumerate() {
-        o[..9].copy_from_slice(&p[c + j][r..r + 9]);
-    }
-    out
+    std::array::from_fn(|j| pad(p[c + j][r..r + 9].try_into().expect("nine rows")))
+}
+
+/// A 9-row column padded with zeros, as one value (no zeroed array to copy into).
+#[inline(always)]
+fn pad(c: &[f64; 9]) -> [f64; ROWS] {
+    [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], 0.0, 0.0, 0.0]
 }
 
 /// A 9 × `C` matrix, padded.
 #[inline(always)]
 fn padded<const C: usize>(m: &[[f64; 9]; C]) -> Cols<C> {
-    let mut out = [[0.0; ROWS]; C];
-    for (o, mj) in out.iter_mut().zip(m) {
-        o[..9].copy_from_slice(mj);
-    }
-    out
+    std::array::from_fn(|j| pad(&m[j]))
 }
 
 /// Whether `B` has the error model's shape (position rows zero outside the accelerometer-bias
@@ -232,11 +236,11 @@ fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, 
     // are copied.
     let p22 = load::<9>(p, 9, 9);
     let p2c = chain_coupled.then(|| load::<{ N - C }>(p, 9, C));
-    let m1 = add(
-        &times_block(&a, &block(p, 0, 0)),
-        &times_block(&b, &block(p, 9, 0)),
-    );
-    let m2 = add(&times_block(&a, &block(p, 0, 9)), &times(&b, &p22));
+    // `A P₁ⱼ + B P₂ⱼ`, the sum formed in the first product's array ([`add`]'s sums).
+    let mut m1 = times_block(&a, &block(p, 0, 0));
+    add_to(&mut m1, &times_block(&b, &block(p, 9, 0)));
+    let mut m2 = times_block(&a, &block(p, 0, 9));
+    add_to(&mut m2, &times(&b, &p22));
     // Symmetric: its upper triangle only, mirrored below.
     let tl = upper_product_sum(&m1, &a, &m2, &b, bt_cols, &padded(&q.nav.data.0));
     let nc = p2c
