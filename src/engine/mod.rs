@@ -433,17 +433,19 @@ impl Engine {
 
     fn apply<const M: usize>(&mut self, obs: &Observation<M>, kind: &'static str) {
         let gate = chi2_gate_9999(M) * self.tuning.gate_scale;
-        let (outcome, x) = self.kf.update(obs, gate);
+        // Borrowed from the returned pair, not moved out of it (copies of the 21 states).
+        let result = self.kf.update(obs, gate);
+        let (outcome, x) = (&result.0, &result.1);
         match x {
             Some(x) => {
                 self.counts.updates_accepted += 1;
                 self.gate_watch.accepted();
                 self.sigmas = None;
-                self.feed_back(&x);
+                self.feed_back(x);
                 if self.history.is_some() {
                     let (nav, estimates) = (*self.ins.state(), self.estimates());
                     if let Some(h) = self.history.as_mut() {
-                        h.update(obs, &x, &nav, &estimates);
+                        h.update(obs, x, &nav, &estimates);
                     }
                 }
             }

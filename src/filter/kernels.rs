@@ -170,7 +170,9 @@ fn load<const C: usize>(p: &[[f64; N]; N], r: usize, c: usize) -> Cols<C> {
 /// A 9-row column padded with zeros, as one value (no zeroed array to copy into).
 #[inline(always)]
 fn pad(c: &[f64; 9]) -> [f64; ROWS] {
-    [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], 0.0, 0.0, 0.0]
+    [
+        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], 0.0, 0.0, 0.0,
+    ]
 }
 
 /// A 9 × `C` matrix, padded.
