@@ -336,14 +336,16 @@ impl Engine {
         };
         let nav = *self.ins.state();
         let c_bn_mean = self.sum_c_bn_dt / dt;
-        let (phi, c_bn) =
+        // Borrowed from the returned pair, not moved out of it (a copy of `Φ`'s blocks).
+        let transition =
             model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
-        let half = model::half_noise(&self.tuning.process, &c_bn, dt);
-        self.kf.predict_trapezoid(&phi, &half);
+        let (phi, c_bn) = (&transition.0, &transition.1);
+        let half = model::half_noise(&self.tuning.process, c_bn, dt);
+        self.kf.predict_trapezoid(phi, &half);
         let gamma = self
             .field
             .as_mut()
-            .and_then(|f| f.predict(&mut self.kf, &phi, dt));
+            .and_then(|f| f.predict(&mut self.kf, phi, dt));
         self.sigmas = None;
         // The estimate decays with its model, so the error state β follows Φ's decay too.
         self.gyro_gm.component_mul_assign(&phi.gm_decay());
@@ -431,17 +433,19 @@ impl Engine {
 
     fn apply<const M: usize>(&mut self, obs: &Observation<M>, kind: &'static str) {
         let gate = chi2_gate_9999(M) * self.tuning.gate_scale;
-        let (outcome, x) = self.kf.update(obs, gate);
+        // Borrowed from the returned pair, not moved out of it (copies of the 21 states).
+        let result = self.kf.update(obs, gate);
+        let (outcome, x) = (&result.0, &result.1);
         match x {
             Some(x) => {
                 self.counts.updates_accepted += 1;
                 self.gate_watch.accepted();
                 self.sigmas = None;
-                self.feed_back(&x);
+                self.feed_back(x);
                 if self.history.is_some() {
                     let (nav, estimates) = (*self.ins.state(), self.estimates());
                     if let Some(h) = self.history.as_mut() {
-                        h.update(obs, &x, &nav, &estimates);
+                        h.update(obs, x, &nav, &estimates);
                     }
                 }
             }
