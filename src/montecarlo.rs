@@ -296,6 +296,106 @@ mod tests {
         assert_eq!(percentile(&[1.0, 2.0], 0.5), 1.5);
     }
 
+    /// Two runs, one station each, on a hole running east at 90° inclination, so the hole frame
+    /// is along = east, high side = up, lateral = south: the errors and covariances given in ENU
+    /// metres (through the station's geodetic units) come back split by hand.
+    #[test]
+    fn station_hole_axes_splits_errors_and_covariances_into_the_hole_frame() {
+        use crate::evaluate::NavError;
+        use crate::filter::error_state::LocalMetres;
+        use crate::nav::angles::SurveyAngles;
+        use crate::nav::earth::Position;
+        use crate::nav::NavState;
+        use crate::scenario::TruthSample;
+        use crate::simulation::StationCheck;
+        use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+        let truth_position = Position::from_degrees(35.0, 116.0, -1000.0);
+        let m = LocalMetres::at(&truth_position);
+        let hole = SurveyAngles::from_degrees(90.0, 90.0, 0.0);
+        let run = |error_enu: Vector3<f64>, cov_enu: Matrix3<f64>| {
+            let d = m.to_geodetic(&error_enu);
+            let position = Position {
+                latitude: truth_position.latitude + d.x,
+                longitude: truth_position.longitude + d.y,
+                height: truth_position.height + d.z,
+            };
+            let t = m.matrix().try_inverse().unwrap();
+            let truth = TruthSample {
+                time: 100.0,
+                position: truth_position,
+                velocity: Vector3::zeros(),
+                angles: hole,
+                hole,
+                md: 10.0,
+                moving: false,
+                connection: true,
+            };
+            MethodRun {
+                method: Method::M4,
+                maxima: RunMaxima::default(),
+                final_error: NavError::default(),
+                stations: vec![StationCheck {
+                    time: 100.0,
+                    md: 10.0,
+                    nav: NavState {
+                        time: 100.0,
+                        position,
+                        velocity: Vector3::zeros(),
+                        attitude: UnitQuaternion::identity(),
+                    },
+                    angles: hole,
+                    position_covariance: t * cov_enu * t.transpose(),
+                    attitude_covariance: Matrix3::identity(),
+                    error: NavError::default(),
+                    truth,
+                    nees_position: 0.0,
+                    nees_attitude: 0.0,
+                }],
+                history: Vec::new(),
+                counts: Default::default(),
+                smoothed: None,
+                field_states: None,
+                azimuth_max_at: Default::default(),
+            }
+        };
+        // ENU errors (m) and covariances (m²); the second run's has an east–up correlation,
+        // which the hole frame's diagonal leaves out.
+        let runs = [
+            run(
+                Vector3::new(0.3, -0.2, 0.1),
+                Matrix3::from_diagonal(&Vector3::new(0.04, 0.09, 0.01)),
+            ),
+            run(
+                Vector3::new(-0.1, 0.4, 0.3),
+                Matrix3::new(0.02, 0.0, 0.005, 0.0, 0.03, 0.0, 0.005, 0.0, 0.05),
+            ),
+        ];
+        let axes = station_hole_axes(&runs);
+        assert_eq!(axes.len(), 1);
+        let a = &axes[0];
+        assert_eq!(a.md_m, 10.0);
+        // Along = east (0.3, −0.1), high side = up (0.1, 0.3), lateral = −north (0.2, −0.4).
+        let rms = |x: f64, y: f64| ((x * x + y * y) / 2.0).sqrt();
+        let want_rms = [rms(0.3, -0.1), rms(0.1, 0.3), rms(0.2, -0.4)];
+        let want_sigma = [
+            ((0.04 + 0.02) / 2.0f64).sqrt(),
+            ((0.01 + 0.05) / 2.0f64).sqrt(),
+            ((0.09 + 0.03) / 2.0f64).sqrt(),
+        ];
+        let want_mean = [0.1, 0.2, -0.1];
+        for k in 0..3 {
+            assert!((a.rms_error_m[k] - want_rms[k]).abs() < 1e-9, "{k}: {a:?}");
+            assert!(
+                (a.mean_sigma_m[k] - want_sigma[k]).abs() < 1e-9,
+                "{k}: {a:?}"
+            );
+            assert!(
+                (a.mean_error_m[k] - want_mean[k]).abs() < 1e-9,
+                "{k}: {a:?}"
+            );
+        }
+    }
+
     #[test]
     fn chi2_quantiles_match_the_exact_values() {
         // Exact values by bisection of the regularised incomplete gamma function.
