@@ -150,9 +150,13 @@ impl MisalignedNhc {
     }
 }
 
-/// M4's axial speed with the field states: body velocity `v̄ (1+ŝ)⁻¹ (m̂_x, 1, m̂_z)`, `v̄` the
-/// tally's speed (scaled by the depth scale error), `m̂` the hole's offset in body axes; the
-/// noise white and, with `displacement_rate`, the epoch's displacement difference over `Δt`.
+/// M4's axial speed with the field states: the tool's axial body velocity is the tally's speed
+/// `v̄ (1+ŝ)⁻¹` (scaled by the depth scale error), and its lateral body velocity the hole's
+/// offset `m̂` times its own axial velocity, `[v_x − m̂_x v_y, v_y − v̄ (1+ŝ)⁻¹, v_z − m̂_z v_y]`
+/// (the NHC's rows across the hole). The tally's speed is a stand's mean: the tool's speed
+/// departs from it on every ramp, by up to `v̄`, so it measures the axial velocity only; taken
+/// across the hole as `v̄ m̂` it read the ramps as an offset nearer 0 than the hole's. The noise
+/// white and, with `displacement_rate`, the epoch's displacement difference over `Δt`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MisalignedAxialSpeed {
     pub speed_m_s: f64,
@@ -167,9 +171,9 @@ pub struct MisalignedAxialSpeed {
 impl MisalignedAxialSpeed {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector3<f64> {
         let speed = self.speed_m_s / (1.0 + a[SCALE]);
+        let v = body_velocity(nav);
         let m = SagDirection::at(nav, &self.turn).offset(a);
-        body_velocity(nav)
-            - speed * Vector3::new(m.x, 1.0, m.y)
+        Vector3::new(v.x - m.x * v.y, v.y - speed, v.z - m.y * v.y)
             - displacement_velocity(a, &self.displacement_rate)
     }
 
@@ -179,26 +183,23 @@ impl MisalignedAxialSpeed {
         a: &FieldEstimate,
     ) -> (Observation<3>, SMatrix<f64, 3, A>) {
         let (h_v, h_phi) = body_velocity_rows(nav);
+        let v = body_velocity(nav);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
-        let speed = self.speed_m_s / (1.0 + a[SCALE]);
         let d_speed = self.speed_m_s / (1.0 + a[SCALE]).powi(2);
         let mut h = SMatrix::<f64, 3, N>::zeros();
-        h.fixed_view_mut::<3, 3>(0, VEL).copy_from(&h_v);
-        let mut h_att = h_phi;
-        for axis in [0, 2] {
-            let row = h_att.row(axis) - speed * a[SAG] * sag.d_up.row(axis);
-            h_att.set_row(axis, &row);
-        }
-        h.fixed_view_mut::<3, 3>(0, ATT).copy_from(&h_att);
         let mut h_a = SMatrix::<f64, 3, A>::zeros();
-        h_a[(0, MIS_X)] = -speed;
-        h_a[(2, MIS_Z)] = -speed;
-        h_a[(0, SAG)] = -speed * sag.up.x;
-        h_a[(2, SAG)] = -speed * sag.up.z;
-        h_a[(0, SCALE)] = d_speed * m.x;
+        h.fixed_view_mut::<1, 3>(1, VEL).copy_from(&h_v.row(1));
+        h.fixed_view_mut::<1, 3>(1, ATT).copy_from(&h_phi.row(1));
         h_a[(1, SCALE)] = d_speed;
-        h_a[(2, SCALE)] = d_speed * m.y;
+        for (k, axis, mis) in [(0, 0, MIS_X), (1, 2, MIS_Z)] {
+            let rv = h_v.row(axis) - m[k] * h_v.row(1);
+            let rp = h_phi.row(axis) - m[k] * h_phi.row(1) - a[SAG] * v.y * sag.d_up.row(axis);
+            h.fixed_view_mut::<1, 3>(axis, VEL).copy_from(&rv);
+            h.fixed_view_mut::<1, 3>(axis, ATT).copy_from(&rp);
+            h_a[(axis, mis)] = -v.y;
+            h_a[(axis, SAG)] = -v.y * sag.up[axis];
+        }
         for axis in 0..3 {
             displacement_rows(&mut h_a, axis, axis, &self.displacement_rate);
         }
