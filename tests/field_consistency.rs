@@ -14,7 +14,7 @@ use fogmwd::scenario::field::{FieldEffect, Scenario};
 #[test]
 fn m4_position_nees_under_the_depth_errors_is_never_above_the_95_percent_interval() {
     let field = Scenario::Field.params().only(&[FieldEffect::Depth]);
-    let nees = station_nees(&common::m4_field_runs(field, 20));
+    let nees = station_nees(&common::m4_field_runs(field, 20, |_| {}));
     let hi = nees[0].upper;
     for s in &nees {
         println!("MD {:>5.1} m: position {:.3}", s.md_m, s.position);

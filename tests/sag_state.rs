@@ -17,9 +17,13 @@ use fogmwd::scenario::field::{FieldEffect, FieldParams, Scenario};
 
 /// `(estimate, 1σ, truth)` of the sag at the end of M4's runs of seeds 1..=`runs` (each run
 /// draws its own field values from its seed).
-fn sag_estimates(field: FieldParams, runs: u64) -> Vec<[f64; 3]> {
+fn sag_estimates(
+    field: FieldParams,
+    runs: u64,
+    adjust: impl Fn(&mut fogmwd::survey::FilterTuning),
+) -> Vec<[f64; 3]> {
     let seeds: Vec<u64> = (1..=runs).collect();
-    common::m4_field_runs(field, runs)
+    common::m4_field_runs(field, runs, adjust)
         .iter()
         .zip(&seeds)
         .map(|(r, seed)| {
@@ -35,9 +39,9 @@ fn sag_estimates(field: FieldParams, runs: u64) -> Vec<[f64; 3]> {
 
 /// Over the seeds the estimate's error is under the truth's spread (what an estimate left at 0
 /// would show: 0.72–0.74 of it, seeds 1–8) and within 3σ of its own 1σ in every run.
-fn check_converges(field: FieldParams) {
+fn check_converges(field: FieldParams, adjust: impl Fn(&mut fogmwd::survey::FilterTuning)) {
     let prior = field.sag_sigma_deg.to_radians();
-    let sags = sag_estimates(field, 8);
+    let sags = sag_estimates(field, 8, adjust);
     let n = sags.len() as f64;
     let rms_error = (sags.iter().map(|s| (s[0] - s[2]).powi(2)).sum::<f64>() / n).sqrt();
     let rms_truth = (sags.iter().map(|s| s[2].powi(2)).sum::<f64>() / n).sqrt();
@@ -65,10 +69,25 @@ fn sag_only(rotation: bool) -> FieldParams {
 
 #[test]
 fn the_sag_estimate_converges_with_the_stands_slid() {
-    check_converges(sag_only(false));
+    check_converges(sag_only(false), |_| {});
 }
 
 #[test]
 fn the_sag_estimate_converges_under_rotary_drilling() {
-    check_converges(sag_only(true));
+    check_converges(sag_only(true), |_| {});
+}
+
+/// With an NHC as tight as a tool that does not vibrate allows (1e-4 m/s, the ZUPT likewise) the
+/// sag is learned, not pulled toward 0: M4's axial speed takes the lateral body velocity as the
+/// offset times the tool's own axial velocity, not the tally's mean speed, which the ramps leave
+/// (with `v̄ m̂` the estimates stayed near 0 at a 1σ of 0.21 of the prior, seed 6 15.9σ off).
+#[test]
+fn a_tight_nhc_learns_the_sag_under_rotary_drilling() {
+    let field = Scenario::Field
+        .params()
+        .only(&[FieldEffect::Misalignment, FieldEffect::Rotation]);
+    check_converges(field, |t| {
+        t.nhc_sigma_m_s = 1e-4;
+        t.zupt_sigma_m_s = 1e-4;
+    });
 }

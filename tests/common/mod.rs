@@ -10,8 +10,13 @@ use fogmwd::simulation::Perturbations;
 use fogmwd::source::SensorSource;
 use fogmwd::survey::Method;
 
-/// M4's runs of seeds 1..=`runs` on the standard well with `field`, the field states on.
-pub fn m4_field_runs(field: FieldParams, runs: u64) -> Vec<MethodRun> {
+/// M4's runs of seeds 1..=`runs` on the standard well with `field`, the field states on, the
+/// filter's tuning changed by `adjust` after the field states' own.
+pub fn m4_field_runs(
+    field: FieldParams,
+    runs: u64,
+    adjust: impl Fn(&mut fogmwd::survey::FilterTuning),
+) -> Vec<MethodRun> {
     let tr = Trajectory::new(TrajectoryParams::default())
         .unwrap()
         .with_field(field, 1)
@@ -20,7 +25,8 @@ pub fn m4_field_runs(field: FieldParams, runs: u64) -> Vec<MethodRun> {
         params: SensorErrorParams::paper(),
         random_constant_biases: true,
     };
-    let tuning = source.tuning(None).unwrap().with_field_states(&field, &tr);
+    let mut tuning = source.tuning(None).unwrap().with_field_states(&field, &tr);
+    adjust(&mut tuning);
     let rate = tr.params().sample_rate_hz;
     let seeds: Vec<u64> = (1..=runs).collect();
     let mut by_method = monte_carlo(

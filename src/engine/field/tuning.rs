@@ -139,8 +139,8 @@ impl FieldTuning {
             // stations' position turned optimistic (M4, the preset without its sensor effects,
             // seeds 1–10: station NEES 2.6 at MD 10 but 7.6 at TD; docs/field.md, "What sets
             // the shallow stations' 1σ"), so the white NHC noise still covers an error that is
-            // not the vibration's: on the high side, not the lateral axis (docs/field.md, "The
-            // deep stations with the across-hole model").
+            // not the vibration's: on the high side, where with the vibration the sag is still
+            // learned falsely (docs/field.md, "The sag's false information").
             displacement_sigma_m: [0.0, field.stand_tally_sigma_m],
             vibration_displacement_m: displacement,
             rig_misfit_time_s: RIG_MISFIT_TIME_S,
