@@ -80,7 +80,8 @@ fn the_sag_estimate_converges_under_rotary_drilling() {
 /// With an NHC as tight as a tool that does not vibrate allows (1e-4 m/s, the ZUPT likewise) the
 /// sag is learned, not pulled toward 0: M4's axial speed takes the lateral body velocity as the
 /// offset times the tool's own axial velocity, not the tally's mean speed, which the ramps leave
-/// (with `v̄ m̂` the estimates stayed near 0 at a 1σ of 0.21 of the prior, seed 6 15.9σ off).
+/// (with `v̄ m̂`, the same set-up through `simulate --tune-to-tool`, seeds 1–10: the estimates stayed
+/// near 0 at a 1σ of 0.21 of the prior, seed 6 15.9σ off).
 #[test]
 fn a_tight_nhc_learns_the_sag_under_rotary_drilling() {
     let field = Scenario::Field
