@@ -3,7 +3,7 @@
 use fogmwd::nav::angles::SurveyAngles;
 use fogmwd::nav::earth::Position;
 use fogmwd::scenario::field::{FieldEffect, FieldParams, Scenario};
-use fogmwd::scenario::{spec, Trajectory, TrajectoryParams, VibrationParams};
+use fogmwd::scenario::{Trajectory, TrajectoryParams, VibrationParams};
 
 fn d() -> TrajectoryParams {
     TrajectoryParams::default()
@@ -34,19 +34,23 @@ pub struct StartArgs {
 }
 
 impl StartArgs {
-    /// Each value against its spec, the flag named in the error.
+    /// Each value against its spec, the flag named in the error: the generated well's own check,
+    /// its other parameters at their defaults.
     pub fn check(&self) -> Result<(), String> {
-        for (spec, value) in [
-            (spec::START_LATITUDE, self.start_latitude_deg),
-            (spec::START_LONGITUDE, self.start_longitude_deg),
-            (spec::START_HEIGHT, self.start_height_m),
-            (spec::START_INCLINATION, self.start_inclination_deg),
-            (spec::START_AZIMUTH, self.start_azimuth_deg),
-            (spec::START_TOOLFACE, self.start_toolface_deg),
-        ] {
-            spec.check(value).map_err(flag_error)?;
+        self.onto(d()).validate().map_err(flag_error)
+    }
+
+    /// `params` starting here.
+    pub fn onto(&self, params: TrajectoryParams) -> TrajectoryParams {
+        TrajectoryParams {
+            start_latitude_deg: self.start_latitude_deg,
+            start_longitude_deg: self.start_longitude_deg,
+            start_height_m: self.start_height_m,
+            start_inclination_deg: self.start_inclination_deg,
+            start_azimuth_deg: self.start_azimuth_deg,
+            start_toolface_deg: self.start_toolface_deg,
+            ..params
         }
-        Ok(())
     }
 
     pub fn position(&self) -> Position {
@@ -134,13 +138,7 @@ pub struct WellArgs {
 
 impl WellArgs {
     pub fn params(&self) -> TrajectoryParams {
-        TrajectoryParams {
-            start_latitude_deg: self.start.start_latitude_deg,
-            start_longitude_deg: self.start.start_longitude_deg,
-            start_height_m: self.start.start_height_m,
-            start_inclination_deg: self.start.start_inclination_deg,
-            start_azimuth_deg: self.start.start_azimuth_deg,
-            start_toolface_deg: self.start.start_toolface_deg,
+        self.start.onto(TrajectoryParams {
             build_rate_deg_per_30m: self.build_rate_deg_per_30m,
             turn_rate_deg_per_30m: self.turn_rate_deg_per_30m,
             toolface_rate_deg_per_s: self.toolface_rate_deg_per_s,
@@ -152,7 +150,8 @@ impl WellArgs {
             ramp_duration_s: self.ramp_duration_s,
             duration_s: self.duration_s,
             sample_rate_hz: self.sample_rate_hz,
-        }
+            ..d()
+        })
     }
 }
 
