@@ -13,6 +13,7 @@ Three tables, each stamped with the commit and the exact commands (with their wa
     .venv/bin/python scripts/field_table.py              # 100 seeds per row (long: see the stamp)
     .venv/bin/python scripts/field_table.py --runs 10    # a quick look
     python3 scripts/field_table.py --quick --out target/field.md  # a smoke run: 2 seeds, a short well
+    .venv/bin/python scripts/field_table.py --keep target/field-runs  # rerun reuses finished runs
 """
 
 from __future__ import annotations
@@ -130,6 +131,7 @@ def section_iscwsa(run: Runner) -> list[str]:
                 # names no path outside it.
                 rel = "target/field-listing.json"
                 path = REPO / rel
+                path.parent.mkdir(parents=True, exist_ok=True)
                 _, stamp = run("survey", *margs, "--seed", 1, *fargs, "--json", rel, json_out=False)
                 stamps.append(stamp)
                 doc = json.loads(path.read_text())
@@ -158,6 +160,8 @@ def main() -> None:
     ap.add_argument("--out", type=pathlib.Path, default=REPO / "docs" / "field-results.md")
     ap.add_argument("--quick", action="store_true", help="a smoke run: 2 seeds on the first two stands (710 s)")
     ap.add_argument("--fogmwd", type=pathlib.Path, default=REPO / "target" / "release" / "fogmwd")
+    ap.add_argument("--keep", type=pathlib.Path,
+                    help="keep each run's answer in this folder and reuse it when rerun with the same binary")
     args = ap.parse_args()
     if args.runs < 2:
         sys.exit(f"field_table: --runs must be at least 2 (percentiles over seeds); got {args.runs}")
@@ -167,12 +171,14 @@ def main() -> None:
     runs_alone = 2 if args.quick else (args.runs_alone or runs)
     if runs_alone < 2:
         sys.exit(f"field_table: --runs-alone must be at least 2; got {runs_alone}")
-    run = Runner(args.fogmwd, ["--duration-s", "710"] if args.quick else [])
+    run = Runner(args.fogmwd, ["--duration-s", "710"] if args.quick else [], keep=args.keep)
     started, load_before, stamp = time.monotonic(), load_after(), commit()
     print(f"field_table: {runs} seeds per row at {stamp}", file=sys.stderr)
+    # The short ISCWSA comparison first, so that a failure there shows before the long runs.
+    iscwsa = section_iscwsa(run)
     body, _ = section_degradation(run, runs, runs_alone)
     body += section_consistency(run, runs, runs_alone)
-    body += section_iscwsa(run)
+    body += iscwsa
     total = time.monotonic() - started
     head = [
         "# Results under field effects",
@@ -181,7 +187,9 @@ def main() -> None:
         "",
         made_at(stamp, "scripts/field_table.py"
                 + (" --quick" if args.quick else (f" --runs {runs}" if runs != 100 else "")
-                   + (f" --runs-alone {runs_alone}" if runs_alone != runs else "")), total, load_before),
+                   + (f" --runs-alone {runs_alone}" if runs_alone != runs else "")), total, load_before)
+        + (f" {run.reused} of its {len(run.log)} runs were answers kept from an earlier run of the same"
+           " binary (`--keep`); each command's own wall time is beside it." if run.reused else ""),
         "The effects, their parameters and sources: [field.md](field.md). The standard well (35° N,",
         "inclination 20° → 50°, 14 stands of 10 m); the ideal hole's figures are in",
         "[results.md](results.md).",

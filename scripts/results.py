@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import hashlib
 import json
 import os
 import pathlib
@@ -31,16 +32,33 @@ KEYS = ("inclination_deg", "toolface_deg", "azimuth_deg", "east_m", "north_m", "
 
 
 class Runner:
-    """Runs `fogmwd` from the repository root and keeps each command's wall time."""
+    """Runs `fogmwd` from the repository root and keeps each command's wall time.
 
-    def __init__(self, binary: pathlib.Path, well: list[str]):
+    With `keep`, each JSON answer is also written there under a key of the binary's contents and
+    the arguments, and read back instead of rerunning the same command with the same binary: a
+    long regeneration stopped part-way (or failing at its end) does not redo what it finished.
+    """
+
+    def __init__(self, binary: pathlib.Path, well: list[str], keep: pathlib.Path | None = None):
         self.binary = binary
         self.well = well
         self.log: list[tuple[str, float]] = []
+        self.keep = keep
+        self.reused = 0
+        self.binary_digest = hashlib.sha256(binary.read_bytes()).hexdigest() if keep else ""
+        if keep:
+            keep.mkdir(parents=True, exist_ok=True)
 
     def __call__(self, *args: object, json_out: bool = True, well: bool = True):
         argv = [str(a) for a in args] + (self.well if well else [])
         shown = "fogmwd " + " ".join(argv)
+        kept = self._kept_path(argv) if json_out else None
+        if kept is not None and kept.exists():
+            record = json.loads(kept.read_text())
+            print(f"  {shown} (kept, {wall(record['seconds'])})", file=sys.stderr, flush=True)
+            self.log.append((shown, record["seconds"]))
+            self.reused += 1
+            return record["answer"], Stamp(shown, record["seconds"])
         print(f"  {shown}", file=sys.stderr, flush=True)
         start = time.monotonic()
         proc = subprocess.run([str(self.binary), *argv], cwd=REPO, capture_output=True, text=True)
@@ -48,7 +66,16 @@ class Runner:
         if proc.returncode != 0:
             sys.exit(f"results: `{shown}` failed (exit {proc.returncode}):\n{proc.stderr}")
         self.log.append((shown, seconds))
-        return (json.loads(proc.stdout) if json_out else proc.stdout), Stamp(shown, seconds)
+        answer = json.loads(proc.stdout) if json_out else proc.stdout
+        if kept is not None:
+            kept.write_text(json.dumps({"command": shown, "seconds": seconds, "answer": answer}))
+        return answer, Stamp(shown, seconds)
+
+    def _kept_path(self, argv: list[str]) -> pathlib.Path | None:
+        if self.keep is None:
+            return None
+        key = hashlib.sha256("\0".join([self.binary_digest, *argv]).encode()).hexdigest()[:32]
+        return self.keep / f"{key}.json"
 
 
 class Stamp:
