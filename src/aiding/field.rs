@@ -109,24 +109,11 @@ pub struct MisalignedNhc {
     /// `1/Δt` on the body axes (`x`, `y`, `z`) whose noise is the displacement's difference
     /// ([`crate::filter::augmented::DISP`]), 0 on the others.
     pub displacement_rate: Vector3<f64>,
-    /// The part of the epoch's mean body velocity that the attitude error does not move
-    /// ([`FastVelocity`]); `nav`'s velocity is the rest.
-    pub fast: FastVelocity,
 }
-
-/// The vibration's share of an epoch's mean velocity, in body axes: the accelerometers sense
-/// it in body axes, so the INS's body velocity carries it whatever its attitude error (the
-/// velocity error it builds in the navigation frame, `[v_vib×] φ`, cancels the rotation of
-/// `v_vib` by `φ`). `Φ` takes the low-passed specific force, whose velocity error is the
-/// low-passed velocity's only: the aids' attitude rows `−C_n^b [v×]` must take that velocity,
-/// or they read the vibration as information on the attitude that the model does not have.
-/// Zero: the rows on the whole velocity.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct FastVelocity(pub Vector3<f64>);
 
 impl MisalignedNhc {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector2<f64> {
-        let v = body_velocity(nav) + self.fast.0;
+        let v = body_velocity(nav);
         let m = SagDirection::at(nav, &self.turn).offset(a);
         let d = displacement_velocity(a, &self.displacement_rate);
         Vector2::new(v.x - m.x * v.y - d.x, v.z - m.y * v.y - d.z)
@@ -138,7 +125,7 @@ impl MisalignedNhc {
         a: &FieldEstimate,
     ) -> (Observation<2>, SMatrix<f64, 2, A>) {
         let (h_v, h_phi) = body_velocity_rows(nav);
-        let v = body_velocity(nav) + self.fast.0;
+        let v = body_velocity(nav);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
         let mut h = SMatrix::<f64, 2, N>::zeros();
@@ -179,14 +166,12 @@ pub struct MisalignedAxialSpeed {
     pub turn: Matrix3<f64>,
     /// As [`MisalignedNhc::displacement_rate`].
     pub displacement_rate: Vector3<f64>,
-    /// As [`MisalignedNhc::fast`].
-    pub fast: FastVelocity,
 }
 
 impl MisalignedAxialSpeed {
     pub fn predict(&self, nav: &NavState, a: &FieldEstimate) -> Vector3<f64> {
         let speed = self.speed_m_s / (1.0 + a[SCALE]);
-        let v = body_velocity(nav) + self.fast.0;
+        let v = body_velocity(nav);
         let m = SagDirection::at(nav, &self.turn).offset(a);
         Vector3::new(v.x - m.x * v.y, v.y - speed, v.z - m.y * v.y)
             - displacement_velocity(a, &self.displacement_rate)
@@ -198,7 +183,7 @@ impl MisalignedAxialSpeed {
         a: &FieldEstimate,
     ) -> (Observation<3>, SMatrix<f64, 3, A>) {
         let (h_v, h_phi) = body_velocity_rows(nav);
-        let v = body_velocity(nav) + self.fast.0;
+        let v = body_velocity(nav);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
         let d_speed = self.speed_m_s / (1.0 + a[SCALE]).powi(2);
@@ -322,14 +307,6 @@ mod tests {
         [Matrix3::identity(), turn.into_inner()]
     }
 
-    /// None, and an epoch's vibration velocity in body axes (millimetres per second).
-    fn fasts() -> [FastVelocity; 2] {
-        [
-            FastVelocity::default(),
-            FastVelocity(Vector3::new(4e-3, -1e-3, -3e-3)),
-        ]
-    }
-
     fn perturb(nav: &NavState, x: &StateVec) -> NavState {
         NavState {
             velocity: nav.velocity + x.fixed_rows::<3>(VEL),
@@ -382,20 +359,17 @@ mod tests {
     fn misaligned_nhc_jacobian_matches_finite_differences() {
         for turn in turns() {
             for displacement_rate in [Vector3::zeros(), LATERAL] {
-                for fast in fasts() {
-                    let m = MisalignedNhc {
-                        sigma_m_s: 0.01,
-                        turn,
-                        displacement_rate,
-                        fast,
-                    };
-                    let (obs, h_a) = m.observe(&nav(), &estimate());
-                    assert!(h_a.column(SAG).abs().max() > 0.0);
-                    let on = displacement_rate != Vector3::zeros();
-                    assert_eq!(h_a.column(DISP).abs().max() > 0.0, on);
-                    assert_eq!(h_a.column(DISP_PREV + 2).abs().max() > 0.0, on);
-                    check(&obs.h, &h_a, |n, a| m.predict(n, a));
-                }
+                let m = MisalignedNhc {
+                    sigma_m_s: 0.01,
+                    turn,
+                    displacement_rate,
+                };
+                let (obs, h_a) = m.observe(&nav(), &estimate());
+                assert!(h_a.column(SAG).abs().max() > 0.0);
+                let on = displacement_rate != Vector3::zeros();
+                assert_eq!(h_a.column(DISP).abs().max() > 0.0, on);
+                assert_eq!(h_a.column(DISP_PREV + 2).abs().max() > 0.0, on);
+                check(&obs.h, &h_a, |n, a| m.predict(n, a));
             }
         }
         // A tool moving exactly along the misaligned, sagging hole satisfies it.
@@ -403,7 +377,6 @@ mod tests {
             sigma_m_s: 0.01,
             turn: Matrix3::identity(),
             displacement_rate: Vector3::zeros(),
-            fast: FastVelocity::default(),
         };
         let mut moving = nav();
         let a = estimate();
@@ -415,60 +388,19 @@ mod tests {
     fn misaligned_axial_speed_jacobian_matches_finite_differences() {
         for turn in turns() {
             for displacement_rate in [Vector3::zeros(), LATERAL, ALL] {
-                for fast in fasts() {
-                    let m = MisalignedAxialSpeed {
-                        speed_m_s: 0.033,
-                        lateral_sigma_m_s: 0.01,
-                        axial_sigma_m_s: 0.02,
-                        turn,
-                        displacement_rate,
-                        fast,
-                    };
-                    let (obs, h_a) = m.observe(&nav(), &estimate());
-                    assert!(h_a.column(SAG).abs().max() > 0.0);
-                    assert_eq!(h_a[(1, DISP + 1)], -displacement_rate.y);
-                    assert_eq!(h_a[(1, DISP_PREV + 1)], displacement_rate.y);
-                    check(&obs.h, &h_a, |n, a| m.predict(n, a));
-                }
+                let m = MisalignedAxialSpeed {
+                    speed_m_s: 0.033,
+                    lateral_sigma_m_s: 0.01,
+                    axial_sigma_m_s: 0.02,
+                    turn,
+                    displacement_rate,
+                };
+                let (obs, h_a) = m.observe(&nav(), &estimate());
+                assert!(h_a.column(SAG).abs().max() > 0.0);
+                assert_eq!(h_a[(1, DISP + 1)], -displacement_rate.y);
+                assert_eq!(h_a[(1, DISP_PREV + 1)], displacement_rate.y);
+                check(&obs.h, &h_a, |n, a| m.predict(n, a));
             }
-        }
-    }
-
-    /// An INS with an attitude error integrates the vibration it senses through its own
-    /// attitude, so its body velocity carries the vibration unrotated: the residual moves with
-    /// the attitude error by the slow velocity's rows only. The rows on the whole velocity
-    /// predict a move by the vibration's share, `|v_vib| φ`, that the residual does not make.
-    #[test]
-    fn the_vibration_velocity_carries_no_attitude_information() {
-        let truth = nav();
-        let vib = Vector3::new(4e-3, 0.0, -3e-3);
-        let a = FieldEstimate::zeros();
-        let nhc = |fast| MisalignedNhc {
-            sigma_m_s: 0.01,
-            turn: Matrix3::identity(),
-            displacement_rate: Vector3::zeros(),
-            fast,
-        };
-        // The INS at the attitude error `phi` (the slow velocity exact): its residual.
-        let ins = |phi: &Vector3<f64>| {
-            let attitude = UnitQuaternion::from_scaled_axis(-phi) * truth.attitude;
-            NavState {
-                velocity: truth.velocity + attitude * vib,
-                attitude,
-                ..truth
-            }
-        };
-        let base = nhc(FastVelocity::default()).predict(&ins(&Vector3::zeros()), &a);
-        let slow = nhc(FastVelocity(vib)).observe(&truth, &a).0.h;
-        let whole = nhc(FastVelocity::default()).observe(&ins(&Vector3::zeros()), &a).0.h;
-        for axis in 0..3 {
-            let mut phi = Vector3::zeros();
-            phi[axis] = 1e-3;
-            let moved = nhc(FastVelocity::default()).predict(&ins(&phi), &a) - base;
-            let rows = |h: &SMatrix<f64, 2, N>| h.fixed_columns::<3>(ATT) * phi;
-            // Second order in φ: |v| φ² ≈ 3e-8 m/s.
-            assert!((moved - rows(&slow)).abs().max() < 1e-7, "axis {axis}");
-            assert!((moved - rows(&whole)).abs().max() > 1e-6, "axis {axis}");
         }
     }
 

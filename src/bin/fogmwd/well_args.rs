@@ -222,11 +222,6 @@ pub struct FieldStatesArgs {
     /// displacement, docs/field.md "The aids' noise as a displacement's difference")
     #[arg(long, value_name = "white|displacement")]
     pub field_lateral: Option<String>,
-    /// With the field states, the velocity aids' attitude rows: mean (on the epoch's mean
-    /// velocity, the default) | slow (on its low-passed part, the vibration's apart,
-    /// docs/field.md "The vibration's false attitude information")
-    #[arg(long, value_name = "mean|slow")]
-    pub field_attitude_rows: Option<String>,
 }
 
 impl FieldStatesArgs {
@@ -259,21 +254,7 @@ impl FieldStatesArgs {
                 ))
             }
         };
-        let slow_rows = match self.field_attitude_rows.as_deref() {
-            None | Some("mean") => false,
-            Some("slow") => true,
-            Some(other) => {
-                return Err(format!(
-                    "invalid field_attitude_rows: {other} (accepted: mean or slow) [flag --field-attitude-rows]"
-                ))
-            }
-        };
         if !on {
-            if slow_rows {
-                return Err(
-                    "--field-attitude-rows slow needs the field states (--field-states on)".into(),
-                );
-            }
             if displacement {
                 return Err(
                     "--field-lateral displacement needs the field states (--field-states on)"
@@ -285,9 +266,6 @@ impl FieldStatesArgs {
         let mut tuning = tuning.with_field_states(&field, trajectory);
         if displacement {
             tuning.field = tuning.field.map(|f| f.with_lateral_displacement());
-        }
-        if slow_rows {
-            tuning.field = tuning.field.map(|f| f.with_slow_attitude_rows());
         }
         Ok(tuning)
     }

@@ -10,8 +10,8 @@ pub use tuning::{FieldPlan, FieldTuning};
 
 use super::{Engine, EpochAid, StationAid, MCM_ARC_MISFIT_M};
 use crate::aiding::field::{
-    hole_angles, stand_displacement, stand_sensitivity, FastVelocity, FieldEstimate,
-    MisalignedAxialSpeed, MisalignedNhc,
+    hole_angles, stand_displacement, stand_sensitivity, FieldEstimate, MisalignedAxialSpeed,
+    MisalignedNhc,
 };
 use crate::aiding::{StationAlongHole, StationPosition, Zupt};
 use crate::filter::augmented::{
@@ -70,10 +70,6 @@ pub struct FieldFilter {
     /// before the first epoch.
     #[serde(default)]
     phi_f_n: Option<Vector3<f64>>,
-    /// The epoch-mean velocity (ENU, m/s) low-passed as `Φ`'s specific force
-    /// ([`FieldFilter::slow_velocity`]); `None` before the first epoch.
-    #[serde(default)]
-    slow_v_n: Option<Vector3<f64>>,
 }
 
 impl FieldFilter {
@@ -110,7 +106,6 @@ impl FieldFilter {
             stands: 0,
             counts: FieldCounts::default(),
             phi_f_n: None,
-            slow_v_n: None,
         }
     }
 
@@ -128,19 +123,6 @@ impl FieldFilter {
             Some(prev) => prev + (f_n - prev) * (dt / (PHI_FORCE_TIME_S + dt)),
         };
         self.phi_f_n = Some(low_pass);
-        low_pass
-    }
-
-    /// The epoch-mean velocity `v_n` (ENU, m/s) low-passed as [`Self::phi_specific_force`]
-    /// low-passes the force, over the epoch `dt`: the velocity whose error `Φ` models (the
-    /// low-pass is linear, so its difference from epoch to epoch is the low-passed force's
-    /// integral), the drilled path's without the vibration's.
-    pub fn slow_velocity(&mut self, v_n: &Vector3<f64>, dt: f64) -> Vector3<f64> {
-        let low_pass = match self.slow_v_n {
-            None => *v_n,
-            Some(prev) => prev + (v_n - prev) * (dt / (PHI_FORCE_TIME_S + dt)),
-        };
-        self.slow_v_n = Some(low_pass);
         low_pass
     }
 
@@ -231,20 +213,6 @@ impl Engine {
         let (mean_n, mean_b, turn, shock) = field.close_epoch(&nav);
         // The epoch's displacement noise is drawn whether or not an aid uses it.
         let dt = self.rate_scale.powi(2) / crate::engine::AIDING_REFERENCE_RATE_HZ;
-        let slow = field.slow_velocity(&mean_n.velocity, dt);
-        // The velocity aids' attitude rows on the slow velocity, the vibration's share apart
-        // (`FastVelocity`), or on the whole epoch-mean velocity.
-        let (mean_b, fast) = if field.tuning.slow_attitude_rows {
-            let c_nb = nav.attitude.inverse();
-            let fast = c_nb * (mean_b.velocity - slow);
-            let slow_b = NavState {
-                velocity: slow,
-                ..mean_b
-            };
-            (slow_b, FastVelocity(fast))
-        } else {
-            (mean_b, FastVelocity::default())
-        };
         let displacement = field.tuning.displacement_states();
         if displacement {
             let (sigma, phi) = field.tuning.displacement(dt);
@@ -288,7 +256,6 @@ impl Engine {
                 sigma_m_s: lateral,
                 turn,
                 displacement_rate: lateral_rate,
-                fast,
             }
             .observe(&mean_b, &e.field_estimate())
         };
@@ -326,7 +293,6 @@ impl Engine {
                             axial_sigma_m_s: axial * self.rate_scale,
                             turn,
                             displacement_rate: rate,
-                            fast,
                         }
                         .observe(&mean_b, &a);
                         self.apply_joint(&obs, &h_a, "axial speed");
@@ -514,57 +480,5 @@ impl Engine {
     /// The shock gate's count, when the field states are on.
     pub fn field_counts(&self) -> Option<FieldCounts> {
         self.field.as_ref().map(|f| f.counts)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::nav::earth::Position;
-
-    /// The slow velocity moves from epoch to epoch by `Φ`'s low-passed force times `Δt`, so the
-    /// velocity error `Φ` builds is the slow velocity's, and it takes the vibration's band down
-    /// as `Φ`'s force does: a 2 Hz tone on a drilled speed by `1/√(1 + (2π · 2 · τ)²)` ≈ 0.08.
-    #[test]
-    fn the_slow_velocity_is_the_integral_of_phis_force() {
-        let nav = NavState {
-            time: 0.0,
-            position: Position::from_degrees(35.0, 116.0, -1000.0),
-            velocity: Vector3::zeros(),
-            attitude: UnitQuaternion::identity(),
-        };
-        let plan = FieldPlan {
-            md_end_m: 140.0,
-            stand_length_m: 10.0,
-            tool_vibration: None,
-        };
-        let tuning = FieldTuning::for_field(&crate::scenario::field::FieldParams::field(), &plan);
-        let mut f = FieldFilter::new(tuning, &nav);
-        let dt = 0.1;
-        let gravity = Vector3::new(0.0, 0.0, -9.80665);
-        let (w, amp) = (2.0 * std::f64::consts::TAU, 5e-3);
-        let drilled = |t: f64| Vector3::new(0.0, 0.033 * (t / 2.0).min(1.0), 0.0);
-        // At rest first: both low-passes start from the same state.
-        let mut v = Vector3::zeros();
-        let mut slow = f.slow_velocity(&v, dt);
-        f.phi_specific_force(&(-gravity), dt);
-        let mut peak = 0.0f64;
-        for k in 1..=600 {
-            let t = k as f64 * dt;
-            let next = drilled(t) + Vector3::new(amp * (w * t).sin(), 0.0, 0.0);
-            let force = (next - v) / dt - gravity;
-            v = next;
-            let s = f.slow_velocity(&v, dt);
-            let f_lp = f.phi_specific_force(&force, dt);
-            let step = (s - slow) - (f_lp + gravity) * dt;
-            assert!(step.norm() < 1e-12, "epoch {k}: {step:?}");
-            slow = s;
-            if t > 20.0 {
-                peak = peak.max((s - drilled(t)).x.abs());
-            }
-        }
-        let gain = 1.0 / (1.0 + (w * PHI_FORCE_TIME_S).powi(2)).sqrt();
-        assert!(peak < 1.5 * gain * amp && peak > 0.5 * gain * amp, "{peak}");
-        assert!((slow - drilled(60.0)).y.abs() < 1e-9);
     }
 }

@@ -50,11 +50,6 @@ pub struct FieldTuning {
     /// the reference rate): the rotating body axes' share, `ω_r` times the displacement.
     #[serde(default)]
     pub lateral_white_m_s: f64,
-    /// The velocity aids' attitude rows on the epoch-mean velocity low-passed as `Φ`'s specific
-    /// force, the vibration's share apart ([`crate::aiding::field::FastVelocity`]); false: on
-    /// the whole epoch-mean velocity.
-    #[serde(default)]
-    pub slow_attitude_rows: bool,
 }
 
 /// What the field tuning takes of the well besides its field effects: from a trajectory
@@ -150,7 +145,6 @@ impl FieldTuning {
             vibration_displacement_m: displacement,
             rig_misfit_time_s: RIG_MISFIT_TIME_S,
             lateral_white_m_s: (rotation * displacement).max(crate::engine::NHC_FLOOR_M_S),
-            slow_attitude_rows: false,
         }
     }
 
@@ -160,13 +154,6 @@ impl FieldTuning {
     /// difference").
     pub fn with_lateral_displacement(mut self) -> Self {
         self.displacement_sigma_m[0] = self.vibration_displacement_m;
-        self
-    }
-
-    /// This tuning with the velocity aids' attitude rows on the slow velocity
-    /// (`slow_attitude_rows`; `--field-attitude-rows slow`).
-    pub fn with_slow_attitude_rows(mut self) -> Self {
-        self.slow_attitude_rows = true;
         self
     }
 
