@@ -20,8 +20,8 @@ pub fn sin_cos_near(sin_a: f64, cos_a: f64, a: f64, b: f64) -> (f64, f64) {
     NearStep::new(d).apply(sin_a, cos_a)
 }
 
-/// Below this `d²` (`|d| < 2⁻²⁶`) [`NearStep::new`]'s factors `1 − d²/20 (…)` and `1 − d²/30 (…)`
-/// round to 1 (their terms are below 2⁻⁵⁶): a latitude's step over a sample is of 1e-9 rad.
+/// Below this `d²` (`|d| < 2⁻²⁶`) [`NearStep::new`]'s factors `1 − d²/6 (…)` and `1 − d²/12 (…)`
+/// round to 1 (their terms are below 2⁻⁵⁴): a latitude's step over a sample is of 1e-9 rad.
 const SHORT_STEP_SQUARED: f64 = 1.0 / (1u64 << 52) as f64;
 
 /// A turn by a small angle `d` (below [`NEAR_LIMIT_RAD`]) as [`sin_cos_near`] applies it: `sin d`
@@ -36,10 +36,11 @@ impl NearStep {
     pub fn new(d: f64) -> Self {
         let d2 = d * d;
         if d2 < SHORT_STEP_SQUARED {
-            // The series' inner factors round to 1 here: the same two values, without them.
+            // The series' factors round to 1 here (`1 − d²/6` and `1 − d²/12` too: their terms
+            // are below 2⁻⁵⁴, half an ulp below 1): the same two values, without them.
             return NearStep {
-                sin_d: d * (1.0 - d2 * (1.0 / 6.0)),
-                cos_d_minus_1: -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0)),
+                sin_d: d,
+                cos_d_minus_1: -0.5 * d2,
             };
         }
         NearStep {
