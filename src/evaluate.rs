@@ -269,9 +269,6 @@ impl RunMaxima {
 pub struct LazyMaxima {
     pub maxima: RunMaxima,
     anchor: Option<AngleAnchor>,
-    /// The truth latitude's sine and cosine (a pure function of it: a restored run's are the
-    /// same).
-    latitude: FineSinCos,
 }
 
 /// The last sample whose survey angles were derived.
@@ -379,16 +376,23 @@ impl AngleAnchor {
 }
 
 impl LazyMaxima {
-    /// Folds the solution `nav` against `truth` into the maxima; `angles` gives the solution's
-    /// survey angles, called only where they may count. Returns the whole error where the
-    /// angles were derived.
+    /// Folds the solution `nav` against `truth` into the maxima; `lat_trig` is the truth
+    /// latitude's sine and cosine by [`FineSinCos`] (an [`Epoch`]'s `truth_latitude_trig`), and
+    /// `angles` gives the solution's survey angles, called only where they may count. Returns
+    /// the whole error where the angles were derived.
+    ///
+    /// [`Epoch`]: crate::scenario::Epoch
     pub fn include(
         &mut self,
         nav: &NavState,
         truth: &TruthSample,
+        lat_trig: (f64, f64),
         angles: impl FnOnce() -> SurveyAngles,
     ) -> Option<NavError> {
-        let lat_trig = self.latitude.sin_cos(truth.position.latitude);
+        debug_assert_eq!(
+            lat_trig,
+            FineSinCos::default().sin_cos(truth.position.latitude)
+        );
         if let Some(anchor) = self.anchor.as_mut() {
             if let Some(t) = anchor.turns(&nav.attitude, &truth.angles) {
                 let after = self.maxima.seen_connection || truth.connection;
@@ -457,7 +461,8 @@ mod tests {
                 derived += 1;
                 SurveyAngles::from_q_bn(&nav.attitude, truth.angles.azimuth)
             };
-            if let Some(full) = lazy.include(&nav, &truth, angles) {
+            let lat_trig = FineSinCos::default().sin_cos(truth.position.latitude);
+            if let Some(full) = lazy.include(&nav, &truth, lat_trig, angles) {
                 assert_eq!(full, e);
             }
         }

@@ -420,7 +420,7 @@ pub fn run_method_smoothed_on(
         engine.advance(&reading, &input);
         let nav = engine.nav();
         let azimuth_before = maxima.maxima.whole_run.azimuth_deg;
-        let evaluated = maxima.include(nav, t, || engine.angles());
+        let evaluated = maxima.include(nav, t, epoch.truth_latitude_trig, || engine.angles());
         azimuth_max_at.update(azimuth_before, maxima.maxima.whole_run.azimuth_deg, t);
         let new_epoch = smooth && engine.history_len() > epoch_truth.len();
         let recorded = history_every.is_some_and(|n| k % n == 0);

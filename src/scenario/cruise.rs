@@ -256,7 +256,7 @@ impl EpochCursor {
         for k in j + 1..=k0 {
             tr.advance_cruise(steps, &mut p, k);
         }
-        let (sin_l, cos_l) = self.memo.cruise_latitude.sin_cos(self.latitude);
+        let (sin_l, cos_l) = self.memo.fine_latitude.sin_cos(self.latitude);
         p.loc = earth::Local::with_trig(sin_l, cos_l, p.end.height);
         (p.gyro, p.accel) = sensors(tr, &p.end.trig, (&p.end.velocity, &p.end.accel), &p.loc);
         p
@@ -291,7 +291,7 @@ impl EpochCursor {
         let (l0, n0) = (self.latitude, self.longitude);
         let rate0 = self.rate_at_start;
         let TrigMemo {
-            cruise_latitude: latitude,
+            fine_latitude: latitude,
             fast,
             ..
         } = &mut self.memo;
@@ -342,6 +342,7 @@ impl EpochCursor {
                 accel,
             },
             vibration_mean_square: Vector3::zeros(),
+            truth_latitude_trig: (sin_l1, cos_l1),
         }
     }
 }

@@ -165,6 +165,7 @@ impl EpochCursor {
                 accel,
             },
             vibration_mean_square,
+            truth_latitude_trig: self.memo.fine_latitude.sin_cos(l1),
         };
         if path == Path::Rest {
             self.memo.fast.set_rest(self.k, epoch);

@@ -510,8 +510,9 @@ pub(super) struct TrigMemo {
     pub(super) half_build: GridSinCos,
     pub(super) mid_inclination: GridSinCos,
     pub(super) latitude: GridSinCos,
-    /// The cruise's latitudes ([`super::cruise`]), which move by 1e-9 rad a sample.
-    pub(super) cruise_latitude: FineSinCos,
+    /// The cruise's latitudes ([`super::cruise`]), which move by 1e-9 rad a sample, and every
+    /// epoch's truth latitude ([`super::Epoch::truth_latitude_trig`]).
+    pub(super) fine_latitude: FineSinCos,
     /// The aligned frame's inclination under sag.
     pub(super) tool_inclination: GridSinCos,
     /// The rotary drilling's stands.

@@ -229,6 +229,12 @@ pub struct Epoch {
     /// rectify ([`crate::sensor::VibrationSensitivity`]). Kept beside the sample, not in it: an
     /// [`ImuSample`] is what a sensor outputs, and no sensor outputs this.
     pub vibration_mean_square: Vector3<f64>,
+    /// The sine and cosine of the truth's latitude by [`FineSinCos`] (a pure function of the
+    /// latitude, the same on every path), which the evaluation's position error needs: the
+    /// generator has them at hand.
+    ///
+    /// [`FineSinCos`]: crate::nav::trig::FineSinCos
+    pub truth_latitude_trig: (f64, f64),
 }
 
 /// A pipe connection: the survey station at the start of a stop.

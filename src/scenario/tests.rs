@@ -327,6 +327,25 @@ fn the_rest_path_is_the_general_one_bit_for_bit() {
     }
 }
 
+#[test]
+fn every_epoch_carries_its_truth_latitudes_fine_sine_and_cosine() {
+    // On every path (rest, cruise, general; a field hole's shocks move the latitude after the
+    // quadrature) the sine and cosine are those of the truth's latitude, bit for bit.
+    let field = Trajectory::new(TrajectoryParams {
+        duration_s: 1200.0,
+        ..Default::default()
+    })
+    .unwrap()
+    .with_field(field::FieldParams::field(), 9)
+    .unwrap();
+    for (w, tr) in fast_path_wells().into_iter().chain([field]).enumerate() {
+        for (k, e) in tr.epochs().enumerate().take(150_000) {
+            let fresh = crate::nav::trig::FineSinCos::default().sin_cos(e.truth.position.latitude);
+            assert_eq!(e.truth_latitude_trig, fresh, "well {w}, sample {k}");
+        }
+    }
+}
+
 /// Simpson's overstatement of an interval's mean for a component turning at `ω`:
 /// `(ω dt)⁴ / 2880` relative ([`super::cruise`]).
 fn simpson_excess(omega: f64, dt: f64) -> f64 {
