@@ -1,18 +1,26 @@
 //! The covariance's hot kernels: the block prediction `Φ P Φᵀ + Q_d` on fixed arrays, and the
 //! update's symmetric downdate `P − G Gᵀ` ([`downdate`]) and the joint updates' Joseph step
 //! `P − K Uᵀ + W Kᵀ` ([`joseph`]) on the upper triangle (`kernels/update.rs`). Column-major
-//! (nalgebra's storage). The prediction sums each product as a column update
+//! (nalgebra's storage). The products sum each column as a column update
 //! `out[:, j] += x[:, k] y[k, j]` over `k` in order: every entry is the same sum in the same
 //! order as nalgebra's product of the same operands (its `gemm` is that column loop), so the
 //! results are bit-identical to [`reference`], while the column loops run on whole columns
-//! (vectorised) instead of strided views and their temporaries.
+//! (vectorised) instead of strided views and their temporaries. The prediction's AVX build
+//! (`kernels/predict.rs`) writes those loops in four-lane operations; without AVX the
+//! prediction is [`reference`]'s.
 //!
 //! [`reference`] keeps the nalgebra forms they replaced, for the tests and the benchmark.
 
 use super::model::{DiscreteNoise, NavSensor, StateMat, Transition, N, POS, SENSOR};
 use nalgebra::SMatrix;
 
+#[cfg(target_arch = "x86_64")]
+mod lanes;
+#[cfg(target_arch = "x86_64")]
+mod predict;
 mod update;
+#[cfg(target_arch = "x86_64")]
+use predict::predict_blocks_avx;
 #[cfg(test)]
 use update::joseph_any;
 pub use update::{downdate, joseph};
@@ -23,32 +31,9 @@ pub use update::{downdate, joseph};
 type Cols<const C: usize> = [[f64; ROWS]; C];
 const ROWS: usize = 12;
 
-/// A 9 × `C` block of `P` as the right operand of [`times`], read in place: only its entries
-/// are read (as scalars), never whole columns, so it needs no padded copy.
-type Block<'a, const C: usize> = [&'a [f64; 9]; C];
-
-/// The 9 × `C` block of `p` at rows `r`…`r + 8`, columns `c`…, in place.
-#[inline(always)]
-fn block<const C: usize>(p: &[[f64; N]; N], r: usize, c: usize) -> Block<'_, C> {
-    // Rows `r..r + 9` of a 21-row column: the length is known, so the conversion cannot fail.
-    std::array::from_fn(|j| p[c + j][r..r + 9].try_into().expect("nine rows"))
-}
-
-/// `X Y` with `X` 9 × 9: column `j` is `Σ_k X[:, k] Y[k, j]`, `k` in order. With `SPARSE`, `X`
-/// is a `B` of the error model's shape (position rows zero outside the accelerometer-bias
-/// columns `k < 3`, [`Transition::at`]): its products there are zero, and adding them gives what
-/// leaving them out gives (the same values, up to the sign of a zero sum).
+/// `X Y` with `X` 9 × 9: column `j` is `Σ_k X[:, k] Y[k, j]`, `k` in order.
 #[inline(always)]
 fn times<const C: usize>(x: &Cols<9>, y: &Cols<C>) -> Cols<C> {
-    times_block(
-        x,
-        &std::array::from_fn(|j| y[j][..9].try_into().expect("nine rows")),
-    )
-}
-
-/// [`times`] with `Y` a block of `P` in place.
-#[inline(always)]
-fn times_block<const C: usize>(x: &Cols<9>, y: &Block<'_, C>) -> Cols<C> {
     let mut out = [[0.0; ROWS]; C];
     for (o, yj) in out.iter_mut().zip(y) {
         for i in 0..ROWS {
@@ -84,66 +69,6 @@ fn times_transpose<const K: usize>(
     out
 }
 
-/// Rows `0..R` of column `j` of `M Xᵀ` (`X` 9 × `K`, the first `cols` entries of its row `j`
-/// taken), into `o`: [`times_transpose`]'s sum for those rows, in the same order.
-#[inline(always)]
-fn times_transpose_rows<const R: usize, const K: usize>(
-    o: &mut [f64; ROWS],
-    m: &Cols<K>,
-    x: &Cols<K>,
-    j: usize,
-    cols: usize,
-) {
-    for i in 0..R {
-        o[i] = m[0][i] * x[0][j];
-    }
-    for k in 1..cols {
-        for i in 0..R {
-            o[i] += m[k][i] * x[k][j];
-        }
-    }
-}
-
-/// The upper triangle of `M₁ Aᵀ + M₂ Bᵀ + Q` (symmetric: `Φ P Φᵀ`'s navigation block): of column
-/// `j` only rows `i ≤ j` are used, so each column is summed over the whole vectors that hold
-/// them (4, 8 or 12 rows) instead of 12. Each entry is [`times_transpose`]'s and [`add`]'s sum
-/// in their order; the rows below the diagonal hold partial or no sums and are not read.
-#[inline(always)]
-fn upper_product_sum(
-    m1: &Cols<9>,
-    a: &Cols<9>,
-    m2: &Cols<9>,
-    b: &Cols<9>,
-    bt_cols: impl Fn(usize) -> usize,
-    q: &Cols<9>,
-) -> Cols<9> {
-    #[inline(always)]
-    fn column<const R: usize>(
-        o: &mut [f64; ROWS],
-        t: &mut [f64; ROWS],
-        (m1, a, m2, b, q): (&Cols<9>, &Cols<9>, &Cols<9>, &Cols<9>, &Cols<9>),
-        j: usize,
-        b_cols: usize,
-    ) {
-        times_transpose_rows::<R, 9>(o, m1, a, j, 9);
-        times_transpose_rows::<R, 9>(t, m2, b, j, b_cols);
-        for i in 0..R {
-            o[i] = (o[i] + t[i]) + q[j][i];
-        }
-    }
-    let mut out = [[0.0; ROWS]; 9];
-    let mut t = [0.0; ROWS];
-    let ops = (m1, a, m2, b, q);
-    for (j, o) in out.iter_mut().enumerate() {
-        match j {
-            0..=3 => column::<4>(o, &mut t, ops, j, bt_cols(j)),
-            4..=7 => column::<8>(o, &mut t, ops, j, bt_cols(j)),
-            _ => column::<ROWS>(o, &mut t, ops, j, bt_cols(j)),
-        }
-    }
-    out
-}
-
 #[inline(always)]
 fn add<const C: usize>(a: &Cols<C>, b: &Cols<C>) -> Cols<C> {
     let mut out = *a;
@@ -159,12 +84,6 @@ fn add_to<const C: usize>(a: &mut Cols<C>, b: &Cols<C>) {
             o[i] += bj[i];
         }
     }
-}
-
-/// The 9 × `C` block of `p` at rows `r`…`r + 8`, columns `c`…, padded.
-#[inline(always)]
-fn load<const C: usize>(p: &[[f64; N]; N], r: usize, c: usize) -> Cols<C> {
-    std::array::from_fn(|j| pad(p[c + j][r..r + 9].try_into().expect("nine rows")))
 }
 
 /// A 9-row column padded with zeros, as one value (no zeroed array to copy into).
@@ -200,91 +119,6 @@ pub fn predict_blocks(pm: &mut StateMat, phi: &Transition, q: &DiscreteNoise) {
     // Without AVX the padded columns gain nothing (measured: worse than nalgebra's products
     // under SSE2), and the nalgebra form gives the same values.
     reference::predict_blocks(pm, phi, q);
-}
-
-/// [`predict_blocks_any`] compiled for AVX: four lanes per operation, the same IEEE operations
-/// on each (no fused multiply-add: Rust never contracts), so the same results as without.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-unsafe fn predict_blocks_avx(pm: &mut StateMat, phi: &Transition, q: &DiscreteNoise) {
-    predict_blocks_any(pm, phi, q);
-}
-
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-#[inline(always)]
-fn predict_blocks_any(pm: &mut StateMat, phi: &Transition, q: &DiscreteNoise) {
-    if position_rows_accel_only(&phi.b) {
-        predict_blocks_with::<true>(pm, phi, q);
-    } else {
-        predict_blocks_with::<false>(pm, phi, q);
-    }
-}
-
-#[inline(always)]
-fn predict_blocks_with<const SPARSE: bool>(pm: &mut StateMat, phi: &Transition, q: &DiscreteNoise) {
-    const C: usize = 9 + SENSOR;
-    let a = padded(&phi.a.data.0);
-    let b = padded(&phi.b.data.0);
-    // `M Bᵀ`: column `j < 3` takes row `j` of `B`, whose non-zero entries (when sparse) are the
-    // first three.
-    let bt_cols = |j: usize| if SPARSE && j < 3 { 3 } else { 9 };
-    let p = &pm.data.0;
-    // The chain's cross-covariances with the other states are zero for a method without the
-    // chain state (`P₀` and every update leave them zero), and `Φ` keeps a zero block zero:
-    // then the chain's rows and columns need no product and are left as they are (`A·0 + B·0`
-    // is a zero, up to its sign).
-    let chain_coupled = p[C..].iter().any(|col| col[..C].iter().any(|x| *x != 0.0));
-    // `P`'s blocks as right operands are read in place; the two the output's writes overlap
-    // are copied.
-    let p22 = load::<9>(p, 9, 9);
-    let p2c = chain_coupled.then(|| load::<{ N - C }>(p, 9, C));
-    // `A P₁ⱼ + B P₂ⱼ`, the sum formed in the first product's array ([`add`]'s sums).
-    let mut m1 = times_block(&a, &block(p, 0, 0));
-    add_to(&mut m1, &times_block(&b, &block(p, 9, 0)));
-    let mut m2 = times_block(&a, &block(p, 0, 9));
-    add_to(&mut m2, &times(&b, &p22));
-    // Symmetric: its upper triangle only, mirrored below.
-    let tl = upper_product_sum(&m1, &a, &m2, &b, bt_cols, &padded(&q.nav.data.0));
-    let nc = p2c
-        .as_ref()
-        .map(|p2c| add(&times_block(&a, &block(p, 0, C)), &times(&b, p2c)));
-    let d: [f64; SENSOR] = std::array::from_fn(|k| phi.d[k]);
-    let qs = &q.nav_sensor.data.0;
-    let s = &mut pm.data.0;
-    for j in 0..9 {
-        for i in 0..9 {
-            s[j][i] = if i <= j { tl[j][i] } else { tl[i][j] };
-            let tr = m2[j][i] * d[j] + qs[j][i];
-            s[9 + j][i] = tr;
-            s[i][9 + j] = tr;
-        }
-    }
-    // `½(D P₂₂ D + (D P₂₂ D)ᵀ)`: entry `(i, j)` is `½(d_i p_ij d_j + d_j p_ji d_i)`, and entry
-    // `(j, i)` the same two terms added the other way round, which is the same number: the
-    // whole block is formed column by column (whole vectors, no branch), symmetric as the
-    // upper triangle mirrored was. On the diagonal `½(y + y)` is `y = d_i p_ii d_i + q_i`
-    // exactly. Where `D` is exactly 1 (the random-walk biases) the products by it are exact.
-    let p22t: [[f64; 9]; 9] = std::array::from_fn(|j| std::array::from_fn(|i| p22[i][j]));
-    for j in 0..SENSOR {
-        let mut col = [0.0; SENSOR];
-        for i in 0..SENSOR {
-            col[i] = 0.5 * (d[i] * p22[j][i] * d[j] + d[j] * p22t[j][i] * d[i]);
-        }
-        col[j] = d[j] * p22[j][j] * d[j] + q.sensor[j];
-        s[9 + j][9..9 + SENSOR].copy_from_slice(&col);
-    }
-    let (Some(nc), Some(p2c)) = (nc, p2c) else {
-        return;
-    };
-    for j in 0..N - C {
-        for i in 0..9 {
-            s[C + j][i] = nc[j][i];
-            s[i][C + j] = nc[j][i];
-            let sc = d[i] * p2c[j][i];
-            s[C + j][9 + i] = sc;
-            s[9 + i][C + j] = sc;
-        }
-    }
 }
 
 /// The padded columns back as a 9 × `C` matrix.

@@ -113,13 +113,10 @@ fn block_prediction_equals_the_reference_bit_for_bit_and_the_dense_product() {
         let p0 = random_spd(&mut rng);
         let mut fast = p0;
         predict_blocks(&mut fast, &phi, &q);
-        let mut portable = p0;
-        predict_blocks_any(&mut portable, &phi, &q);
         let mut slow = p0;
         reference::predict_blocks(&mut slow, &phi, &q);
         // Same sums in the same order: equal values (`==`: a zero sum may differ in sign).
         assert_eq!(fast.as_slice(), slow.as_slice(), "trial {trial}");
-        assert_eq!(portable.as_slice(), slow.as_slice(), "trial {trial}");
         // And ΦPΦᵀ + Q_d in full, to rounding (1e-13 of the entries' scale).
         let f = phi.full();
         let dense = f * p0 * f.transpose() + q.full();

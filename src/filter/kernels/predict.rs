@@ -1,0 +1,158 @@
+//! The block prediction's AVX build ([`super::predict_blocks`]) on explicit four-lane
+//! operations. Each lane is the reference's IEEE multiplies and adds in the same order (no
+//! fused multiply-add), so the values are the same; what changes is that a product column
+//! stays in registers from its first term to its one store: `A P₁ⱼ` and `B P₂ⱼ` are summed
+//! side by side and added there, with no zeroed output array, no temporary copied out and no
+//! separate addition pass.
+
+use super::lanes::{column, first3, load9, padded, store9, Col};
+use super::position_rows_accel_only;
+use crate::filter::model::{DiscreteNoise, StateMat, Transition, N, SENSOR};
+use std::arch::x86_64::*;
+
+/// `Φ`'s rows and columns but the chain's.
+const C: usize = 9 + SENSOR;
+
+/// `A y₁ + B y₂` for the column `y` of `P`'s first [`C`] rows (`y₁` its first nine, `y₂` the
+/// sensor errors'): each product's sum in order, then the two added (the reference's
+/// `A P₁ⱼ + B P₂ⱼ`).
+#[inline]
+#[target_feature(enable = "avx")]
+unsafe fn ab_column(a: &[Col; 9], b: &[Col; 9], y: &[f64; N]) -> Col {
+    let t = column::<3, 9>(a, |k| y[k]);
+    let u = column::<3, 9>(b, |k| y[9 + k]);
+    [
+        _mm256_add_pd(t[0], u[0]),
+        _mm256_add_pd(t[1], u[1]),
+        _mm256_add_pd(t[2], u[2]),
+    ]
+}
+
+/// Rows `0..4V` of column `j` of `M₁ Aᵀ + M₂ Bᵀ + Q` (`B`'s row `j` taken over its first three
+/// entries when `B3`, the rest being zero), stored at `out`: `(M₁Aᵀ + M₂Bᵀ) + Q` as the
+/// reference sums it.
+#[inline]
+#[target_feature(enable = "avx")]
+unsafe fn upper_column<const V: usize, const B3: bool>(
+    out: *mut f64,
+    (m1, a): (&[Col; 9], &[[f64; 9]; 9]),
+    (m2, b): (&[Col; 9], &[[f64; 9]; 9]),
+    q: &Col,
+    j: usize,
+) {
+    let t1 = column::<V, 9>(m1, |k| a[k][j]);
+    let t2 = if B3 {
+        column::<V, 3>(first3(m2), |k| b[k][j])
+    } else {
+        column::<V, 9>(m2, |k| b[k][j])
+    };
+    for v in 0..V {
+        _mm256_storeu_pd(
+            out.add(4 * v),
+            _mm256_add_pd(_mm256_add_pd(t1[v], t2[v]), q[v]),
+        );
+    }
+}
+
+/// `P ← Φ P Φᵀ + Q_d` on `Φ`'s blocks, the same values as [`super::reference::predict_blocks`].
+///
+/// # Safety
+/// The CPU must have AVX.
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn predict_blocks_avx(pm: &mut StateMat, phi: &Transition, q: &DiscreteNoise) {
+    if position_rows_accel_only(&phi.b) {
+        predict_blocks_with::<true>(pm, phi, q);
+    } else {
+        predict_blocks_with::<false>(pm, phi, q);
+    }
+}
+
+#[inline]
+#[target_feature(enable = "avx")]
+unsafe fn predict_blocks_with<const SPARSE: bool>(
+    pm: &mut StateMat,
+    phi: &Transition,
+    q: &DiscreteNoise,
+) {
+    let (a_cols, b_cols) = (&phi.a.data.0, &phi.b.data.0);
+    let a = padded(a_cols);
+    let b = padded(b_cols);
+    let s = &mut pm.data.0;
+    // The chain's rows and columns are left alone when its cross-covariances are zero (a
+    // method without the chain state: `P₀` and every update keep them zero, `Φ` keeps a zero
+    // block zero).
+    let chain_coupled = s[C..].iter().any(|col| col[..C].iter().any(|x| *x != 0.0));
+    // Every product reads `P` before anything is written.
+    let mut m1 = [[_mm256_setzero_pd(); 3]; 9];
+    let mut m2 = [[_mm256_setzero_pd(); 3]; 9];
+    for j in 0..9 {
+        m1[j] = ab_column(&a, &b, &s[j]);
+        m2[j] = ab_column(&a, &b, &s[9 + j]);
+    }
+    let mut nc = [[_mm256_setzero_pd(); 3]; N - C];
+    if chain_coupled {
+        for (j, o) in nc.iter_mut().enumerate() {
+            *o = ab_column(&a, &b, &s[C + j]);
+        }
+    }
+    let p22: [[f64; SENSOR]; SENSOR] =
+        std::array::from_fn(|j| s[9 + j][9..C].try_into().expect("nine rows"));
+    // The navigation block's upper triangle, column `j` over the whole vectors holding rows
+    // `0..=j` (below the diagonal, and in rows 9–11 of column 8, partial sums that the mirror
+    // and the coupling's transpose overwrite).
+    // (`M₂ Bᵀ`: with `SPARSE`, row `j < 3` of `B` has its first three entries only.)
+    for j in 0..9 {
+        let qn = load9(q.nav.data.0[j].as_ptr());
+        let out = s[j].as_mut_ptr();
+        let (x, y) = ((&m1, a_cols), (&m2, b_cols));
+        match j {
+            0..=2 if SPARSE => upper_column::<1, true>(out, x, y, &qn, j),
+            0..=3 => upper_column::<1, false>(out, x, y, &qn, j),
+            4..=7 => upper_column::<2, false>(out, x, y, &qn, j),
+            _ => upper_column::<3, false>(out, x, y, &qn, j),
+        }
+    }
+    for j in 0..9 {
+        for i in j + 1..9 {
+            s[j][i] = s[i][j];
+        }
+    }
+    // `M₂ D + Q₁₂` and its transpose.
+    for j in 0..9 {
+        let dj = _mm256_set1_pd(phi.d[j]);
+        let qs = load9(q.nav_sensor.data.0[j].as_ptr());
+        let tr = [
+            _mm256_add_pd(_mm256_mul_pd(m2[j][0], dj), qs[0]),
+            _mm256_add_pd(_mm256_mul_pd(m2[j][1], dj), qs[1]),
+            _mm256_add_pd(_mm256_mul_pd(m2[j][2], dj), qs[2]),
+        ];
+        store9(s[9 + j].as_mut_ptr(), &tr);
+        for i in 0..9 {
+            s[i][9 + j] = s[9 + j][i];
+        }
+    }
+    // `½(D P₂₂ D + (D P₂₂ D)ᵀ)`: entry `(i, j)` is `½(d_i p_ij d_j + d_j p_ji d_i)`, and entry
+    // `(j, i)` the same two terms added the other way round, the same number, so the block is
+    // symmetric; on the diagonal `d_j p_jj d_j + q_j`.
+    let d: [f64; SENSOR] = std::array::from_fn(|k| phi.d[k]);
+    for j in 0..SENSOR {
+        let mut col = [0.0; SENSOR];
+        for i in 0..SENSOR {
+            col[i] = 0.5 * (d[i] * p22[j][i] * d[j] + d[j] * p22[i][j] * d[i]);
+        }
+        col[j] = d[j] * p22[j][j] * d[j] + q.sensor[j];
+        s[9 + j][9..C].copy_from_slice(&col);
+    }
+    if !chain_coupled {
+        return;
+    }
+    for (j, ncj) in nc.iter().enumerate() {
+        store9(s[C + j].as_mut_ptr(), ncj);
+        for i in 0..9 {
+            s[i][C + j] = s[C + j][i];
+            let sc = d[i] * s[C + j][9 + i];
+            s[C + j][9 + i] = sc;
+            s[9 + i][C + j] = sc;
+        }
+    }
+}
