@@ -84,6 +84,22 @@ pub struct EventCounts {
     pub gate_lockouts: u64,
 }
 
+/// Whether a sample is good: [`sample_fault`] is `None` exactly when this is true. The check
+/// alone, inlined at every sample; the reason is formed only for a refused one.
+#[inline(always)]
+pub fn sample_ok(sample: &ImuSample, now: f64) -> bool {
+    // `|v| ≤ max` is false for NaN and ±∞; `&` rather than `&&`: no branch per component.
+    let rates = sample
+        .gyro
+        .iter()
+        .fold(true, |ok, v| ok & (v.abs() <= MAX_RATE_RAD_S));
+    let forces = sample
+        .accel
+        .iter()
+        .fold(true, |ok, v| ok & (v.abs() <= MAX_SPECIFIC_FORCE));
+    timing_ok(sample, now) & rates & forces
+}
+
 /// Why a sample is refused, or `None` for a good one (`now`: the engine's time).
 pub fn sample_fault(sample: &ImuSample, now: f64) -> Option<String> {
     if !timing_ok(sample, now) {
@@ -112,9 +128,10 @@ pub fn sample_fault(sample: &ImuSample, now: f64) -> Option<String> {
 }
 
 /// The sample's interval is usable: `dt` in (0, 1] s and its time after `now`.
+#[inline(always)]
 pub fn timing_ok(sample: &ImuSample, now: f64) -> bool {
     // `0 < dt ≤ 1` is false for NaN and ±∞.
-    sample.dt > 0.0 && sample.dt <= 1.0 && sample.time.is_finite() && sample.time > now
+    (sample.dt > 0.0) & (sample.dt <= 1.0) & sample.time.is_finite() & (sample.time > now)
 }
 
 /// Why a connection at tally depth `md` is refused, `course` metres after the last station at
@@ -198,6 +215,46 @@ mod tests {
                 .contains("dt"));
             assert!(!timing_ok(&sample(bad, 0.01, 0.0), 1.0));
         }
+    }
+
+    /// The inlined check and the reasons agree on every sample, good or bad in each field.
+    #[test]
+    fn the_check_passes_exactly_the_samples_without_a_fault() {
+        let values = [
+            0.0,
+            -0.0,
+            0.01,
+            1.0,
+            19.9,
+            -20.0,
+            25.0,
+            196.0,
+            -197.0,
+            1.01,
+            f64::NAN,
+        ];
+        let values = values.iter().chain(&[f64::INFINITY, f64::NEG_INFINITY]);
+        let (mut good, mut bad) = (0, 0);
+        for (n, &v) in values.enumerate() {
+            for field in 0..8 {
+                let mut s = sample(1.01, 0.01, 0.0);
+                match field {
+                    0 => s.time = v,
+                    1 => s.dt = v,
+                    2..=4 => s.gyro[field - 2] = v,
+                    _ => s.accel[field - 5] = v,
+                }
+                let now = if n % 2 == 0 { 1.0 } else { -1.0 };
+                let ok = sample_ok(&s, now);
+                assert_eq!(ok, sample_fault(&s, now).is_none(), "{field} {v}");
+                if ok {
+                    good += 1;
+                } else {
+                    bad += 1;
+                }
+            }
+        }
+        assert!(good > 20 && bad > 20, "{good} {bad}");
     }
 
     #[test]

@@ -41,7 +41,9 @@ impl AzimuthHint {
         }
     }
 
-    /// The hint after a step that ends at `attitude`: that attitude's azimuth.
+    /// The hint after a step that ends at `attitude`: that attitude's azimuth. Inlined at every
+    /// sample: off the vertical it is a comparison and the attitude kept.
+    #[inline(always)]
     pub(super) fn after(self, attitude: &UnitQuaternion<f64>) -> Self {
         if clearly_off_the_vertical(attitude) {
             AzimuthHint {
@@ -49,15 +51,22 @@ impl AzimuthHint {
                 of_attitude: Some(*attitude),
             }
         } else {
-            let hint = self.for_attitude(attitude);
-            AzimuthHint::value(SurveyAngles::from_q_bn(attitude, hint).azimuth)
+            self.near_the_vertical(attitude)
         }
+    }
+
+    /// [`AzimuthHint::after`] near the vertical: the azimuth derived now.
+    #[inline(never)]
+    fn near_the_vertical(self, attitude: &UnitQuaternion<f64>) -> Self {
+        let hint = self.for_attitude(attitude);
+        AzimuthHint::value(SurveyAngles::from_q_bn(attitude, hint).azimuth)
     }
 }
 
 /// Whether the body `y` axis' horizontal part is far above [`VERTICAL_SIN_THRESHOLD`] (twice
 /// it, far beyond the rounding of the quaternion's rotation matrix), where the survey angles do
 /// not use the azimuth hint.
+#[inline(always)]
 fn clearly_off_the_vertical(q: &UnitQuaternion<f64>) -> bool {
     // `C_b^n`'s (0, 1) and (1, 1) entries: the body y axis' east and north components.
     let (w, i, j, k) = (q.w, q.i, q.j, q.k);

@@ -26,6 +26,7 @@ pub mod lockout;
 pub mod method;
 mod station;
 pub mod tuning;
+mod updates;
 
 pub use crate::filter::error_state::correct;
 pub use field::{FieldCounts, FieldPlan, FieldTuning};
@@ -36,15 +37,11 @@ pub use tuning::{
     VIBRATING_TOOL_ACCEL_BIAS_RW, VIBRATING_TOOL_GYRO_BIAS_RW, ZUPT_FLOOR_M_S,
 };
 
-use crate::aiding::{NonHolonomic, PipeSpeed, Zupt};
 use crate::error::ParamError;
-use crate::filter::error_state::{
-    scale_navigation_block, ErrorState, LocalMetres, SensorEstimates,
-};
-use crate::filter::kalman::chi2_gate_9999;
+use crate::filter::error_state::{scale_navigation_block, LocalMetres, SensorEstimates};
 use crate::filter::model::{StateMat, ATT, POS};
 use crate::filter::smoother::{History, Propagation};
-use crate::filter::{model, Kalman, Observation};
+use crate::filter::{model, Kalman};
 use crate::nav::angles::SurveyAngles;
 use crate::nav::{NavState, Strapdown};
 use crate::sensor::ImuSample;
@@ -139,6 +136,11 @@ pub struct Engine {
     /// propagation ([`lockout`]).
     #[serde(default)]
     gate_watch: lockout::GateWatch,
+    /// The process noise's trapezoid halves for the last epoch's `Δt` ([`model::HalfNoise`]),
+    /// formed again when the `Δt` changes (the tuning is the engine's for its life). Derived,
+    /// not saved.
+    #[serde(skip)]
+    half_noise: Option<model::HalfNoise>,
 }
 
 impl Engine {
@@ -190,6 +192,7 @@ impl Engine {
             tripping_out: false,
             field: tuning.field.map(|t| field::FieldFilter::new(t, &initial)),
             gate_watch: lockout::GateWatch::default(),
+            half_noise: None,
         })
     }
 
@@ -222,8 +225,27 @@ impl Engine {
     }
 
     /// Checks a sample; a bad one is replaced by the last good one (held over its interval).
+    /// Keeps the last good sample.
+    #[inline(always)]
     fn admit(&mut self, sample: &ImuSample) -> Option<ImuSample> {
         let now = self.ins.state().time;
+        if guard::sample_ok(sample, now) {
+            self.last_sample = Some(*sample);
+            return Some(*sample);
+        }
+        let good = self.refuse(sample, now);
+        if let Some(good) = good {
+            if self.last_sample.is_none() || good == *sample {
+                self.last_sample = Some(good);
+            }
+        }
+        good
+    }
+
+    /// [`Engine::admit`] of a sample the check refused: the event, and the held sample.
+    #[cold]
+    #[inline(never)]
+    fn refuse(&mut self, sample: &ImuSample, now: f64) -> Option<ImuSample> {
         let Some(reason) = guard::sample_fault(sample, now) else {
             return Some(*sample);
         };
@@ -278,9 +300,6 @@ impl Engine {
     #[inline(always)]
     fn advance_any(&mut self, sample: &ImuSample, input: &DrillingInput) {
         if let Some(good) = self.admit(sample) {
-            if self.last_sample.is_none() || good == *sample {
-                self.last_sample = Some(good);
-            }
             let mut corrected = ImuSample {
                 gyro: good.gyro - self.gyro_bias - self.gyro_gm,
                 accel: good.accel - self.accel_bias,
@@ -340,8 +359,12 @@ impl Engine {
         let transition =
             model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
         let (phi, c_bn) = (&transition.0, &transition.1);
-        let half = model::half_noise(&self.tuning.process, c_bn, dt);
-        self.kf.predict_trapezoid(phi, &half);
+        let noise = &self.tuning.process;
+        let half = match &mut self.half_noise {
+            Some(h) if h.dt() == dt => h,
+            kept => kept.insert(model::HalfNoise::new(noise, dt)),
+        };
+        self.kf.predict_trapezoid(phi, half.at(c_bn));
         let gamma = self
             .field
             .as_mut()
@@ -377,103 +400,6 @@ impl Engine {
         self.pending_dt = 0.0;
         self.sum_f_n_dt = Vector3::zeros();
         self.sum_c_bn_dt = Matrix3::zeros();
-    }
-
-    /// The method's updates at a filter epoch ([`Aiding`]: drilling or stopped).
-    fn epoch_updates(&mut self, input: &DrillingInput) {
-        if self.field.is_some() {
-            self.field_epoch_updates(input.drilling, input.rop_m_s);
-            return;
-        }
-        let nav = *self.ins.state();
-        let t = &self.tuning;
-        let lateral = t.nhc_sigma_m_s * self.rate_scale;
-        let aid = if input.drilling {
-            self.method.aiding().drilling
-        } else {
-            self.method.aiding().stopped
-        };
-        match aid {
-            EpochAid::None => {}
-            EpochAid::Zupt => {
-                let sigma_m_s = t.zupt_sigma_m_s * self.rate_scale;
-                self.apply(&Zupt { sigma_m_s }.observe(&nav), "ZUPT");
-            }
-            EpochAid::NonHolonomic => {
-                let obs = NonHolonomic { sigma_m_s: lateral }.observe(&nav);
-                self.apply(&obs, "NHC");
-            }
-            EpochAid::StandSpeed => {
-                if let Some(speed_m_s) = self.chain.stand_speed {
-                    let obs = PipeSpeed {
-                        speed_m_s,
-                        lateral_sigma_m_s: lateral,
-                        axial_sigma_m_s: t.pipe_speed_axial_sigma_m_s * self.rate_scale,
-                    }
-                    .observe(&nav);
-                    self.apply(&obs, "pipe speed");
-                }
-            }
-            EpochAid::AxialSpeed => {
-                if let Some(speed_m_s) = self.chain.stand_drilling_speed.or(input.rop_m_s) {
-                    let obs = PipeSpeed {
-                        speed_m_s,
-                        lateral_sigma_m_s: lateral,
-                        axial_sigma_m_s: t.axial_speed_sigma_m_s * self.rate_scale,
-                    }
-                    .observe(&nav);
-                    self.apply(&obs, "axial speed");
-                } else {
-                    let obs = NonHolonomic { sigma_m_s: lateral }.observe(&nav);
-                    self.apply(&obs, "NHC");
-                }
-            }
-        }
-    }
-
-    fn apply<const M: usize>(&mut self, obs: &Observation<M>, kind: &'static str) {
-        let gate = chi2_gate_9999(M) * self.tuning.gate_scale;
-        // Borrowed from the returned pair, not moved out of it (copies of the 21 states).
-        let result = self.kf.update(obs, gate);
-        let (outcome, x) = (&result.0, &result.1);
-        match x {
-            Some(x) => {
-                self.counts.updates_accepted += 1;
-                self.gate_watch.accepted();
-                self.sigmas = None;
-                self.feed_back(x);
-                if self.history.is_some() {
-                    let (nav, estimates) = (*self.ins.state(), self.estimates());
-                    if let Some(h) = self.history.as_mut() {
-                        h.update(obs, x, &nav, &estimates);
-                    }
-                }
-            }
-            None => {
-                self.counts.updates_rejected += 1;
-                let time = self.ins.state().time;
-                self.events.push(EngineEvent::UpdateRejected {
-                    time,
-                    kind,
-                    nis: outcome.nis,
-                });
-                self.note_rejection(outcome.nis, M);
-            }
-        }
-    }
-
-    /// Closed-loop correction with the error definitions of [`crate::filter::model`].
-    fn feed_back(&mut self, x: &model::StateVec) {
-        let e = ErrorState(*x);
-        let mut estimates = self.estimates();
-        e.remove_from(self.ins.state_mut(), &mut estimates);
-        self.accel_bias = estimates.accel;
-        self.gyro_bias = estimates.gyro;
-        self.gyro_gm = estimates.gyro_gm;
-        // The chain's error (a state of the chain-state methods only) leaves its last station.
-        if self.method.aiding().chain_state {
-            self.chain.correct(&e.chain());
-        }
     }
 
     /// Starts keeping every filter epoch for the smoother ([`crate::filter::smoother`]), from

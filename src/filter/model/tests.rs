@@ -192,3 +192,36 @@ fn the_folded_trapezoid_equals_the_prediction_with_discrete_noise() {
         assert_eq!(folded.p, folded.p.transpose());
     }
 }
+
+/// One [`HalfNoise`] taken at attitude after attitude gives each time what a fresh one gives
+/// there (nothing of the earlier attitudes stays), bit for bit, isotropic or not.
+#[test]
+fn the_kept_half_noise_is_the_fresh_one_at_every_attitude() {
+    for (gs, acs) in [([1.0; 3], [1.0; 3]), ([0.8, 1.0, 0.6], [0.45, 0.8, 1.0])] {
+        let noise = ProcessNoise {
+            gyro_arw: 1e-5,
+            accel_vrw: 1e-4,
+            gyro_bias_rw: 1e-8,
+            accel_bias_rw: 1e-6,
+            gyro_axis_scale: gs,
+            accel_axis_scale: acs,
+            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
+            gyro_gm_time_s: [30.0, 50.0, 20.0],
+        };
+        let mut kept = HalfNoise::new(&noise, 0.1);
+        assert_eq!(kept.dt(), 0.1);
+        for (inc, az, tf) in [
+            (33.0, 150.0, 20.0),
+            (89.0, 10.0, -170.0),
+            (2.0, 300.0, 45.0),
+        ] {
+            let c_bn = SurveyAngles::from_degrees(inc, az, tf)
+                .q_bn()
+                .to_rotation_matrix()
+                .into_inner();
+            let fresh = half_noise(&noise, &c_bn, 0.1);
+            assert_eq!(*kept.at(&c_bn), fresh, "{gs:?} {inc}");
+            assert_eq!(fresh.nav, fresh.nav.transpose());
+        }
+    }
+}
