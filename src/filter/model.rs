@@ -43,6 +43,8 @@ use crate::nav::NavState;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 mod noise;
+#[cfg(test)]
+use noise::discrete_noise_any;
 pub use noise::{discrete_noise, discretize, half_noise, noise_diagonal, DiscreteNoise, HalfNoise};
 
 pub const N: usize = 21;

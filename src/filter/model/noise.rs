@@ -84,7 +84,7 @@ unsafe fn discrete_noise_avx(
 }
 
 #[inline(always)]
-fn discrete_noise_any(
+pub(super) fn discrete_noise_any(
     phi: &Transition,
     noise: &ProcessNoise,
     c_bn: &Matrix3<f64>,
