@@ -40,7 +40,9 @@ pub(super) unsafe fn store9(c: *mut f64, x: &Col) {
 }
 
 /// `Σ_k X[:, k] y(k)`, `k < K` in order, over the first `V` vectors of the columns. Constant
-/// bounds only: the loops unroll and the sums stay in registers.
+/// bounds only: the loops unroll and the sums stay in registers (an iterator's bound did not:
+/// the prediction kernel took four times its instructions).
+#[allow(clippy::needless_range_loop)]
 #[inline]
 #[target_feature(enable = "avx")]
 pub(super) unsafe fn column<const V: usize, const K: usize>(

@@ -67,6 +67,8 @@ pub(super) unsafe fn predict_blocks_avx(pm: &mut StateMat, phi: &Transition, q: 
     }
 }
 
+// The mirror and the transposes read and write `P` by index, both halves of one array.
+#[allow(clippy::needless_range_loop)]
 #[inline]
 #[target_feature(enable = "avx")]
 unsafe fn predict_blocks_with<const SPARSE: bool>(
