@@ -4,6 +4,20 @@ use super::*;
 use crate::nav::angles::SurveyAngles;
 use crate::nav::earth::Position;
 
+/// The tests' process noise: the prototype's orders of magnitude, per-axis scales as given.
+fn test_noise(gyro_axis_scale: [f64; 3], accel_axis_scale: [f64; 3]) -> ProcessNoise {
+    ProcessNoise {
+        gyro_arw: 1e-5,
+        accel_vrw: 1e-4,
+        gyro_bias_rw: 1e-8,
+        accel_bias_rw: 1e-6,
+        gyro_axis_scale,
+        accel_axis_scale,
+        gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
+        gyro_gm_time_s: [30.0, 50.0, 20.0],
+    }
+}
+
 #[test]
 fn block_discretization_equals_the_full_one() {
     let nav = NavState {
@@ -13,16 +27,7 @@ fn block_discretization_equals_the_full_one() {
         attitude: SurveyAngles::from_degrees(33.0, 150.0, 20.0).q_bn(),
     };
     let f_n = Vector3::new(0.01, -0.02, 9.8);
-    let noise = ProcessNoise {
-        gyro_arw: 1e-5,
-        accel_vrw: 1e-4,
-        gyro_bias_rw: 1e-8,
-        accel_bias_rw: 1e-6,
-        gyro_axis_scale: [1.0; 3],
-        accel_axis_scale: [1.0; 3],
-        gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
-        gyro_gm_time_s: [30.0, 50.0, 20.0],
-    };
+    let noise = test_noise([1.0; 3], [1.0; 3]);
     let f = system_matrix(&nav, &f_n, &noise);
     let c_bn = nav.attitude.to_rotation_matrix().into_inner();
     let t = Transition::from_system(&f, 0.1);
@@ -68,16 +73,7 @@ fn the_avx_builds_equal_the_portable_ones() {
         .transpose();
     let f_n = Vector3::new(0.01, -0.02, 9.8);
     for gs in [[1.0; 3], [0.8, 1.0, 0.6]] {
-        let noise = ProcessNoise {
-            gyro_arw: 1e-5,
-            accel_vrw: 1e-4,
-            gyro_bias_rw: 1e-8,
-            accel_bias_rw: 1e-6,
-            gyro_axis_scale: gs,
-            accel_axis_scale: [1.0; 3],
-            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
-            gyro_gm_time_s: [30.0, 50.0, 20.0],
-        };
+        let noise = test_noise(gs, [1.0; 3]);
         let (phi, c_bn) = Transition::over(&nav, &f_n, Some(&c_mean), &noise, 0.1);
         let (phi_any, c_any) = Transition::over_any(&nav, &f_n, Some(&c_mean), &noise, 0.1);
         assert_eq!((phi, c_bn), (phi_any, c_any));
@@ -154,16 +150,7 @@ fn the_folded_trapezoid_equals_the_prediction_with_discrete_noise() {
         scale[i] * p[(i, j)] * scale[j]
     });
     for (gs, acs) in [([1.0; 3], [1.0; 3]), ([0.8, 1.0, 0.6], [0.45, 0.8, 1.0])] {
-        let noise = ProcessNoise {
-            gyro_arw: 1e-5,
-            accel_vrw: 1e-4,
-            gyro_bias_rw: 1e-8,
-            accel_bias_rw: 1e-6,
-            gyro_axis_scale: gs,
-            accel_axis_scale: acs,
-            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
-            gyro_gm_time_s: [30.0, 50.0, 20.0],
-        };
+        let noise = test_noise(gs, acs);
         let (phi, c_bn) = Transition::over(&nav, &f_n, None, &noise, 0.1);
         let half = half_noise(&noise, &c_bn, 0.1);
         let g = noise_input(&nav);
@@ -198,16 +185,7 @@ fn the_folded_trapezoid_equals_the_prediction_with_discrete_noise() {
 #[test]
 fn the_kept_half_noise_is_the_fresh_one_at_every_attitude() {
     for (gs, acs) in [([1.0; 3], [1.0; 3]), ([0.8, 1.0, 0.6], [0.45, 0.8, 1.0])] {
-        let noise = ProcessNoise {
-            gyro_arw: 1e-5,
-            accel_vrw: 1e-4,
-            gyro_bias_rw: 1e-8,
-            accel_bias_rw: 1e-6,
-            gyro_axis_scale: gs,
-            accel_axis_scale: acs,
-            gyro_gm_sigma: [1e-6, 2e-6, 1.5e-6],
-            gyro_gm_time_s: [30.0, 50.0, 20.0],
-        };
+        let noise = test_noise(gs, acs);
         let mut kept = HalfNoise::new(&noise, 0.1);
         assert_eq!(kept.dt(), 0.1);
         for (inc, az, tf) in [
