@@ -45,7 +45,10 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 mod noise;
 #[cfg(test)]
 use noise::discrete_noise_any;
-pub use noise::{discrete_noise, discretize, half_noise, noise_diagonal, DiscreteNoise, HalfNoise};
+pub use noise::{
+    discrete_noise, discretize, half_noise, noise_densities, noise_diagonal, DiscreteNoise,
+    HalfNoise,
+};
 
 pub const N: usize = 21;
 pub type StateMat = SMatrix<f64, N, N>;

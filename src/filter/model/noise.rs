@@ -216,6 +216,14 @@ pub fn discretize(
 ) -> (StateMat, StateMat) {
     let fdt = f * dt;
     let phi = StateMat::identity() + fdt + 0.5 * fdt * fdt;
+    let gqg = g * SMatrix::<f64, 15, 15>::from_diagonal(&noise_densities(noise)) * g.transpose();
+    let qd = 0.5 * (phi * gqg * phi.transpose() + gqg) * dt;
+    (phi, qd)
+}
+
+/// The 15 noise inputs' densities `Q` in [`super::noise_input`]'s order: gyro and accelerometer
+/// white noise per axis, the two bias random walks and the bias instability's drive.
+pub fn noise_densities(noise: &ProcessNoise) -> SVector<f64, 15> {
     let mut q = SVector::<f64, 15>::zeros();
     let gm_drive = noise.gm_drive();
     for i in 0..3 {
@@ -225,7 +233,5 @@ pub fn discretize(
         q[9 + i] = noise.accel_bias_rw.powi(2);
         q[12 + i] = gm_drive[i];
     }
-    let gqg = g * SMatrix::<f64, 15, 15>::from_diagonal(&q) * g.transpose();
-    let qd = 0.5 * (phi * gqg * phi.transpose() + gqg) * dt;
-    (phi, qd)
+    q
 }

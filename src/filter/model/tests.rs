@@ -154,15 +154,7 @@ fn the_folded_trapezoid_equals_the_prediction_with_discrete_noise() {
         let (phi, c_bn) = Transition::over(&nav, &f_n, None, &noise, 0.1);
         let half = half_noise(&noise, &c_bn, 0.1);
         let g = noise_input(&nav);
-        let mut q = SVector::<f64, 15>::zeros();
-        let gm_drive = noise.gm_drive();
-        for i in 0..3 {
-            q[i] = (noise.gyro_arw * gs[i]).powi(2);
-            q[3 + i] = (noise.accel_vrw * acs[i]).powi(2);
-            q[6 + i] = noise.gyro_bias_rw.powi(2);
-            q[9 + i] = noise.accel_bias_rw.powi(2);
-            q[12 + i] = gm_drive[i];
-        }
+        let q = noise_densities(&noise);
         let gqg = g * SMatrix::<f64, 15, 15>::from_diagonal(&q) * g.transpose() * 0.05;
         assert!((half.full() - gqg).abs().max() < 1e-24, "{gs:?} {acs:?}");
         assert_eq!(half.nav, half.nav.transpose());
