@@ -322,3 +322,45 @@ fn epochs_carry_the_mean_square_vibration() {
         .epochs()
         .all(|e| e.vibration_mean_square == Vector3::zeros()));
 }
+
+/// The vibrating well is the still one moved by the vibration model's displacement and a
+/// constant offset: latitude and longitude are the velocity's integral from the common start
+/// (so they miss the start's own horizontal displacement), the height is taken in closed form.
+/// So the across-hole displacement the filter sees is the model's (RMS per axis
+/// `VibrationParams::displacement_rms_m`), and a plain difference of the two wells' positions
+/// carries that offset besides (of the displacement's own size).
+#[test]
+fn the_vibrating_well_is_the_still_one_plus_the_vibrations_displacement() {
+    use super::vibration::HoleFrame;
+    use crate::nav::angles::AngleTrig;
+    let still = Trajectory::new(short(700.0)).unwrap();
+    let f = field_only(&[FieldEffect::Vibration]);
+    for seed in [1, 4] {
+        let tr = still.with_field(f, seed).unwrap();
+        let vib = tr.vibration.unwrap();
+        let cruise = tr.cruise_speed();
+        let (mut offset, mut checked, mut worst) = (None, 0, 0.0f64);
+        for (a, b) in tr.epochs().zip(still.epochs()) {
+            // At the cruise speed the envelope is the drilling level and nothing else moves it.
+            if (b.truth.velocity.norm() - cruise).abs() > 1e-9 * cruise {
+                continue;
+            }
+            let frame = HoleFrame::new(&AngleTrig::of(&a.truth.hole), 0.0, 0.0, 0.0, 0.0);
+            let model = vib.at(a.truth.time, [1.0, 0.0, 0.0], &frame).displacement;
+            let rest = a.truth.position.enu_offset_from(&b.truth.position) - model;
+            let first = *offset.get_or_insert(rest);
+            worst = worst.max((rest - first).norm());
+            checked += 1;
+        }
+        let offset = offset.unwrap();
+        assert!(checked > 40_000, "{checked}");
+        // Within a micrometre (1 % of the displacement) over 700 s: the horizontal integral
+        // takes the radii at the moved point.
+        assert!(worst < 1e-6, "seed {seed}: {worst:e} m");
+        assert!(offset.z.abs() < 1e-9, "the height has no offset: {offset}");
+        assert!(
+            offset.norm() > 1e-5,
+            "the horizontal offset is there: {offset}"
+        );
+    }
+}

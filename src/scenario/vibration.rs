@@ -57,6 +57,16 @@ impl VibrationParams {
         self.drilling_lateral_m_s == 0.0 && self.rest_m_s == 0.0
     }
 
+    /// The expected RMS displacement per axis of a velocity of RMS `velocity_rms_m_s` drawn as
+    /// this model draws it (m): tones uniform in the band, each of the same velocity amplitude,
+    /// so each weighs `1/ω²` and `E[1/f²] = 1/(f₁f₂)` over the band gives `σ_v/(2π√(f₁f₂))`.
+    /// One realisation's 16 tones scatter about it (a relative spread of about 40 % in the mean
+    /// square per axis; the low tones weigh most).
+    pub fn displacement_rms_m(&self, velocity_rms_m_s: f64) -> f64 {
+        velocity_rms_m_s
+            / (2.0 * std::f64::consts::PI * (self.band_low_hz * self.band_high_hz).sqrt())
+    }
+
     /// The same vibration statistics, another realisation.
     pub fn with_seed(self, seed: u64) -> Self {
         VibrationParams { seed, ..self }
@@ -499,6 +509,29 @@ mod tests {
             let b = vib.interval_sums(&mut TonePhasors::default(), k, dt, &nodes);
             assert_eq!(format!("{a:?}"), format!("{b:?}"));
         }
+    }
+
+    #[test]
+    fn the_tones_displacement_is_the_expected_one_on_average_over_realisations() {
+        // The time mean square of a sum of tones is Σ aᵢ²/2 (the cross terms average out); over
+        // 100 realisations × 3 axes its mean is the expectation the filter takes, to the draws'
+        // own spread (≈ 40 % per axis, 2.4 % over 300).
+        let p = params();
+        let want = p.displacement_rms_m(1.0).powi(2);
+        let mut sum = 0.0;
+        let mut n = 0;
+        for seed in 1..=100 {
+            let vib = Vibration::new(p.with_seed(seed));
+            for tones in &vib.axes {
+                sum += tones.0.iter().map(|t| 0.5 * t.0 * t.0).sum::<f64>();
+                n += 1;
+            }
+        }
+        let ratio = sum / n as f64 / want;
+        assert!(
+            (ratio - 1.0).abs() < 0.08,
+            "realised / expected mean square {ratio}"
+        );
     }
 
     #[test]

@@ -104,13 +104,13 @@ impl FieldTuning {
             * field.vibration_lateral_m_s.max(field.vibration_rest_m_s);
         let shock = field.shock_axial_g.min(field.shock_lateral_g) * G0;
         // The lateral vibration's displacement: a velocity of RMS σ_v spread evenly over the band
-        // f₁–f₂ (the vibration model's tones) has the displacement RMS σ_v/(2π√(f₁f₂)), and the
+        // f₁–f₂ (the vibration model's tones) has the displacement RMS σ_v/(2π√(f₁f₂))
+        // (`VibrationParams::displacement_rms_m`), and the
         // epoch's mean velocity is that displacement's difference over the epoch. In the turning
         // body axes the mean also carries `ω_r × d`, which does not telescope: white.
         let band = plan.tool_vibration.unwrap_or_default();
         let lateral = field.vibration_lateral_m_s.max(band.drilling_lateral_m_s);
-        let displacement =
-            lateral / (2.0 * std::f64::consts::PI * (band.band_low_hz * band.band_high_hz).sqrt());
+        let displacement = band.displacement_rms_m(lateral);
         let rotation = field.rotary_rpm * 2.0 * std::f64::consts::PI / 60.0;
         let shock_threshold = if field.shock_rate_per_h > 0.0 && shock > 0.0 {
             (5.0 * vibration_accel).max(shock / 3.0).max(1.0)
