@@ -350,7 +350,11 @@ impl Engine {
         let dt = self.pending_dt;
         let f_n = self.sum_f_n_dt / dt;
         let f_n = match self.field.as_mut() {
-            Some(f) => f.phi_specific_force(&f_n, dt),
+            Some(f) => {
+                let nav = self.ins.state();
+                let g = crate::nav::earth::gravity(nav.position.latitude, nav.position.height);
+                f.phi_specific_force(&f_n, dt, &(nav.attitude * Vector3::y()), g)
+            }
             None => f_n,
         };
         let nav = *self.ins.state();

@@ -33,9 +33,41 @@ pub struct FieldCounts {
     pub shock_epochs: u64,
 }
 
-/// Time constant (s) of the low-pass of the navigation-frame specific force that `Φ`'s
-/// velocity–attitude block takes under the field states ([`FieldFilter::phi_specific_force`]).
+/// Time constant (s) of the low-pass of the along-hole kinematic acceleration that `Φ`'s
+/// velocity–attitude block takes under the field states ([`phi_specific_force`]).
 pub const PHI_FORCE_TIME_S: f64 = 1.0;
+
+/// The specific force `Φ`'s velocity–attitude block `−[f^n×]` takes under the field states, for
+/// an epoch of mean specific force `f_n` (ENU) and length `dt`, the tool axis `axis_n` (ENU,
+/// unit) and the normal gravity `g`; `previous`: the last epoch's low-passed axial acceleration.
+/// Returns `g e_U + axis_n a` and the new `a`, the kinematic acceleration along the tool axis
+/// through a first-order low-pass of time constant [`PHI_FORCE_TIME_S`] (the ramps' starts and
+/// stops).
+///
+/// Why: the vibration's share of `−[f^n×] φ` moves the velocity error by `−[Δv_vib×] φ`, a
+/// difference that telescopes (micrometres per second), but the NHC's noise is the vibration's
+/// own velocity, so with it in `Φ` the gain (through `P_vφ`) correlates with the noise it
+/// weighs: under string rotation the updates rectify it into a heading drift, and against the
+/// across-hole model's tight NHC it reads as heading information the filter does not have
+/// (docs/field.md, "The vibration in `Φ`'s force across the hole"). A low-pass of the whole
+/// force leaves the tones that the epoch means alias near zero frequency; across the hole the
+/// tool does not accelerate but by its vibration and the path's `v²κ` (4e-6 m/s² here), so that
+/// part is left out altogether. Gravity is the model's normal gravity at the INS's position.
+pub fn phi_specific_force(
+    f_n: &Vector3<f64>,
+    dt: f64,
+    axis_n: &Vector3<f64>,
+    g: f64,
+    previous: Option<f64>,
+) -> (Vector3<f64>, f64) {
+    let up = Vector3::new(0.0, 0.0, g);
+    let along = axis_n.dot(&(f_n - up));
+    let axial = match previous {
+        None => along,
+        Some(prev) => prev + (along - prev) * (dt / (PHI_FORCE_TIME_S + dt)),
+    };
+    (up + axis_n * axial, axial)
+}
 
 /// The engine's field-state part.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -66,10 +98,10 @@ pub struct FieldFilter {
     /// Stands completed.
     stands: usize,
     pub counts: FieldCounts,
-    /// The low-passed specific force of [`FieldFilter::phi_specific_force`] (ENU, m/s²); `None`
-    /// before the first epoch.
+    /// The low-passed kinematic acceleration along the tool axis of
+    /// [`FieldFilter::phi_specific_force`] (m/s²); `None` before the first epoch.
     #[serde(default)]
-    phi_f_n: Option<Vector3<f64>>,
+    phi_axial_accel: Option<f64>,
 }
 
 impl FieldFilter {
@@ -105,25 +137,24 @@ impl FieldFilter {
             station_nav: *initial,
             stands: 0,
             counts: FieldCounts::default(),
-            phi_f_n: None,
+            phi_axial_accel: None,
         }
     }
 
-    /// The specific force `Φ` takes for the epoch whose mean is `f_n` (ENU, m/s²), over `dt`:
-    /// its first-order low-pass of time constant [`PHI_FORCE_TIME_S`]. The vibration's part of
-    /// `−[f^n×] φ` moves the velocity error by `−[Δv_vib×] φ`, micrometres per second, nothing
-    /// against the NHC's noise; but the NHC's noise *is* the vibration's velocity, so with it in
-    /// `Φ` the gain (through `P_vφ`) correlates with the noise it weighs, and under string
-    /// rotation the updates rectify that into a heading drift (docs/field.md, "The g-sensitivity
-    /// states"). The low-pass passes gravity and the drilled path's slow accelerations and takes
-    /// the vibration's band (2 Hz up) down to 1/(2π f τ) ≤ 0.08.
-    pub fn phi_specific_force(&mut self, f_n: &Vector3<f64>, dt: f64) -> Vector3<f64> {
-        let low_pass = match self.phi_f_n {
-            None => *f_n,
-            Some(prev) => prev + (f_n - prev) * (dt / (PHI_FORCE_TIME_S + dt)),
-        };
-        self.phi_f_n = Some(low_pass);
-        low_pass
+    /// The specific force `Φ` takes for the epoch whose mean is `f_n` (ENU, m/s²), over `dt`,
+    /// with the tool axis `axis_n` (ENU, unit) and the normal gravity `g` (m/s²): gravity, and
+    /// of the kinematic acceleration `f_n − g e_U` only its part along the tool axis, through a
+    /// first-order low-pass of time constant [`PHI_FORCE_TIME_S`] ([`phi_specific_force`]).
+    pub fn phi_specific_force(
+        &mut self,
+        f_n: &Vector3<f64>,
+        dt: f64,
+        axis_n: &Vector3<f64>,
+        g: f64,
+    ) -> Vector3<f64> {
+        let (f, axial) = phi_specific_force(f_n, dt, axis_n, g, self.phi_axial_accel);
+        self.phi_axial_accel = Some(axial);
+        f
     }
 
     /// The g-sensitivity estimate's share of a gyro reading, `Ĝ f̃` (rad/s), with the reading's
@@ -480,5 +511,42 @@ impl Engine {
     /// The shock gate's count, when the field states are on.
     pub fn field_counts(&self) -> Option<FieldCounts> {
         self.field.as_ref().map(|f| f.counts)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phis_force_is_gravity_and_the_low_passed_axial_acceleration() {
+        let g = 9.79;
+        let up = Vector3::new(0.0, 0.0, g);
+        let axis = Vector3::new(0.3, -0.4, -0.5f64.sqrt() * 1.1).normalize();
+        let across = axis.cross(&Vector3::x()).normalize();
+        let dt = 0.1;
+        // A still tool: gravity exactly, whatever the across-hole force does.
+        let (f, a) = phi_specific_force(&up, dt, &axis, g, None);
+        assert_eq!((f, a), (up, 0.0));
+        let mut prev = Some(0.0);
+        for k in 0..100 {
+            let shake = across * (0.3 * (k as f64 * 1.7).sin());
+            let (f, a) = phi_specific_force(&(up + shake), dt, &axis, g, prev);
+            assert!((f - up).norm() < 1e-15, "epoch {k}: {}", f - up);
+            prev = Some(a);
+        }
+        // A ramp along the axis passes with the low-pass's first-order lag: after τ, 1 − e⁻¹.
+        let accel = 0.017;
+        let mut a = 0.0;
+        let steps = (PHI_FORCE_TIME_S / dt).round() as usize;
+        for _ in 0..steps {
+            let f_n = up + axis * accel + across * 0.2;
+            let (f, next) = phi_specific_force(&f_n, dt, &axis, g, Some(a));
+            a = next;
+            assert!(((f - up) - axis * a).norm() < 1e-15);
+        }
+        let want = 1.0 - (1.0 + dt / PHI_FORCE_TIME_S).powi(-(steps as i32));
+        assert!((a / accel - want).abs() < 1e-12, "{} vs {want}", a / accel);
+        assert!((a / accel - (1.0 - (-1.0f64).exp())).abs() < 0.03);
     }
 }
