@@ -3,7 +3,11 @@
 pub mod alignment;
 pub mod angles;
 pub mod earth;
+#[cfg(target_arch = "x86_64")]
+mod lanes;
 pub mod strapdown;
+#[cfg(target_arch = "x86_64")]
+mod strapdown_avx;
 pub mod trig;
 
 pub use angles::SurveyAngles;

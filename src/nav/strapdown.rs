@@ -66,11 +66,11 @@ impl PartialEq for AttitudeMatrix {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-struct PreviousIncrements {
-    delta_angle: Vector3<f64>,
-    delta_velocity: Vector3<f64>,
+pub(super) struct PreviousIncrements {
+    pub(super) delta_angle: Vector3<f64>,
+    pub(super) delta_velocity: Vector3<f64>,
     /// Change of the ENU velocity over the previous step.
-    delta_velocity_enu: Vector3<f64>,
+    pub(super) delta_velocity_enu: Vector3<f64>,
 }
 
 impl Strapdown {
@@ -116,13 +116,17 @@ impl Strapdown {
         self.step_any(sample);
     }
 
-    /// [`Strapdown::step_any`] compiled for AVX: the same IEEE operations (no fused
-    /// multiply-add: Rust never contracts), so the same state bit for bit (tested), in fewer
-    /// instructions for the 3-vector and quaternion arithmetic.
+    /// [`Strapdown::step_any`] in explicit four-lane operations
+    /// ([`super::strapdown_avx`]): the same IEEE operations per component in the same order
+    /// (no fused multiply-add), so the same state bit for bit (tested), in fewer instructions
+    /// for the 3-vector and quaternion arithmetic.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn step_avx(&mut self, sample: &ImuSample) {
-        self.step_any(sample);
+        let c_bn = self.attitude_matrix();
+        let trig = self.latitude_trig.sin_cos(self.state.position.latitude);
+        super::strapdown_avx::integrate(&mut self.state, &mut self.previous, &c_bn, trig, sample);
+        self.c_bn = AttitudeMatrix(None);
     }
 
     #[inline(always)]
@@ -201,7 +205,7 @@ impl Strapdown {
 /// Below this rotation angle (rad) [`small_rotation`] takes its series: the first terms left
 /// out are below 3e-21 here. A sample turns by at most
 /// 0.084 rad at 80 rpm (10 ms), the navigation frame by about 1e-6 rad.
-const SMALL_ROTATION_RAD: f64 = 0.1;
+pub(super) const SMALL_ROTATION_RAD: f64 = 0.1;
 
 /// `UnitQuaternion::from_scaled_axis(v)`: `[cos(θ/2), sin(θ/2)/θ · v]`, `θ = |v|`, by the
 /// series in `(θ/2)²` below [`SMALL_ROTATION_RAD`] (no square root, division or `sin_cos`;
@@ -211,16 +215,24 @@ fn small_rotation(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     if t2 >= SMALL_ROTATION_RAD * SMALL_ROTATION_RAD {
         return UnitQuaternion::from_scaled_axis(*v);
     }
-    let x = 0.25 * t2;
-    let cos_half =
-        1.0 - x * 0.5 * (1.0 - x / 12.0 * (1.0 - x / 30.0 * (1.0 - x / 56.0 * (1.0 - x / 90.0))));
-    let sinc_half = 0.5 * (1.0 - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0))));
+    let (cos_half, sinc_half) = half_angle_series(t2);
     UnitQuaternion::new_unchecked(Quaternion::new(
         cos_half,
         sinc_half * v.x,
         sinc_half * v.y,
         sinc_half * v.z,
     ))
+}
+
+/// `(cos(θ/2), sin(θ/2)/θ)` from `θ²` below [`SMALL_ROTATION_RAD`]², by their series in
+/// `x = (θ/2)²`.
+#[inline(always)]
+pub(super) fn half_angle_series(t2: f64) -> (f64, f64) {
+    let x = 0.25 * t2;
+    let cos_half =
+        1.0 - x * 0.5 * (1.0 - x / 12.0 * (1.0 - x / 30.0 * (1.0 - x / 56.0 * (1.0 - x / 90.0))));
+    let sinc_half = 0.5 * (1.0 - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0))));
+    (cos_half, sinc_half)
 }
 
 #[cfg(test)]
@@ -274,37 +286,135 @@ mod tests {
         }
     }
 
+    /// Every bit of the integrator's state and increments.
+    fn bits(ins: &Strapdown) -> Vec<u64> {
+        let s = ins.state();
+        let mut v = vec![
+            s.time,
+            s.position.latitude,
+            s.position.longitude,
+            s.position.height,
+        ];
+        v.extend(s.velocity.iter().chain(s.attitude.coords.iter()));
+        if let Some(p) = ins.previous {
+            v.extend(p.delta_angle.iter().chain(&p.delta_velocity));
+            v.extend(p.delta_velocity_enu.iter());
+        }
+        v.into_iter().map(f64::to_bits).collect()
+    }
+
+    /// Steps the AVX build (called directly: `FOGMWD_PORTABLE_KERNELS` would route `step` to
+    /// the portable one) and the portable one from `start` through `samples`, every bit of
+    /// both the same after each step; `correct` alters both states alike between steps (the
+    /// filter's feedback). Returns the number of steps.
+    fn assert_builds_agree(
+        start: NavState,
+        samples: impl Iterator<Item = ImuSample>,
+        mut correct: impl FnMut(usize, &mut NavState),
+    ) -> usize {
+        assert!(
+            std::is_x86_feature_detected!("avx"),
+            "the AVX build is not tested"
+        );
+        let (mut fast, mut portable) = (Strapdown::new(start), Strapdown::new(start));
+        let mut n = 0;
+        for (k, sample) in samples.enumerate() {
+            // SAFETY: the CPU has AVX (asserted above).
+            unsafe { fast.step_avx(&sample) };
+            portable.step_any(&sample);
+            assert_eq!(bits(&fast), bits(&portable), "step {k}");
+            correct(k, fast.state_mut());
+            correct(k, portable.state_mut());
+            n += 1;
+        }
+        n
+    }
+
     #[test]
-    fn the_avx_build_steps_as_the_portable_one() {
+    fn the_avx_build_steps_as_the_portable_one_on_random_samples() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let mut u = move |a: f64| a * (2.0 * rng.random::<f64>() - 1.0);
         let start = NavState {
             time: 0.0,
             position: Position::from_degrees(35.0, 116.0, -1000.0),
             velocity: Vector3::new(0.01, -0.02, 0.03),
             attitude: SurveyAngles::from_degrees(50.0, 120.0, 10.0).q_bn(),
         };
-        let (mut fast, mut portable) = (Strapdown::new(start), Strapdown::new(start));
-        for k in 1..=200 {
-            let t = k as f64 * 0.01;
-            let sample = ImuSample {
-                time: t,
-                dt: 0.01,
-                gyro: Vector3::new(0.1 * t.sin(), -0.2, 8.4 + 0.3 * t.cos()),
-                accel: Vector3::new(0.4 * (7.0 * t).sin(), 7.5, 6.3 + 0.1 * t),
-            };
-            fast.step(&sample);
-            portable.step_any(&sample);
-            let (f, p) = (fast.state(), portable.state());
-            assert_eq!(
-                f.attitude.coords.as_slice(),
-                p.attitude.coords.as_slice(),
-                "{k}"
-            );
-            assert_eq!(f.velocity.as_slice(), p.velocity.as_slice(), "{k}");
-            assert_eq!(
-                [f.position.latitude, f.position.longitude, f.position.height],
-                [p.position.latitude, p.position.longitude, p.position.height],
-                "{k}"
-            );
+        // Rates to 12 rad/s, so some steps turn by more than `SMALL_ROTATION_RAD` (the exact
+        // quaternion), specific forces to 3 g, steps of 5 to 20 ms; some rates and forces
+        // exactly zero, and every 37th step a correction of the attitude and velocity.
+        let mut t = 0.0;
+        let samples: Vec<ImuSample> = (0..20_000)
+            .map(|k| {
+                let dt = 0.0125 + u(0.0075);
+                t += dt;
+                let mut gyro = Vector3::new(u(12.0), u(12.0), u(12.0));
+                let mut accel = Vector3::new(u(30.0), u(30.0), 9.8 + u(20.0));
+                if k % 11 == 0 {
+                    gyro[k % 3] = 0.0;
+                    accel[(k + 1) % 3] = -0.0;
+                }
+                ImuSample {
+                    time: t,
+                    dt,
+                    gyro,
+                    accel,
+                }
+            })
+            .collect();
+        let turned = samples
+            .iter()
+            .filter(|s| (s.gyro * s.dt).norm() >= SMALL_ROTATION_RAD)
+            .count();
+        assert!(turned > 100, "{turned} steps beyond the series");
+        let correct = |k: usize, s: &mut NavState| {
+            if k % 37 == 0 {
+                let turn = Vector3::new(1e-3, -2e-3, 0.5e-3) * (k % 5) as f64;
+                s.attitude = UnitQuaternion::from_scaled_axis(turn) * s.attitude;
+                s.velocity -= Vector3::new(0.1, -0.05, 0.02);
+            }
+        };
+        assert_eq!(
+            assert_builds_agree(start, samples.into_iter(), correct),
+            20_000
+        );
+    }
+
+    #[test]
+    fn the_avx_build_steps_as_the_portable_one_in_a_rotating_and_a_vibrating_well() {
+        use crate::scenario::{Trajectory, TrajectoryParams, VibrationParams};
+        // Build, turn and a string rotating at 60 deg/s (coning and sculling every sample).
+        let rotating = Trajectory::new(TrajectoryParams {
+            start_inclination_deg: 5.0,
+            start_azimuth_deg: 350.0,
+            build_rate_deg_per_30m: 10.0,
+            turn_rate_deg_per_30m: 8.0,
+            toolface_rate_deg_per_s: 60.0,
+            duration_s: 300.0,
+            ..Default::default()
+        })
+        .unwrap();
+        // Lateral vibration to 20 Hz on a string rotating at 30 deg/s.
+        let vibrating = Trajectory::with_vibration(
+            TrajectoryParams {
+                toolface_rate_deg_per_s: 30.0,
+                duration_s: 300.0,
+                ..Default::default()
+            },
+            VibrationParams {
+                drilling_lateral_m_s: 0.02,
+                rest_m_s: 0.005,
+                band_low_hz: 2.0,
+                band_high_hz: 20.0,
+                seed: 3,
+            },
+        )
+        .unwrap();
+        for tr in [rotating, vibrating] {
+            let start = crate::simulation::initial_state(&tr.initial());
+            let n = assert_builds_agree(start, tr.epochs().map(|e| e.imu), |_, _| {});
+            assert_eq!(n, 30_000);
         }
     }
 

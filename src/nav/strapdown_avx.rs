@@ -1,0 +1,124 @@
+//! The strapdown step's AVX build in explicit four-lane operations ([`super::lanes`]): each
+//! component takes the IEEE operations of the portable step (`Strapdown::step_any`, whose
+//! expressions are repeated here line for line) in the same order, without fused
+//! multiply-add, so the state is the same bit for bit (tested). A 3-vector is one register:
+//! a sum, product or quotient one instruction, a cross product two multiplies, a subtraction
+//! and three permutations. The Earth quantities (radii, gravity, the latitude's sine and
+//! cosine) stay scalar, by the same functions.
+
+use super::earth::{self, Local, Position};
+use super::lanes::*;
+use super::strapdown::{half_angle_series, NavState, PreviousIncrements, SMALL_ROTATION_RAD};
+use super::trig::sin_cos_near;
+use crate::sensor::ImuSample;
+use nalgebra::{Matrix3, UnitQuaternion};
+
+/// Advances `s` by `sample` and keeps the sample's increments in `previous`, given `C_b^n` of
+/// `s.attitude` and the sine and cosine of `s.position.latitude`.
+#[inline]
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn integrate(
+    s: &mut NavState,
+    previous: &mut Option<PreviousIncrements>,
+    c_bn: &Matrix3<f64>,
+    (sin_lat, cos_lat): (f64, f64),
+    sample: &ImuSample,
+) {
+    let dt = sample.dt;
+    let vdt = splat(dt);
+    let d_theta = mul(load3(&sample.gyro), vdt);
+    let d_vel = mul(load3(&sample.accel), vdt);
+    let (prev_theta, prev_vel, prev_dv_enu) = match previous {
+        Some(p) => (
+            load3(&p.delta_angle),
+            load3(&p.delta_velocity),
+            load3(&p.delta_velocity_enu),
+        ),
+        None => (zero(), zero(), zero()),
+    };
+
+    let v0 = load3(&s.velocity);
+    let p0 = s.position;
+    let vel_mid = add(v0, mul(prev_dv_enu, splat(0.5)));
+    let [vm_x, vm_y, vm_z, _] = lanes(vel_mid);
+    let start = Local::with_trig(sin_lat, cos_lat, p0.height);
+    // `start.position_rate(&vel_mid) * (0.5 * dt)`, its north and up components.
+    let half_dt = 0.5 * dt;
+    let (sin_mid, cos_mid) = sin_cos_near(
+        start.sin_lat,
+        start.cos_lat,
+        p0.latitude,
+        p0.latitude + vm_y / start.rmh * half_dt,
+    );
+    let mid = Local::with_trig(sin_mid, cos_mid, p0.height + vm_z * half_dt);
+    // `mid.earth_rate()` and `mid.transport_rate(&vel_mid)`.
+    let w_ie = v3(0.0, earth::OMEGA * cos_mid, earth::OMEGA * sin_mid);
+    let w_en = v3(
+        -vm_y / mid.rmh,
+        vm_x / mid.rnh,
+        vm_x * sin_mid / (cos_mid * mid.rnh),
+    );
+    let zeta = mul(add(w_ie, w_en), vdt);
+
+    let t_v = cross(d_theta, d_vel);
+    let t_t_v = cross(d_theta, t_v);
+    let rot_comp = add(
+        add(mul(t_v, splat(0.5)), div(t_t_v, splat(6.0))),
+        div(cross(d_theta, t_t_v), splat(24.0)),
+    );
+    let sculling = div(
+        add(cross(prev_theta, d_vel), cross(prev_vel, d_theta)),
+        splat(12.0),
+    );
+    let dv_body = add(add(d_vel, rot_comp), sculling);
+    let c_dv = mat_vec(&columns(c_bn), dv_body);
+    let z_c_dv = cross(zeta, c_dv);
+    let dv_sf = add(
+        sub(c_dv, mul(z_c_dv, splat(0.5))),
+        div(cross(zeta, z_c_dv), splat(12.0)),
+    );
+    let gravity = v3(0.0, 0.0, -mid.g);
+    let coriolis = cross(add(mul(w_ie, splat(2.0)), w_en), vel_mid);
+    let velocity = add(add(v0, dv_sf), mul(sub(gravity, coriolis), vdt));
+
+    let phi = add(d_theta, div(cross(prev_theta, d_theta), splat(12.0)));
+    let q_body = small_rotation(phi);
+    let q_nav = small_rotation(neg(zeta));
+    let attitude = normalized(quaternion_product(
+        quaternion_product(q_nav, load4(&s.attitude)),
+        q_body,
+    ));
+
+    let vel_mean = mul(add(v0, velocity), splat(0.5));
+    let [mx, my, mz, _] = lanes(vel_mean);
+    // `mid.position_rate(&vel_mean)` times `dt`.
+    let position = Position {
+        latitude: p0.latitude + my / mid.rmh * dt,
+        longitude: p0.longitude + mx / (mid.rnh * mid.cos_lat) * dt,
+        height: p0.height + mz * dt,
+    };
+
+    *previous = Some(PreviousIncrements {
+        delta_angle: vector3(d_theta),
+        delta_velocity: vector3(d_vel),
+        delta_velocity_enu: vector3(sub(velocity, v0)),
+    });
+    *s = NavState {
+        time: sample.time,
+        position,
+        velocity: vector3(velocity),
+        attitude: unit_quaternion(attitude),
+    };
+}
+
+/// [`super::strapdown::small_rotation`] of a 3-vector in lanes.
+#[inline]
+#[target_feature(enable = "avx")]
+unsafe fn small_rotation(v: V) -> V {
+    let t2 = norm_squared3(v);
+    if t2 >= SMALL_ROTATION_RAD * SMALL_ROTATION_RAD {
+        return load4(&UnitQuaternion::from_scaled_axis(vector3(v)));
+    }
+    let (cos_half, sinc_half) = half_angle_series(t2);
+    scaled_with_w(v, sinc_half, cos_half)
+}
