@@ -4,7 +4,7 @@
 //! the same order (no fused multiply-add), so the same values bit for bit; a vector is one
 //! register, and an operation on it one instruction instead of three.
 
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector4};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::arch::x86_64::*;
 
 pub(super) type V = __m256d;
@@ -24,12 +24,19 @@ pub(super) unsafe fn load3(v: &Vector3<f64>) -> V {
     _mm256_maskload_pd(v.as_ptr(), lanes012())
 }
 
+/// Lanes 0–2 into a 3-vector.
+#[inline]
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn store3(x: V, v: &mut Vector3<f64>) {
+    _mm256_maskstore_pd(v.as_mut_ptr(), lanes012(), x);
+}
+
 /// Lanes 0–2 as a 3-vector.
 #[inline]
 #[target_feature(enable = "avx")]
 pub(super) unsafe fn vector3(x: V) -> Vector3<f64> {
     let mut v = Vector3::zeros();
-    _mm256_maskstore_pd(v.as_mut_ptr(), lanes012(), x);
+    store3(x, &mut v);
     v
 }
 
@@ -43,10 +50,8 @@ pub(super) unsafe fn load4(q: &UnitQuaternion<f64>) -> V {
 /// The four lanes as a unit quaternion's coordinates (as `new_unchecked`: no normalization).
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn unit_quaternion(x: V) -> UnitQuaternion<f64> {
-    let mut c = Vector4::zeros();
-    _mm256_storeu_pd(c.as_mut_ptr(), x);
-    UnitQuaternion::new_unchecked(Quaternion::from(c))
+pub(super) unsafe fn store4(x: V, q: &mut UnitQuaternion<f64>) {
+    _mm256_storeu_pd(q.as_mut_unchecked().coords.as_mut_ptr(), x);
 }
 
 /// The lanes' values.
@@ -213,17 +218,49 @@ pub(super) unsafe fn normalized(q: V) -> V {
     div(q, splat(n2.sqrt()))
 }
 
-/// `|v|²` of a 3-vector (nalgebra's `norm_squared`: `(x² + y²) + z²`).
+/// `[|a|², |b|²]` of two 3-vectors (nalgebra's `norm_squared`: `(x² + y²) + z²`; lane 3 is
+/// not read).
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn norm_squared3(v: V) -> f64 {
-    let [x2, y2, z2, _] = lanes(mul(v, v));
-    x2 + y2 + z2
+pub(super) unsafe fn norms_squared(a: V, b: V) -> __m128d {
+    let (sa, sb) = (mul(a, a), mul(b, b));
+    let xs_zs = _mm256_shuffle_pd::<0b0000>(sa, sb); // [a_x², b_x², a_z², b_z²]
+    let ys = _mm256_shuffle_pd::<0b0011>(sa, sb); // [a_y², b_y², …]
+    let xy = _mm_add_pd(_mm256_castpd256_pd128(xs_zs), _mm256_castpd256_pd128(ys));
+    _mm_add_pd(xy, _mm256_extractf128_pd::<1>(xs_zs))
 }
 
-/// `[s v_x, s v_y, s v_z, w]`.
+/// `[cos(θ₁/2), sin(θ₁/2)/θ₁, cos(θ₂/2), sin(θ₂/2)/θ₂]` from `[θ₁², θ₂²]`:
+/// [`half_angle_series`](super::strapdown::half_angle_series) of both, its operations lane by
+/// lane (the cosine's in lanes 0 and 2, the sine's in 1 and 3).
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn scaled_with_w(v: V, s: f64, w: f64) -> V {
-    _mm256_blend_pd::<0b1000>(mul(v, splat(s)), splat(w))
+pub(super) unsafe fn half_angle_series(t2: __m128d) -> V {
+    let x2 = _mm_mul_pd(t2, _mm_set1_pd(0.25));
+    let x = _mm256_insertf128_pd::<1>(
+        _mm256_castpd128_pd256(_mm_unpacklo_pd(x2, x2)),
+        _mm_unpackhi_pd(x2, x2),
+    );
+    let one = splat(1.0);
+    let pair = |c: f64, s: f64| _mm256_set_pd(s, c, s, c);
+    let l4 = sub(one, div(x, pair(90.0, 72.0)));
+    let l3 = sub(one, mul(div(x, pair(56.0, 42.0)), l4));
+    let l2 = sub(one, mul(div(x, pair(30.0, 20.0)), l3));
+    let l1 = sub(one, mul(div(x, pair(12.0, 6.0)), l2));
+    // `1 − (x · 0.5) l₁` and `0.5 l₁`.
+    let p = mul(
+        _mm256_blend_pd::<0b1010>(mul(x, splat(0.5)), splat(0.5)),
+        l1,
+    );
+    _mm256_blend_pd::<0b1010>(sub(one, p), p)
+}
+
+/// The rotation `[s v_x, s v_y, s v_z, c]` of `v` from its pair `(c, s)` in `cs` (the first
+/// pair with `PAIR = 0x00`, the second with `0x11`; lane 3 of `v` is not read).
+#[inline]
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn rotation_from_series<const PAIR: i32>(v: V, cs: V) -> V {
+    let pair = _mm256_permute2f128_pd::<PAIR>(cs, cs); // [c, s, c, s]
+    let sssc = _mm256_permute_pd::<0b0111>(pair);
+    mul(_mm256_blend_pd::<0b1000>(v, splat(1.0)), sssc)
 }

@@ -123,9 +123,18 @@ impl Strapdown {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn step_avx(&mut self, sample: &ImuSample) {
-        let c_bn = self.attitude_matrix();
+        // The cached matrix's columns read in place.
+        let q = &self.state.attitude;
+        let c_bn = (self.c_bn.0).get_or_insert_with(|| q.to_rotation_matrix().into_inner());
+        let columns = super::lanes::columns(c_bn);
         let trig = self.latitude_trig.sin_cos(self.state.position.latitude);
-        super::strapdown_avx::integrate(&mut self.state, &mut self.previous, &c_bn, trig, sample);
+        super::strapdown_avx::integrate(
+            &mut self.state,
+            &mut self.previous,
+            &columns,
+            trig,
+            sample,
+        );
         self.c_bn = AttitudeMatrix(None);
     }
 

@@ -8,19 +8,20 @@
 
 use super::earth::{self, Local, Position};
 use super::lanes::*;
-use super::strapdown::{half_angle_series, NavState, PreviousIncrements, SMALL_ROTATION_RAD};
+use super::strapdown::{NavState, PreviousIncrements, SMALL_ROTATION_RAD};
 use super::trig::sin_cos_near;
 use crate::sensor::ImuSample;
-use nalgebra::{Matrix3, UnitQuaternion};
+use nalgebra::{UnitQuaternion, Vector3};
+use std::arch::x86_64::__m128d;
 
-/// Advances `s` by `sample` and keeps the sample's increments in `previous`, given `C_b^n` of
-/// `s.attitude` and the sine and cosine of `s.position.latitude`.
+/// Advances `s` by `sample` and keeps the sample's increments in `previous`, given the columns
+/// of `C_b^n` of `s.attitude` and the sine and cosine of `s.position.latitude`.
 #[inline]
 #[target_feature(enable = "avx")]
 pub(super) unsafe fn integrate(
     s: &mut NavState,
     previous: &mut Option<PreviousIncrements>,
-    c_bn: &Matrix3<f64>,
+    c_bn: &[V; 3],
     (sin_lat, cos_lat): (f64, f64),
     sample: &ImuSample,
 ) {
@@ -71,7 +72,7 @@ pub(super) unsafe fn integrate(
         splat(12.0),
     );
     let dv_body = add(add(d_vel, rot_comp), sculling);
-    let c_dv = mat_vec(&columns(c_bn), dv_body);
+    let c_dv = mat_vec(c_bn, dv_body);
     let z_c_dv = cross(zeta, c_dv);
     let dv_sf = add(
         sub(c_dv, mul(z_c_dv, splat(0.5))),
@@ -82,8 +83,7 @@ pub(super) unsafe fn integrate(
     let velocity = add(add(v0, dv_sf), mul(sub(gravity, coriolis), vdt));
 
     let phi = add(d_theta, div(cross(prev_theta, d_theta), splat(12.0)));
-    let q_body = small_rotation(phi);
-    let q_nav = small_rotation(neg(zeta));
+    let (q_body, q_nav) = small_rotations(phi, neg(zeta));
     let attitude = normalized(quaternion_product(
         quaternion_product(q_nav, load4(&s.attitude)),
         q_body,
@@ -98,27 +98,40 @@ pub(super) unsafe fn integrate(
         height: p0.height + mz * dt,
     };
 
-    *previous = Some(PreviousIncrements {
-        delta_angle: vector3(d_theta),
-        delta_velocity: vector3(d_vel),
-        delta_velocity_enu: vector3(sub(velocity, v0)),
+    let p = previous.get_or_insert(PreviousIncrements {
+        delta_angle: Vector3::zeros(),
+        delta_velocity: Vector3::zeros(),
+        delta_velocity_enu: Vector3::zeros(),
     });
-    *s = NavState {
-        time: sample.time,
-        position,
-        velocity: vector3(velocity),
-        attitude: unit_quaternion(attitude),
-    };
+    store3(d_theta, &mut p.delta_angle);
+    store3(d_vel, &mut p.delta_velocity);
+    store3(sub(velocity, v0), &mut p.delta_velocity_enu);
+    s.time = sample.time;
+    s.position = position;
+    store3(velocity, &mut s.velocity);
+    store4(attitude, &mut s.attitude);
 }
 
-/// [`super::strapdown::small_rotation`] of a 3-vector in lanes.
+/// [`super::strapdown::small_rotation`] of two 3-vectors in lanes (the body's and the
+/// navigation frame's rotation): both series in one register.
 #[inline]
 #[target_feature(enable = "avx")]
-unsafe fn small_rotation(v: V) -> V {
-    let t2 = norm_squared3(v);
-    if t2 >= SMALL_ROTATION_RAD * SMALL_ROTATION_RAD {
-        return load4(&UnitQuaternion::from_scaled_axis(vector3(v)));
-    }
-    let (cos_half, sinc_half) = half_angle_series(t2);
-    scaled_with_w(v, sinc_half, cos_half)
+unsafe fn small_rotations(a: V, b: V) -> (V, V) {
+    let t2 = norms_squared(a, b);
+    let series = half_angle_series(t2);
+    let limit = SMALL_ROTATION_RAD * SMALL_ROTATION_RAD;
+    let [t2_a, t2_b] = std::mem::transmute::<__m128d, [f64; 2]>(t2);
+    let exact = |v: V| load4(&UnitQuaternion::from_scaled_axis(vector3(v)));
+    (
+        if t2_a >= limit {
+            exact(a)
+        } else {
+            rotation_from_series::<0x00>(a, series)
+        },
+        if t2_b >= limit {
+            exact(b)
+        } else {
+            rotation_from_series::<0x11>(b, series)
+        },
+    )
 }
