@@ -123,18 +123,11 @@ impl Strapdown {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn step_avx(&mut self, sample: &ImuSample) {
-        // The cached matrix's columns read in place.
+        // The cached matrix read in place.
         let q = &self.state.attitude;
         let c_bn = (self.c_bn.0).get_or_insert_with(|| q.to_rotation_matrix().into_inner());
-        let columns = super::lanes::columns(c_bn);
         let trig = self.latitude_trig.sin_cos(self.state.position.latitude);
-        super::strapdown_avx::integrate(
-            &mut self.state,
-            &mut self.previous,
-            &columns,
-            trig,
-            sample,
-        );
+        super::strapdown_avx::integrate(&mut self.state, &mut self.previous, c_bn, trig, sample);
         self.c_bn = AttitudeMatrix(None);
     }
 

@@ -11,17 +11,17 @@ use super::lanes::*;
 use super::strapdown::{NavState, PreviousIncrements, SMALL_ROTATION_RAD};
 use super::trig::sin_cos_near;
 use crate::sensor::ImuSample;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::arch::x86_64::__m128d;
 
-/// Advances `s` by `sample` and keeps the sample's increments in `previous`, given the columns
-/// of `C_b^n` of `s.attitude` and the sine and cosine of `s.position.latitude`.
+/// Advances `s` by `sample` and keeps the sample's increments in `previous`, given `C_b^n` of
+/// `s.attitude` and the sine and cosine of `s.position.latitude`.
 #[inline]
 #[target_feature(enable = "avx")]
 pub(super) unsafe fn integrate(
     s: &mut NavState,
     previous: &mut Option<PreviousIncrements>,
-    c_bn: &[V; 3],
+    c_bn: &Matrix3<f64>,
     (sin_lat, cos_lat): (f64, f64),
     sample: &ImuSample,
 ) {
@@ -61,6 +61,15 @@ pub(super) unsafe fn integrate(
     );
     let zeta = mul(add(w_ie, w_en), vdt);
 
+    // The attitude first: its registers are free for the velocity's.
+    let phi = add(d_theta, div(cross(prev_theta, d_theta), splat(12.0)));
+    let (q_body, q_nav) = small_rotations(phi, neg(zeta));
+    let attitude = normalized(quaternion_product(
+        quaternion_product(q_nav, load4(&s.attitude)),
+        q_body,
+    ));
+    store4(attitude, &mut s.attitude);
+
     let t_v = cross(d_theta, d_vel);
     let t_t_v = cross(d_theta, t_v);
     let rot_comp = add(
@@ -72,7 +81,7 @@ pub(super) unsafe fn integrate(
         splat(12.0),
     );
     let dv_body = add(add(d_vel, rot_comp), sculling);
-    let c_dv = mat_vec(c_bn, dv_body);
+    let c_dv = mat_vec(&columns(c_bn), dv_body);
     let z_c_dv = cross(zeta, c_dv);
     let dv_sf = add(
         sub(c_dv, mul(z_c_dv, splat(0.5))),
@@ -81,13 +90,6 @@ pub(super) unsafe fn integrate(
     let gravity = v3(0.0, 0.0, -mid.g);
     let coriolis = cross(add(mul(w_ie, splat(2.0)), w_en), vel_mid);
     let velocity = add(add(v0, dv_sf), mul(sub(gravity, coriolis), vdt));
-
-    let phi = add(d_theta, div(cross(prev_theta, d_theta), splat(12.0)));
-    let (q_body, q_nav) = small_rotations(phi, neg(zeta));
-    let attitude = normalized(quaternion_product(
-        quaternion_product(q_nav, load4(&s.attitude)),
-        q_body,
-    ));
 
     let vel_mean = mul(add(v0, velocity), splat(0.5));
     let [mx, my, mz, _] = lanes(vel_mean);
@@ -109,7 +111,6 @@ pub(super) unsafe fn integrate(
     s.time = sample.time;
     s.position = position;
     store3(velocity, &mut s.velocity);
-    store4(attitude, &mut s.attitude);
 }
 
 /// [`super::strapdown::small_rotation`] of two 3-vectors in lanes (the body's and the
