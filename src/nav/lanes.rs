@@ -3,6 +3,10 @@
 //! 0–3. Each function is nalgebra's operation with the same IEEE operations per component in
 //! the same order (no fused multiply-add), so the same values bit for bit; a vector is one
 //! register, and an operation on it one instruction instead of three.
+//!
+//! # Safety
+//! Every function needs AVX (its `target_feature`); the loads and stores take references and
+//! touch only the lanes inside the referenced value.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::arch::x86_64::*;

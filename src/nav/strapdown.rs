@@ -288,6 +288,7 @@ mod tests {
         }
     }
 
+    #[cfg(target_arch = "x86_64")]
     /// Every bit of the integrator's state and increments.
     fn bits(ins: &Strapdown) -> Vec<u64> {
         let s = ins.state();
@@ -305,6 +306,7 @@ mod tests {
         v.into_iter().map(f64::to_bits).collect()
     }
 
+    #[cfg(target_arch = "x86_64")]
     /// Steps the AVX build (called directly: `FOGMWD_PORTABLE_KERNELS` would route `step` to
     /// the portable one) and the portable one from `start` through `samples`, every bit of
     /// both the same after each step; `correct` alters both states alike between steps (the
@@ -332,6 +334,7 @@ mod tests {
         n
     }
 
+    #[cfg(target_arch = "x86_64")]
     #[test]
     fn the_avx_build_steps_as_the_portable_one_on_random_samples() {
         use rand::{RngExt, SeedableRng};
@@ -383,6 +386,7 @@ mod tests {
         );
     }
 
+    #[cfg(target_arch = "x86_64")]
     #[test]
     fn the_avx_build_steps_as_the_portable_one_in_a_rotating_and_a_vibrating_well() {
         use crate::scenario::{Trajectory, TrajectoryParams, VibrationParams};

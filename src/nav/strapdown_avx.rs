@@ -16,6 +16,9 @@ use std::arch::x86_64::__m128d;
 
 /// Advances `s` by `sample` and keeps the sample's increments in `previous`, given `C_b^n` of
 /// `s.attitude` and the sine and cosine of `s.position.latitude`.
+///
+/// # Safety
+/// The CPU must have AVX.
 #[inline]
 #[target_feature(enable = "avx")]
 pub(super) unsafe fn integrate(
