@@ -105,9 +105,9 @@ impl FieldTuning {
         let shock = field.shock_axial_g.min(field.shock_lateral_g) * G0;
         // The lateral vibration's displacement: a velocity of RMS σ_v spread evenly over the band
         // f₁–f₂ (the vibration model's tones) has the displacement RMS σ_v/(2π√(f₁f₂))
-        // (`VibrationParams::displacement_rms_m`), and the
-        // epoch's mean velocity is that displacement's difference over the epoch. In the turning
-        // body axes the mean also carries `ω_r × d`, which does not telescope: white.
+        // (`VibrationParams::displacement_rms_m`), and the epoch's mean velocity is that
+        // displacement's difference over the epoch. In the turning body axes the mean also
+        // carries `ω_r × d`, which does not telescope: white.
         let band = plan.tool_vibration.unwrap_or_default();
         let lateral = field.vibration_lateral_m_s.max(band.drilling_lateral_m_s);
         let displacement = band.displacement_rms_m(lateral);
