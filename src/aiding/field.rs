@@ -23,9 +23,14 @@ use nalgebra::{Matrix3, SMatrix, Vector2, Vector3};
 /// The field states' estimate `[μ̂_x, μ̂_z, ŝ, Ĝ, ĝ]` ([`crate::filter::augmented`]'s layout).
 pub type FieldEstimate = FieldVec;
 
-fn body_velocity_rows(nav: &NavState) -> (Matrix3<f64>, Matrix3<f64>) {
+/// `row_velocity`: the velocity the attitude rows `−C_n^b [v×]` take, the INS's own where `None`.
+fn body_velocity_rows(
+    nav: &NavState,
+    row_velocity: Option<Vector3<f64>>,
+) -> (Matrix3<f64>, Matrix3<f64>) {
     let c_nb = nav.attitude.to_rotation_matrix().into_inner().transpose();
-    (c_nb, -c_nb * nav.velocity.cross_matrix())
+    let v = row_velocity.unwrap_or(nav.velocity);
+    (c_nb, -c_nb * v.cross_matrix())
 }
 
 /// Where the sag points in body axes: the upward vertical `turn · C_n^b e_U` and its
@@ -109,6 +114,11 @@ pub struct MisalignedNhc {
     /// `1/Δt` on the body axes (`x`, `y`, `z`) whose noise is the displacement's difference
     /// ([`crate::filter::augmented::DISP`]), 0 on the others.
     pub displacement_rate: Vector3<f64>,
+    /// The navigation-frame velocity of the attitude rows, `−C_n^b [v×]` (`None`: the INS's, the
+    /// exact linearization of `predict`): the velocity that `Φ`'s specific force integrates to,
+    /// as the velocity error carries `−[v×] φ` only for that velocity (the engine's
+    /// [`crate::engine::field::FieldFilter::row_velocity`]).
+    pub row_velocity: Option<Vector3<f64>>,
 }
 
 impl MisalignedNhc {
@@ -124,7 +134,7 @@ impl MisalignedNhc {
         nav: &NavState,
         a: &FieldEstimate,
     ) -> (Observation<2>, SMatrix<f64, 2, A>) {
-        let (h_v, h_phi) = body_velocity_rows(nav);
+        let (h_v, h_phi) = body_velocity_rows(nav, self.row_velocity);
         let v = body_velocity(nav);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
@@ -166,6 +176,8 @@ pub struct MisalignedAxialSpeed {
     pub turn: Matrix3<f64>,
     /// As [`MisalignedNhc::displacement_rate`].
     pub displacement_rate: Vector3<f64>,
+    /// As [`MisalignedNhc::row_velocity`].
+    pub row_velocity: Option<Vector3<f64>>,
 }
 
 impl MisalignedAxialSpeed {
@@ -182,7 +194,7 @@ impl MisalignedAxialSpeed {
         nav: &NavState,
         a: &FieldEstimate,
     ) -> (Observation<3>, SMatrix<f64, 3, A>) {
-        let (h_v, h_phi) = body_velocity_rows(nav);
+        let (h_v, h_phi) = body_velocity_rows(nav, self.row_velocity);
         let v = body_velocity(nav);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
@@ -363,6 +375,7 @@ mod tests {
                     sigma_m_s: 0.01,
                     turn,
                     displacement_rate,
+                    row_velocity: None,
                 };
                 let (obs, h_a) = m.observe(&nav(), &estimate());
                 assert!(h_a.column(SAG).abs().max() > 0.0);
@@ -377,6 +390,7 @@ mod tests {
             sigma_m_s: 0.01,
             turn: Matrix3::identity(),
             displacement_rate: Vector3::zeros(),
+            row_velocity: None,
         };
         let mut moving = nav();
         let a = estimate();
@@ -394,6 +408,7 @@ mod tests {
                     axial_sigma_m_s: 0.02,
                     turn,
                     displacement_rate,
+                    row_velocity: None,
                 };
                 let (obs, h_a) = m.observe(&nav(), &estimate());
                 assert!(h_a.column(SAG).abs().max() > 0.0);

@@ -61,12 +61,41 @@ pub fn phi_specific_force(
     previous: Option<f64>,
 ) -> (Vector3<f64>, f64) {
     let up = Vector3::new(0.0, 0.0, g);
-    let along = axis_n.dot(&(f_n - up));
-    let axial = match previous {
-        None => along,
-        Some(prev) => prev + (along - prev) * (dt / (PHI_FORCE_TIME_S + dt)),
-    };
+    let axial = phi_low_pass(previous, axis_n.dot(&(f_n - up)), dt);
     (up + axis_n * axial, axial)
+}
+
+/// One epoch of `Φ`'s first-order low-pass ([`PHI_FORCE_TIME_S`]) from `previous` (`None`: the
+/// first epoch, which passes `x` as it is) towards `x` over `dt`.
+fn phi_low_pass(previous: Option<f64>, x: f64, dt: f64) -> f64 {
+    match previous {
+        None => x,
+        Some(prev) => prev + (x - prev) * (dt / (PHI_FORCE_TIME_S + dt)),
+    }
+}
+
+/// The velocity the velocity aids' attitude rows `−C_n^b [v×]` take under the field states:
+/// the INS's velocity along the tool axis `axis_n` (ENU, unit) through `Φ`'s low-pass, each
+/// epoch of length `dt` after [`phi_specific_force`]; `previous` the last epoch's. Returns the
+/// velocity and the new low-passed axial speed.
+///
+/// Why: an attitude error `φ` moves the aids' residual by `[v×] φ` through the body axes and by
+/// `−[v×] φ` through the velocity error the INS built integrating the kinematic acceleration by
+/// its tilted axes, so that it cancels (an INS that starts from rest and integrates along its
+/// own axis keeps its body velocity along it). The model's velocity error carries `−φ ×` the
+/// integral of `Φ`'s force, the low-passed axial acceleration, which is the low-passed axial
+/// velocity; rows on the INS's whole velocity left `φ × (v − LP v)` (43 % of the speed at the
+/// end of a 2 s ramp, decaying over a second) as attitude information the data do not carry:
+/// heading and tilt across the tool read from every ramp (docs/field.md, "The ramps in the
+/// attitude rows").
+pub fn phi_row_velocity(
+    velocity_n: &Vector3<f64>,
+    dt: f64,
+    axis_n: &Vector3<f64>,
+    previous: Option<f64>,
+) -> (Vector3<f64>, f64) {
+    let axial = phi_low_pass(previous, axis_n.dot(velocity_n), dt);
+    (axis_n * axial, axial)
 }
 
 /// The engine's field-state part.
@@ -102,6 +131,10 @@ pub struct FieldFilter {
     /// [`FieldFilter::phi_specific_force`] (m/s²); `None` before the first epoch.
     #[serde(default)]
     phi_axial_accel: Option<f64>,
+    /// The low-passed axial speed of [`FieldFilter::row_velocity`] (m/s); `None` before the first
+    /// epoch.
+    #[serde(default)]
+    phi_axial_speed: Option<f64>,
 }
 
 impl FieldFilter {
@@ -138,6 +171,7 @@ impl FieldFilter {
             stands: 0,
             counts: FieldCounts::default(),
             phi_axial_accel: None,
+            phi_axial_speed: None,
         }
     }
 
@@ -155,6 +189,15 @@ impl FieldFilter {
         let (f, axial) = phi_specific_force(f_n, dt, axis_n, g, self.phi_axial_accel);
         self.phi_axial_accel = Some(axial);
         f
+    }
+
+    /// The velocity aids' attitude-row velocity for the epoch that ends at `nav`, of length `dt`
+    /// ([`phi_row_velocity`]); once per epoch.
+    pub fn row_velocity(&mut self, nav: &NavState, dt: f64) -> Vector3<f64> {
+        let axis = nav.attitude * Vector3::y();
+        let (v, axial) = phi_row_velocity(&nav.velocity, dt, &axis, self.phi_axial_speed);
+        self.phi_axial_speed = Some(axial);
+        v
     }
 
     /// The g-sensitivity estimate's share of a gyro reading, `Ĝ f̃` (rad/s), with the reading's
@@ -258,6 +301,7 @@ impl Engine {
                 .displacement_sigma_m
                 .map(|s| if s > 0.0 { 1.0 / dt } else { 0.0 });
         let a = field.aug.estimate;
+        let row_velocity = Some(field.row_velocity(&nav, dt));
         // The first course runs from the exact tie-in depth to the first tally depth, which
         // carries the depth reference error: its speed would carry `e_ref/T` over the whole next
         // stand, a bias the axial speed's white noise does not describe (M4's along-hole NEES
@@ -287,6 +331,7 @@ impl Engine {
                 sigma_m_s: lateral,
                 turn,
                 displacement_rate: lateral_rate,
+                row_velocity,
             }
             .observe(&mean_b, &e.field_estimate())
         };
@@ -324,6 +369,7 @@ impl Engine {
                             axial_sigma_m_s: axial * self.rate_scale,
                             turn,
                             displacement_rate: rate,
+                            row_velocity,
                         }
                         .observe(&mean_b, &a);
                         self.apply_joint(&obs, &h_a, "axial speed");
@@ -548,5 +594,85 @@ mod tests {
         let want = 1.0 - (1.0 + dt / PHI_FORCE_TIME_S).powi(-(steps as i32));
         assert!((a / accel - want).abs() < 1e-12, "{} vs {want}", a / accel);
         assert!((a / accel - (1.0 - (-1.0f64).exp())).abs() < 0.03);
+    }
+
+    /// An INS that starts from rest and drives a stand's ramps along its own (wrong) axis keeps
+    /// its body velocity along that axis: an attitude error moves the NHC's residual by nothing
+    /// through the kinematic acceleration. In the model that is the velocity error `Φ`'s force
+    /// builds against the rows `−C_n^b [v×] φ`; they cancel with the rows on
+    /// [`phi_row_velocity`], and not with the INS's whole velocity.
+    #[test]
+    fn an_attitude_error_moves_the_nhc_by_nothing_through_the_ramps_with_the_rows_velocity() {
+        use crate::filter::model::{navigation_system, ATT, VEL};
+        use crate::nav::angles::SurveyAngles;
+        use crate::nav::Position;
+        let attitude = SurveyAngles::from_degrees(27.0, 170.0, 40.0).q_bn();
+        let axis = attitude * Vector3::y();
+        let position = Position::from_degrees(35.0, 116.0, -1000.0);
+        let g = crate::nav::earth::gravity(position.latitude, position.height);
+        let up = Vector3::new(0.0, 0.0, g);
+        let phi = Vector3::new(1e-3, -2e-3, 3e-3);
+        let dt = 0.1;
+        // Rest 1 s, a 2 s ramp to 2 m/min, 10 s of drilling, a 2 s ramp down, rest 3 s.
+        let speed = |t: f64| {
+            let v = 2.0 / 60.0;
+            let ramp = |x: f64| (x / 2.0).clamp(0.0, 1.0);
+            v * (ramp(t - 1.0) - ramp(t - 13.0))
+        };
+        let (mut accel_lp, mut speed_lp) = (None, None);
+        let mut dv_kinematic = Vector3::zeros();
+        let (mut worst_rows, mut worst_whole) = (0.0f64, 0.0f64);
+        for k in 1..=180 {
+            let t = k as f64 * dt;
+            let velocity = axis * speed(t);
+            let f_n = up + axis * ((speed(t) - speed(t - dt)) / dt);
+            let (f_phi, a) = phi_specific_force(&f_n, dt, &axis, g, accel_lp);
+            accel_lp = Some(a);
+            let nav = NavState {
+                time: t,
+                position,
+                velocity,
+                attitude,
+            };
+            // The kinematic share of the velocity error: `Φ`'s block with its force less the
+            // block with gravity alone.
+            let block = |f: &Vector3<f64>| {
+                navigation_system(&nav, f)
+                    .0
+                    .fixed_view::<3, 3>(VEL, ATT)
+                    .into_owned()
+            };
+            dv_kinematic += (block(&f_phi) - block(&up)) * phi * dt;
+            let (row_velocity, u) = phi_row_velocity(&velocity, dt, &axis, speed_lp);
+            speed_lp = Some(u);
+            let share = |row_velocity: Option<Vector3<f64>>| {
+                let (obs, _) = MisalignedNhc {
+                    sigma_m_s: 1e-3,
+                    turn: Matrix3::identity(),
+                    displacement_rate: Vector3::zeros(),
+                    row_velocity,
+                }
+                .observe(&nav, &FieldEstimate::zeros());
+                obs.h.fixed_columns::<3>(VEL) * dv_kinematic + obs.h.fixed_columns::<3>(ATT) * phi
+            };
+            worst_rows = worst_rows.max(share(Some(row_velocity)).norm());
+            worst_whole = worst_whole.max(share(None).norm());
+        }
+        let scale = 2.0 / 60.0 * phi.norm();
+        println!(
+            "largest share / (v |φ|): rows {:.2e}, whole velocity {:.3}",
+            worst_rows / scale,
+            worst_whole / scale
+        );
+        assert!(
+            worst_rows < 1e-9 * scale,
+            "rows velocity: {}",
+            worst_rows / scale
+        );
+        assert!(
+            worst_whole > 0.2 * scale,
+            "whole velocity: {}",
+            worst_whole / scale
+        );
     }
 }
