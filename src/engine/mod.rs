@@ -25,6 +25,7 @@ mod hint;
 pub mod lockout;
 pub mod method;
 mod station;
+mod sums;
 pub mod tuning;
 mod updates;
 
@@ -286,19 +287,21 @@ impl Engine {
             unsafe { self.advance_avx(sample, input) };
             return;
         }
-        self.advance_any(sample, input);
+        self.advance_any::<false>(sample, input);
     }
 
     /// [`Engine::advance_any`] compiled for AVX (the same IEEE operations, no fused
-    /// multiply-add: the same state bit for bit) for the per-sample sums and what inlines.
+    /// multiply-add: the same state bit for bit) for the per-sample sums, in four-lane
+    /// operations, and what inlines.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn advance_avx(&mut self, sample: &ImuSample, input: &DrillingInput) {
-        self.advance_any(sample, input);
+        self.advance_any::<true>(sample, input);
     }
 
+    /// One step; `AVX` (the CPU has it) takes the per-sample sums' AVX build.
     #[inline(always)]
-    fn advance_any(&mut self, sample: &ImuSample, input: &DrillingInput) {
+    fn advance_any<const AVX: bool>(&mut self, sample: &ImuSample, input: &DrillingInput) {
         if let Some(good) = self.admit(sample) {
             let mut corrected = ImuSample {
                 gyro: good.gyro - self.gyro_bias - self.gyro_gm,
@@ -316,11 +319,20 @@ impl Engine {
             // half a sample, a constant error of ½|Δθ||f_lat|/Δt (0.3 m/s² at 50° inclination).
             // The start's matrix is the strapdown's (and the last sample's end's).
             let start = self.ins.state().attitude;
-            let c_start = self.ins.attitude_matrix();
+            let c_start = *self.ins.attitude_matrix();
             self.ins.step(&corrected);
-            let c_mean = 0.5 * (c_start + self.ins.attitude_matrix());
-            self.sum_f_n_dt += c_mean * corrected.delta_velocity();
-            self.sum_c_bn_dt += c_mean * corrected.dt;
+            let (sum_f, sum_c) = (&mut self.sum_f_n_dt, &mut self.sum_c_bn_dt);
+            let c = (&c_start, self.ins.attitude_matrix());
+            let (dv, dt) = (corrected.delta_velocity(), corrected.dt);
+            #[cfg(target_arch = "x86_64")]
+            if AVX {
+                // SAFETY: `AVX` only from `advance_avx`.
+                unsafe { sums::add_sample_avx(sum_f, sum_c, c, &dv, dt) };
+            } else {
+                sums::add_sample_any(sum_f, sum_c, c, &dv, dt);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            sums::add_sample_any(sum_f, sum_c, c, &dv, dt);
             if let Some(f) = self.field.as_mut() {
                 f.sample(self.ins.state(), &start, &corrected);
             }

@@ -175,7 +175,7 @@ fn the_avx_build_of_advance_leaves_the_engine_as_the_portable_one() {
             rop_m_s: Some(0.01),
         };
         fast.advance(&sample(k), &input);
-        portable.advance_any(&sample(k), &input);
+        portable.advance_any::<false>(&sample(k), &input);
         assert_eq!(
             fast.covariance().as_slice(),
             portable.covariance().as_slice(),

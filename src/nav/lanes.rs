@@ -11,7 +11,7 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::arch::x86_64::*;
 
-pub(super) type V = __m256d;
+pub(crate) type V = __m256d;
 
 /// Lanes 0–2: the mask of a 3-vector's loads and stores (nothing past the vector is read or
 /// written).
@@ -24,14 +24,14 @@ unsafe fn lanes012() -> __m256i {
 /// A 3-vector, lane 3 zero.
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn load3(v: &Vector3<f64>) -> V {
+pub(crate) unsafe fn load3(v: &Vector3<f64>) -> V {
     _mm256_maskload_pd(v.as_ptr(), lanes012())
 }
 
 /// Lanes 0–2 into a 3-vector.
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn store3(x: V, v: &mut Vector3<f64>) {
+pub(crate) unsafe fn store3(x: V, v: &mut Vector3<f64>) {
     _mm256_maskstore_pd(v.as_mut_ptr(), lanes012(), x);
 }
 
@@ -74,7 +74,7 @@ pub(super) unsafe fn v3(x: f64, y: f64, z: f64) -> V {
 
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn splat(x: f64) -> V {
+pub(crate) unsafe fn splat(x: f64) -> V {
     _mm256_set1_pd(x)
 }
 
@@ -86,7 +86,7 @@ pub(super) unsafe fn zero() -> V {
 
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn add(a: V, b: V) -> V {
+pub(crate) unsafe fn add(a: V, b: V) -> V {
     _mm256_add_pd(a, b)
 }
 
@@ -98,7 +98,7 @@ pub(super) unsafe fn sub(a: V, b: V) -> V {
 
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn mul(a: V, b: V) -> V {
+pub(crate) unsafe fn mul(a: V, b: V) -> V {
     _mm256_mul_pd(a, b)
 }
 
@@ -165,7 +165,7 @@ unsafe fn lane3(a: V) -> V {
 /// A 3 × 3 matrix's columns.
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn columns(m: &Matrix3<f64>) -> [V; 3] {
+pub(crate) unsafe fn columns(m: &Matrix3<f64>) -> [V; 3] {
     let p = m.as_ptr();
     [
         _mm256_maskload_pd(p, lanes012()),
@@ -174,10 +174,20 @@ pub(super) unsafe fn columns(m: &Matrix3<f64>) -> [V; 3] {
     ]
 }
 
+/// Three columns into a 3 × 3 matrix (lanes 0–2 of each).
+#[inline]
+#[target_feature(enable = "avx")]
+pub(crate) unsafe fn store_columns(c: [V; 3], m: &mut Matrix3<f64>) {
+    let p = m.as_mut_ptr();
+    _mm256_maskstore_pd(p, lanes012(), c[0]);
+    _mm256_maskstore_pd(p.add(3), lanes012(), c[1]);
+    _mm256_maskstore_pd(p.add(6), lanes012(), c[2]);
+}
+
 /// `M x` as nalgebra's `gemv` sums it: `(m₀ x₀ + m₁ x₁) + m₂ x₂` over the columns `mⱼ`.
 #[inline]
 #[target_feature(enable = "avx")]
-pub(super) unsafe fn mat_vec(m: &[V; 3], x: V) -> V {
+pub(crate) unsafe fn mat_vec(m: &[V; 3], x: V) -> V {
     add(
         add(mul(m[0], lane0(x)), mul(m[1], lane1(x))),
         mul(m[2], lane2(x)),

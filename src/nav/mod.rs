@@ -4,7 +4,7 @@ pub mod alignment;
 pub mod angles;
 pub mod earth;
 #[cfg(target_arch = "x86_64")]
-mod lanes;
+pub(crate) mod lanes;
 pub mod strapdown;
 #[cfg(target_arch = "x86_64")]
 mod strapdown_avx;

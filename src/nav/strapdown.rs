@@ -94,15 +94,9 @@ impl Strapdown {
     }
 
     /// `C_b^n` of the current attitude (`to_rotation_matrix`), derived once per attitude.
-    pub fn attitude_matrix(&mut self) -> Matrix3<f64> {
-        match self.c_bn.0 {
-            Some(c) => c,
-            None => {
-                let c = self.state.attitude.to_rotation_matrix().into_inner();
-                self.c_bn = AttitudeMatrix(Some(c));
-                c
-            }
-        }
+    pub fn attitude_matrix(&mut self) -> &Matrix3<f64> {
+        let q = &self.state.attitude;
+        (self.c_bn.0).get_or_insert_with(|| q.to_rotation_matrix().into_inner())
     }
 
     /// Integrates one sample: advances the state from `sample.time − sample.dt` to `sample.time`.
@@ -141,7 +135,7 @@ impl Strapdown {
             None => (Vector3::zeros(), Vector3::zeros(), Vector3::zeros()),
         };
 
-        let c_bn = self.attitude_matrix();
+        let c_bn = *self.attitude_matrix();
         let s = self.state;
         let vel_mid = s.velocity + 0.5 * prev_dv_enu;
         let (sin_lat, cos_lat) = self.latitude_trig.sin_cos(s.position.latitude);
@@ -273,18 +267,21 @@ mod tests {
         });
         let exact = |ins: &Strapdown| ins.state().attitude.to_rotation_matrix().into_inner();
         for k in 1..=3 {
-            assert_eq!(ins.attitude_matrix(), exact(&ins));
+            let c = *ins.attitude_matrix();
+            assert_eq!(c, exact(&ins));
             ins.step(&ImuSample {
                 time: k as f64 * 0.01,
                 dt: 0.01,
                 gyro: Vector3::new(0.1, -0.2, 8.0),
                 accel: Vector3::new(0.0, 9.8, 0.1),
             });
-            assert_eq!(ins.attitude_matrix(), exact(&ins));
+            let c = *ins.attitude_matrix();
+            assert_eq!(c, exact(&ins));
             ins.state_mut().attitude =
                 UnitQuaternion::from_scaled_axis(Vector3::new(1e-3, 0.0, 0.0))
                     * ins.state().attitude;
-            assert_eq!(ins.attitude_matrix(), exact(&ins));
+            let c = *ins.attitude_matrix();
+            assert_eq!(c, exact(&ins));
         }
     }
 
