@@ -53,6 +53,24 @@ impl Kalman {
     /// sensor states' diagonal, so the addition is a few entries and `Φ D Φᵀ` is never formed.
     /// Equal to [`Kalman::predict_blocks`] with that `Q_d` to rounding (tested).
     pub fn predict_trapezoid(&mut self, phi: &Transition, half: &DiscreteNoise) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (`cpu::avx` checked it).
+            return unsafe { self.predict_trapezoid_avx(phi, half) };
+        }
+        self.predict_trapezoid_any(phi, half);
+    }
+
+    /// [`Kalman::predict_trapezoid_any`] compiled for AVX: the additions four lanes at a time
+    /// (the same sums).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn predict_trapezoid_avx(&mut self, phi: &Transition, half: &DiscreteNoise) {
+        self.predict_trapezoid_any(phi, half);
+    }
+
+    #[inline(always)]
+    fn predict_trapezoid_any(&mut self, phi: &Transition, half: &DiscreteNoise) {
         let p = &mut self.p;
         for j in 0..9 {
             for i in 0..9 {
