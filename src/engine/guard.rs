@@ -100,6 +100,31 @@ pub fn sample_ok(sample: &ImuSample, now: f64) -> bool {
     timing_ok(sample, now) & rates & forces
 }
 
+/// [`sample_ok`] in four-lane comparisons: `|ω| ≤ max` and `|f| ≤ max` on each vector's
+/// lanes (lane 3 zero), `|t| ≤ f64::MAX` (finite), `t > now`, `dt > 0` and `|dt| ≤ 1` on the
+/// pair `[t, dt]`; each an ordered comparison, false for NaN as the scalar ones are (tested).
+///
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx")]
+pub unsafe fn sample_ok_avx(sample: &ImuSample, now: f64) -> bool {
+    use crate::nav::lanes::{load3, splat};
+    use std::arch::x86_64::*;
+    let abs = |x: __m256d| _mm256_andnot_pd(splat(-0.0), x);
+    let rates = _mm256_cmp_pd::<_CMP_LE_OQ>(abs(load3(&sample.gyro)), splat(MAX_RATE_RAD_S));
+    let forces = _mm256_cmp_pd::<_CMP_LE_OQ>(abs(load3(&sample.accel)), splat(MAX_SPECIFIC_FORCE));
+    let t = _mm_set_pd(sample.dt, sample.time);
+    let bounded = _mm_cmp_pd::<_CMP_LE_OQ>(
+        _mm_andnot_pd(_mm_set1_pd(-0.0), t),
+        _mm_set_pd(1.0, f64::MAX),
+    );
+    let after = _mm_cmp_pd::<_CMP_GT_OQ>(t, _mm_set_pd(0.0, now));
+    (_mm256_movemask_pd(_mm256_and_pd(rates, forces)) == 0b1111)
+        & (_mm_movemask_pd(_mm_and_pd(bounded, after)) == 0b11)
+}
+
 /// Why a sample is refused, or `None` for a good one (`now`: the engine's time).
 pub fn sample_fault(sample: &ImuSample, now: f64) -> Option<String> {
     if !timing_ok(sample, now) {
@@ -185,6 +210,61 @@ mod tests {
             gyro: Vector3::new(gyro_x, 0.0, 0.0),
             accel: Vector3::new(0.0, 0.0, 9.8),
         }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx_check_is_the_scalar_one() {
+        use rand::{RngExt, SeedableRng};
+        assert!(std::is_x86_feature_detected!("avx"), "not tested");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        // Each field from values on and around every bound, and the non-finite ones.
+        let special = [
+            0.0,
+            -0.0,
+            1e-300,
+            0.01,
+            1.0,
+            1.0 + f64::EPSILON,
+            -1.0,
+            MAX_RATE_RAD_S,
+            MAX_RATE_RAD_S.next_up(),
+            -MAX_RATE_RAD_S,
+            -MAX_RATE_RAD_S.next_down(),
+            MAX_SPECIFIC_FORCE,
+            MAX_SPECIFIC_FORCE.next_up(),
+            -MAX_SPECIFIC_FORCE.next_down(),
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        let (mut good, mut bad) = (0, 0);
+        for k in 0..200_000 {
+            let mut v = [0.5, 0.01, 1.0, -2.0, 3.0, 0.1, -9.8, 50.0];
+            for x in v.iter_mut() {
+                if rng.random::<f64>() < 0.1 {
+                    *x = special[rng.random_range(0..special.len())];
+                }
+            }
+            let s = ImuSample {
+                time: v[0],
+                dt: v[1],
+                gyro: Vector3::new(v[2], v[3], v[4]),
+                accel: Vector3::new(v[5], v[6], v[7]),
+            };
+            let now = [0.4, 0.5, 0.5f64.next_down(), f64::NAN][k % 4];
+            let ok = sample_ok(&s, now);
+            // SAFETY: the CPU has AVX (asserted above).
+            assert_eq!(unsafe { sample_ok_avx(&s, now) }, ok, "{s:?} at {now}");
+            if ok {
+                good += 1;
+            } else {
+                bad += 1;
+            }
+        }
+        assert!(good > 10_000 && bad > 10_000, "{good} good, {bad} bad");
     }
 
     #[test]

@@ -42,16 +42,13 @@ impl AzimuthHint {
     }
 
     /// The hint after a step that ends at `attitude`: that attitude's azimuth. Inlined at every
-    /// sample: off the vertical it is a comparison and the attitude kept.
+    /// sample: off the vertical it is a comparison and the attitude kept (written in place).
     #[inline(always)]
-    pub(super) fn after(self, attitude: &UnitQuaternion<f64>) -> Self {
+    pub(super) fn follow(&mut self, attitude: &UnitQuaternion<f64>) {
         if clearly_off_the_vertical(attitude) {
-            AzimuthHint {
-                value: self.value,
-                of_attitude: Some(*attitude),
-            }
+            self.of_attitude = Some(*attitude);
         } else {
-            self.near_the_vertical(attitude)
+            *self = self.near_the_vertical(attitude);
         }
     }
 

@@ -227,10 +227,20 @@ impl Engine {
 
     /// Checks a sample; a bad one is replaced by the last good one (held over its interval).
     /// Keeps the last good sample.
+    /// `AVX`: the check's AVX build ([`Engine::advance_any`]).
     #[inline(always)]
-    fn admit(&mut self, sample: &ImuSample) -> Option<ImuSample> {
+    fn admit<const AVX: bool>(&mut self, sample: &ImuSample) -> Option<ImuSample> {
         let now = self.ins.state().time;
-        if guard::sample_ok(sample, now) {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `AVX` only from `advance_avx`.
+        let ok = if AVX {
+            unsafe { guard::sample_ok_avx(sample, now) }
+        } else {
+            guard::sample_ok(sample, now)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let ok = guard::sample_ok(sample, now);
+        if ok {
             self.last_sample = Some(*sample);
             return Some(*sample);
         }
@@ -302,7 +312,7 @@ impl Engine {
     /// One step; `AVX` (the CPU has it) takes the per-sample sums' AVX build.
     #[inline(always)]
     fn advance_any<const AVX: bool>(&mut self, sample: &ImuSample, input: &DrillingInput) {
-        if let Some(good) = self.admit(sample) {
+        if let Some(good) = self.admit::<AVX>(sample) {
             let mut corrected = ImuSample {
                 gyro: good.gyro - self.gyro_bias - self.gyro_gm,
                 accel: good.accel - self.accel_bias,
@@ -352,7 +362,7 @@ impl Engine {
         if self.sigmas.is_none() {
             self.sigmas = Some(self.sigmas_now());
         }
-        self.azimuth_hint = self.azimuth_hint.after(&self.ins.state().attitude);
+        self.azimuth_hint.follow(&self.ins.state().attitude);
     }
 
     fn propagate(&mut self) {
