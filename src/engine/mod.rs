@@ -381,10 +381,10 @@ impl Engine {
         };
         let nav = *self.ins.state();
         let c_bn_mean = self.sum_c_bn_dt / dt;
-        // Borrowed from the returned pair, not moved out of it (a copy of `Φ`'s blocks).
-        let transition =
-            model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
-        let (phi, c_bn) = (&transition.0, &transition.1);
+        // Formed in place (a returned `Φ` is a copy of its blocks).
+        let mut transition = model::Transition::zeros();
+        let c_bn = &transition.set_over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
+        let phi = &transition;
         let noise = &self.tuning.process;
         let half = match &mut self.half_noise {
             Some(h) if h.dt() == dt => h,

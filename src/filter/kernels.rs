@@ -18,6 +18,10 @@ use nalgebra::SMatrix;
 mod lanes;
 #[cfg(target_arch = "x86_64")]
 mod predict;
+#[cfg(target_arch = "x86_64")]
+mod transition;
+#[cfg(target_arch = "x86_64")]
+pub(super) use transition::blocks_avx as transition_blocks_avx;
 mod update;
 #[cfg(target_arch = "x86_64")]
 use predict::predict_blocks_avx;

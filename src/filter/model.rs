@@ -296,40 +296,76 @@ impl Transition {
         noise: &ProcessNoise,
         dt: f64,
     ) -> (Self, Matrix3<f64>) {
+        let mut phi = Self::zeros();
+        let c_bn = phi.set_over(nav, f_n, c_bn_mean, noise, dt);
+        (phi, c_bn)
+    }
+
+    /// All blocks zero (to be set by [`Transition::set_over`]).
+    pub fn zeros() -> Self {
+        Transition {
+            a: SMatrix::zeros(),
+            b: NavSensor::zeros(),
+            d: SVector::zeros(),
+        }
+    }
+
+    /// [`Transition::over`] written into `self` (the blocks stored in place, not returned and
+    /// copied); returns the end's `C_b^n`.
+    pub fn set_over(
+        &mut self,
+        nav: &NavState,
+        f_n: &Vector3<f64>,
+        c_bn_mean: Option<&Matrix3<f64>>,
+        noise: &ProcessNoise,
+        dt: f64,
+    ) -> Matrix3<f64> {
         #[cfg(target_arch = "x86_64")]
         if crate::cpu::avx() {
             // SAFETY: the CPU has AVX (`cpu::avx` checked it).
-            return unsafe { Self::over_avx(nav, f_n, c_bn_mean, noise, dt) };
+            return unsafe { self.over_avx(nav, f_n, c_bn_mean, noise, dt) };
         }
-        Self::over_any(nav, f_n, c_bn_mean, noise, dt)
+        self.over_any::<false>(nav, f_n, c_bn_mean, noise, dt)
     }
 
-    /// [`Transition::over_any`] compiled for AVX (the same values, as [`discrete_noise`]).
+    /// [`Transition::over_any`] compiled for AVX, `A` and `B` in four-lane operations
+    /// ([`super::kernels::transition_blocks_avx`]; the same values bit for bit, tested).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn over_avx(
+        &mut self,
         nav: &NavState,
         f_n: &Vector3<f64>,
         c_bn_mean: Option<&Matrix3<f64>>,
         noise: &ProcessNoise,
         dt: f64,
-    ) -> (Self, Matrix3<f64>) {
-        Self::over_any(nav, f_n, c_bn_mean, noise, dt)
+    ) -> Matrix3<f64> {
+        self.over_any::<true>(nav, f_n, c_bn_mean, noise, dt)
     }
 
+    /// `AVX`: `A` and `B` by the AVX kernel (only from [`Transition::over_avx`]).
     #[inline(always)]
-    fn over_any(
+    fn over_any<const AVX: bool>(
+        &mut self,
         nav: &NavState,
         f_n: &Vector3<f64>,
         c_bn_mean: Option<&Matrix3<f64>>,
         noise: &ProcessNoise,
         dt: f64,
-    ) -> (Self, Matrix3<f64>) {
+    ) -> Matrix3<f64> {
         let (f1, c_bn) = navigation_system(nav, f_n);
         let c_coupling = c_bn_mean.copied().unwrap_or(c_bn);
         let mut f3 = SVector::<f64, S>::zeros();
         for (k, r) in noise.gm_rate().into_iter().enumerate() {
             f3[GM - 9 + k] = -r;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if AVX {
+            let f3_dt = f3 * dt;
+            self.d = f3_dt.map(|x| 1.0 + x + 0.5 * x * x);
+            // SAFETY: `AVX` only from `over_avx`.
+            unsafe { super::kernels::transition_blocks_avx(self, &f1, &c_coupling, &f3_dt, dt) };
+            return c_bn;
         }
         let f1 = f1 * dt;
         let c = c_coupling * dt;
@@ -348,14 +384,12 @@ impl Transition {
         f1_f2.fixed_columns_mut::<3>(GM - 9).copy_from(&f1_c_att);
         let f3 = f3 * dt;
         let f2_f3 = NavSensor::from_fn(|i, j| f2[(i, j)] * f3[j]);
-        (
-            Transition {
-                a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * super::kernels::square(&f1),
-                b: f2 + 0.5 * (f1_f2 + f2_f3),
-                d: f3.map(|x| 1.0 + x + 0.5 * x * x),
-            },
-            c_bn,
-        )
+        *self = Transition {
+            a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * super::kernels::square(&f1),
+            b: f2 + 0.5 * (f1_f2 + f2_f3),
+            d: f3.map(|x| 1.0 + x + 0.5 * x * x),
+        };
+        c_bn
     }
 
     fn from_blocks(f1: &SMatrix<f64, 9, 9>, f2: &NavSensor, f3: &SVector<f64, S>, dt: f64) -> Self {

@@ -75,12 +75,68 @@ fn the_avx_builds_equal_the_portable_ones() {
     for gs in [[1.0; 3], [0.8, 1.0, 0.6]] {
         let noise = test_noise(gs, [1.0; 3]);
         let (phi, c_bn) = Transition::over(&nav, &f_n, Some(&c_mean), &noise, 0.1);
-        let (phi_any, c_any) = Transition::over_any(&nav, &f_n, Some(&c_mean), &noise, 0.1);
+        let mut phi_any = Transition::zeros();
+        let c_any = phi_any.over_any::<false>(&nav, &f_n, Some(&c_mean), &noise, 0.1);
         assert_eq!((phi, c_bn), (phi_any, c_any));
         assert_eq!(
             discrete_noise(&phi, &noise, &c_bn, 0.1),
             discrete_noise_any(&phi, &noise, &c_bn, 0.1)
         );
+    }
+}
+
+/// Every bit of `Φ`'s blocks.
+fn transition_bits(t: &Transition) -> Vec<u64> {
+    let entries = t.a.iter().chain(t.b.iter()).chain(t.d.iter());
+    entries.map(|x| x.to_bits()).collect()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn the_avx_transition_is_the_portable_one_bit_for_bit_on_random_states() {
+    use rand::{RngExt, SeedableRng};
+    assert!(std::is_x86_feature_detected!("avx"), "not tested");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+    let mut u = move |a: f64| a * (2.0 * rng.random::<f64>() - 1.0);
+    let noise = test_noise([0.8, 1.0, 0.6], [1.0; 3]);
+    for k in 0..2_000 {
+        // Latitudes to ±80°, velocities to 5 m/s (some components exactly zero, so exact
+        // zeros and their signs pass through the products), any attitude, a mean attitude
+        // or none, epochs of 10 ms to 1 s.
+        let mut velocity = Vector3::new(u(5.0), u(5.0), u(1.0));
+        if k % 3 == 0 {
+            velocity[k % 3] = 0.0;
+        }
+        let nav = NavState {
+            time: 0.0,
+            position: Position {
+                latitude: u(1.4),
+                longitude: u(3.0),
+                height: u(5000.0),
+            },
+            velocity,
+            attitude: nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(
+                u(3.0),
+                u(3.0),
+                u(3.0),
+            )),
+        };
+        let mean = nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(u(3.0), u(3.0), u(3.0)))
+            .to_rotation_matrix()
+            .into_inner();
+        let mut f_n = Vector3::new(u(30.0), u(30.0), 9.8 + u(20.0));
+        if k % 5 == 0 {
+            f_n[k % 3] = -0.0;
+        }
+        let c_mean = (k % 4 != 0).then_some(&mean);
+        let dt = 0.01 + 0.99 * u(1.0).abs();
+        let mut fast = Transition::zeros();
+        // SAFETY: the CPU has AVX (asserted above).
+        let c_fast = unsafe { fast.over_avx(&nav, &f_n, c_mean, &noise, dt) };
+        let mut portable = Transition::zeros();
+        let c_portable = portable.over_any::<false>(&nav, &f_n, c_mean, &noise, dt);
+        assert_eq!(transition_bits(&fast), transition_bits(&portable), "{k}");
+        assert_eq!(c_fast, c_portable);
     }
 }
 
