@@ -25,6 +25,7 @@ mod hint;
 pub mod lockout;
 pub mod method;
 mod station;
+mod sums;
 pub mod tuning;
 mod updates;
 
@@ -226,10 +227,20 @@ impl Engine {
 
     /// Checks a sample; a bad one is replaced by the last good one (held over its interval).
     /// Keeps the last good sample.
+    /// `AVX`: the check's AVX build ([`Engine::advance_any`]).
     #[inline(always)]
-    fn admit(&mut self, sample: &ImuSample) -> Option<ImuSample> {
+    fn admit<const AVX: bool>(&mut self, sample: &ImuSample) -> Option<ImuSample> {
         let now = self.ins.state().time;
-        if guard::sample_ok(sample, now) {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `AVX` only from `advance_avx`.
+        let ok = if AVX {
+            unsafe { guard::sample_ok_avx(sample, now) }
+        } else {
+            guard::sample_ok(sample, now)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let ok = guard::sample_ok(sample, now);
+        if ok {
             self.last_sample = Some(*sample);
             return Some(*sample);
         }
@@ -286,20 +297,22 @@ impl Engine {
             unsafe { self.advance_avx(sample, input) };
             return;
         }
-        self.advance_any(sample, input);
+        self.advance_any::<false>(sample, input);
     }
 
     /// [`Engine::advance_any`] compiled for AVX (the same IEEE operations, no fused
-    /// multiply-add: the same state bit for bit) for the per-sample sums and what inlines.
+    /// multiply-add: the same state bit for bit) for the per-sample sums, in four-lane
+    /// operations, and what inlines.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn advance_avx(&mut self, sample: &ImuSample, input: &DrillingInput) {
-        self.advance_any(sample, input);
+        self.advance_any::<true>(sample, input);
     }
 
+    /// One step; `AVX` (the CPU has it) takes the per-sample sums' AVX build.
     #[inline(always)]
-    fn advance_any(&mut self, sample: &ImuSample, input: &DrillingInput) {
-        if let Some(good) = self.admit(sample) {
+    fn advance_any<const AVX: bool>(&mut self, sample: &ImuSample, input: &DrillingInput) {
+        if let Some(good) = self.admit::<AVX>(sample) {
             let mut corrected = ImuSample {
                 gyro: good.gyro - self.gyro_bias - self.gyro_gm,
                 accel: good.accel - self.accel_bias,
@@ -316,11 +329,20 @@ impl Engine {
             // half a sample, a constant error of ½|Δθ||f_lat|/Δt (0.3 m/s² at 50° inclination).
             // The start's matrix is the strapdown's (and the last sample's end's).
             let start = self.ins.state().attitude;
-            let c_start = self.ins.attitude_matrix();
+            let c_start = *self.ins.attitude_matrix();
             self.ins.step(&corrected);
-            let c_mean = 0.5 * (c_start + self.ins.attitude_matrix());
-            self.sum_f_n_dt += c_mean * corrected.delta_velocity();
-            self.sum_c_bn_dt += c_mean * corrected.dt;
+            let (sum_f, sum_c) = (&mut self.sum_f_n_dt, &mut self.sum_c_bn_dt);
+            let c = (&c_start, self.ins.attitude_matrix());
+            let (dv, dt) = (corrected.delta_velocity(), corrected.dt);
+            #[cfg(target_arch = "x86_64")]
+            if AVX {
+                // SAFETY: `AVX` only from `advance_avx`.
+                unsafe { sums::add_sample_avx(sum_f, sum_c, c, &dv, dt) };
+            } else {
+                sums::add_sample_any(sum_f, sum_c, c, &dv, dt);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            sums::add_sample_any(sum_f, sum_c, c, &dv, dt);
             if let Some(f) = self.field.as_mut() {
                 f.sample(self.ins.state(), &start, &corrected);
             }
@@ -340,7 +362,7 @@ impl Engine {
         if self.sigmas.is_none() {
             self.sigmas = Some(self.sigmas_now());
         }
-        self.azimuth_hint = self.azimuth_hint.after(&self.ins.state().attitude);
+        self.azimuth_hint.follow(&self.ins.state().attitude);
     }
 
     fn propagate(&mut self) {
@@ -359,10 +381,10 @@ impl Engine {
         };
         let nav = *self.ins.state();
         let c_bn_mean = self.sum_c_bn_dt / dt;
-        // Borrowed from the returned pair, not moved out of it (a copy of `Φ`'s blocks).
-        let transition =
-            model::Transition::over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
-        let (phi, c_bn) = (&transition.0, &transition.1);
+        // Formed in place (a returned `Φ` is a copy of its blocks).
+        let mut transition = model::Transition::zeros();
+        let c_bn = &transition.set_over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
+        let phi = &transition;
         let noise = &self.tuning.process;
         let half = match &mut self.half_noise {
             Some(h) if h.dt() == dt => h,
