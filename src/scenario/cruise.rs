@@ -31,6 +31,11 @@
 use super::cursor::EpochCursor;
 use super::fast::Path;
 use super::kinematics::{sensors_at, steady_hole_motion, Kinematics, ToolFrame, TrigMemo, TvdStep};
+use super::pair::{LocalPair, Pair, TrigPair};
+
+/// A point's `ω_ib^b` and `f^b` in pairs of components: `[ω_x, ω_y]`, `[ω_z, f_x]`, `[f_y, f_z]`
+/// (lane 0 the first; [`Pair`]'s lanes hold two components here, not two points).
+type SensorPairs = [Pair; 3];
 use super::profile::DepthState;
 use super::{Epoch, Trajectory};
 use crate::nav::angles::{AngleTrig, SurveyAngles};
@@ -156,8 +161,8 @@ pub(super) struct CruisePoint {
     k: usize,
     end: Kinematics,
     loc: earth::Local,
-    gyro: Vector3<f64>,
-    accel: Vector3<f64>,
+    /// Its sensors in pairs of components ([`SensorPairs`]).
+    sensors: SensorPairs,
     anchor: (usize, f64, f64),
 }
 
@@ -180,8 +185,7 @@ impl Default for CruisePoint {
                 turn: 0.0,
             },
             loc: earth::Local::with_trig(0.0, 1.0, 0.0),
-            gyro: Vector3::zeros(),
-            accel: Vector3::zeros(),
+            sensors: [Pair::splat(0.0); 3],
             anchor: (0, 0.0, 0.0),
         }
     }
@@ -204,7 +208,9 @@ fn sensors(
 impl Trajectory {
     /// Advances the cruise point `p` to sample `k` (the next) by the fixed turn: the MD and
     /// toolface from the anchor's, the sines, cosines and vertical depth from `p`'s. Speed,
-    /// toolface rate and the rest are the cruise's, as the anchor's full evaluation left them.
+    /// toolface rate and the rest are the cruise's, as the anchor's full evaluation left them;
+    /// the velocity and acceleration are left to the caller ([`steady_hole_motion`] of the new
+    /// sines and cosines).
     #[inline]
     fn advance_cruise(&self, steps: &CruiseSteps, p: &mut CruisePoint, k: usize) {
         let (a, md_a, tool_a) = p.anchor;
@@ -222,7 +228,6 @@ impl Trajectory {
         e.tool.inclination = e.angles.inclination;
         e.tool.si = trig.si;
         e.tool.ci = trig.ci;
-        (e.velocity, e.accel) = steady_hole_motion(&trig, self.build, self.turn, e.depth.speed);
         e.tvd = tvd;
         e.height = self.start.height - tvd;
         p.k = k;
@@ -256,9 +261,18 @@ impl EpochCursor {
         for k in j + 1..=k0 {
             tr.advance_cruise(steps, &mut p, k);
         }
+        if k0 > j {
+            let e = &mut p.end;
+            (e.velocity, e.accel) = steady_hole_motion(&e.trig, tr.build, tr.turn, e.depth.speed);
+        }
         let (sin_l, cos_l) = self.memo.fine_latitude.sin_cos(self.latitude);
         p.loc = earth::Local::with_trig(sin_l, cos_l, p.end.height);
-        (p.gyro, p.accel) = sensors(tr, &p.end.trig, (&p.end.velocity, &p.end.accel), &p.loc);
+        let (gyro, accel) = sensors(tr, &p.end.trig, (&p.end.velocity, &p.end.accel), &p.loc);
+        p.sensors = [
+            Pair::new(gyro.x, gyro.y),
+            Pair::new(gyro.z, accel.x),
+            Pair::new(accel.y, accel.z),
+        ];
         p
     }
 
@@ -274,11 +288,12 @@ impl EpochCursor {
             let steps = *self.memo.fast.cruise_parts().0;
             self.memo.fast.cruise_point = self.cruise_start(tr, &steps, k0);
         }
-        let (start_gyro, start_accel, start_loc) = {
+        let (start, start_loc) = {
             let p = &self.memo.fast.cruise_point;
-            (p.gyro, p.accel, p.loc)
+            (p.sensors, p.loc)
         };
-        if k1 % ANCHOR_SAMPLES == 0 {
+        let anchor = k1 % ANCHOR_SAMPLES == 0;
+        if anchor {
             let mut p = self.memo.fast.cruise_point;
             self.cruise_anchor(tr, &mut p, k1);
             self.memo.fast.cruise_point = p;
@@ -296,6 +311,22 @@ impl EpochCursor {
             ..
         } = &mut self.memo;
         let (steps, p) = fast.cruise_parts();
+        // The middle (the end turned back by half a sample) and the end side by side
+        // ([`super::pair`]): their motion, then their position rates and sensors.
+        let trig_m = steps.half_back.trig(&p.end.trig);
+        let trig = TrigPair::new(&trig_m, &p.end.trig);
+        let (mut velocity, mut accel) =
+            trig.steady_hole_motion(tr.build, tr.turn, p.end.depth.speed);
+        if anchor {
+            // The anchor's own motion, from its full evaluation.
+            for i in 0..3 {
+                velocity[i] = velocity[i].with_end(p.end.velocity[i]);
+                accel[i] = accel[i].with_end(p.end.accel[i]);
+            }
+        } else {
+            p.end.velocity = Vector3::new(velocity[0].end(), velocity[1].end(), velocity[2].end());
+            p.end.accel = Vector3::new(accel[0].end(), accel[1].end(), accel[2].end());
+        }
         let end = &p.end;
         // The end's position rate at its latitude extrapolated from the start's by `d = L̇ dt`
         // (the radii change by 1e-13 relative over the interval; the extrapolation errs by
@@ -308,38 +339,49 @@ impl EpochCursor {
         let sin_e = sin_l0 + (cos_l0 * d - sin_l0 * h);
         let cos_e = cos_l0 - (sin_l0 * d + cos_l0 * h);
         let loc_e = earth::Local::with_trig(sin_e, cos_e, end.height);
-        let rate_e = loc_e.position_rate(&end.velocity);
-        // The middle: the end turned back by half a sample; its radii for the position rate the
-        // start's and the extrapolated end's averaged, its Earth quantities for the sensors the
-        // start's and the end's own averaged (the module docs).
-        let trig_m = steps.half_back.trig(&end.trig);
-        let motion_m = steady_hole_motion(&trig_m, tr.build, tr.turn, end.depth.speed);
-        let rate_m = midway(&start_loc, &loc_e, 0.0).position_rate(&motion_m.0);
-        let l1 = l0 + (rate0.0 + 4.0 * rate_m.x + rate_e.x) * (dt / 6.0);
-        let n1 = n0 + (rate0.1 + 4.0 * rate_m.y + rate_e.y) * (dt / 6.0);
+        // The middle's radii for its position rate the start's and the extrapolated end's
+        // averaged, its Earth quantities for the sensors the start's and the end's own averaged
+        // (the module docs).
+        let mid_e = midway(&start_loc, &loc_e, 0.0);
+        let rmh = Pair::new(mid_e.rmh, loc_e.rmh);
+        let rnh_cos = Pair::new(mid_e.rnh, loc_e.rnh) * Pair::new(mid_e.cos_lat, loc_e.cos_lat);
+        let lat_rate = velocity[1] / rmh;
+        let lon_rate = velocity[0] / rnh_cos;
+        let l1 = l0 + (rate0.0 + 4.0 * lat_rate.middle() + lat_rate.end()) * (dt / 6.0);
+        let n1 = n0 + (rate0.1 + 4.0 * lon_rate.middle() + lon_rate.end()) * (dt / 6.0);
         let (sin_l1, cos_l1) = latitude.sin_cos(l1);
         let loc1 = earth::Local::with_trig(sin_l1, cos_l1, end.height);
         let loc_m = midway(&start_loc, &loc1, steps.gravity_curvature * trig_m.si);
-        let (gyro_m, accel_m) = sensors(tr, &trig_m, (&motion_m.0, &motion_m.1), &loc_m);
-
-        // The end's sensors at its own latitude: the next interval's start.
-        let (gyro_1, accel_1) = sensors(tr, &end.trig, (&end.velocity, &end.accel), &loc1);
+        let speed = tr.profile.speed;
+        let rates = [tr.build * speed, tr.turn * speed, tr.tool_rate];
+        let (gyro_p, accel_p) =
+            trig.sensors(&velocity, &accel, rates, &LocalPair::new(&loc_m, &loc1));
+        // The sensors' components in pairs, the end's kept as the next interval's start.
+        let middle = [
+            Pair::middles(gyro_p[0], gyro_p[1]),
+            Pair::middles(gyro_p[2], accel_p[0]),
+            Pair::middles(accel_p[1], accel_p[2]),
+        ];
+        let end_sensors = [
+            Pair::ends(gyro_p[0], gyro_p[1]),
+            Pair::ends(gyro_p[2], accel_p[0]),
+            Pair::ends(accel_p[1], accel_p[2]),
+        ];
         p.loc = loc1;
         self.rate_at_start = Trajectory::position_rate(end, &loc1);
-        let gyro = (start_gyro + 4.0 * gyro_m + gyro_1) * (1.0 / 6.0);
-        let accel = (start_accel + 4.0 * accel_m + accel_1) * (1.0 / 6.0);
+        let (four, sixth) = (Pair::splat(4.0), Pair::splat(1.0 / 6.0));
+        let mean = [0, 1, 2].map(|i| (start[i] + four * middle[i] + end_sensors[i]) * sixth);
         self.latitude = l1;
         self.longitude = n1;
         let truth = tr.truth::<false>(end, t1, l1, n1, connection);
-        p.gyro = gyro_1;
-        p.accel = accel_1;
+        p.sensors = end_sensors;
         Epoch {
             truth,
             imu: ImuSample {
                 time: t1,
                 dt,
-                gyro,
-                accel,
+                gyro: Vector3::new(mean[0].middle(), mean[0].end(), mean[1].middle()),
+                accel: Vector3::new(mean[1].end(), mean[2].middle(), mean[2].end()),
             },
             vibration_mean_square: Vector3::zeros(),
             truth_latitude_trig: (sin_l1, cos_l1),

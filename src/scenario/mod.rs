@@ -34,6 +34,7 @@ pub mod field;
 mod field_tests;
 pub mod hole;
 mod kinematics;
+mod pair;
 pub mod profile;
 pub mod shock;
 pub mod spec;
