@@ -279,6 +279,7 @@ impl EpochCursor {
     /// The cruise interval ending at sample `self.k` (already advanced) at `t1`, by Simpson's
     /// rule (the module docs); latitude and longitude by the same rule. The cruise point is
     /// advanced in the memo, not copied.
+    #[inline(always)]
     pub(super) fn cruise_step(&mut self, tr: &Trajectory, t1: f64) -> Epoch {
         let dt = tr.dt;
         let k1 = self.k;

@@ -43,6 +43,30 @@ impl EpochCursor {
 
     /// The next epoch of `tr` (the trajectory this cursor was made by), or `None` at the end.
     pub fn next_epoch(&mut self, tr: &Trajectory) -> Option<Epoch> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (`cpu::avx` checked it).
+            return unsafe { self.next_epoch_avx(tr) };
+        }
+        self.next_epoch_portable(tr)
+    }
+
+    /// [`EpochCursor::next_epoch_any`] out of line, so the choice above stays short.
+    #[inline(never)]
+    fn next_epoch_portable(&mut self, tr: &Trajectory) -> Option<Epoch> {
+        self.next_epoch_any(tr)
+    }
+
+    /// [`EpochCursor::next_epoch_any`] compiled for AVX: the same IEEE operations (no fused
+    /// multiply-add), so the same epochs bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn next_epoch_avx(&mut self, tr: &Trajectory) -> Option<Epoch> {
+        self.next_epoch_any(tr)
+    }
+
+    #[inline(always)]
+    fn next_epoch_any(&mut self, tr: &Trajectory) -> Option<Epoch> {
         if self.k >= tr.samples {
             return None;
         }
@@ -57,6 +81,7 @@ impl EpochCursor {
 
     /// One epoch; `FIELD` as in [`Trajectory::kinematics_memo`]; `fast` the fast paths it may
     /// take (only without `FIELD`).
+    #[inline(always)]
     pub(super) fn step<const FIELD: bool>(&mut self, tr: &Trajectory, fast: FastPaths) -> Epoch {
         let dt = tr.dt;
         let k0 = self.k;
@@ -212,5 +237,40 @@ impl Iterator for Epochs<'_> {
     fn size_hint(&self) -> (usize, Option<usize>) {
         let left = self.trajectory.samples - self.cursor.k;
         (left, Some(left))
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    /// The AVX build against the portable one, every epoch's every bit: the fast paths' wells
+    /// (cruise, rest, the general path's ramps) and a field hole (the general path with the
+    /// field's terms).
+    #[test]
+    fn the_avx_build_gives_the_portable_ones_epochs_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let mut wells = super::super::tests::fast_path_wells();
+        wells.push(
+            Trajectory::new(super::super::TrajectoryParams {
+                duration_s: 900.0,
+                ..Default::default()
+            })
+            .unwrap()
+            .with_field(super::super::field::FieldParams::field(), 3)
+            .unwrap(),
+        );
+        for (w, tr) in wells.iter().enumerate() {
+            let (mut avx, mut portable) = (tr.cursor(), tr.cursor());
+            for k in 0..=tr.len() {
+                // SAFETY: the CPU has AVX (checked above).
+                let a = unsafe { avx.next_epoch_avx(tr) };
+                let b = portable.next_epoch_portable(tr);
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "well {w}, sample {k}");
+            }
+            assert_eq!(avx, portable);
+        }
     }
 }

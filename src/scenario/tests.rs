@@ -271,7 +271,7 @@ fn the_field_free_path_equals_the_general_one_bit_for_bit() {
 /// The wells of the fast paths' tests: the standard one, one turning with string rotation and
 /// indexing (cruise with all three angles moving, no rest path), one indexing without rotation
 /// (rest around the turns), and a fast build at a low sample rate.
-fn fast_path_wells() -> Vec<Trajectory> {
+pub(super) fn fast_path_wells() -> Vec<Trajectory> {
     [
         TrajectoryParams::default(),
         TrajectoryParams {
