@@ -255,6 +255,7 @@ pub fn hole_frame_enu(inclination: f64, azimuth: f64) -> [Vector3<f64>; 3] {
 }
 
 /// Wraps an angle to `[0, 2π)`.
+#[inline]
 pub fn wrap_2pi(angle: f64) -> f64 {
     // Within one turn of the range this is what `rem_euclid` returns (`a % TAU` is `a` there),
     // without the software `fmod` it calls: every sample wraps several angles.
@@ -274,6 +275,7 @@ pub fn wrap_2pi(angle: f64) -> f64 {
 }
 
 /// Wraps an angle to `(−π, π]`.
+#[inline]
 pub fn wrap_pi(angle: f64) -> f64 {
     let w = wrap_2pi(angle);
     if w > PI {

@@ -211,7 +211,7 @@ impl Trajectory {
     /// toolface rate and the rest are the cruise's, as the anchor's full evaluation left them;
     /// the velocity and acceleration are left to the caller ([`steady_hole_motion`] of the new
     /// sines and cosines).
-    #[inline]
+    #[inline(always)]
     fn advance_cruise(&self, steps: &CruiseSteps, p: &mut CruisePoint, k: usize) {
         let (a, md_a, tool_a) = p.anchor;
         let i = (k - a) as f64;
@@ -371,7 +371,8 @@ impl EpochCursor {
         p.loc = loc1;
         self.rate_at_start = Trajectory::position_rate(end, &loc1);
         let (four, sixth) = (Pair::splat(4.0), Pair::splat(1.0 / 6.0));
-        let mean = [0, 1, 2].map(|i| (start[i] + four * middle[i] + end_sensors[i]) * sixth);
+        let simpson = |i: usize| (start[i] + four * middle[i] + end_sensors[i]) * sixth;
+        let mean = [simpson(0), simpson(1), simpson(2)];
         self.latitude = l1;
         self.longitude = n1;
         let truth = tr.truth::<false>(end, t1, l1, n1, connection);

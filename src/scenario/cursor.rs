@@ -97,10 +97,12 @@ impl EpochCursor {
             Path::Cruise if fast.cruise => Path::Cruise,
             _ => Path::General,
         };
-        if path == Path::Rest {
-            if let Some(before) = self.memo.fast.rest_ending_at(k0) {
-                return self.repeat_rest(tr, before, t1);
-            }
+        if path == Path::Rest && self.memo.fast.rest_ends_at(k0) {
+            // The interval at rest after one at rest: the same epoch at the new instant
+            // ([`super::fast`]; latitude, longitude and the start's rate stay as they are, as
+            // the general path leaves them at rest).
+            let connection = self.connection::<false>(tr, t1);
+            return self.memo.fast.repeat_rest(self.k, t1, connection);
         }
         if path == Path::Cruise && self.memo.fast.has_cruise_steps(tr) {
             return self.cruise_step(tr, t1);
@@ -212,18 +214,6 @@ impl EpochCursor {
             return true;
         }
         false
-    }
-
-    /// The interval at rest ending at `t1` after the one at rest whose epoch was `before`: the
-    /// same epoch at the new instant ([`super::fast`]; latitude, longitude and the start's rate
-    /// stay as they are, as the general path leaves them at rest).
-    fn repeat_rest(&mut self, tr: &Trajectory, before: Epoch, t1: f64) -> Epoch {
-        let mut epoch = before;
-        epoch.truth.time = t1;
-        epoch.imu.time = t1;
-        epoch.truth.connection = self.connection::<false>(tr, t1);
-        self.memo.fast.set_rest(self.k, epoch);
-        epoch
     }
 }
 

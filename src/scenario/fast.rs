@@ -22,10 +22,11 @@ use super::profile::{Piece, SpeedProfile};
 use super::{Epoch, Trajectory};
 
 /// Which path an interval takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(super) enum Path {
     Rest,
     Cruise,
+    #[default]
     General,
 }
 
@@ -57,9 +58,10 @@ pub(super) struct FastMemo {
     /// Whether the series cover the cruise's fixed turns, once asked; `cruise_steps` are they.
     cruise: Option<bool>,
     cruise_steps: CruiseSteps,
-    /// The sample indices `(first, last)` of the cruise the last cruise interval lay in: an
-    /// interval between two of them is a cruise without asking the profile.
-    cruise_span: (usize, usize),
+    /// The sample indices `(first, last)` of the piece (a cruise, or a stop's zero-speed part
+    /// with the toolface still throughout) the last such interval lay in, and its path: an
+    /// interval between two of them takes that path without asking the profile.
+    span: (usize, usize, Path),
     /// The last cruise sample ([`super::cruise`]).
     pub(super) cruise_point: CruisePoint,
     /// The profile's piece at the last sample index asked for (an interval's end is the next
@@ -78,12 +80,22 @@ impl PartialEq for FastMemo {
 }
 
 impl FastMemo {
-    /// The epoch of the interval at rest that ended at sample `k`, if the last one did.
-    pub(super) fn rest_ending_at(&self, k: usize) -> Option<Epoch> {
-        match self.rest {
-            Some((j, e)) if j == k => Some(e),
-            _ => None,
-        }
+    /// Whether the last interval at rest ended at sample `k`.
+    #[inline]
+    pub(super) fn rest_ends_at(&self, k: usize) -> bool {
+        matches!(self.rest, Some((j, _)) if j == k)
+    }
+
+    /// The epoch of the last interval at rest ([`Self::rest_ends_at`]) repeated in place for the
+    /// interval ending at sample `k` at `t1`, with its `connection` flag.
+    #[inline]
+    pub(super) fn repeat_rest(&mut self, k: usize, t1: f64, connection: bool) -> Epoch {
+        let (j, epoch) = self.rest.as_mut().expect("an interval at rest before");
+        *j = k;
+        epoch.truth.time = t1;
+        epoch.imu.time = t1;
+        epoch.truth.connection = connection;
+        *epoch
     }
 
     pub(super) fn set_rest(&mut self, k: usize, epoch: Epoch) {
@@ -141,8 +153,8 @@ impl Trajectory {
     /// [`Self::interval_path`] of the interval ending at sample `k` (`t1 = k dt`), with the
     /// piece of its start from `memo` when the interval before it was asked for.
     ///
-    /// Inside the cruise of the interval before (most samples) the answer is two comparisons,
-    /// taken inline; the profile is asked out of line.
+    /// Inside the cruise or the rest of the interval before (most samples) the answer is two
+    /// comparisons, taken inline; the profile is asked out of line.
     #[inline]
     pub(super) fn interval_path_memo(
         &self,
@@ -154,9 +166,9 @@ impl Trajectory {
         if self.vibration.is_some() {
             return Path::General;
         }
-        let (first, last) = memo.cruise_span;
+        let (first, last, path) = memo.span;
         if first < k && k <= last {
-            return Path::Cruise;
+            return path;
         }
         self.interval_path_asked(t0, t1, memo, k)
     }
@@ -173,29 +185,46 @@ impl Trajectory {
         if p0 != p1 || c0 != c1 {
             return Path::General;
         }
+        let p = &self.profile;
         match p0 {
-            Piece::Rest if self.toolface_still(t0, t1) => Path::Rest,
+            Piece::Rest if self.toolface_still(t0, t1) => {
+                // Without indexing turns the toolface is still throughout (no string rotation
+                // here): every interval of this zero-speed part is at rest.
+                if self.tool_index == 0.0 {
+                    let end = (c1 + 1.0) * p.cycle() - 0.5 * p.ramp;
+                    memo.span = (
+                        k - 1,
+                        self.piece_last(k, (Piece::Rest, c1), end),
+                        Path::Rest,
+                    );
+                }
+                Path::Rest
+            }
             // No indexing turn happens in a cruise (it is inside the stop's zero-speed part).
             Piece::Cruise => {
-                memo.cruise_span = (k - 1, self.cruise_last(k, c1));
+                let end = c1 * p.cycle() + p.move_duration() - 0.5 * p.ramp;
+                memo.span = (
+                    k - 1,
+                    self.piece_last(k, (Piece::Cruise, c1), end),
+                    Path::Cruise,
+                );
                 Path::Cruise
             }
             _ => Path::General,
         }
     }
 
-    /// The last sample index at or after `k` (in the cruise of cycle `cycle`) still in that
-    /// cruise: from the cruise's end time, then checked against the profile's own test, which
-    /// is monotone in time within a cycle.
-    fn cruise_last(&self, k: usize, cycle: f64) -> usize {
+    /// The last sample index at or after `k` (in `piece` of its cycle) still in that piece:
+    /// from the piece's `end` time, then checked against the profile's own test, which is
+    /// monotone in time within a cycle.
+    fn piece_last(&self, k: usize, piece: (Piece, f64), end: f64) -> usize {
         let p = &self.profile;
-        let in_cruise = |j: usize| p.piece(j as f64 * self.dt) == (Piece::Cruise, cycle);
-        let end = cycle * p.cycle() + p.move_duration() - 0.5 * p.ramp;
+        let inside = |j: usize| p.piece(j as f64 * self.dt) == piece;
         let mut last = ((end / self.dt).max(0.0) as usize).max(k);
-        while last > k && !in_cruise(last) {
+        while last > k && !inside(last) {
             last -= 1;
         }
-        while in_cruise(last + 1) {
+        while inside(last + 1) {
             last += 1;
         }
         last

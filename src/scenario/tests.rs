@@ -125,28 +125,31 @@ fn node_kinematics_from_the_interval_end_equal_the_full_ones() {
 #[test]
 fn a_restored_cursor_continues_bit_for_bit() {
     // The cursor's trigonometry memo is not saved: a restored cursor refills it and must give
-    // exactly the epochs the uninterrupted one gives.
-    let tr = Trajectory::new(TrajectoryParams {
-        toolface_index_deg: 45.0,
-        ..Default::default()
-    })
-    .unwrap();
-    let mut cursor = tr.cursor();
-    for _ in 0..30_050 {
-        cursor.next_epoch(&tr);
-    }
-    // What restoring does to the skipped memo (serde's `Default`), without a text format's
-    // rounding of the saved numbers.
-    let mut restored = EpochCursor {
-        memo: TrigMemo::default(),
-        ..cursor
-    };
-    assert_eq!(restored, cursor);
-    assert!(restored.memo.latitude.is_empty() && !cursor.memo.latitude.is_empty());
-    for _ in 0..6_000 {
-        let a = cursor.next_epoch(&tr).unwrap();
-        let b = restored.next_epoch(&tr).unwrap();
-        assert_eq!(a, b);
+    // exactly the epochs the uninterrupted one gives. Restored before the first stop (with
+    // indexing) and inside its rest (the standard well: the rest's span in the memo).
+    for (index, at) in [(45.0, 30_050), (0.0, 30_500)] {
+        let tr = Trajectory::new(TrajectoryParams {
+            toolface_index_deg: index,
+            ..Default::default()
+        })
+        .unwrap();
+        let mut cursor = tr.cursor();
+        for _ in 0..at {
+            cursor.next_epoch(&tr);
+        }
+        // What restoring does to the skipped memo (serde's `Default`), without a text format's
+        // rounding of the saved numbers.
+        let mut restored = EpochCursor {
+            memo: TrigMemo::default(),
+            ..cursor
+        };
+        assert_eq!(restored, cursor);
+        assert!(restored.memo.latitude.is_empty() && !cursor.memo.latitude.is_empty());
+        for _ in 0..6_000 {
+            let a = cursor.next_epoch(&tr).unwrap();
+            let b = restored.next_epoch(&tr).unwrap();
+            assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        }
     }
 }
 
