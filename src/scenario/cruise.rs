@@ -28,7 +28,7 @@
 //! In a well whose string rotates at 30°/s sampled at 100 Hz that is 2.6e-13 of the transverse
 //! specific force; the standard well turns at 5e-4 rad/s, 1e-24.
 
-use super::cursor::EpochCursor;
+use super::cursor::{index_f64, EpochCursor};
 use super::fast::Path;
 use super::kinematics::{sensors_at, steady_hole_motion, Kinematics, ToolFrame, TrigMemo, TvdStep};
 use super::pair::{LocalPair, Pair, TrigPair};
@@ -214,7 +214,7 @@ impl Trajectory {
     #[inline(always)]
     fn advance_cruise(&self, steps: &CruiseSteps, p: &mut CruisePoint, k: usize) {
         let (a, md_a, tool_a) = p.anchor;
-        let i = (k - a) as f64;
+        let i = index_f64(k - a);
         let (trig, tvd) = steps.forward.apply(&p.end);
         let md = md_a + i * steps.md_step;
         let e = &mut p.end;
@@ -238,7 +238,7 @@ impl EpochCursor {
     /// Sample `k` of a cruise evaluated in full: an anchor (a multiple of [`ANCHOR_SAMPLES`] or
     /// the cruise's first sample).
     fn cruise_anchor(&mut self, tr: &Trajectory, p: &mut CruisePoint, k: usize) {
-        p.end = tr.kinematics_memo::<false>(k as f64 * tr.dt, &mut self.memo, None);
+        p.end = tr.kinematics_memo::<false>(index_f64(k) * tr.dt, &mut self.memo, None);
         // The cruise's constant speed: its motion is [`steady_hole_motion`]'s.
         debug_assert_eq!(p.end.depth.accel, 0.0);
         p.anchor = (k, p.end.depth.md, p.end.angles.toolface);

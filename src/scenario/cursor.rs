@@ -10,6 +10,15 @@ use crate::nav::trig::sin_cos_near;
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 
+/// `k as f64` for a sample index or a count of samples, by the signed conversion: the same value
+/// for any below 2⁶³, in one instruction where the unsigned one takes six (x86-64 without
+/// AVX-512), and every sample converts two or three.
+#[inline(always)]
+pub(super) fn index_f64(k: usize) -> f64 {
+    debug_assert!(k <= i64::MAX as usize);
+    k as i64 as f64
+}
+
 /// Iterator over a [`Trajectory`]'s epochs; carries latitude and longitude between samples.
 pub struct Epochs<'a> {
     pub(super) trajectory: &'a Trajectory,
@@ -85,9 +94,9 @@ impl EpochCursor {
     pub(super) fn step<const FIELD: bool>(&mut self, tr: &Trajectory, fast: FastPaths) -> Epoch {
         let dt = tr.dt;
         let k0 = self.k;
-        let t0 = k0 as f64 * dt;
+        let t0 = index_f64(k0) * dt;
         self.k += 1;
-        let t1 = self.k as f64 * dt;
+        let t1 = index_f64(self.k) * dt;
         let path = match if FIELD {
             Path::General
         } else {
