@@ -136,6 +136,9 @@ pub struct FineSinCos(GridSinCos);
 /// The grid of [`FineSinCos`] (rad): a power of two, so the grid points are exact.
 pub const FINE_GRID_RAD: f64 = 1.0 / (1u64 << 20) as f64;
 
+/// `2⁶³`: the grid steps below it convert to `i64` exactly.
+const TWO_POW_63: f64 = 9_223_372_036_854_775_808.0;
+
 impl FineSinCos {
     /// Whether nothing was asked for yet (a restored owner's memo).
     pub fn is_empty(&self) -> bool {
@@ -148,14 +151,17 @@ impl FineSinCos {
         if angle.to_bits() == m.angle.to_bits() {
             return (m.sin, m.cos);
         }
-        let node = ((angle * (1.0 / FINE_GRID_RAD)) as i64) as f64 * FINE_GRID_RAD;
+        let steps = angle * (1.0 / FINE_GRID_RAD);
+        if !(steps.abs() < TWO_POW_63) {
+            // Beyond 2⁶³ grid steps, or not a number: in full.
+            return angle.sin_cos();
+        }
+        // SAFETY: `steps` is finite and within `i64`'s range (just checked), so the truncation
+        // toward zero is exact and defined (without the saturating conversion's tests).
+        let node = unsafe { steps.to_int_unchecked::<i64>() } as f64 * FINE_GRID_RAD;
         // Exact (the two are within a grid step, far below the angle unless it is within one
         // step of zero, where the node is zero).
         let d = angle - node;
-        if d.is_nan() || d.abs() >= FINE_GRID_RAD {
-            // Beyond 2⁶³ grid steps (the conversion saturates), or not a number.
-            return angle.sin_cos();
-        }
         if node.to_bits() != m.node.to_bits() {
             (m.node_sin, m.node_cos) = node.sin_cos();
             m.node = node;

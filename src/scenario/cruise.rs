@@ -289,10 +289,8 @@ impl EpochCursor {
             let steps = *self.memo.fast.cruise_parts().0;
             self.memo.fast.cruise_point = self.cruise_start(tr, &steps, k0);
         }
-        let (start, start_loc) = {
-            let p = &self.memo.fast.cruise_point;
-            (p.sensors, p.loc)
-        };
+        // The start's sensors and Earth quantities stay in the cruise point (its end's before)
+        // until this interval's end replaces them.
         let anchor = k1 % ANCHOR_SAMPLES == 0;
         if anchor {
             let mut p = self.memo.fast.cruise_point;
@@ -312,6 +310,7 @@ impl EpochCursor {
             ..
         } = &mut self.memo;
         let (steps, p) = fast.cruise_parts();
+        let start_loc = p.loc;
         // The middle (the end turned back by half a sample) and the end side by side
         // ([`super::pair`]): their motion, then their position rates and sensors.
         let trig_m = steps.half_back.trig(&p.end.trig);
@@ -371,7 +370,7 @@ impl EpochCursor {
         p.loc = loc1;
         self.rate_at_start = Trajectory::position_rate(end, &loc1);
         let (four, sixth) = (Pair::splat(4.0), Pair::splat(1.0 / 6.0));
-        let simpson = |i: usize| (start[i] + four * middle[i] + end_sensors[i]) * sixth;
+        let simpson = |i: usize| (p.sensors[i] + four * middle[i] + end_sensors[i]) * sixth;
         let mean = [simpson(0), simpson(1), simpson(2)];
         self.latitude = l1;
         self.longitude = n1;
