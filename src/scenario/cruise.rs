@@ -205,6 +205,22 @@ fn sensors(
     sensors_at(trig, velocity, accel, rates, loc)
 }
 
+/// A cruise anchor's sample index and kinematics ([`EpochCursor::cruise_anchor`]).
+struct CruiseAnchor {
+    k: usize,
+    end: Kinematics,
+}
+
+impl CruiseAnchor {
+    /// The cruise point `p` at this anchor (its sensors and Earth quantities left as they are).
+    #[inline]
+    fn set(self, p: &mut CruisePoint) {
+        p.anchor = (self.k, self.end.depth.md, self.end.angles.toolface);
+        p.end = self.end;
+        p.k = self.k;
+    }
+}
+
 impl Trajectory {
     /// Advances the cruise point `p` to sample `k` (the next) by the fixed turn: the MD and
     /// toolface from the anchor's, the sines, cosines and vertical depth from `p`'s. Speed,
@@ -237,12 +253,11 @@ impl Trajectory {
 impl EpochCursor {
     /// Sample `k` of a cruise evaluated in full: an anchor (a multiple of [`ANCHOR_SAMPLES`] or
     /// the cruise's first sample).
-    fn cruise_anchor(&mut self, tr: &Trajectory, p: &mut CruisePoint, k: usize) {
-        p.end = tr.kinematics_memo::<false>(index_f64(k) * tr.dt, &mut self.memo, None);
+    fn cruise_anchor(&mut self, tr: &Trajectory, k: usize) -> CruiseAnchor {
+        let end = tr.kinematics_memo::<false>(index_f64(k) * tr.dt, &mut self.memo, None);
         // The cruise's constant speed: its motion is [`steady_hole_motion`]'s.
-        debug_assert_eq!(p.end.depth.accel, 0.0);
-        p.anchor = (k, p.end.depth.md, p.end.angles.toolface);
-        p.k = k;
+        debug_assert_eq!(end.depth.accel, 0.0);
+        CruiseAnchor { k, end }
     }
 
     /// The cruise point at sample `k0` (the start of the interval now taken) when the memo does
@@ -257,7 +272,7 @@ impl EpochCursor {
             j -= 1;
         }
         let mut p = CruisePoint::default();
-        self.cruise_anchor(tr, &mut p, j);
+        self.cruise_anchor(tr, j).set(&mut p);
         for k in j + 1..=k0 {
             tr.advance_cruise(steps, &mut p, k);
         }
@@ -293,9 +308,9 @@ impl EpochCursor {
         // until this interval's end replaces them.
         let anchor = k1 % ANCHOR_SAMPLES == 0;
         if anchor {
-            let mut p = self.memo.fast.cruise_point;
-            self.cruise_anchor(tr, &mut p, k1);
-            self.memo.fast.cruise_point = p;
+            // Evaluated apart from the memo that holds the point (the point not copied).
+            let a = self.cruise_anchor(tr, k1);
+            a.set(&mut self.memo.fast.cruise_point);
         } else {
             let (steps, p) = self.memo.fast.cruise_parts();
             tr.advance_cruise(steps, p, k1);
