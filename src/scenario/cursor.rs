@@ -23,6 +23,23 @@ pub(super) fn index_f64(k: usize) -> f64 {
 pub struct Epochs<'a> {
     pub(super) trajectory: &'a Trajectory,
     pub(super) cursor: EpochCursor,
+    /// The build of [`EpochCursor::next_epoch`] chosen once for the iteration.
+    pub(super) step: EpochStep,
+}
+
+/// A build of the cursor's step ([`EpochCursor::next_epoch`]'s choice, taken once).
+#[derive(Clone, Copy)]
+pub(super) struct EpochStep(unsafe fn(&mut EpochCursor, &Trajectory) -> Option<Epoch>);
+
+impl EpochStep {
+    /// The AVX build where the CPU has it (and the portable builds were not asked for).
+    pub(super) fn chosen() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx() {
+            return EpochStep(EpochCursor::next_epoch_avx);
+        }
+        EpochStep(EpochCursor::next_epoch_portable)
+    }
 }
 
 /// Where an iteration over a trajectory's epochs stands: the next sample index and the latitude
@@ -230,7 +247,8 @@ impl Iterator for Epochs<'_> {
     type Item = Epoch;
 
     fn next(&mut self) -> Option<Epoch> {
-        self.cursor.next_epoch(self.trajectory)
+        // SAFETY: the AVX build is chosen only where the CPU has AVX ([`EpochStep::chosen`]).
+        unsafe { (self.step.0)(&mut self.cursor, self.trajectory) }
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {

@@ -472,6 +472,7 @@ impl Trajectory {
         Epochs {
             trajectory: self,
             cursor: self.cursor(),
+            step: cursor::EpochStep::chosen(),
         }
     }
 
