@@ -152,7 +152,8 @@ impl FineSinCos {
             return (m.sin, m.cos);
         }
         let steps = angle * (1.0 / FINE_GRID_RAD);
-        if !(steps.abs() < TWO_POW_63) {
+        let in_range = steps.abs() < TWO_POW_63;
+        if !in_range {
             // Beyond 2⁶³ grid steps, or not a number: in full.
             return angle.sin_cos();
         }
