@@ -10,10 +10,36 @@ use crate::nav::trig::sin_cos_near;
 use crate::sensor::ImuSample;
 use nalgebra::Vector3;
 
+/// `k as f64` for a sample index or a count of samples, by the signed conversion: the same value
+/// for any below 2⁶³, in one instruction where the unsigned one takes six (x86-64 without
+/// AVX-512), and every sample converts two or three.
+#[inline(always)]
+pub(super) fn index_f64(k: usize) -> f64 {
+    debug_assert!(k <= i64::MAX as usize);
+    k as i64 as f64
+}
+
 /// Iterator over a [`Trajectory`]'s epochs; carries latitude and longitude between samples.
 pub struct Epochs<'a> {
     pub(super) trajectory: &'a Trajectory,
     pub(super) cursor: EpochCursor,
+    /// The build of [`EpochCursor::next_epoch`] chosen once for the iteration.
+    pub(super) step: EpochStep,
+}
+
+/// A build of the cursor's step ([`EpochCursor::next_epoch`]'s choice, taken once).
+#[derive(Clone, Copy)]
+pub(super) struct EpochStep(unsafe fn(&mut EpochCursor, &Trajectory) -> Option<Epoch>);
+
+impl EpochStep {
+    /// The AVX build where the CPU has it (and the portable builds were not asked for).
+    pub(super) fn chosen() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx() {
+            return EpochStep(EpochCursor::next_epoch_avx);
+        }
+        EpochStep(EpochCursor::next_epoch_portable)
+    }
 }
 
 /// Where an iteration over a trajectory's epochs stands: the next sample index and the latitude
@@ -43,6 +69,30 @@ impl EpochCursor {
 
     /// The next epoch of `tr` (the trajectory this cursor was made by), or `None` at the end.
     pub fn next_epoch(&mut self, tr: &Trajectory) -> Option<Epoch> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (`cpu::avx` checked it).
+            return unsafe { self.next_epoch_avx(tr) };
+        }
+        self.next_epoch_portable(tr)
+    }
+
+    /// [`EpochCursor::next_epoch_any`] out of line, so the choice above stays short.
+    #[inline(never)]
+    fn next_epoch_portable(&mut self, tr: &Trajectory) -> Option<Epoch> {
+        self.next_epoch_any(tr)
+    }
+
+    /// [`EpochCursor::next_epoch_any`] compiled for AVX: the same IEEE operations (no fused
+    /// multiply-add), so the same epochs bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn next_epoch_avx(&mut self, tr: &Trajectory) -> Option<Epoch> {
+        self.next_epoch_any(tr)
+    }
+
+    #[inline(always)]
+    fn next_epoch_any(&mut self, tr: &Trajectory) -> Option<Epoch> {
         if self.k >= tr.samples {
             return None;
         }
@@ -57,12 +107,13 @@ impl EpochCursor {
 
     /// One epoch; `FIELD` as in [`Trajectory::kinematics_memo`]; `fast` the fast paths it may
     /// take (only without `FIELD`).
+    #[inline(always)]
     pub(super) fn step<const FIELD: bool>(&mut self, tr: &Trajectory, fast: FastPaths) -> Epoch {
         let dt = tr.dt;
         let k0 = self.k;
-        let t0 = k0 as f64 * dt;
+        let t0 = index_f64(k0) * dt;
         self.k += 1;
-        let t1 = self.k as f64 * dt;
+        let t1 = index_f64(self.k) * dt;
         let path = match if FIELD {
             Path::General
         } else {
@@ -72,10 +123,12 @@ impl EpochCursor {
             Path::Cruise if fast.cruise => Path::Cruise,
             _ => Path::General,
         };
-        if path == Path::Rest {
-            if let Some(before) = self.memo.fast.rest_ending_at(k0) {
-                return self.repeat_rest(tr, before, t1);
-            }
+        if path == Path::Rest && self.memo.fast.rest_ends_at(k0) {
+            // The interval at rest after one at rest: the same epoch at the new instant
+            // ([`super::fast`]; latitude, longitude and the start's rate stay as they are, as
+            // the general path leaves them at rest).
+            let connection = self.connection::<false>(tr, t1);
+            return self.memo.fast.repeat_rest(self.k, t1, connection);
         }
         if path == Path::Cruise && self.memo.fast.has_cruise_steps(tr) {
             return self.cruise_step(tr, t1);
@@ -188,29 +241,53 @@ impl EpochCursor {
         }
         false
     }
-
-    /// The interval at rest ending at `t1` after the one at rest whose epoch was `before`: the
-    /// same epoch at the new instant ([`super::fast`]; latitude, longitude and the start's rate
-    /// stay as they are, as the general path leaves them at rest).
-    fn repeat_rest(&mut self, tr: &Trajectory, before: Epoch, t1: f64) -> Epoch {
-        let mut epoch = before;
-        epoch.truth.time = t1;
-        epoch.imu.time = t1;
-        epoch.truth.connection = self.connection::<false>(tr, t1);
-        self.memo.fast.set_rest(self.k, epoch);
-        epoch
-    }
 }
 
 impl Iterator for Epochs<'_> {
     type Item = Epoch;
 
     fn next(&mut self) -> Option<Epoch> {
-        self.cursor.next_epoch(self.trajectory)
+        // SAFETY: the AVX build is chosen only where the CPU has AVX ([`EpochStep::chosen`]).
+        unsafe { (self.step.0)(&mut self.cursor, self.trajectory) }
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {
         let left = self.trajectory.samples - self.cursor.k;
         (left, Some(left))
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    /// The AVX build against the portable one, every epoch's every bit: the fast paths' wells
+    /// (cruise, rest, the general path's ramps) and a field hole (the general path with the
+    /// field's terms).
+    #[test]
+    fn the_avx_build_gives_the_portable_ones_epochs_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let mut wells = super::super::tests::fast_path_wells();
+        wells.push(
+            Trajectory::new(super::super::TrajectoryParams {
+                duration_s: 900.0,
+                ..Default::default()
+            })
+            .unwrap()
+            .with_field(super::super::field::FieldParams::field(), 3)
+            .unwrap(),
+        );
+        for (w, tr) in wells.iter().enumerate() {
+            let (mut avx, mut portable) = (tr.cursor(), tr.cursor());
+            for k in 0..=tr.len() {
+                // SAFETY: the CPU has AVX (checked above).
+                let a = unsafe { avx.next_epoch_avx(tr) };
+                let b = portable.next_epoch_portable(tr);
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "well {w}, sample {k}");
+            }
+            assert_eq!(avx, portable);
+        }
     }
 }
