@@ -263,6 +263,11 @@ pub struct Transition {
     pub d: SVector<f64, S>,
 }
 
+/// The sensor states' diagonal of `Φ`, `1 + F₃Δt + ½(F₃Δt)²`, from `F₃Δt`.
+fn second_order_decay(f3_dt: &SVector<f64, S>) -> SVector<f64, S> {
+    f3_dt.map(|x| 1.0 + x + 0.5 * x * x)
+}
+
 impl Transition {
     /// `Φ ≈ I + FΔt + (FΔt)²/2` from `F = [[F₁, F₂], [0, F₃]]`, `F₃` diagonal (the chain's
     /// columns of `F₂` are zero).
@@ -362,7 +367,7 @@ impl Transition {
         #[cfg(target_arch = "x86_64")]
         if AVX {
             let f3_dt = f3 * dt;
-            self.d = f3_dt.map(|x| 1.0 + x + 0.5 * x * x);
+            self.d = second_order_decay(&f3_dt);
             // SAFETY: `AVX` only from `over_avx`.
             unsafe { super::kernels::transition_blocks_avx(self, &f1, &c_coupling, &f3_dt, dt) };
             return c_bn;
@@ -387,7 +392,7 @@ impl Transition {
         *self = Transition {
             a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * super::kernels::square(&f1),
             b: f2 + 0.5 * (f1_f2 + f2_f3),
-            d: f3.map(|x| 1.0 + x + 0.5 * x * x),
+            d: second_order_decay(&f3),
         };
         c_bn
     }
@@ -400,7 +405,7 @@ impl Transition {
         Transition {
             a: SMatrix::<f64, 9, 9>::identity() + f1 + 0.5 * f1 * f1,
             b: f2 + 0.5 * (f1 * f2 + f2_f3),
-            d: f3.map(|x| 1.0 + x + 0.5 * x * x),
+            d: second_order_decay(&f3),
         }
     }
 
