@@ -33,6 +33,20 @@ fn body_velocity_rows(
     (c_nb, -c_nb * v.cross_matrix())
 }
 
+/// The tool's axial speed that the offset's columns (`∂/∂μ`, `∂/∂g`: `−v_y`, `−v_y u`) take:
+/// `row_velocity`'s along the tool axis when given, else the INS's, `measured`.
+///
+/// Why: the INS's epoch-mean axial velocity carries the filter's own corrections, and under
+/// vibration those follow the innovations (about 6e-5 m/s an epoch at the preset's 5 mm/s): a
+/// regressor that moves with the noise it weighs (errors in the variables). Under the
+/// across-hole model, whose noise is correlated from epoch to epoch, the sag's gain and the
+/// noise then correlate and the estimate leans toward a droop, by the vibration's square
+/// (docs/field.md, "The sag's lean: a regressor that moves with the noise"). The low-passed
+/// speed holds the rig's motion, not the corrections; the residual keeps the INS's own.
+fn offset_speed(nav: &NavState, row_velocity: Option<Vector3<f64>>, measured: f64) -> f64 {
+    row_velocity.map_or(measured, |r| nav.attitude.inverse_transform_vector(&r).y)
+}
+
 /// Where the sag points in body axes: the upward vertical `turn · C_n^b e_U` and its
 /// derivative by the attitude error, `−turn · C_n^b [e_U×]` (`φ` as in the 21-state model, the
 /// estimate's `C_n^b` being the truth's times `I + [φ×]`). `turn` takes the last attitude's body
@@ -114,10 +128,11 @@ pub struct MisalignedNhc {
     /// `1/Δt` on the body axes (`x`, `y`, `z`) whose noise is the displacement's difference
     /// ([`crate::filter::augmented::DISP`]), 0 on the others.
     pub displacement_rate: Vector3<f64>,
-    /// The navigation-frame velocity of the attitude rows, `−C_n^b [v×]` (`None`: the INS's, the
-    /// exact linearization of `predict`): the velocity that `Φ`'s specific force integrates to,
-    /// as the velocity error carries `−[v×] φ` only for that velocity (the engine's
-    /// [`crate::engine::field::FieldFilter::row_velocity`]).
+    /// The navigation-frame velocity of the attitude rows, `−C_n^b [v×]`, and the tool's axial
+    /// speed of the offset's columns (`None`: the INS's, the exact linearization of `predict`):
+    /// the velocity that `Φ`'s specific force integrates to, as the velocity error carries
+    /// `−[v×] φ` only for that velocity (the engine's
+    /// [`crate::engine::field::FieldFilter::row_velocity`]); [`offset_speed`].
     pub row_velocity: Option<Vector3<f64>>,
 }
 
@@ -135,18 +150,19 @@ impl MisalignedNhc {
         a: &FieldEstimate,
     ) -> (Observation<2>, SMatrix<f64, 2, A>) {
         let (h_v, h_phi) = body_velocity_rows(nav, self.row_velocity);
-        let v = body_velocity(nav);
+        let tool_speed = offset_speed(nav, self.row_velocity, body_velocity(nav).y);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
         let mut h = SMatrix::<f64, 2, N>::zeros();
         let mut h_a = SMatrix::<f64, 2, A>::zeros();
         for (row, axis, mis) in [(0, 0, MIS_X), (1, 2, MIS_Z)] {
             let rv = h_v.row(axis) - m[row] * h_v.row(1);
-            let rp = h_phi.row(axis) - m[row] * h_phi.row(1) - a[SAG] * v.y * sag.d_up.row(axis);
+            let rp =
+                h_phi.row(axis) - m[row] * h_phi.row(1) - a[SAG] * tool_speed * sag.d_up.row(axis);
             h.fixed_view_mut::<1, 3>(row, VEL).copy_from(&rv);
             h.fixed_view_mut::<1, 3>(row, ATT).copy_from(&rp);
-            h_a[(row, mis)] = -v.y;
-            h_a[(row, SAG)] = -v.y * sag.up[axis];
+            h_a[(row, mis)] = -tool_speed;
+            h_a[(row, SAG)] = -tool_speed * sag.up[axis];
             displacement_rows(&mut h_a, row, axis, &self.displacement_rate);
         }
         (
@@ -195,7 +211,7 @@ impl MisalignedAxialSpeed {
         a: &FieldEstimate,
     ) -> (Observation<3>, SMatrix<f64, 3, A>) {
         let (h_v, h_phi) = body_velocity_rows(nav, self.row_velocity);
-        let v = body_velocity(nav);
+        let tool_speed = offset_speed(nav, self.row_velocity, body_velocity(nav).y);
         let sag = SagDirection::at(nav, &self.turn);
         let m = sag.offset(a);
         let d_speed = self.speed_m_s / (1.0 + a[SCALE]).powi(2);
@@ -206,11 +222,12 @@ impl MisalignedAxialSpeed {
         h_a[(1, SCALE)] = d_speed;
         for (k, axis, mis) in [(0, 0, MIS_X), (1, 2, MIS_Z)] {
             let rv = h_v.row(axis) - m[k] * h_v.row(1);
-            let rp = h_phi.row(axis) - m[k] * h_phi.row(1) - a[SAG] * v.y * sag.d_up.row(axis);
+            let rp =
+                h_phi.row(axis) - m[k] * h_phi.row(1) - a[SAG] * tool_speed * sag.d_up.row(axis);
             h.fixed_view_mut::<1, 3>(axis, VEL).copy_from(&rv);
             h.fixed_view_mut::<1, 3>(axis, ATT).copy_from(&rp);
-            h_a[(axis, mis)] = -v.y;
-            h_a[(axis, SAG)] = -v.y * sag.up[axis];
+            h_a[(axis, mis)] = -tool_speed;
+            h_a[(axis, SAG)] = -tool_speed * sag.up[axis];
         }
         for axis in 0..3 {
             displacement_rows(&mut h_a, axis, axis, &self.displacement_rate);
@@ -396,6 +413,44 @@ mod tests {
         let a = estimate();
         moving.velocity = moving.attitude * (0.03 * hole_in_body(&moving, &a));
         assert!(m.predict(&moving, &a).norm() < 1e-15);
+    }
+
+    #[test]
+    fn the_offsets_columns_take_the_rows_axial_speed_and_the_residual_the_ins_own() {
+        let nav = nav();
+        let measured = body_velocity(&nav).y;
+        let axis = nav.attitude * Vector3::y();
+        let slow = 0.6 * measured;
+        let a = estimate();
+        let nhc = |row_velocity| MisalignedNhc {
+            sigma_m_s: 0.01,
+            turn: Matrix3::identity(),
+            displacement_rate: Vector3::zeros(),
+            row_velocity,
+        };
+        let speed = |row_velocity| MisalignedAxialSpeed {
+            speed_m_s: 0.033,
+            lateral_sigma_m_s: 0.01,
+            axial_sigma_m_s: 0.02,
+            turn: Matrix3::identity(),
+            displacement_rate: Vector3::zeros(),
+            row_velocity,
+        };
+        let up = SagDirection::at(&nav, &Matrix3::identity()).up;
+        for (row_velocity, expected) in [(None, measured), (Some(axis * slow), slow)] {
+            let (obs, h_a) = nhc(row_velocity).observe(&nav, &a);
+            assert!((h_a[(0, MIS_X)] + expected).abs() < 1e-15);
+            assert!((h_a[(1, MIS_Z)] + expected).abs() < 1e-15);
+            assert!((h_a[(1, SAG)] + expected * up.z).abs() < 1e-15);
+            assert_eq!(obs.z, nhc(None).predict(&nav, &a));
+            let (obs, h_a) = speed(row_velocity).observe(&nav, &a);
+            assert!((h_a[(0, MIS_X)] + expected).abs() < 1e-15);
+            assert!((h_a[(2, SAG)] + expected * up.z).abs() < 1e-15);
+            assert_eq!(obs.z, speed(None).predict(&nav, &a));
+        }
+        // Against the tool's own axis the rows' velocity is signed: backwards, a negative speed.
+        let (_, h_a) = nhc(Some(-axis * slow)).observe(&nav, &a);
+        assert!((h_a[(0, MIS_X)] - slow).abs() < 1e-15);
     }
 
     #[test]
