@@ -8,6 +8,9 @@ use crate::scenario::TruthSample;
 use nalgebra::UnitQuaternion;
 use serde::Serialize;
 
+mod lanes;
+use lanes::Avx;
+
 /// Solution minus truth at one instant. Positions in metres on the local east/north/up axes;
 /// angles in degrees (the survey angles, with the truth's azimuth held at the vertical).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -53,6 +56,7 @@ impl NavError {
 
     /// The position and velocity errors, the angle errors left at zero; `lat_trig` is the
     /// truth latitude's sine and cosine.
+    #[inline(always)]
     fn without_angles(solution: &NavState, truth: &TruthSample, lat_trig: (f64, f64)) -> Self {
         let offset =
             solution
@@ -90,7 +94,9 @@ impl NavError {
 }
 
 /// Maximum absolute errors (the keys of `simulate --json`, docs/cli.md).
+// `repr(C)`: the eight numbers in this order are raised in lanes (`lanes`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
+#[repr(C)]
 pub struct MaxErrors {
     pub inclination_deg: f64,
     pub toolface_deg: f64,
@@ -127,9 +133,7 @@ impl MaxErrors {
     /// [`MaxErrors::include`] with `e`'s horizontal error given (or any value that leaves the
     /// maximum as `e`'s would: see [`horizontal_or_zero`]).
     fn include_with_horizontal(&mut self, e: &NavError, horizontal_m: f64) {
-        for (m, x) in self.slots_mut().into_iter().zip(e.values(horizontal_m)) {
-            raise(m, x);
-        }
+        lanes::raise_all(self, &e.values(horizontal_m), Avx::detect());
     }
 
     /// The maxima as [`MaxErrors::values`] orders them, to be raised.
@@ -162,6 +166,7 @@ fn raise(m: &mut f64, x: f64) -> bool {
 /// `e`'s horizontal error, or 0 where its square is clearly below `limit²` (then the
 /// `hypot` cannot raise a maximum of at least `limit`, and neither does 0): the `hypot` only
 /// where it may count. NaN and overflow fail the comparison and take the `hypot`.
+#[inline(always)]
 fn horizontal_or_zero(e: &NavError, limit: f64) -> f64 {
     let square = e.east_m * e.east_m + e.north_m * e.north_m;
     if square < limit * limit * (1.0 - 1e-9) {
@@ -209,6 +214,12 @@ impl RunMaxima {
     /// Includes an error whose epoch is (`after_first_connection`) or is not after the first
     /// connection, for passes that do not run forwards (the smoother's).
     pub fn include_at(&mut self, e: &NavError, after_first_connection: bool) {
+        self.include_at_by(e, after_first_connection, Avx::detect());
+    }
+
+    /// [`RunMaxima::include_at`], the maxima raised in AVX lanes with `avx`.
+    #[inline(always)]
+    fn include_at_by(&mut self, e: &NavError, after_first_connection: bool, avx: Option<Avx>) {
         // The horizontal error once for both maxima (the smaller one, when both take it, is
         // the one it may raise).
         let limit = if after_first_connection {
@@ -220,28 +231,31 @@ impl RunMaxima {
         if after_first_connection {
             // The after-connection maxima never exceed the whole run's: what does not raise
             // one cannot raise the other.
-            let slots = self
-                .after_first_connection
-                .slots_mut()
-                .into_iter()
-                .zip(self.whole_run.slots_mut());
-            for ((after, whole), x) in slots.zip(e.values(horizontal_m)) {
-                if raise(after, x) {
-                    raise(whole, x);
-                }
-            }
+            lanes::raise_both(
+                &mut self.after_first_connection,
+                &mut self.whole_run,
+                &e.values(horizontal_m),
+                avx,
+            );
         } else {
-            self.whole_run.include_with_horizontal(e, horizontal_m);
+            lanes::raise_all(&mut self.whole_run, &e.values(horizontal_m), avx);
         }
     }
 
     pub fn include(&mut self, e: &NavError, truth: &TruthSample) {
+        self.include_by(e, truth, Avx::detect());
+    }
+
+    /// [`RunMaxima::include`] as [`RunMaxima::include_at_by`].
+    #[inline(always)]
+    fn include_by(&mut self, e: &NavError, truth: &TruthSample, avx: Option<Avx>) {
         self.seen_connection |= truth.connection;
-        self.include_at(e, self.seen_connection);
+        self.include_at_by(e, self.seen_connection, avx);
     }
 
     /// The maxima a sample is folded into (the after-connection ones, when they run, are the
     /// smaller): below them, an error changes nothing.
+    #[inline(always)]
     fn limits(&self, truth: &TruthSample) -> &MaxErrors {
         if self.seen_connection || truth.connection {
             &self.after_first_connection
@@ -321,7 +335,7 @@ impl AngleAnchor {
 
     /// The solution's and the truth's turns since the anchor (rad) as they enter the
     /// inclination, toolface and azimuth bounds, or `None` where the bounds do not apply.
-    #[inline]
+    #[inline(always)]
     fn turns(&self, attitude: &UnitQuaternion<f64>, truth: &SurveyAngles) -> Option<[f64; 3]> {
         use std::f64::consts::PI;
         let (a, b) = (self.attitude.quaternion(), attitude.quaternion());
@@ -361,7 +375,7 @@ impl AngleAnchor {
 
     /// Whether the turns `t` ([`Self::turns`]) leave every angle error below the maxima `m`
     /// (the after-connection ones if `after`).
-    #[inline]
+    #[inline(always)]
     fn below(&mut self, t: &[f64; 3], m: &MaxErrors, after: bool) -> bool {
         let fits = |s: &[f64; 3]| t[0] < s[0] && t[1] < s[1] && t[2] < s[2];
         if let Some((key, s)) = &self.slack {
@@ -389,25 +403,90 @@ impl LazyMaxima {
         lat_trig: (f64, f64),
         angles: impl FnOnce() -> SurveyAngles,
     ) -> Option<NavError> {
+        self.include_in(nav, truth, lat_trig, angles, false)
+    }
+
+    /// [`LazyMaxima::include`], the portable build if `portable` (for the tests).
+    #[inline(always)]
+    fn include_in(
+        &mut self,
+        nav: &NavState,
+        truth: &TruthSample,
+        lat_trig: (f64, f64),
+        angles: impl FnOnce() -> SurveyAngles,
+        portable: bool,
+    ) -> Option<NavError> {
         debug_assert_eq!(
             lat_trig,
             FineSinCos::default().sin_cos(truth.position.latitude)
         );
-        if let Some(anchor) = self.anchor.as_mut() {
-            if let Some(t) = anchor.turns(&nav.attitude, &truth.angles) {
-                let after = self.maxima.seen_connection || truth.connection;
-                if anchor.below(&t, self.maxima.limits(truth), after) {
-                    self.maxima
-                        .include(&NavError::without_angles(nav, truth, lat_trig), truth);
-                    return None;
-                }
-            }
+        if self.include_without_angles(nav, truth, lat_trig, portable) {
+            return None;
         }
         let angles = angles();
         let e = NavError::with_angles_and_trig(nav, &angles, truth, lat_trig);
         self.maxima.include(&e, truth);
         self.anchor = Some(AngleAnchor::at(&nav.attitude, &angles, &truth.angles));
         Some(e)
+    }
+
+    /// Where the anchor's bounds show that the sample's angle errors cannot raise a maximum:
+    /// its other errors folded in (the angles' as zero), and `true`. The same operations
+    /// compiled for AVX where the CPU has it ([`crate::cpu::avx`]), the maxima raised in lanes.
+    #[inline]
+    fn include_without_angles(
+        &mut self,
+        nav: &NavState,
+        truth: &TruthSample,
+        lat_trig: (f64, f64),
+        portable: bool,
+    ) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if !portable && crate::cpu::avx() {
+            // SAFETY: the CPU has AVX (checked just above).
+            return unsafe { self.include_without_angles_avx(nav, truth, lat_trig) };
+        }
+        self.include_without_angles_by(nav, truth, lat_trig, None)
+    }
+
+    /// [`LazyMaxima::include_without_angles`] compiled for AVX.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn include_without_angles_avx(
+        &mut self,
+        nav: &NavState,
+        truth: &TruthSample,
+        lat_trig: (f64, f64),
+    ) -> bool {
+        // SAFETY: the CPU has AVX (this function's contract).
+        let avx = unsafe { Avx::assumed() };
+        self.include_without_angles_by(nav, truth, lat_trig, Some(avx))
+    }
+
+    #[inline(always)]
+    fn include_without_angles_by(
+        &mut self,
+        nav: &NavState,
+        truth: &TruthSample,
+        lat_trig: (f64, f64),
+        avx: Option<Avx>,
+    ) -> bool {
+        let Some(anchor) = self.anchor.as_mut() else {
+            return false;
+        };
+        let Some(t) = anchor.turns(&nav.attitude, &truth.angles) else {
+            return false;
+        };
+        let after = self.maxima.seen_connection || truth.connection;
+        if !anchor.below(&t, self.maxima.limits(truth), after) {
+            return false;
+        }
+        let e = NavError::without_angles(nav, truth, lat_trig);
+        self.maxima.include_by(&e, truth, avx);
+        true
     }
 }
 
@@ -423,6 +502,7 @@ mod tests {
     /// many samples' angles were derived.
     fn lazy_against_every_sample(flip: impl Fn(usize) -> bool) -> usize {
         let mut lazy = LazyMaxima::default();
+        let mut portable = LazyMaxima::default();
         let mut every = RunMaxima::default();
         let mut derived = 0;
         for k in 0..5000 {
@@ -465,6 +545,13 @@ mod tests {
             if let Some(full) = lazy.include(&nav, &truth, lat_trig, angles) {
                 assert_eq!(full, e);
             }
+            let angles = || SurveyAngles::from_q_bn(&nav.attitude, truth.angles.azimuth);
+            portable.include_in(&nav, &truth, lat_trig, angles, true);
+            // Both builds, every bit (the maxima's `PartialEq` would pass a -0 for a 0).
+            let bits = |m: &RunMaxima| {
+                [m.whole_run, m.after_first_connection].map(|x| x.values().map(f64::to_bits))
+            };
+            assert_eq!(bits(&portable.maxima), bits(&lazy.maxima), "sample {k}");
         }
         assert_eq!(lazy.maxima, every);
         derived
