@@ -9,21 +9,29 @@ use rand::{Rng, RngExt, SeedableRng, TryRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use super::ziggurat::{fast_normal, fast_run};
+use super::ziggurat::{fast_normal, first_tests};
 
 /// Draws generated per refill of a [`NormalStream`]: filling a block in a tight loop is about
 /// twice as fast as drawing one number at a time through several interleaved generators.
-const NORMAL_BLOCK: usize = 64;
+const NORMAL_BLOCK: usize = super::ziggurat::BLOCK;
 
 /// A standard-normal source on one ChaCha8 stream of `seed`. The numbers are those of
 /// `rng.sample(StandardNormal)` in order; the block buffer changes only the speed.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct NormalStream {
     rng: ChaCha8Rng,
-    /// The draws as `f64` bytes; while a block is refilled, also its generator words in place.
+    /// The draws as `f64` bytes.
     #[serde(with = "block_serde")]
     block: [[u8; 8]; NORMAL_BLOCK],
     next: usize,
+    /// The generator's words of the block being refilled (kept to spare zeroing a buffer at
+    /// every refill; not part of the state).
+    #[serde(skip, default = "no_words")]
+    words: [[u8; 8]; NORMAL_BLOCK],
+}
+
+fn no_words() -> [[u8; 8]; NORMAL_BLOCK] {
+    [[0; 8]; NORMAL_BLOCK]
 }
 
 impl NormalStream {
@@ -34,6 +42,7 @@ impl NormalStream {
             rng,
             block: [[0; 8]; NORMAL_BLOCK],
             next: NORMAL_BLOCK,
+            words: no_words(),
         }
     }
 
@@ -65,39 +74,50 @@ impl NormalStream {
     #[inline(never)]
     fn refill(&mut self) {
         // A ziggurat draw takes one 64-bit word, rarely more (rejections), never less: a block
-        // takes at least NORMAL_BLOCK words, so they are copied out in one call, into the block
-        // itself, and the few extra words come from the generator where the copy ended. Draw j
-        // is written over word j, read by then (by draw j or an earlier one). The words, their
-        // order and the generator's position after the block are those of drawing one by one.
+        // takes at least NORMAL_BLOCK words, so they are copied out in one call, and the few
+        // extra words come from the generator where the copy ended. The words, their order and
+        // the generator's position after the block are those of drawing one by one.
+        let raw = &mut self.words;
+        self.rng.fill_bytes(raw.as_flattened_mut());
+        // The first test depends on the word alone: every word's, at once, its draw in the
+        // word's own slot. The draws up to the first word that does not pass are in place.
         let block = &mut self.block;
-        self.rng.fill_bytes(block.as_flattened_mut());
-        let mut words = Words {
-            words: block,
-            next: 0,
-            rng: &mut self.rng,
-        };
-        let mut slot = 0;
-        loop {
-            // The words that pass the first test give the next draws in a tight loop; the
-            // first that does not, or a word beyond the copied ones, goes the whole way.
-            let n = fast_run(words.words, slot, words.next);
-            slot += n;
-            words.next += n;
-            if slot == NORMAL_BLOCK {
-                break;
-            }
-            let w = words.next_u64();
-            let x = match fast_normal(w) {
-                Some(x) => x,
-                None => Replay {
-                    first: Some(w),
-                    rest: &mut words,
-                }
-                .sample(StandardNormal),
+        let passed = first_tests(raw, block);
+        let mut slot = passed.trailing_ones() as usize;
+        if slot < NORMAL_BLOCK {
+            let mut words = Words {
+                words: raw,
+                next: slot,
+                rng: &mut self.rng,
             };
-            // Draw `slot` read word `slot` at the latest: `words.next > slot`.
-            words.words[slot] = x.to_ne_bytes();
-            slot += 1;
+            loop {
+                // The next word did not pass, or is beyond the copied ones: the whole way.
+                let w = words.next_u64();
+                let x = match fast_normal(w) {
+                    Some(x) => x,
+                    None => Replay {
+                        first: Some(w),
+                        rest: &mut words,
+                    }
+                    .sample(StandardNormal),
+                };
+                block[slot] = x.to_ne_bytes();
+                slot += 1;
+                // The passing words after it: their draws, in their own slots at or after
+                // `slot`, moved down to it.
+                let next = words.next;
+                let n = match next < NORMAL_BLOCK {
+                    true => (passed >> next).trailing_ones() as usize,
+                    false => 0,
+                };
+                let n = n.min(NORMAL_BLOCK - slot);
+                block.copy_within(next..next + n, slot);
+                slot += n;
+                words.next += n;
+                if slot == NORMAL_BLOCK {
+                    break;
+                }
+            }
         }
         self.next = 0;
     }
@@ -146,7 +166,7 @@ fn fill_by_words(
 /// `NormalStream::refill`). A ChaCha 64-bit word is two consecutive 32-bit words, low first,
 /// which is also how `fill_bytes` lays them out, so the words are the generator's `next_u64`s.
 struct Words<'a> {
-    words: &'a mut [[u8; 8]; NORMAL_BLOCK],
+    words: &'a [[u8; 8]; NORMAL_BLOCK],
     next: usize,
     rng: &'a mut ChaCha8Rng,
 }

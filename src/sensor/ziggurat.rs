@@ -92,72 +92,73 @@ pub(super) fn fast_normal(bits: u64) -> Option<f64> {
     (x.abs() < ZIG_NORM_X[i + 1]).then_some(x)
 }
 
-/// The draws of the block's words from `word` on that pass the first test, written from `slot`
-/// on (`slot ≤ word`: each is written over a word already read), up to the first word that
-/// does not pass or the block's end; returns how many. What a loop of [`fast_normal`] over the
-/// words does, four words a step where the CPU has AVX2.
+/// The first test on each of a block's words: word `j`'s draw written in slot `j` where it
+/// passes (other slots are left as they were or hold a number to be overwritten), bit `j` of
+/// the result set. What [`fast_normal`] does on each word, four words a step where the CPU has
+/// AVX2.
 #[inline]
-pub(super) fn fast_run(block: &mut [[u8; 8]], slot: usize, word: usize) -> usize {
-    debug_assert!(slot <= word);
+pub(super) fn first_tests(words: &[[u8; 8]; BLOCK], draws: &mut [[u8; 8]; BLOCK]) -> u64 {
     #[cfg(target_arch = "x86_64")]
     if crate::cpu::avx2() {
         // SAFETY: the CPU has AVX2 (checked just above).
-        return unsafe { fast_run_avx2(block, slot, word) };
+        return unsafe { first_tests_avx2(words, draws) };
     }
-    fast_run_portable(block, slot, word)
+    first_tests_portable(words, draws)
 }
 
-pub(super) fn fast_run_portable(block: &mut [[u8; 8]], slot: usize, word: usize) -> usize {
-    let mut n = 0;
-    while word + n < block.len() {
-        match fast_normal(u64::from_le_bytes(block[word + n])) {
-            Some(x) => block[slot + n] = x.to_ne_bytes(),
-            None => break,
+/// The words of a block (64: a bit each in [`first_tests`]' result).
+pub(super) const BLOCK: usize = 64;
+
+pub(super) fn first_tests_portable(words: &[[u8; 8]; BLOCK], draws: &mut [[u8; 8]; BLOCK]) -> u64 {
+    let mut passed = 0;
+    for (j, (w, d)) in words.iter().zip(draws.iter_mut()).enumerate() {
+        if let Some(x) = fast_normal(u64::from_le_bytes(*w)) {
+            *d = x.to_ne_bytes();
+            passed |= 1 << j;
         }
-        n += 1;
     }
-    n
+    passed
 }
 
-/// [`fast_run_portable`] four words at a time: the same IEEE operations on each word (`u` from
-/// the top 52 bits, `u·x_i`, its magnitude against `x_(i+1)`), so the same draws. Where a
-/// step's four do not all pass, they are taken one by one.
+/// [`first_tests_portable`] four words at a time: the same IEEE operations on each word (`u`
+/// from the top 52 bits, `u·x_i`, its magnitude against `x_(i+1)`), so the same draws; the
+/// slots of the words that do not pass get their `u·x_i`.
 ///
 /// # Safety
 /// The CPU must have AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-pub(super) unsafe fn fast_run_avx2(block: &mut [[u8; 8]], slot: usize, word: usize) -> usize {
+pub(super) unsafe fn first_tests_avx2(
+    words: &[[u8; 8]; BLOCK],
+    draws: &mut [[u8; 8]; BLOCK],
+) -> u64 {
     use std::arch::x86_64::*;
-    assert!(slot <= word && word <= block.len());
     let table = ZIG_NORM_X.as_ptr();
     let box_bits = _mm256_set1_epi64x(0xff);
     let exponent = _mm256_set1_epi64x((1023_i64 + 1) << 52);
     let three = _mm256_set1_pd(3.0);
     let magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
-    let base = block.as_mut_ptr();
-    let mut n = 0;
-    while word + n + 4 <= block.len() {
-        // Words are 8 bytes, little-endian in memory as x86-64 is; the four are loaded before
-        // the four draws are stored at or before them.
-        let w = _mm256_loadu_si256(base.add(word + n) as *const __m256i);
-        let i = _mm256_and_si256(w, box_bits);
-        let u = _mm256_sub_pd(
-            _mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64::<12>(w), exponent)),
-            three,
-        );
-        // i ≤ 255, so i and i + 1 are inside the 257 entries.
-        let x_i = _mm256_i64gather_pd::<8>(table, i);
-        let x_next = _mm256_i64gather_pd::<8>(table.add(1), i);
-        let x = _mm256_mul_pd(u, x_i);
-        let pass = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_and_pd(x, magnitude), x_next);
-        if _mm256_movemask_pd(pass) != 0b1111 {
-            break;
+    let (from, to) = (words.as_ptr(), draws.as_mut_ptr());
+    let mut passed = 0;
+    for j in (0..BLOCK).step_by(4) {
+        // SAFETY: j + 3 < BLOCK; words are 8 bytes, little-endian in memory as x86-64 is; the
+        // box index is at most 255, so it and the next are inside the table's 257 entries.
+        unsafe {
+            let w = _mm256_loadu_si256(from.add(j) as *const __m256i);
+            let i = _mm256_and_si256(w, box_bits);
+            let u = _mm256_sub_pd(
+                _mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64::<12>(w), exponent)),
+                three,
+            );
+            let x_i = _mm256_i64gather_pd::<8>(table, i);
+            let x_next = _mm256_i64gather_pd::<8>(table.add(1), i);
+            let x = _mm256_mul_pd(u, x_i);
+            let pass = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_and_pd(x, magnitude), x_next);
+            _mm256_storeu_pd(to.add(j) as *mut f64, x);
+            passed |= (_mm256_movemask_pd(pass) as u64) << j;
         }
-        _mm256_storeu_pd(base.add(slot + n) as *mut f64, x);
-        n += 4;
     }
-    n + fast_run_portable(block, slot + n, word + n)
+    passed
 }
 
 #[cfg(test)]
@@ -166,33 +167,30 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// The four-word steps give the one-by-one loop's draws and count, bit for bit, for draws
-    /// written over their own words and behind them, runs ending inside and at the block's end.
+    /// The four-word steps give the one-by-one tests' bits, and the same draws where they
+    /// pass, bit for bit.
     #[test]
-    fn the_four_word_steps_are_the_one_by_one_loop() {
+    fn the_four_word_steps_are_the_one_by_one_tests() {
         #[cfg(target_arch = "x86_64")]
         if crate::cpu::avx2() {
             let mut rng = ChaCha8Rng::seed_from_u64(5);
             let (mut rejected, mut whole) = (0, 0);
             for case in 0..20_000 {
-                let mut words = [[0u8; 8]; 64];
+                let mut words = [[0u8; 8]; BLOCK];
                 rng.fill_bytes(words.as_flattened_mut());
-                let word = case % 13;
-                let slot = word - (case / 13) % (word + 1);
-                let mut one = words;
-                let n_one = fast_run_portable(&mut one, slot, word);
-                let mut four = words;
+                let mut one = [[0u8; 8]; BLOCK];
+                let bits_one = first_tests_portable(&words, &mut one);
+                let mut four = [[0u8; 8]; BLOCK];
                 // SAFETY: the CPU has AVX2.
-                let n_four = unsafe { fast_run_avx2(&mut four, slot, word) };
-                assert_eq!(n_one, n_four, "case {case}");
-                assert_eq!(one, four, "case {case}");
-                if word + n_one < 64 {
-                    rejected += 1;
-                } else {
-                    whole += 1;
+                let bits_four = unsafe { first_tests_avx2(&words, &mut four) };
+                assert_eq!(bits_one, bits_four, "case {case}");
+                for j in (0..BLOCK).filter(|j| bits_one >> j & 1 == 1) {
+                    assert_eq!(one[j], four[j], "case {case} word {j}");
                 }
+                rejected += bits_one.count_zeros();
+                whole += u32::from(bits_one == u64::MAX);
             }
-            assert!(rejected > 1000 && whole > 1000, "{rejected} {whole}");
+            assert!(rejected > 10_000 && whole > 1000, "{rejected} {whole}");
         }
     }
 }
