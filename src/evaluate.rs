@@ -433,7 +433,7 @@ impl LazyMaxima {
     /// Where the anchor's bounds show that the sample's angle errors cannot raise a maximum:
     /// its other errors folded in (the angles' as zero), and `true`. The same operations
     /// compiled for AVX where the CPU has it ([`crate::cpu::avx`]), the maxima raised in lanes.
-    #[inline]
+    #[inline(always)]
     fn include_without_angles(
         &mut self,
         nav: &NavState,
