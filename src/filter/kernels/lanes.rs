@@ -19,17 +19,6 @@ pub(super) unsafe fn load9(c: *const f64) -> Col {
     ]
 }
 
-/// A 9 × 9 column-major matrix, padded.
-#[inline]
-#[target_feature(enable = "avx")]
-pub(super) unsafe fn padded(m: &[[f64; 9]; 9]) -> [Col; 9] {
-    let mut out = [[_mm256_setzero_pd(); 3]; 9];
-    for (o, c) in out.iter_mut().zip(m) {
-        *o = load9(c.as_ptr());
-    }
-    out
-}
-
 /// Rows 0–8 of `x` into a column at `c` (the padding rows are not stored).
 #[inline]
 #[target_feature(enable = "avx")]
@@ -59,6 +48,41 @@ pub(super) unsafe fn column<const V: usize, const K: usize>(
         for v in 0..V {
             o[v] = _mm256_add_pd(o[v], _mm256_mul_pd(x[k][v], yk));
         }
+    }
+    o
+}
+
+/// Row 8 of each of the `K` 9-row columns of `X`, padded (`[x₈, 0, 0, 0]`): with
+/// [`column9`], `X`'s columns are not copied padded in full.
+#[inline]
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn row8<const K: usize>(x: &[[f64; 9]; K]) -> [__m256d; K] {
+    std::array::from_fn(|k| _mm256_set_pd(0.0, 0.0, 0.0, x[k][8]))
+}
+
+/// `Σ_k X[:, k] y(k)`, `k < K` in order, as [`column`] over all three vectors, with rows 0–7
+/// read from `X`'s unpadded columns in place and row 8 from [`row8`]'s `x8`.
+#[allow(clippy::needless_range_loop)]
+#[inline]
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn column9<const K: usize>(
+    x: &[[f64; 9]; K],
+    x8: &[__m256d; K],
+    y: impl Fn(usize) -> f64,
+) -> Col {
+    let p = x[0].as_ptr();
+    let y0 = _mm256_set1_pd(y(0));
+    let mut o = [
+        _mm256_mul_pd(_mm256_loadu_pd(p), y0),
+        _mm256_mul_pd(_mm256_loadu_pd(p.add(4)), y0),
+        _mm256_mul_pd(x8[0], y0),
+    ];
+    for k in 1..K {
+        let p = x[k].as_ptr();
+        let yk = _mm256_set1_pd(y(k));
+        o[0] = _mm256_add_pd(o[0], _mm256_mul_pd(_mm256_loadu_pd(p), yk));
+        o[1] = _mm256_add_pd(o[1], _mm256_mul_pd(_mm256_loadu_pd(p.add(4)), yk));
+        o[2] = _mm256_add_pd(o[2], _mm256_mul_pd(x8[k], yk));
     }
     o
 }

@@ -5,22 +5,28 @@
 //! side by side and added there, with no zeroed output array, no temporary copied out and no
 //! separate addition pass.
 
-use super::lanes::{column, first3, load9, padded, store9, Col};
+use super::lanes::{column, column9, first3, load9, row8, store9, Col};
 use super::position_rows_accel_only;
 use crate::filter::model::{DiscreteNoise, StateMat, Transition, N, SENSOR};
 use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
 
 /// `Φ`'s rows and columns but the chain's.
 const C: usize = 9 + SENSOR;
 
 /// `A y₁ + B y₂` for the column `y` of `P`'s first [`C`] rows (`y₁` its first nine, `y₂` the
 /// sensor errors'): each product's sum in order, then the two added (the reference's
-/// `A P₁ⱼ + B P₂ⱼ`).
+/// `A P₁ⱼ + B P₂ⱼ`). `A`'s and `B`'s columns are read in place but for their row 8 (`a8`,
+/// `b8`, padded).
 #[inline]
 #[target_feature(enable = "avx")]
-unsafe fn ab_column(a: &[Col; 9], b: &[Col; 9], y: &[f64; N]) -> Col {
-    let t = column::<3, 9>(a, |k| y[k]);
-    let u = column::<3, 9>(b, |k| y[9 + k]);
+unsafe fn ab_column(
+    (a, a8): (&[[f64; 9]; 9], &[__m256d; 9]),
+    (b, b8): (&[[f64; 9]; 9], &[__m256d; 9]),
+    y: &[f64; N],
+) -> Col {
+    let t = column9(a, a8, |k| y[k]);
+    let u = column9(b, b8, |k| y[9 + k]);
     [
         _mm256_add_pd(t[0], u[0]),
         _mm256_add_pd(t[1], u[1]),
@@ -77,24 +83,29 @@ unsafe fn predict_blocks_with<const SPARSE: bool>(
     q: &DiscreteNoise,
 ) {
     let (a_cols, b_cols) = (&phi.a.data.0, &phi.b.data.0);
-    let a = padded(a_cols);
-    let b = padded(b_cols);
+    let (a8, b8) = (row8(a_cols), row8(b_cols));
+    let (a, b) = ((a_cols, &a8), (b_cols, &b8));
     let s = &mut pm.data.0;
     // The chain's rows and columns are left alone when its cross-covariances are zero (a
     // method without the chain state: `P₀` and every update keep them zero, `Φ` keeps a zero
     // block zero).
     let chain_coupled = s[C..].iter().any(|col| col[..C].iter().any(|x| *x != 0.0));
     // Every product reads `P` before anything is written.
-    let mut m1 = [[_mm256_setzero_pd(); 3]; 9];
-    let mut m2 = [[_mm256_setzero_pd(); 3]; 9];
+    // Written column by column into uninitialised arrays: zeroed first, they were cleared by
+    // two calls of `memset`; by `array::from_fn`, built and copied.
+    let mut m1 = MaybeUninit::<[Col; 9]>::uninit();
+    let mut m2 = MaybeUninit::<[Col; 9]>::uninit();
+    let (m1p, m2p) = (m1.as_mut_ptr() as *mut Col, m2.as_mut_ptr() as *mut Col);
     for j in 0..9 {
-        m1[j] = ab_column(&a, &b, &s[j]);
-        m2[j] = ab_column(&a, &b, &s[9 + j]);
+        m1p.add(j).write(ab_column(a, b, &s[j]));
+        m2p.add(j).write(ab_column(a, b, &s[9 + j]));
     }
+    // SAFETY: every column was written.
+    let (m1, m2) = (m1.assume_init(), m2.assume_init());
     let mut nc = [[_mm256_setzero_pd(); 3]; N - C];
     if chain_coupled {
         for (j, o) in nc.iter_mut().enumerate() {
-            *o = ab_column(&a, &b, &s[C + j]);
+            *o = ab_column(a, b, &s[C + j]);
         }
     }
     let p22: [[f64; SENSOR]; SENSOR] =

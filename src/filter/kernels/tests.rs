@@ -48,6 +48,11 @@ fn scaled_difference(a: &StateMat, b: &StateMat) -> f64 {
     StateMat::from_fn(|i, j| (a[(i, j)] - b[(i, j)]).abs() / (d[i] * d[j]).max(1e-300)).max()
 }
 
+/// Every entry's bits.
+fn bits(p: &StateMat) -> Vec<u64> {
+    p.iter().map(|x| x.to_bits()).collect()
+}
+
 #[test]
 fn joseph_triangle_equals_the_reference_to_rounding() {
     let mut rng = ChaCha8Rng::seed_from_u64(21);
@@ -115,8 +120,10 @@ fn block_prediction_equals_the_reference_bit_for_bit_and_the_dense_product() {
         predict_blocks(&mut fast, &phi, &q);
         let mut slow = p0;
         reference::predict_blocks(&mut slow, &phi, &q);
-        // Same sums in the same order: equal values (`==`: a zero sum may differ in sign).
+        // Same sums in the same order: equal values (`==`: a zero sum may differ in sign), and
+        // with no zero entry in these inputs the same bits.
         assert_eq!(fast.as_slice(), slow.as_slice(), "trial {trial}");
+        assert_eq!(bits(&fast), bits(&slow), "trial {trial}");
         // And ΦPΦᵀ + Q_d in full, to rounding (1e-13 of the entries' scale).
         let f = phi.full();
         let dense = f * p0 * f.transpose() + q.full();
