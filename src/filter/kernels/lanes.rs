@@ -87,6 +87,47 @@ pub(super) unsafe fn column9<const K: usize>(
     o
 }
 
+/// The 4 × 4 block of four columns' vectors (`r[c]`, column `c`'s four rows) transposed: `t[i]`
+/// is row `i` over the four columns. Shuffles only, no arithmetic.
+#[inline]
+#[target_feature(enable = "avx")]
+unsafe fn transpose4(r: [__m256d; 4]) -> [__m256d; 4] {
+    let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+    let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+    let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+    let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+    [
+        _mm256_permute2f128_pd(t0, t2, 0x20),
+        _mm256_permute2f128_pd(t1, t3, 0x20),
+        _mm256_permute2f128_pd(t0, t2, 0x31),
+        _mm256_permute2f128_pd(t1, t3, 0x31),
+    ]
+}
+
+/// `Xᵀ` of a 9 × 9 matrix held as columns of three vectors, by 4 × 4 blocks in registers:
+/// column `i` of the result is row `i` of `X`, padded with zeros (the absent columns 9–11);
+/// `X`'s rows 9–11, whatever they hold, would be the result's columns 9–11 and are dropped.
+#[allow(clippy::needless_range_loop)]
+#[inline]
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn transpose9(x: &[Col; 9]) -> [Col; 9] {
+    let zero = _mm256_setzero_pd();
+    let vector = |c: usize, v: usize| if c < 9 { x[c][v] } else { zero };
+    let mut out = [[zero; 3]; 9];
+    // Rows `4 rb..` of `X` (the result's columns) against columns `4 cb..` (its vector `cb`).
+    for rb in 0..3 {
+        for cb in 0..3 {
+            let t = transpose4(std::array::from_fn(|c| vector(4 * cb + c, rb)));
+            for (r, tr) in t.into_iter().enumerate() {
+                if 4 * rb + r < 9 {
+                    out[4 * rb + r][cb] = tr;
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The first three columns.
 #[inline]
 pub(super) fn first3(x: &[Col]) -> &[Col; 3] {

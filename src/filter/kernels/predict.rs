@@ -5,7 +5,7 @@
 //! side by side and added there, with no zeroed output array, no temporary copied out and no
 //! separate addition pass.
 
-use super::lanes::{column, column9, first3, load9, row8, store9, Col};
+use super::lanes::{column, column9, first3, load9, row8, store9, transpose9, Col};
 use super::position_rows_accel_only;
 use crate::filter::model::{DiscreteNoise, StateMat, Transition, N, SENSOR};
 use std::arch::x86_64::*;
@@ -108,8 +108,6 @@ unsafe fn predict_blocks_with<const SPARSE: bool>(
             *o = ab_column(a, b, &s[C + j]);
         }
     }
-    let p22: [[f64; SENSOR]; SENSOR] =
-        std::array::from_fn(|j| s[9 + j][9..C].try_into().expect("nine rows"));
     // The navigation block's upper triangle, column `j` over the whole vectors holding rows
     // `0..=j` (below the diagonal, and in rows 9–11 of column 8, partial sums that the mirror
     // and the coupling's transpose overwrite).
@@ -130,31 +128,49 @@ unsafe fn predict_blocks_with<const SPARSE: bool>(
             s[j][i] = s[i][j];
         }
     }
-    // `M₂ D + Q₁₂` and its transpose.
-    for j in 0..9 {
+    // `M₂ D + Q₁₂` and its transpose, which is stored from 4 × 4 blocks transposed in
+    // registers (not entry by entry).
+    let tr: [Col; 9] = std::array::from_fn(|j| {
         let dj = _mm256_set1_pd(phi.d[j]);
         let qs = load9(q.nav_sensor.data.0[j].as_ptr());
-        let tr = [
+        [
             _mm256_add_pd(_mm256_mul_pd(m2[j][0], dj), qs[0]),
             _mm256_add_pd(_mm256_mul_pd(m2[j][1], dj), qs[1]),
             _mm256_add_pd(_mm256_mul_pd(m2[j][2], dj), qs[2]),
-        ];
-        store9(s[9 + j].as_mut_ptr(), &tr);
-        for i in 0..9 {
-            s[i][9 + j] = s[9 + j][i];
-        }
+        ]
+    });
+    let tr_t = transpose9(&tr);
+    for j in 0..9 {
+        store9(s[9 + j].as_mut_ptr(), &tr[j]);
+        store9(s[j].as_mut_ptr().add(9), &tr_t[j]);
     }
     // `½(D P₂₂ D + (D P₂₂ D)ᵀ)`: entry `(i, j)` is `½(d_i p_ij d_j + d_j p_ji d_i)`, and entry
     // `(j, i)` the same two terms added the other way round, the same number, so the block is
-    // symmetric; on the diagonal `d_j p_jj d_j + q_j`.
+    // symmetric; on the diagonal `d_j p_jj d_j + q_j`. With `X = D P₂₂ D` entry by entry
+    // (`(d_i p_ij) d_j`), the block is `½(X + Xᵀ)`, `Xᵀ` transposed in registers; `X` and its
+    // diagonal are read before the block is written.
     let d: [f64; SENSOR] = std::array::from_fn(|k| phi.d[k]);
+    // Rows 9–11 of `X` are products of the chain's entries of `D` and `P` (`d_i`, `i < 12`;
+    // rows `i < 21`, in bounds), which nothing stores: loaded as whole vectors (a zero-padded
+    // load let the compiler emit a form of `vmovq` that callgrind cannot decode).
+    let dp = phi.d.as_slice().as_ptr();
+    let dv = [0, 4, 8].map(|r| _mm256_loadu_pd(dp.add(r)));
+    let x: [Col; SENSOR] = std::array::from_fn(|j| {
+        let pj = s[9 + j].as_ptr().add(9);
+        let dj = _mm256_set1_pd(d[j]);
+        std::array::from_fn(|v| {
+            _mm256_mul_pd(_mm256_mul_pd(dv[v], _mm256_loadu_pd(pj.add(4 * v))), dj)
+        })
+    });
+    let diagonal: [f64; SENSOR] =
+        std::array::from_fn(|j| d[j] * s[9 + j][9 + j] * d[j] + q.sensor[j]);
+    let x_t = transpose9(&x);
+    let half = _mm256_set1_pd(0.5);
     for j in 0..SENSOR {
-        let mut col = [0.0; SENSOR];
-        for i in 0..SENSOR {
-            col[i] = 0.5 * (d[i] * p22[j][i] * d[j] + d[j] * p22[i][j] * d[i]);
-        }
-        col[j] = d[j] * p22[j][j] * d[j] + q.sensor[j];
-        s[9 + j][9..C].copy_from_slice(&col);
+        let col: Col =
+            std::array::from_fn(|v| _mm256_mul_pd(half, _mm256_add_pd(x[j][v], x_t[j][v])));
+        store9(s[9 + j].as_mut_ptr().add(9), &col);
+        s[9 + j][9 + j] = diagonal[j];
     }
     if !chain_coupled {
         return;
