@@ -142,6 +142,10 @@ pub struct Engine {
     /// not saved.
     #[serde(skip)]
     half_noise: Option<model::HalfNoise>,
+    /// The last epoch's `Φ`, kept so that the next is written over it rather than into a
+    /// zeroed one (every block is set at every epoch). Derived, not saved.
+    #[serde(skip)]
+    transition: model::Transition,
 }
 
 impl Engine {
@@ -194,6 +198,7 @@ impl Engine {
             field: tuning.field.map(|t| field::FieldFilter::new(t, &initial)),
             gate_watch: lockout::GateWatch::default(),
             half_noise: None,
+            transition: model::Transition::zeros(),
         })
     }
 
@@ -381,10 +386,10 @@ impl Engine {
         };
         let nav = *self.ins.state();
         let c_bn_mean = self.sum_c_bn_dt / dt;
-        // Formed in place (a returned `Φ` is a copy of its blocks).
-        let mut transition = model::Transition::zeros();
-        let c_bn = &transition.set_over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
-        let phi = &transition;
+        // Formed in place (a returned `Φ` is a copy of its blocks), over the last epoch's.
+        let phi = &mut self.transition;
+        let c_bn = &phi.set_over(&nav, &f_n, Some(&c_bn_mean), &self.tuning.process, dt);
+        let phi = &self.transition;
         let noise = &self.tuning.process;
         let half = match &mut self.half_noise {
             Some(h) if h.dt() == dt => h,

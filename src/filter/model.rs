@@ -263,6 +263,13 @@ pub struct Transition {
     pub d: SVector<f64, S>,
 }
 
+impl Default for Transition {
+    /// [`Transition::zeros`].
+    fn default() -> Self {
+        Self::zeros()
+    }
+}
+
 /// The sensor states' diagonal of `Φ`, `1 + F₃Δt + ½(F₃Δt)²`, from `F₃Δt`.
 fn second_order_decay(f3_dt: &SVector<f64, S>) -> SVector<f64, S> {
     f3_dt.map(|x| 1.0 + x + 0.5 * x * x)
