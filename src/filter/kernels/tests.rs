@@ -165,3 +165,53 @@ fn block_prediction_without_chain_coupling_leaves_the_chain_alone() {
         assert_eq!(fast, fast.transpose());
     }
 }
+
+/// The prediction kernel's lane helpers against nalgebra: `transpose9` is `Xᵀ` (padding
+/// zero, whatever `X`'s padding rows hold) and `column9` is `X y`'s columns summed as
+/// nalgebra's product sums them, bit for bit on random entries.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn the_lane_transpose_and_column_sums_are_nalgebras() {
+    use super::lanes::{column9, row8, transpose9, Col};
+    use std::arch::x86_64::*;
+    if !crate::cpu::avx() {
+        return;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    for _ in 0..200 {
+        let x = SMatrix::<f64, 9, 9>::from_fn(|_, _| rng.random::<f64>() - 0.5);
+        let y = SVector::<f64, 9>::from_fn(|_, _| rng.random::<f64>() - 0.5);
+        let junk: [f64; 3] = std::array::from_fn(|_| rng.random::<f64>());
+        // SAFETY: the CPU has AVX (checked above).
+        let (xt, xy) = unsafe {
+            let cols: [Col; 9] = std::array::from_fn(|j| {
+                let c = &x.data.0[j];
+                [
+                    _mm256_loadu_pd(c.as_ptr()),
+                    _mm256_loadu_pd(c.as_ptr().add(4)),
+                    _mm256_set_pd(junk[2], junk[1], junk[0], c[8]),
+                ]
+            });
+            let t = transpose9(&cols);
+            let sum = column9(&x.data.0, &row8(&x.data.0), |k| y[k]);
+            let lanes = |v: &[__m256d]| {
+                let mut out = [0.0; 12];
+                for (i, r) in v.iter().enumerate() {
+                    _mm256_storeu_pd(out.as_mut_ptr().add(4 * i), *r);
+                }
+                out
+            };
+            (t.map(|c| lanes(&c)), lanes(&sum))
+        };
+        let xt_ref = x.transpose();
+        let xy_ref = x * y;
+        for j in 0..9 {
+            for i in 0..9 {
+                assert_eq!(xt[j][i].to_bits(), xt_ref[(i, j)].to_bits());
+            }
+            assert_eq!(xt[j][9..], [0.0; 3]);
+            assert_eq!(xy[j].to_bits(), xy_ref[j].to_bits());
+        }
+        assert_eq!(xy[9..], [0.0; 3]);
+    }
+}
