@@ -335,6 +335,14 @@ impl Engine {
             // The start's matrix is the strapdown's (and the last sample's end's).
             let start = self.ins.state().attitude;
             let c_start = *self.ins.attitude_matrix();
+            #[cfg(target_arch = "x86_64")]
+            if AVX {
+                // SAFETY: `AVX` only from `advance_avx`.
+                unsafe { self.ins.step_avx(&corrected) };
+            } else {
+                self.ins.step(&corrected);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
             self.ins.step(&corrected);
             let (sum_f, sum_c) = (&mut self.sum_f_n_dt, &mut self.sum_c_bn_dt);
             let c = (&c_start, self.ins.attitude_matrix());

@@ -113,10 +113,14 @@ impl Strapdown {
     /// [`Strapdown::step_any`] in explicit four-lane operations
     /// ([`super::strapdown_avx`]): the same IEEE operations per component in the same order
     /// (no fused multiply-add), so the same state bit for bit (tested), in fewer instructions
-    /// for the 3-vector and quaternion arithmetic.
+    /// for the 3-vector and quaternion arithmetic. Called directly by a caller that is
+    /// itself an AVX build (the engine's), without [`Strapdown::step`]'s test and call.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn step_avx(&mut self, sample: &ImuSample) {
+    pub(crate) unsafe fn step_avx(&mut self, sample: &ImuSample) {
         // The cached matrix read in place.
         let q = &self.state.attitude;
         let c_bn = (self.c_bn.0).get_or_insert_with(|| q.to_rotation_matrix().into_inner());
