@@ -166,7 +166,7 @@ fn block_prediction_without_chain_coupling_leaves_the_chain_alone() {
     }
 }
 
-/// The prediction kernel's lane helpers against nalgebra: `transpose9` is `Xᵀ` (padding
+/// The prediction kernel's lane functions against nalgebra: `transpose9` is `Xᵀ` (padding
 /// zero, whatever `X`'s padding rows hold) and `column9` is `X y`'s columns summed as
 /// nalgebra's product sums them, bit for bit on random entries.
 #[cfg(target_arch = "x86_64")]
