@@ -217,9 +217,9 @@ pub struct FieldStatesArgs {
     /// on | off; default on in a field scenario, off in the ideal hole
     #[arg(long, value_name = "on|off")]
     pub field_states: Option<String>,
-    /// With the field states, the NHC's noise across the hole: white (the declared lateral
-    /// vibration's RMS, the default) | displacement (the difference of the vibration's bounded
-    /// displacement, docs/field.md "The aids' noise as a displacement's difference")
+    /// With the field states, the NHC's noise across the hole: displacement (the difference of
+    /// the vibration's bounded displacement, the default; docs/field.md "The aids' noise as a
+    /// displacement's difference") | white (the declared lateral vibration's RMS)
     #[arg(long, value_name = "white|displacement")]
     pub field_lateral: Option<String>,
 }
@@ -245,27 +245,26 @@ impl FieldStatesArgs {
                 ))
             }
         };
-        let displacement = match self.field_lateral.as_deref() {
-            None | Some("white") => false,
-            Some("displacement") => true,
+        let white = match self.field_lateral.as_deref() {
+            None | Some("displacement") => false,
+            Some("white") => true,
             Some(other) => {
                 return Err(format!(
-                    "invalid field_lateral: {other} (accepted: white or displacement) [flag --field-lateral]"
+                    "invalid field_lateral: {other} (accepted: displacement or white) [flag --field-lateral]"
                 ))
             }
         };
         if !on {
-            if displacement {
-                return Err(
-                    "--field-lateral displacement needs the field states (--field-states on)"
-                        .into(),
-                );
+            if let Some(model) = &self.field_lateral {
+                return Err(format!(
+                    "--field-lateral {model} needs the field states (--field-states on)"
+                ));
             }
             return Ok(tuning);
         }
         let mut tuning = tuning.with_field_states(&field, trajectory);
-        if displacement {
-            tuning.field = tuning.field.map(|f| f.with_lateral_displacement());
+        if white {
+            tuning.field = tuning.field.map(|f| f.with_lateral_white());
         }
         Ok(tuning)
     }

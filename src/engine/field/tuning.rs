@@ -135,13 +135,13 @@ impl FieldTuning {
             // stand to the tally's error of a stand; the misfit within it (the string's stretch
             // under the weight on bit) is of that size and does not accumulate.
             //
-            // Across it the vibration's displacement is not taken (0): with it the deep
-            // stations' position turned optimistic (M4, the preset without its sensor effects,
-            // seeds 1–10: station NEES 2.6 at MD 10 but 7.6 at TD; docs/field.md, "What sets
-            // the shallow stations' 1σ"), so the white NHC noise still covers an error that is
-            // not the vibration's: on the high side, where with the vibration the sag is still
-            // learned falsely (docs/field.md, "The sag's false information").
-            displacement_sigma_m: [0.0, field.stand_tally_sigma_m],
+            // Across it the vibration's displacement: the epoch's mean velocity across the hole
+            // is that displacement's difference, bounded where a white noise would let the
+            // position across the hole walk (the preset over 100 seeds, M4 + smoother: position
+            // NEES 12 of 14 stations inside against 4 of 14 with the white NHC, every one of
+            // those below; docs/field.md, "The across-hole model by default"). `--field-lateral
+            // white` ([`FieldTuning::with_lateral_white`]) takes the white NHC instead.
+            displacement_sigma_m: [displacement, field.stand_tally_sigma_m],
             vibration_displacement_m: displacement,
             rig_misfit_time_s: RIG_MISFIT_TIME_S,
             lateral_white_m_s: (rotation * displacement).max(crate::engine::NHC_FLOOR_M_S),
@@ -149,11 +149,18 @@ impl FieldTuning {
     }
 
     /// This tuning with the NHC's noise across the hole as the lateral vibration's displacement's
-    /// difference (`displacement_sigma_m[0]` = `vibration_displacement_m`) instead of white
-    /// (`--field-lateral displacement`; docs/field.md, "The aids' noise as a displacement's
+    /// difference (`displacement_sigma_m[0]` = `vibration_displacement_m`, the default of
+    /// [`FieldTuning::for_field`]; docs/field.md, "The aids' noise as a displacement's
     /// difference").
     pub fn with_lateral_displacement(mut self) -> Self {
         self.displacement_sigma_m[0] = self.vibration_displacement_m;
+        self
+    }
+
+    /// This tuning with the NHC's noise across the hole white, at the declared lateral
+    /// vibration's RMS (`displacement_sigma_m[0]` = 0; `--field-lateral white`).
+    pub fn with_lateral_white(mut self) -> Self {
+        self.displacement_sigma_m[0] = 0.0;
         self
     }
 
