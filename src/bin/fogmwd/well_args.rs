@@ -220,7 +220,7 @@ pub struct FieldStatesArgs {
     /// With the field states, the NHC's noise across the hole: displacement (the difference of
     /// the vibration's bounded displacement, the default; docs/field.md "The aids' noise as a
     /// displacement's difference") | white (the declared lateral vibration's RMS)
-    #[arg(long, value_name = "white|displacement")]
+    #[arg(long, value_name = "displacement|white")]
     pub field_lateral: Option<String>,
 }
 
