@@ -148,15 +148,6 @@ impl FieldTuning {
         }
     }
 
-    /// This tuning with the NHC's noise across the hole as the lateral vibration's displacement's
-    /// difference (`displacement_sigma_m[0]` = `vibration_displacement_m`, the default of
-    /// [`FieldTuning::for_field`]; docs/field.md, "The aids' noise as a displacement's
-    /// difference").
-    pub fn with_lateral_displacement(mut self) -> Self {
-        self.displacement_sigma_m[0] = self.vibration_displacement_m;
-        self
-    }
-
     /// This tuning with the NHC's noise across the hole white, at the declared lateral
     /// vibration's RMS (`displacement_sigma_m[0]` = 0; `--field-lateral white`).
     pub fn with_lateral_white(mut self) -> Self {
