@@ -284,6 +284,44 @@ pub fn station_hole_axes(runs: &[MethodRun]) -> Vec<StationAxes> {
         .collect()
 }
 
+/// One station's attitude error over the runs, per axis of the misalignment `φ` (east, north,
+/// up: the tilts and the heading, [`crate::simulation::StationCheck::attitude_covariance`]): the
+/// RMS error, the root of the mean variance (the filter's mean 1σ) and the mean error (°). The
+/// attitude NEES sums the three; this says which of them departs.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StationAttitudeAxes {
+    pub md_m: f64,
+    pub rms_error_deg: [f64; 3],
+    pub mean_sigma_deg: [f64; 3],
+    pub mean_error_deg: [f64; 3],
+}
+
+/// [`StationAttitudeAxes`] at each station of `runs` (one method's).
+pub fn station_attitude_axes(runs: &[MethodRun]) -> Vec<StationAttitudeAxes> {
+    let n = runs.len() as f64;
+    let stations = runs.iter().map(|r| r.stations.len()).min().unwrap_or(0);
+    (0..stations)
+        .map(|i| {
+            let (mut e2, mut s2, mut mean) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+            for r in runs {
+                let s = &r.stations[i];
+                let phi = s.attitude_error();
+                for k in 0..3 {
+                    e2[k] += phi[k] * phi[k];
+                    s2[k] += s.attitude_covariance[(k, k)];
+                    mean[k] += phi[k];
+                }
+            }
+            StationAttitudeAxes {
+                md_m: runs[0].stations[i].md,
+                rms_error_deg: e2.map(|v| (v / n).sqrt().to_degrees()),
+                mean_sigma_deg: s2.map(|v| (v / n).sqrt().to_degrees()),
+                mean_error_deg: mean.map(|v| (v / n).to_degrees()),
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -296,22 +334,77 @@ mod tests {
         assert_eq!(percentile(&[1.0, 2.0], 0.5), 1.5);
     }
 
+    /// A run of one station at MD 10 m on a hole running east at 90° inclination, its estimate
+    /// at `position` with `attitude` and the covariances given (filter units).
+    fn one_station_run(
+        position: crate::nav::earth::Position,
+        attitude: nalgebra::UnitQuaternion<f64>,
+        position_covariance: nalgebra::Matrix3<f64>,
+        attitude_covariance: nalgebra::Matrix3<f64>,
+    ) -> MethodRun {
+        use crate::evaluate::NavError;
+        use crate::nav::angles::SurveyAngles;
+        use crate::nav::NavState;
+        use crate::scenario::TruthSample;
+        use crate::simulation::StationCheck;
+        use nalgebra::Vector3;
+        let hole = SurveyAngles::from_degrees(90.0, 90.0, 0.0);
+        let truth = TruthSample {
+            time: 100.0,
+            position: truth_position(),
+            velocity: Vector3::zeros(),
+            angles: hole,
+            hole,
+            md: 10.0,
+            moving: false,
+            connection: true,
+        };
+        MethodRun {
+            method: Method::M4,
+            maxima: RunMaxima::default(),
+            final_error: NavError::default(),
+            stations: vec![StationCheck {
+                time: 100.0,
+                md: 10.0,
+                nav: NavState {
+                    time: 100.0,
+                    position,
+                    velocity: Vector3::zeros(),
+                    attitude,
+                },
+                angles: hole,
+                position_covariance,
+                attitude_covariance,
+                error: NavError::default(),
+                truth,
+                nees_position: 0.0,
+                nees_attitude: 0.0,
+            }],
+            history: Vec::new(),
+            counts: Default::default(),
+            smoothed: None,
+            field_states: None,
+            azimuth_max_at: Default::default(),
+        }
+    }
+
+    /// The truth's position of [`one_station_run`].
+    fn truth_position() -> crate::nav::earth::Position {
+        crate::nav::earth::Position::from_degrees(35.0, 116.0, -1000.0)
+    }
+
     /// Two runs, one station each, on a hole running east at 90° inclination, so the hole frame
     /// is along = east, high side = up, lateral = south: the errors and covariances given in ENU
     /// metres (through the station's geodetic units) come back split by hand.
     #[test]
     fn station_hole_axes_splits_errors_and_covariances_into_the_hole_frame() {
-        use crate::evaluate::NavError;
         use crate::filter::error_state::LocalMetres;
         use crate::nav::angles::SurveyAngles;
         use crate::nav::earth::Position;
-        use crate::nav::NavState;
-        use crate::scenario::TruthSample;
-        use crate::simulation::StationCheck;
-        use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-        let truth_position = Position::from_degrees(35.0, 116.0, -1000.0);
+        use nalgebra::{Matrix3, Vector3};
+        let truth_position = truth_position();
         let m = LocalMetres::at(&truth_position);
-        let hole = SurveyAngles::from_degrees(90.0, 90.0, 0.0);
+        let attitude = SurveyAngles::from_degrees(90.0, 90.0, 0.0).q_bn();
         let run = |error_enu: Vector3<f64>, cov_enu: Matrix3<f64>| {
             let d = m.to_geodetic(&error_enu);
             let position = Position {
@@ -320,43 +413,12 @@ mod tests {
                 height: truth_position.height + d.z,
             };
             let t = m.matrix().try_inverse().unwrap();
-            let truth = TruthSample {
-                time: 100.0,
-                position: truth_position,
-                velocity: Vector3::zeros(),
-                angles: hole,
-                hole,
-                md: 10.0,
-                moving: false,
-                connection: true,
-            };
-            MethodRun {
-                method: Method::M4,
-                maxima: RunMaxima::default(),
-                final_error: NavError::default(),
-                stations: vec![StationCheck {
-                    time: 100.0,
-                    md: 10.0,
-                    nav: NavState {
-                        time: 100.0,
-                        position,
-                        velocity: Vector3::zeros(),
-                        attitude: UnitQuaternion::identity(),
-                    },
-                    angles: hole,
-                    position_covariance: t * cov_enu * t.transpose(),
-                    attitude_covariance: Matrix3::identity(),
-                    error: NavError::default(),
-                    truth,
-                    nees_position: 0.0,
-                    nees_attitude: 0.0,
-                }],
-                history: Vec::new(),
-                counts: Default::default(),
-                smoothed: None,
-                field_states: None,
-                azimuth_max_at: Default::default(),
-            }
+            one_station_run(
+                position,
+                attitude,
+                t * cov_enu * t.transpose(),
+                Matrix3::identity(),
+            )
         };
         // ENU errors (m) and covariances (m²); the second run's has an east–up correlation,
         // which the hole frame's diagonal leaves out.
@@ -391,6 +453,54 @@ mod tests {
             );
             assert!(
                 (a.mean_error_m[k] - want_mean[k]).abs() < 1e-9,
+                "{k}: {a:?}"
+            );
+        }
+    }
+
+    /// Two runs whose estimates are turned from the truth by known small rotations about east,
+    /// north and up: the per-axis RMS, mean 1σ and mean come back in degrees.
+    #[test]
+    fn station_attitude_axes_splits_the_misalignment_by_axis() {
+        use crate::nav::angles::SurveyAngles;
+        use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+        let truth = SurveyAngles::from_degrees(90.0, 90.0, 0.0).q_bn();
+        // φ = −log(q̂ q⁻¹) (rad), so the estimate is exp(−φ) q.
+        let run = |phi_deg: Vector3<f64>, sigma_deg: Vector3<f64>| {
+            let phi = phi_deg.map(f64::to_radians);
+            let cov = Matrix3::from_diagonal(&sigma_deg.map(|s| s.to_radians().powi(2)));
+            let attitude = UnitQuaternion::from_scaled_axis(-phi) * truth;
+            one_station_run(truth_position(), attitude, Matrix3::identity(), cov)
+        };
+        let runs = [
+            run(
+                Vector3::new(0.01, -0.02, 0.3),
+                Vector3::new(0.01, 0.02, 0.2),
+            ),
+            run(
+                Vector3::new(0.03, 0.02, -0.1),
+                Vector3::new(0.03, 0.04, 0.4),
+            ),
+        ];
+        let axes = station_attitude_axes(&runs);
+        assert_eq!(axes.len(), 1);
+        let a = &axes[0];
+        assert_eq!(a.md_m, 10.0);
+        let rms = |x: f64, y: f64| ((x * x + y * y) / 2.0).sqrt();
+        let want_rms = [rms(0.01, 0.03), rms(-0.02, 0.02), rms(0.3, -0.1)];
+        let want_sigma = [rms(0.01, 0.03), rms(0.02, 0.04), rms(0.2, 0.4)];
+        let want_mean = [0.02, 0.0, 0.1];
+        for k in 0..3 {
+            assert!(
+                (a.rms_error_deg[k] - want_rms[k]).abs() < 1e-9,
+                "{k}: {a:?}"
+            );
+            assert!(
+                (a.mean_sigma_deg[k] - want_sigma[k]).abs() < 1e-9,
+                "{k}: {a:?}"
+            );
+            assert!(
+                (a.mean_error_deg[k] - want_mean[k]).abs() < 1e-9,
                 "{k}: {a:?}"
             );
         }

@@ -319,6 +319,19 @@ impl std::fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
+/// The misalignment `φ` of `nav`'s attitude from the truth's (east, north, up; rad), as the
+/// filter's attitude states define it.
+fn attitude_error(nav: &NavState, t: &TruthSample) -> Vector3<f64> {
+    -(nav.attitude * t.angles.q_bn().inverse()).scaled_axis()
+}
+
+impl StationCheck {
+    /// [`attitude_error`] of the station's estimate.
+    pub fn attitude_error(&self) -> Vector3<f64> {
+        attitude_error(&self.nav, &self.truth)
+    }
+}
+
 /// Position and attitude NEES of a state against the truth, with covariance `p`.
 fn station_check(
     nav: &NavState,
@@ -332,7 +345,7 @@ fn station_check(
         nav.position.longitude - t.position.longitude,
         nav.position.height - t.position.height,
     );
-    let phi = -(nav.attitude * t.angles.q_bn().inverse()).scaled_axis();
+    let phi = attitude_error(nav, t);
     let position_covariance = p.fixed_view::<3, 3>(POS, POS).into_owned();
     let attitude_covariance = p.fixed_view::<3, 3>(ATT, ATT).into_owned();
     StationCheck {

@@ -8,7 +8,8 @@ use crate::well_args::{flag_error, FieldStatesArgs, WellArgs};
 use fogmwd::engine::lockout::LOCKOUT_REJECTIONS;
 use fogmwd::evaluate::{MaxErrors, NavError};
 use fogmwd::montecarlo::{
-    maxima_percentile, monte_carlo, smoothed_runs, station_hole_axes, station_nees, RunOptions,
+    maxima_percentile, monte_carlo, smoothed_runs, station_attitude_axes, station_hole_axes,
+    station_nees, RunOptions,
 };
 use fogmwd::scenario::Trajectory;
 use fogmwd::sensor::ImuSample;
@@ -223,6 +224,10 @@ fn print_json(args: &SimulateArgs, trajectory: &Trajectory, tuning: &FilterTunin
             obj.insert(
                 "station_nees".into(),
                 serde_json::to_value(station_nees(runs)).expect("plain numbers"),
+            );
+            obj.insert(
+                "station_attitude_axes".into(),
+                serde_json::to_value(station_attitude_axes(runs)).expect("plain numbers"),
             );
             let per_run: Vec<Value> = runs
                 .iter()
