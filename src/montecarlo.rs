@@ -5,8 +5,9 @@
 use crate::evaluate::{MaxErrors, RunMaxima};
 use crate::scenario::Trajectory;
 use crate::sensor::ImuSample;
-use crate::simulation::{run_method_smoothed_on, MethodRun, Perturbations, RunError};
+use crate::simulation::{run_method_smoothed_on, MethodRun, Perturbations, RunError, StationCheck};
 use crate::survey::{FilterTuning, Method};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 /// Longest well (samples) a Monte Carlo generates once for all its runs (the standard 5100 s
@@ -242,46 +243,70 @@ pub struct StationAxes {
     pub mean_error_m: [f64; 3],
 }
 
-/// [`StationAxes`] at each station of `runs` (one method's).
-pub fn station_hole_axes(runs: &[MethodRun]) -> Vec<StationAxes> {
-    use crate::filter::error_state::LocalMetres;
-    use nalgebra::{Matrix3, Vector3};
+/// One station's statistics over the runs, per axis ([`per_axis`]).
+struct AxisStatistics {
+    md: f64,
+    rms: [f64; 3],
+    sigma: [f64; 3],
+    mean: [f64; 3],
+}
+
+/// Per station of `runs` (the fewest any run has): its MD, and the RMS error, the root of the
+/// mean variance and the mean error per axis of what `axes` gives each run's station (its error
+/// and the variances of it).
+fn per_axis(
+    runs: &[MethodRun],
+    axes: impl Fn(&StationCheck) -> (Vector3<f64>, Vector3<f64>),
+) -> Vec<AxisStatistics> {
     let n = runs.len() as f64;
     let stations = runs.iter().map(|r| r.stations.len()).min().unwrap_or(0);
     (0..stations)
         .map(|i| {
             let (mut e2, mut s2, mut mean) = ([0.0; 3], [0.0; 3], [0.0; 3]);
             for r in runs {
-                let s = &r.stations[i];
-                let t = LocalMetres::at(&s.truth.position).matrix();
-                let (p, q) = (&s.nav.position, &s.truth.position);
-                let e = t * Vector3::new(
-                    p.latitude - q.latitude,
-                    p.longitude - q.longitude,
-                    p.height - q.height,
-                );
-                let cov = t * s.position_covariance * t.transpose();
-                let [high, lateral, along] = crate::nav::angles::hole_frame_enu(
-                    s.truth.hole.inclination,
-                    s.truth.hole.azimuth,
-                );
-                let axes =
-                    Matrix3::from_rows(&[along.transpose(), high.transpose(), lateral.transpose()]);
-                let (e, cov) = (axes * e, axes * cov * axes.transpose());
+                let (e, variance) = axes(&r.stations[i]);
                 for k in 0..3 {
                     e2[k] += e[k] * e[k];
-                    s2[k] += cov[(k, k)];
+                    s2[k] += variance[k];
                     mean[k] += e[k];
                 }
             }
-            StationAxes {
-                md_m: runs[0].stations[i].md,
-                rms_error_m: e2.map(|v| (v / n).sqrt()),
-                mean_sigma_m: s2.map(|v| (v / n).sqrt()),
-                mean_error_m: mean.map(|v| v / n),
+            AxisStatistics {
+                md: runs[0].stations[i].md,
+                rms: e2.map(|v| (v / n).sqrt()),
+                sigma: s2.map(|v| (v / n).sqrt()),
+                mean: mean.map(|v| v / n),
             }
         })
         .collect()
+}
+
+/// [`StationAxes`] at each station of `runs` (one method's).
+pub fn station_hole_axes(runs: &[MethodRun]) -> Vec<StationAxes> {
+    use crate::filter::error_state::LocalMetres;
+    use nalgebra::Matrix3;
+    per_axis(runs, |s| {
+        let t = LocalMetres::at(&s.truth.position).matrix();
+        let (p, q) = (&s.nav.position, &s.truth.position);
+        let e = t * Vector3::new(
+            p.latitude - q.latitude,
+            p.longitude - q.longitude,
+            p.height - q.height,
+        );
+        let cov = t * s.position_covariance * t.transpose();
+        let [high, lateral, along] =
+            crate::nav::angles::hole_frame_enu(s.truth.hole.inclination, s.truth.hole.azimuth);
+        let axes = Matrix3::from_rows(&[along.transpose(), high.transpose(), lateral.transpose()]);
+        (axes * e, (axes * cov * axes.transpose()).diagonal())
+    })
+    .into_iter()
+    .map(|a| StationAxes {
+        md_m: a.md,
+        rms_error_m: a.rms,
+        mean_sigma_m: a.sigma,
+        mean_error_m: a.mean,
+    })
+    .collect()
 }
 
 /// One station's attitude error over the runs, per axis of the misalignment `φ` (east, north,
@@ -298,28 +323,17 @@ pub struct StationAttitudeAxes {
 
 /// [`StationAttitudeAxes`] at each station of `runs` (one method's).
 pub fn station_attitude_axes(runs: &[MethodRun]) -> Vec<StationAttitudeAxes> {
-    let n = runs.len() as f64;
-    let stations = runs.iter().map(|r| r.stations.len()).min().unwrap_or(0);
-    (0..stations)
-        .map(|i| {
-            let (mut e2, mut s2, mut mean) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-            for r in runs {
-                let s = &r.stations[i];
-                let phi = s.attitude_error();
-                for k in 0..3 {
-                    e2[k] += phi[k] * phi[k];
-                    s2[k] += s.attitude_covariance[(k, k)];
-                    mean[k] += phi[k];
-                }
-            }
-            StationAttitudeAxes {
-                md_m: runs[0].stations[i].md,
-                rms_error_deg: e2.map(|v| (v / n).sqrt().to_degrees()),
-                mean_sigma_deg: s2.map(|v| (v / n).sqrt().to_degrees()),
-                mean_error_deg: mean.map(|v| (v / n).to_degrees()),
-            }
-        })
-        .collect()
+    per_axis(runs, |s| {
+        (s.attitude_error(), s.attitude_covariance.diagonal())
+    })
+    .into_iter()
+    .map(|a| StationAttitudeAxes {
+        md_m: a.md,
+        rms_error_deg: a.rms.map(f64::to_degrees),
+        mean_sigma_deg: a.sigma.map(f64::to_degrees),
+        mean_error_deg: a.mean.map(f64::to_degrees),
+    })
+    .collect()
 }
 
 #[cfg(test)]
